@@ -1,0 +1,374 @@
+//! Banded matrices in node order and their factorizations.
+//!
+//! A string is a chain: with the dofs numbered node by node, every element matrix lands in
+//! a band of half-width 11 (two nodes × 6 dof), whatever the length of the string. A band
+//! LDLᵀ or LU then costs `O(n b²)` with no fill outside the band and no symbolic phase, so
+//! a 2000 m string factorizes in well under a millisecond. This beats a general sparse
+//! factorization for this structure and needs no ordering.
+
+/// A square matrix with `half_bandwidth` diagonals on each side of the main one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandMatrix {
+    n: usize,
+    half_bandwidth: usize,
+    /// Row-major: row `i` holds columns `i - b ..= i + b` at offsets `0 ..= 2b`.
+    data: Vec<f64>,
+}
+
+/// Failure of a band factorization.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FactorError {
+    #[error("the matrix is singular at row {row} (pivot {pivot:e})")]
+    Singular { row: usize, pivot: f64 },
+}
+
+impl BandMatrix {
+    pub fn zeros(n: usize, half_bandwidth: usize) -> BandMatrix {
+        BandMatrix {
+            n,
+            half_bandwidth,
+            data: vec![0.0; n * (2 * half_bandwidth + 1)],
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    pub fn half_bandwidth(&self) -> usize {
+        self.half_bandwidth
+    }
+
+    fn index(&self, i: usize, j: usize) -> Option<usize> {
+        let b = self.half_bandwidth;
+        if i >= self.n || j >= self.n || j + b < i || j > i + b {
+            return None;
+        }
+        Some(i * (2 * b + 1) + (j + b - i))
+    }
+
+    /// Entry `(i, j)`; zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.index(i, j).map(|k| self.data[k]).unwrap_or(0.0)
+    }
+
+    /// Adds `value` at `(i, j)`. Panics outside the band: assembly guarantees it.
+    pub fn add(&mut self, i: usize, j: usize, value: f64) {
+        match self.index(i, j) {
+            Some(k) => self.data[k] += value,
+            None => panic!("entry ({i}, {j}) outside the band of half-width {}", self.half_bandwidth),
+        }
+    }
+
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.n];
+        self.mul_vec_into(x, &mut y);
+        y
+    }
+
+    /// `y = A x` into a given buffer.
+    pub fn mul_vec_into(&self, x: &[f64], y: &mut [f64]) {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        for i in 0..self.n {
+            let row = &self.data[i * w..(i + 1) * w];
+            let j0 = i.saturating_sub(b);
+            let j1 = (i + b).min(self.n - 1);
+            let mut s = 0.0;
+            for j in j0..=j1 {
+                s += row[j + b - i] * x[j];
+            }
+            y[i] = s;
+        }
+    }
+
+    /// `y = A^T x`.
+    pub fn mul_transpose_vec(&self, x: &[f64]) -> Vec<f64> {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        let mut y = vec![0.0; self.n];
+        for i in 0..self.n {
+            let row = &self.data[i * w..(i + 1) * w];
+            let j0 = i.saturating_sub(b);
+            let j1 = (i + b).min(self.n - 1);
+            for j in j0..=j1 {
+                y[j] += row[j + b - i] * x[i];
+            }
+        }
+        y
+    }
+
+    /// `(A + A^T) / 2`.
+    pub fn symmetric_part(&self) -> BandMatrix {
+        let mut out = self.clone();
+        for i in 0..self.n {
+            for j in i.saturating_sub(self.half_bandwidth)..i {
+                let s = 0.5 * (self.get(i, j) + self.get(j, i));
+                let (a, b) = (out.index(i, j), out.index(j, i));
+                if let (Some(a), Some(b)) = (a, b) {
+                    out.data[a] = s;
+                    out.data[b] = s;
+                }
+            }
+        }
+        out
+    }
+
+    /// `A + c B` (same shape).
+    pub fn plus_scaled(&self, other: &BandMatrix, c: f64) -> BandMatrix {
+        assert_eq!(self.n, other.n);
+        assert_eq!(self.half_bandwidth, other.half_bandwidth);
+        let mut out = self.clone();
+        for (a, b) in out.data.iter_mut().zip(&other.data) {
+            *a += c * b;
+        }
+        out
+    }
+
+    /// `x^T A y`.
+    pub fn bilinear(&self, x: &[f64], y: &[f64]) -> f64 {
+        let ay = self.mul_vec(y);
+        x.iter().zip(&ay).map(|(a, b)| a * b).sum()
+    }
+
+    /// Largest absolute entry.
+    pub fn max_abs(&self) -> f64 {
+        self.data.iter().fold(0.0f64, |a, &b| a.max(b.abs()))
+    }
+
+    /// LDLᵀ of a symmetric band matrix (the lower triangle is read), without pivoting.
+    /// Its inertia (the count of negative pivots) is the number of negative eigenvalues
+    /// (Sylvester's law), which makes it the Sturm count of `K - sigma M`.
+    pub fn ldlt(&self) -> Result<BandLdlt, FactorError> {
+        let n = self.n;
+        let b = self.half_bandwidth;
+        let mut l = vec![0.0; n * b];
+        let mut d = vec![0.0; n];
+        let mut work = vec![0.0; b];
+        let scale = self.max_abs().max(f64::MIN_POSITIVE);
+        for i in 0..n {
+            let k0 = i.saturating_sub(b);
+            // work[k - k0] = L(i, k) d_k for k < i.
+            for j in k0..i {
+                let mut s = self.get(i, j);
+                let kk0 = k0.max(j.saturating_sub(b));
+                for k in kk0..j {
+                    s -= work[k - k0] * l[j * b + (j - 1 - k)];
+                }
+                let lij = s / d[j];
+                l[i * b + (i - 1 - j)] = lij;
+                work[j - k0] = lij * d[j];
+            }
+            let mut di = self.get(i, i);
+            for k in k0..i {
+                di -= work[k - k0] * l[i * b + (i - 1 - k)];
+            }
+            if di == 0.0 || !di.is_finite() || di.abs() < 1e-300 * scale {
+                return Err(FactorError::Singular { row: i, pivot: di });
+            }
+            d[i] = di;
+        }
+        Ok(BandLdlt { n, b, l, d })
+    }
+
+    /// LU with partial pivoting (rows), for non-symmetric band matrices.
+    pub fn lu(&self) -> Result<BandLu, FactorError> {
+        let n = self.n;
+        let kl = self.half_bandwidth;
+        let ku = self.half_bandwidth;
+        // Row i holds columns i - kl ..= i + kl + ku (room for the fill of pivoting).
+        let w = 2 * kl + ku + 1;
+        let mut a = vec![0.0; n * w];
+        for i in 0..n {
+            for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                a[i * w + (j + kl - i)] = self.get(i, j);
+            }
+        }
+        let at = |i: usize, j: usize| i * w + (j + kl - i);
+        let mut pivots = vec![0usize; n];
+        let mut multipliers = vec![0.0; n * kl];
+        let scale = self.max_abs().max(f64::MIN_POSITIVE);
+        for k in 0..n {
+            let last_row = (k + kl).min(n - 1);
+            let mut p = k;
+            let mut best = a[at(k, k)].abs();
+            for i in k + 1..=last_row {
+                let v = a[at(i, k)].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            pivots[k] = p;
+            if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
+                return Err(FactorError::Singular { row: k, pivot: best });
+            }
+            let last_col = (k + kl + ku).min(n - 1);
+            if p != k {
+                for j in k..=last_col {
+                    a.swap(at(k, j), at(p, j));
+                }
+            }
+            let pivot = a[at(k, k)];
+            for i in k + 1..=last_row {
+                let m = a[at(i, k)] / pivot;
+                multipliers[k * kl + (i - k - 1)] = m;
+                if m != 0.0 {
+                    for j in k + 1..=last_col {
+                        a[at(i, j)] -= m * a[at(k, j)];
+                    }
+                }
+                a[at(i, k)] = 0.0;
+            }
+        }
+        Ok(BandLu {
+            n,
+            kl,
+            ku,
+            a,
+            pivots,
+            multipliers,
+        })
+    }
+}
+
+/// `A = L D L^T` of a symmetric band matrix.
+#[derive(Debug, Clone)]
+pub struct BandLdlt {
+    n: usize,
+    b: usize,
+    /// Row `i`: `L(i, i-1-k)` at offset `k`.
+    l: Vec<f64>,
+    d: Vec<f64>,
+}
+
+impl BandLdlt {
+    /// Number of negative pivots = number of negative eigenvalues of the matrix.
+    pub fn negative_count(&self) -> usize {
+        self.d.iter().filter(|&&x| x < 0.0).count()
+    }
+
+    /// Solves `A x = rhs` in place.
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let (n, b) = (self.n, self.b);
+        for i in 0..n {
+            let mut s = x[i];
+            for k in i.saturating_sub(b)..i {
+                s -= self.l[i * b + (i - 1 - k)] * x[k];
+            }
+            x[i] = s;
+        }
+        for i in 0..n {
+            x[i] /= self.d[i];
+        }
+        for i in (0..n).rev() {
+            let xi = x[i];
+            for k in i.saturating_sub(b)..i {
+                x[k] -= self.l[i * b + (i - 1 - k)] * xi;
+            }
+        }
+    }
+}
+
+/// Row-pivoted LU of a band matrix.
+#[derive(Debug, Clone)]
+pub struct BandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    a: Vec<f64>,
+    pivots: Vec<usize>,
+    multipliers: Vec<f64>,
+}
+
+impl BandLu {
+    /// Solves `A x = rhs` in place.
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let w = 2 * kl + ku + 1;
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                x.swap(k, p);
+            }
+            let xk = x[k];
+            if xk != 0.0 {
+                for i in k + 1..=(k + kl).min(n - 1) {
+                    x[i] -= self.multipliers[k * kl + (i - k - 1)] * xk;
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let mut s = x[k];
+            for j in k + 1..=(k + kl + ku).min(n - 1) {
+                s -= self.a[k * w + (j + kl - k)] * x[j];
+            }
+            x[k] = s / self.a[k * w + kl];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random band matrix.
+    fn sample(n: usize, b: usize, symmetric: bool, shift: f64) -> BandMatrix {
+        let mut a = BandMatrix::zeros(n, b);
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for i in 0..n {
+            for j in i.saturating_sub(b)..=(i + b).min(n - 1) {
+                if symmetric && j > i {
+                    continue;
+                }
+                let v = next();
+                a.add(i, j, v);
+                if symmetric && j < i {
+                    a.add(j, i, v);
+                }
+            }
+            a.add(i, i, shift);
+        }
+        a
+    }
+
+    fn residual(a: &BandMatrix, x: &[f64], rhs: &[f64]) -> f64 {
+        let ax = a.mul_vec(x);
+        ax.iter().zip(rhs).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn ldlt_solves_and_counts_negative_eigenvalues() {
+        let a = sample(60, 5, true, 0.0);
+        let f = a.ldlt().expect("factor");
+        let rhs: Vec<f64> = (0..60).map(|i| (i as f64).sin()).collect();
+        let mut x = rhs.clone();
+        f.solve_in_place(&mut x);
+        assert!(residual(&a, &x, &rhs) < 1e-9);
+        // Inertia against a dense symmetric eigensolver.
+        let dense = faer::Mat::<f64>::from_fn(60, 60, |i, j| a.get(i, j));
+        let eig = dense
+            .self_adjoint_eigenvalues(faer::Side::Lower)
+            .expect("eigen");
+        let negatives = eig.iter().filter(|&&v| v < 0.0).count();
+        assert_eq!(f.negative_count(), negatives);
+    }
+
+    #[test]
+    fn lu_solves_a_nonsymmetric_band_system_that_needs_pivoting() {
+        let mut a = sample(80, 4, false, 0.0);
+        // A zero leading pivot forces a row exchange.
+        let a00 = a.get(0, 0);
+        a.add(0, 0, -a00);
+        let f = a.lu().expect("factor");
+        let rhs: Vec<f64> = (0..80).map(|i| 1.0 + (i as f64 * 0.3).cos()).collect();
+        let mut x = rhs.clone();
+        f.solve_in_place(&mut x);
+        assert!(residual(&a, &x, &rhs) < 1e-9, "{}", residual(&a, &x, &rhs));
+    }
+}
