@@ -126,6 +126,20 @@ impl BandMatrix {
         out
     }
 
+    /// Replaces row and column `i` by those of the identity (a dof held at zero).
+    pub fn pin(&mut self, i: usize) {
+        let b = self.half_bandwidth;
+        for j in i.saturating_sub(b)..=(i + b).min(self.n - 1) {
+            let v = if i == j { 1.0 } else { 0.0 };
+            if let Some(k) = self.index(i, j) {
+                self.data[k] = v;
+            }
+            if let Some(k) = self.index(j, i) {
+                self.data[k] = v;
+            }
+        }
+    }
+
     /// `x^T A y`.
     pub fn bilinear(&self, x: &[f64], y: &[f64]) -> f64 {
         let ay = self.mul_vec(y);

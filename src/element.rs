@@ -283,6 +283,21 @@ pub fn geometric_stiffness_torque(l: f64, torque: f64) -> Mat12 {
     })
 }
 
+/// Consistent nodal loads of a uniform load per unit length `q` (element frame
+/// components `[qu, qv, qw]`): Hermite shapes laterally, linear axially.
+pub fn uniform_load(l: f64, q: [f64; 3]) -> [f64; 12] {
+    let mut f = [0.0; 12];
+    for &(x, w) in &GAUSS5 {
+        let s = shapes(0.5 * (x + 1.0), l, 0.0);
+        for i in 0..12 {
+            f[i] += 0.5 * w * l * (q[0] * s.u[i] + q[1] * s.v[i]);
+        }
+    }
+    f[W] += 0.5 * q[2] * l;
+    f[6 + W] += 0.5 * q[2] * l;
+    f
+}
+
 /// `integral (Nu^T Nu + Nv^T Nv) dz`: the lateral translational mass shape (per unit mass
 /// per length), used by the fluid matrices.
 pub fn lateral_mass_shape(s: &BeamSection, l: f64) -> Mat12 {

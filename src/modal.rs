@@ -1,0 +1,352 @@
+//! The lowest eigenpairs of a large symmetric banded pencil `K phi = w^2 M phi`
+//! (MODEL.md §7, Eq. 17).
+//!
+//! Method: block shift-invert Krylov subspace with full M-reorthogonalization, thick
+//! (Ritz-vector) restarts and Rayleigh–Ritz on `K` itself. The operator is
+//! `(K - sigma M)^-1 M` on a band LDLᵀ factorization, reused for every application. A
+//! round pipe has double lateral eigenvalues; a block of four vectors finds both copies,
+//! and the count is confirmed by the inertia (Sturm count) of `K - s M` at a shift `s`
+//! between the last wanted eigenvalue and the next one.
+
+use crate::banded::{BandLdlt, BandMatrix, FactorError};
+use faer::{Mat, Side};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ModalError {
+    #[error("modal basis: no usable shift: {0}")]
+    Shift(FactorError),
+    #[error("modal basis: the model has only {dofs} free dofs, fewer than the {wanted} modes asked")]
+    TooFewDofs { dofs: usize, wanted: usize },
+    #[error("modal basis: the eigensolver did not converge in {cycles} cycles (worst relative residual {residual:e} on mode {mode})")]
+    NotConverged {
+        cycles: usize,
+        residual: f64,
+        mode: usize,
+    },
+    #[error("modal basis: the Sturm count finds {expected} eigenvalues below {shift:e} but the solver found {found}; a mode was missed")]
+    SturmMismatch {
+        shift: f64,
+        expected: usize,
+        found: usize,
+    },
+    #[error("modal basis: dense eigensolver failed on the Rayleigh–Ritz problem")]
+    Dense,
+}
+
+/// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs.
+#[derive(Debug, Clone)]
+pub struct Eigenpairs {
+    /// `w^2` (rad²/s²); may be negative for a prestressed, indefinite `K`.
+    pub values: Vec<f64>,
+    pub vectors: Vec<Vec<f64>>,
+    /// The shift of the operator.
+    pub shift: f64,
+    /// The Sturm check: (shift, eigenvalues below it).
+    pub sturm: (f64, usize),
+    /// Restart cycles used.
+    pub cycles: usize,
+    /// Largest relative residual `|K x - l M x| / (|K x| + |l| |M x|)`.
+    pub max_residual: f64,
+}
+
+/// Deterministic pseudo-random numbers for start vectors (reproducible results).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}
+
+/// The subspace: M-orthonormal vectors with their images by K and M.
+struct Subspace {
+    v: Vec<Vec<f64>>,
+    kv: Vec<Vec<f64>>,
+    mv: Vec<Vec<f64>>,
+}
+
+impl Subspace {
+    /// M-orthogonalizes `w` against the subspace (two passes) and appends it when it is
+    /// not (numerically) inside it. Returns whether it was appended.
+    fn push(&mut self, mut w: Vec<f64>, k: &BandMatrix, m: &BandMatrix) -> bool {
+        let mut mw = m.mul_vec(&w);
+        let norm0 = dot(&w, &mw).max(0.0).sqrt();
+        if norm0 == 0.0 || !norm0.is_finite() {
+            return false;
+        }
+        for _ in 0..2 {
+            for (vj, mvj) in self.v.iter().zip(&self.mv) {
+                let c = dot(mvj, &w);
+                axpy(&mut w, -c, vj);
+            }
+            mw = m.mul_vec(&w);
+        }
+        let norm = dot(&w, &mw).max(0.0).sqrt();
+        if norm < 1e-10 * norm0 {
+            return false;
+        }
+        for (x, y) in w.iter_mut().zip(mw.iter_mut()) {
+            *x /= norm;
+            *y /= norm;
+        }
+        self.kv.push(k.mul_vec(&w));
+        self.mv.push(mw);
+        self.v.push(w);
+        true
+    }
+
+    fn len(&self) -> usize {
+        self.v.len()
+    }
+}
+
+/// Factorizes `K - s M` for the operator shift: 0 when `K` is positive definite,
+/// otherwise the first of -1, -10, -100, ... below every eigenvalue.
+fn choose_shift(k: &BandMatrix, m: &BandMatrix) -> Result<(f64, BandLdlt), ModalError> {
+    let mut last_error = None;
+    let mut shift = 0.0;
+    for attempt in 0..16 {
+        let a = k.plus_scaled(m, -shift);
+        match a.ldlt() {
+            Ok(f) if f.negative_count() == 0 => return Ok((shift, f)),
+            Ok(_) => {}
+            Err(e) => last_error = Some(e),
+        }
+        shift = -(10f64.powi(attempt));
+    }
+    Err(ModalError::Shift(last_error.unwrap_or(FactorError::Singular {
+        row: 0,
+        pivot: 0.0,
+    })))
+}
+
+/// The `count` lowest eigenpairs of the symmetric pencil `(k, m)` (`m` positive definite).
+pub fn lowest_eigenpairs(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    count: usize,
+) -> Result<Eigenpairs, ModalError> {
+    let n = k.size();
+    // Two extra pairs beyond the wanted ones give the Sturm check a gap to sit in.
+    let wanted = (count + 2).min(n);
+    if count > n {
+        return Err(ModalError::TooFewDofs {
+            dofs: n,
+            wanted: count,
+        });
+    }
+    let (shift, factor) = choose_shift(k, m)?;
+    let op = |x: &[f64]| -> Vec<f64> {
+        let mut y = m.mul_vec(x);
+        factor.solve_in_place(&mut y);
+        y
+    };
+    let block = 4.min(n);
+    let max_dim = (2 * wanted + 2 * block).max(wanted + 6 * block).min(n);
+    let tolerance = 1e-9;
+    let mut rng = Lcg(0x5eed_1234_abcd_0001);
+    let mut space = Subspace {
+        v: Vec::new(),
+        kv: Vec::new(),
+        mv: Vec::new(),
+    };
+    let mut next_block: Vec<Vec<f64>> = (0..block)
+        .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
+        .collect();
+    let max_cycles = 200;
+    let mut extra_random = 0;
+    for cycle in 1..=max_cycles {
+        // Expand the subspace block by block.
+        while space.len() < max_dim {
+            let mut added = Vec::new();
+            for w in next_block.drain(..) {
+                if space.len() >= max_dim {
+                    break;
+                }
+                if space.push(w, k, m) {
+                    added.push(space.len() - 1);
+                }
+            }
+            if added.is_empty() {
+                // Invariant subspace reached: continue from fresh random vectors.
+                if space.len() >= n {
+                    break;
+                }
+                next_block = (0..block)
+                    .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
+                    .collect();
+                continue;
+            }
+            next_block = added.iter().map(|&j| op(&space.v[j])).collect();
+        }
+        // Rayleigh–Ritz on K (the basis is M-orthonormal).
+        let dim = space.len();
+        let h = Mat::<f64>::from_fn(dim, dim, |i, j| {
+            0.5 * (dot(&space.v[i], &space.kv[j]) + dot(&space.v[j], &space.kv[i]))
+        });
+        let eig = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::Dense)?;
+        let y = eig.U();
+        let theta: Vec<f64> = (0..dim).map(|i| eig.S()[i]).collect();
+        let keep = (wanted + block).min(dim);
+        let combine = |cols: &Vec<Vec<f64>>, j: usize| -> Vec<f64> {
+            let mut x = vec![0.0; n];
+            for (i, c) in cols.iter().enumerate() {
+                axpy(&mut x, y[(i, j)], c);
+            }
+            x
+        };
+        let x: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.v, j)).collect();
+        let kx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.kv, j)).collect();
+        let mx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.mv, j)).collect();
+        let residuals: Vec<f64> = (0..keep)
+            .map(|j| {
+                let r: f64 = kx[j]
+                    .iter()
+                    .zip(&mx[j])
+                    .map(|(a, b)| (a - theta[j] * b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let scale = dot(&kx[j], &kx[j]).sqrt() + theta[j].abs() * dot(&mx[j], &mx[j]).sqrt();
+                if scale > 0.0 {
+                    r / scale
+                } else {
+                    r
+                }
+            })
+            .collect();
+        let unconverged: Vec<usize> = (0..wanted).filter(|&j| residuals[j] > tolerance).collect();
+        if unconverged.is_empty() {
+            // Sturm check between the wanted eigenvalues and the next distinct one.
+            let check = sturm_check(k, m, &theta[..wanted], count)?;
+            if let Some((s, below)) = check {
+                let found = theta[..wanted].iter().filter(|&&t| t < s).count();
+                if below != found {
+                    if extra_random < 3 {
+                        // A copy was missed: widen the space with new random directions.
+                        extra_random += 1;
+                        restart(&mut space, x, kx, mx);
+                        next_block = (0..block)
+                            .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
+                            .collect();
+                        continue;
+                    }
+                    return Err(ModalError::SturmMismatch {
+                        shift: s,
+                        expected: below,
+                        found,
+                    });
+                }
+            }
+            let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
+            let sturm = check.unwrap_or((f64::NAN, count));
+            return Ok(Eigenpairs {
+                values: theta[..count].to_vec(),
+                vectors: x.into_iter().take(count).collect(),
+                shift,
+                sturm,
+                cycles: cycle,
+                max_residual,
+            });
+        }
+        if cycle == max_cycles {
+            let (mode, residual) = unconverged
+                .iter()
+                .map(|&j| (j, residuals[j]))
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            return Err(ModalError::NotConverged {
+                cycles: max_cycles,
+                residual,
+                mode: mode + 1,
+            });
+        }
+        // Thick restart: keep the Ritz vectors, continue from the unconverged ones.
+        next_block = unconverged
+            .iter()
+            .take(block)
+            .map(|&j| op(&x[j]))
+            .collect();
+        restart(&mut space, x, kx, mx);
+    }
+    unreachable!("the loop returns")
+}
+
+fn restart(space: &mut Subspace, x: Vec<Vec<f64>>, kx: Vec<Vec<f64>>, mx: Vec<Vec<f64>>) {
+    space.v = x;
+    space.kv = kx;
+    space.mv = mx;
+}
+
+/// The inertia of `K - s M` at a shift `s` in the first clear gap after the `count`-th
+/// eigenvalue: returns `(s, number of eigenvalues below s)`, or `None` when the computed
+/// values leave no gap to test in.
+fn sturm_check(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    theta: &[f64],
+    count: usize,
+) -> Result<Option<(f64, usize)>, ModalError> {
+    for j in count.saturating_sub(1)..theta.len().saturating_sub(1) {
+        let (a, b) = (theta[j], theta[j + 1]);
+        let scale = a.abs().max(b.abs()).max(1e-30);
+        if b - a > 1e-6 * scale {
+            let s = 0.5 * (a + b);
+            let f = k.plus_scaled(m, -s).ldlt().map_err(ModalError::Shift)?;
+            return Ok(Some((s, f.negative_count())));
+        }
+    }
+    Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed–free chain of springs and masses with a doubled copy (two uncoupled
+    /// identical chains interleaved), so that every eigenvalue is double.
+    fn doubled_chain(n: usize) -> (BandMatrix, BandMatrix) {
+        let mut k = BandMatrix::zeros(2 * n, 2);
+        let mut m = BandMatrix::zeros(2 * n, 2);
+        for c in 0..2 {
+            for i in 0..n {
+                let d = 2 * i + c;
+                k.add(d, d, if i + 1 < n { 2.0 } else { 1.0 });
+                if i + 1 < n {
+                    k.add(d, d + 2, -1.0);
+                    k.add(d + 2, d, -1.0);
+                }
+                m.add(d, d, 1.0);
+            }
+        }
+        (k, m)
+    }
+
+    #[test]
+    fn finds_both_copies_of_double_eigenvalues() {
+        let n = 400;
+        let (k, m) = doubled_chain(n);
+        let pairs = lowest_eigenpairs(&k, &m, 10).expect("converges");
+        for (j, &lambda) in pairs.values.iter().enumerate() {
+            let mode = j / 2 + 1;
+            let exact = 4.0
+                * ((2 * mode - 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64))
+                    .sin()
+                    .powi(2);
+            assert!((lambda - exact).abs() < 1e-9 * exact, "{j}: {lambda} vs {exact}");
+        }
+        assert_eq!(pairs.sturm.1, 10);
+    }
+}

@@ -1,0 +1,527 @@
+//! Static equilibrium of the string in the well (MODEL.md §4–6; the paper's Eq. 14–16).
+//!
+//! `K d = F_s + F_c(d)` is solved by Newton–Raphson with:
+//! - **tension stiffening**: `K = K_a + K_GF(F0(d))`, the axial forces of the current
+//!   iterate (default; `[static] tension_stiffening = false` gives the paper's `K_a`);
+//! - **axis-following torsion** ([`Coupling::AxisFollowingTorsion`]): a node's spin is
+//!   about its own tangent for both elements meeting there, so without friction the
+//!   torque is −TOB in every element however the well curves, and with friction it grows
+//!   by the friction torques and nothing else (surface torque = TOB + their sum);
+//! - a start on the well axis (the axial and torsional solution with `u = v = rx = ry = 0`),
+//!   a bound on the lateral step (half the clearance), a backtracking line search on the
+//!   residual norm, and continuation on the regularization `lambda` (from `lambda / 10^4`
+//!   up to the case's value) when the direct solve does not converge.
+//!
+//! The band LU of the Jacobian has no symbolic phase to reuse: each factorization is a
+//! single `O(n b²)` sweep.
+
+use crate::assembly::{self, Coupling, DofMap};
+use crate::banded::BandMatrix;
+use crate::case::Case;
+use crate::contact::{ContactLaw, NodeContact};
+use crate::element;
+use crate::mesh::Mesh;
+use crate::vec3;
+
+#[derive(Debug, thiserror::Error)]
+pub enum StaticError {
+    #[error("static equilibrium did not converge: {reason} after {iterations} iterations (relative residual {residual:.3e}); worst nodes: {worst}")]
+    NotConverged {
+        reason: String,
+        iterations: usize,
+        residual: f64,
+        worst: String,
+    },
+    #[error("static equilibrium: the stiffness matrix is singular at free dof {dof} (node {node}, MD {md:.2} m): is the string held (constraints)?")]
+    Singular { dof: usize, node: usize, md: f64 },
+}
+
+/// The converged static state.
+#[derive(Debug, Clone)]
+pub struct StaticSolution {
+    /// Nodal displacements, full (6 per node, nodal frames; zeros on constrained dofs).
+    pub displacements: Vec<f64>,
+    /// Contact state of every node (zero where the node cannot touch: constrained).
+    pub contacts: Vec<NodeContact>,
+    /// Whether each node may touch the wall (u and v free).
+    pub contact_candidates: Vec<bool>,
+    /// Element axial force `F0 = E S (w2 - w1) / l` (N, tension positive).
+    pub axial_force: Vec<f64>,
+    /// Element torque `T0 = G Ip (rz2 - rz1) / l` (N.m, about the downhole axis).
+    pub torque: Vec<f64>,
+    /// Tension at the hook (N).
+    pub hook_load: f64,
+    /// Torque the rotary table supplies (N.m, positive for a resisting TOB).
+    pub surface_torque: f64,
+    /// Newton iterations (all continuation stages together).
+    pub iterations: usize,
+    /// Final `|R| / |F_s|`.
+    pub residual: f64,
+    /// Largest penetration `G` of a node into the wall (m).
+    pub max_penetration: f64,
+    pub friction: bool,
+    /// Continuation stages of lambda used.
+    pub lambda_stages: Vec<f64>,
+}
+
+impl StaticSolution {
+    pub fn contact_count(&self) -> usize {
+        self.contacts.iter().filter(|c| c.gap > 0.0).count()
+    }
+}
+
+/// Buoyed weight per unit length `q = g (rho S + rho_f pi Ri² - rho_f pi Re²)` (N/m).
+pub fn buoyed_weight(case: &Case, section: &element::BeamSection) -> f64 {
+    let rho_f = case.fluid.map(|f| f.density).unwrap_or(0.0);
+    let pi = std::f64::consts::PI;
+    case.loads.gravity
+        * (section.density * section.area
+            + rho_f * pi * section.inner_radius.powi(2)
+            - rho_f * pi * section.outer_radius.powi(2))
+}
+
+/// Static loads `F_s` (full vector, nodal frames): buoyed weight as consistent nodal
+/// loads, and at the bit an axial force −WOB and a torque −TOB.
+pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
+    let mut f = vec![0.0; mesh.dof_count()];
+    for (e, el) in mesh.elements.iter().enumerate() {
+        let q = buoyed_weight(case, &el.section);
+        let local = vec3::mul_vec(&el.frame, [0.0, 0.0, q]);
+        let load = element::uniform_load(el.length, local);
+        assembly::add_element_load(mesh, e, coupling, &load, &mut f);
+    }
+    let bit = mesh.bit_node;
+    f[6 * bit + 2] -= case.loads.wob;
+    f[6 * bit + 5] -= case.loads.tob;
+    f
+}
+
+/// Element axial forces and torques from a full displacement vector.
+pub fn element_forces(mesh: &Mesh, coupling: Coupling, full: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut axial = Vec::with_capacity(mesh.elements.len());
+    let mut torque = Vec::with_capacity(mesh.elements.len());
+    for (e, el) in mesh.elements.iter().enumerate() {
+        let q = assembly::element_dofs(mesh, e, coupling, full);
+        let s = &el.section;
+        axial.push(s.young_modulus * s.area * (q[6 + element::W] - q[element::W]) / el.length);
+        torque.push(
+            s.shear_modulus * s.polar_inertia * (q[6 + element::RZ] - q[element::RZ]) / el.length,
+        );
+    }
+    (axial, torque)
+}
+
+/// `K_a` (+ `K_GF` of the given axial forces) in the given coupling.
+pub fn stiffness(
+    mesh: &Mesh,
+    dofs: &DofMap,
+    coupling: Coupling,
+    axial_force: Option<&[f64]>,
+) -> BandMatrix {
+    assembly::assemble(mesh, dofs, coupling, |e| {
+        let el = &mesh.elements[e];
+        let mut k = element::stiffness(&el.section, el.length);
+        if let Some(f0) = axial_force {
+            let kg = element::geometric_stiffness_axial(el.length, f0[e]);
+            for i in 0..12 {
+                for j in 0..12 {
+                    k[i][j] += kg[i][j];
+                }
+            }
+        }
+        Some(k)
+    })
+}
+
+/// One evaluation of the contact forces at every candidate node.
+struct ContactState {
+    nodes: Vec<NodeContact>,
+}
+
+struct Problem<'a> {
+    mesh: &'a Mesh,
+    dofs: &'a DofMap,
+    candidates: Vec<bool>,
+    friction: Vec<f64>,
+    loads: Vec<f64>,
+    load_norm: f64,
+}
+
+impl Problem<'_> {
+    fn contacts(&self, law: &ContactLaw, full: &[f64]) -> ContactState {
+        let nodes = self
+            .mesh
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(k, node)| {
+                if !self.candidates[k] {
+                    return NodeContact::default();
+                }
+                law.evaluate(
+                    full[6 * k],
+                    full[6 * k + 1],
+                    node.clearance,
+                    self.friction[k],
+                    node.outer_radius,
+                )
+            })
+            .collect();
+        ContactState { nodes }
+    }
+
+    /// Residual `K d - F_s - F_c(d)` on the free dofs.
+    fn residual(&self, k: &BandMatrix, d: &[f64], state: &ContactState) -> Vec<f64> {
+        let mut r = k.mul_vec(d);
+        for (ri, &full) in r.iter_mut().zip(&self.dofs.full_index) {
+            *ri -= self.loads[full];
+        }
+        for (node, c) in state.nodes.iter().enumerate() {
+            if !self.candidates[node] {
+                continue;
+            }
+            for (a, value) in [(0usize, c.force[0]), (1, c.force[1]), (5, c.friction_torque)] {
+                if let Some(i) = self.dofs.free_index[6 * node + a] {
+                    r[i] -= value;
+                }
+            }
+        }
+        r
+    }
+
+    /// Jacobian `K - dF_c/dd`.
+    fn jacobian(&self, k: &BandMatrix, state: &ContactState) -> BandMatrix {
+        let mut j = k.clone();
+        for (node, c) in state.nodes.iter().enumerate() {
+            if !self.candidates[node] {
+                continue;
+            }
+            let idx = |a: usize| self.dofs.free_index[6 * node + a];
+            for a in 0..2 {
+                for b in 0..2 {
+                    if let (Some(ia), Some(ib)) = (idx(a), idx(b)) {
+                        j.add(ia, ib, -c.force_jacobian[a][b]);
+                    }
+                }
+                if let (Some(it), Some(ib)) = (idx(5), idx(a)) {
+                    j.add(it, ib, -c.torque_gradient[a]);
+                }
+            }
+        }
+        j
+    }
+
+    fn norm(v: &[f64]) -> f64 {
+        v.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
+    /// The nodes with the largest residual, for messages.
+    fn worst_nodes(&self, r: &[f64]) -> String {
+        let mut per_node = vec![0.0; self.mesh.nodes.len()];
+        for (i, &full) in self.dofs.full_index.iter().enumerate() {
+            per_node[full / 6] += r[i] * r[i];
+        }
+        let mut order: Vec<usize> = (0..per_node.len()).collect();
+        order.sort_by(|&a, &b| per_node[b].total_cmp(&per_node[a]));
+        order
+            .iter()
+            .take(3)
+            .map(|&n| {
+                format!(
+                    "node {} (MD {:.1} m, residual {:.3e} N)",
+                    n,
+                    self.mesh.nodes[n].md,
+                    per_node[n].sqrt()
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Solves the static equilibrium of `case` on `mesh` with constraints `dofs`.
+pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, StaticError> {
+    let coupling = Coupling::AxisFollowingTorsion;
+    let friction_on = case.statics.friction;
+    let candidates: Vec<bool> = (0..mesh.nodes.len())
+        .map(|k| case.contact.enabled && dofs.is_free(k, 0) && dofs.is_free(k, 1))
+        .collect();
+    let friction: Vec<f64> = mesh
+        .nodes
+        .iter()
+        .map(|n| if friction_on { n.friction } else { 0.0 })
+        .collect();
+    let loads = static_loads(case, mesh, coupling);
+    let load_norm = Problem::norm(&dofs.restrict(&loads)).max(1e-30);
+    let problem = Problem {
+        mesh,
+        dofs,
+        candidates,
+        friction,
+        loads,
+        load_norm,
+    };
+    let k_a = stiffness(mesh, dofs, coupling, None);
+    let singular = |e: crate::banded::FactorError| {
+        let crate::banded::FactorError::Singular { row, .. } = e;
+        let full = dofs.full_index.get(row).copied().unwrap_or(0);
+        StaticError::Singular {
+            dof: row,
+            node: full / 6,
+            md: mesh.nodes[full / 6].md,
+        }
+    };
+
+    // Start on the well axis: the axial and torsional solution, lateral dofs held at 0.
+    let mut k_axis = k_a.clone();
+    let mut rhs = dofs.restrict(&problem.loads);
+    for (i, &full) in dofs.full_index.iter().enumerate() {
+        if !matches!(full % 6, 2 | 5) {
+            k_axis.pin(i);
+            rhs[i] = 0.0;
+        }
+    }
+    k_axis.lu().map_err(singular)?.solve_in_place(&mut rhs);
+    let mut d = rhs;
+
+    let tension = case.statics.tension_stiffening;
+    let stiffness_at = |d: &[f64]| -> BandMatrix {
+        if tension {
+            let (axial, _) = element_forces(mesh, coupling, &dofs.expand(d));
+            stiffness(mesh, dofs, coupling, Some(&axial))
+        } else {
+            k_a.clone()
+        }
+    };
+
+    let final_law = ContactLaw {
+        stiffness: case.contact.stiffness,
+        regularization: case.contact.regularization,
+    };
+    let settings = NewtonSettings {
+        tolerance: case.statics.tolerance,
+        max_iterations: case.statics.max_iterations,
+    };
+    let mut iterations = 0;
+    let mut stages = vec![final_law.regularization];
+    let direct = newton(&problem, &final_law, &stiffness_at, d.clone(), &settings, &mut iterations);
+    let (d_final, residual) = match direct {
+        Ok(result) => result,
+        Err(first_failure) => {
+            // Continuation on lambda: a smooth law first, then sharper ones.
+            stages = (0..=4)
+                .rev()
+                .map(|k| final_law.regularization / 10f64.powi(k))
+                .collect();
+            let mut last = None;
+            for (s, &lambda) in stages.iter().enumerate() {
+                let law = ContactLaw {
+                    regularization: lambda,
+                    ..final_law
+                };
+                match newton(&problem, &law, &stiffness_at, d.clone(), &settings, &mut iterations) {
+                    Ok((next, res)) => {
+                        d = next;
+                        last = Some(res);
+                    }
+                    Err(e) => {
+                        if s + 1 == stages.len() || iterations >= 4 * settings.max_iterations {
+                            return Err(match e {
+                                NewtonFailure::Singular(err) => singular(err),
+                                NewtonFailure::Stalled { reason, residual, worst } => {
+                                    StaticError::NotConverged {
+                                        reason: format!(
+                                            "{reason} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
+                                            s + 1,
+                                            stages.len(),
+                                            first_failure.describe()
+                                        ),
+                                        iterations,
+                                        residual,
+                                        worst,
+                                    }
+                                }
+                            });
+                        }
+                    }
+                }
+            }
+            match last {
+                Some(res) => (d, res),
+                None => {
+                    return Err(StaticError::NotConverged {
+                        reason: "no continuation stage converged".into(),
+                        iterations,
+                        residual: f64::NAN,
+                        worst: String::new(),
+                    })
+                }
+            }
+        }
+    };
+
+    let full = dofs.expand(&d_final);
+    let state = problem.contacts(&final_law, &full);
+    let (axial_force, torque) = element_forces(mesh, coupling, &full);
+    let (hook_load, surface_torque) =
+        top_reaction(case, mesh, coupling, &full, tension.then_some(&axial_force[..]), &problem.loads);
+    let max_penetration = state
+        .nodes
+        .iter()
+        .map(|c| c.gap)
+        .fold(f64::NEG_INFINITY, f64::max)
+        .max(0.0);
+    Ok(StaticSolution {
+        displacements: full,
+        contacts: state.nodes,
+        contact_candidates: problem.candidates.clone(),
+        axial_force,
+        torque,
+        hook_load,
+        surface_torque,
+        iterations,
+        residual,
+        max_penetration,
+        friction: friction_on,
+        lambda_stages: stages,
+    })
+}
+
+struct NewtonSettings {
+    tolerance: f64,
+    max_iterations: usize,
+}
+
+enum NewtonFailure {
+    Singular(crate::banded::FactorError),
+    Stalled {
+        reason: String,
+        residual: f64,
+        worst: String,
+    },
+}
+
+impl NewtonFailure {
+    fn describe(&self) -> String {
+        match self {
+            NewtonFailure::Singular(e) => e.to_string(),
+            NewtonFailure::Stalled { reason, residual, .. } => {
+                format!("{reason}, relative residual {residual:.3e}")
+            }
+        }
+    }
+}
+
+/// Relative residual below which (with a small step) the equilibrium is accepted.
+const RESIDUAL_TOLERANCE: f64 = 1e-7;
+
+/// Damped Newton–Raphson with a lateral step bound and a backtracking line search.
+fn newton(
+    problem: &Problem,
+    law: &ContactLaw,
+    stiffness_at: &dyn Fn(&[f64]) -> BandMatrix,
+    mut d: Vec<f64>,
+    settings: &NewtonSettings,
+    iterations: &mut usize,
+) -> Result<(Vec<f64>, f64), NewtonFailure> {
+    let dofs = problem.dofs;
+    let mesh = problem.mesh;
+    // Lateral dofs of contact candidates, with the step they may take in one iteration.
+    let lateral: Vec<(usize, usize, f64)> = (0..mesh.nodes.len())
+        .filter(|&k| problem.candidates[k])
+        .filter_map(|k| {
+            let (iu, iv) = (dofs.free_index[6 * k]?, dofs.free_index[6 * k + 1]?);
+            Some((iu, iv, 0.5 * mesh.nodes[k].clearance.max(2e-3)))
+        })
+        .collect();
+    let mut last_step = f64::INFINITY;
+    let mut relative = f64::INFINITY;
+    for _ in 0..settings.max_iterations {
+        let k = stiffness_at(&d);
+        let state = problem.contacts(law, &dofs.expand(&d));
+        let r = problem.residual(&k, &d, &state);
+        let r_norm = Problem::norm(&r);
+        relative = r_norm / problem.load_norm;
+        if last_step < settings.tolerance && relative < RESIDUAL_TOLERANCE {
+            return Ok((d, relative));
+        }
+        *iterations += 1;
+        let j = problem.jacobian(&k, &state);
+        let lu = j.lu().map_err(NewtonFailure::Singular)?;
+        let mut step: Vec<f64> = r.iter().map(|x| -x).collect();
+        lu.solve_in_place(&mut step);
+        // Bound the lateral step.
+        let mut alpha: f64 = 1.0;
+        for &(iu, iv, bound) in &lateral {
+            let s = (step[iu].powi(2) + step[iv].powi(2)).sqrt();
+            if s > bound {
+                alpha = alpha.min(bound / s);
+            }
+        }
+        // Backtracking line search on |R|.
+        let mut accepted = None;
+        let mut trial_alpha = alpha;
+        for _ in 0..12 {
+            let trial: Vec<f64> = d.iter().zip(&step).map(|(a, b)| a + trial_alpha * b).collect();
+            let trial_state = problem.contacts(law, &dofs.expand(&trial));
+            let trial_r = Problem::norm(&problem.residual(&k, &trial, &trial_state));
+            if trial_r <= (1.0 - 1e-4 * trial_alpha) * r_norm || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm {
+                accepted = Some(trial);
+                break;
+            }
+            trial_alpha *= 0.5;
+        }
+        let d_norm = Problem::norm(&d).max(1e-30);
+        match accepted {
+            Some(next) => {
+                last_step = trial_alpha * Problem::norm(&step) / d_norm;
+                d = next;
+            }
+            None => {
+                // No decrease: take the smallest step to get out of the kink.
+                for (a, b) in d.iter_mut().zip(&step) {
+                    *a += trial_alpha * b;
+                }
+                last_step = trial_alpha * Problem::norm(&step) / d_norm;
+            }
+        }
+    }
+    let k = stiffness_at(&d);
+    let state = problem.contacts(law, &dofs.expand(&d));
+    let r = problem.residual(&k, &d, &state);
+    Err(NewtonFailure::Stalled {
+        reason: format!("{} Newton iterations without convergence", settings.max_iterations),
+        residual: relative,
+        worst: problem.worst_nodes(&r),
+    })
+}
+
+/// Hook load and surface torque: the reaction at the top node, `K d - F_s` there.
+fn top_reaction(
+    case: &Case,
+    mesh: &Mesh,
+    coupling: Coupling,
+    full: &[f64],
+    axial_force: Option<&[f64]>,
+    loads: &[f64],
+) -> (f64, f64) {
+    let _ = case;
+    let el = &mesh.elements[0];
+    let mut k = element::stiffness(&el.section, el.length);
+    if let Some(f0) = axial_force {
+        let kg = element::geometric_stiffness_axial(el.length, f0[0]);
+        for i in 0..12 {
+            for j in 0..12 {
+                k[i][j] += kg[i][j];
+            }
+        }
+    }
+    let t = assembly::element_transform(mesh, 0, coupling);
+    let nodal = element::congruence(&k, &t);
+    let mut reaction = [0.0; 6];
+    for (i, r) in reaction.iter_mut().enumerate() {
+        *r = (0..12).map(|j| nodal[i][j] * full[j]).sum::<f64>() - loads[i];
+    }
+    let global = vec3::mul_transpose_vec(&mesh.node_frames[0], [reaction[0], reaction[1], reaction[2]]);
+    (-global[2], reaction[5])
+}
