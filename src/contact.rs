@@ -155,7 +155,8 @@ mod tests {
             .fold(0.0f64, |a, &b| a.max(b.abs()))
             .max(1e-300);
         for k in 0..2 {
-            let h = 1e-7 * (u.abs() + v.abs()).max(1e-9) * 1e-2;
+            // Small against the distance to the kink and to the taper ends, large against rounding.
+            let h = 1e-8;
             let (mut up, mut um) = ((u, v), (u, v));
             if k == 0 {
                 up.0 += h;
