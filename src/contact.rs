@@ -68,6 +68,29 @@ impl ContactLaw {
     /// Normal force magnitude `f(G) = Kc(G) G + kc/(pi² lambda)` and `df/dG`
     /// (before the taper near the axis).
     pub fn force_magnitude(&self, gap: f64) -> (f64, f64) {
+        if gap < 0.0 {
+            // Away from the wall, written without cancellation: with y = pi lambda |G|,
+            // f = kc/(pi² lambda) (1 - y atan(1/y)) ~ kc/(pi² lambda) / (3 y²).
+            let y = -PI * self.regularization * gap;
+            let (g, dg) = if y > 4.0 {
+                let mut g = 0.0;
+                let mut dg = 0.0;
+                let inv2 = 1.0 / (y * y);
+                let mut p = inv2;
+                for k in 1..=14 {
+                    let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
+                    let kk = k as f64;
+                    g += sign * p / (2.0 * kk + 1.0);
+                    dg -= sign * 2.0 * kk * p / ((2.0 * kk + 1.0) * y);
+                    p *= inv2;
+                }
+                (g, dg)
+            } else {
+                let a = (1.0 / y).atan();
+                (1.0 - y * a, -a + y / (1.0 + y * y))
+            };
+            return (self.tail() * g, -self.tail() * dg * PI * self.regularization);
+        }
         let kc = self.regularized_stiffness(gap);
         (
             kc * gap + self.tail(),
