@@ -12,9 +12,12 @@
 
 pub mod assembly;
 pub mod banded;
+pub mod basis;
+pub mod campbell;
 pub mod case;
 pub mod contact;
 pub mod element;
+pub mod kind;
 pub mod mesh;
 pub mod modal;
 pub mod statics;

@@ -45,7 +45,7 @@ pub struct Eigenpairs {
     pub sturm: (f64, usize),
     /// Restart cycles used.
     pub cycles: usize,
-    /// Largest relative residual `|K x - l M x| / (|K x| + |l| |M x|)`.
+    /// Largest relative residual of the shift-invert operator, `|Op x - nu x|_M / |nu|`.
     pub max_residual: f64,
 }
 
@@ -157,7 +157,10 @@ pub fn lowest_eigenpairs(
     };
     let block = 4.min(n);
     let max_dim = (2 * wanted + 2 * block).max(wanted + 6 * block).min(n);
-    let tolerance = 1e-9;
+    // The operator is applied through a factorization of a matrix whose condition number
+    // reaches 1e11 on a long string: its rounding floors the residual near 1e-8. Ritz values
+    // of a symmetric pencil are accurate to the square of the residual (1e-12 here).
+    let tolerance = 1e-6;
     let mut rng = Lcg(0x5eed_1234_abcd_0001);
     let mut space = Subspace {
         v: Vec::new(),
@@ -212,20 +215,16 @@ pub fn lowest_eigenpairs(
         let x: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.v, j)).collect();
         let kx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.kv, j)).collect();
         let mx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.mv, j)).collect();
+        // Residual of the operator's eigenproblem (as ARPACK measures it):
+        // |Op x - nu x|_M / |nu| with nu = 1 / (theta - shift). A residual of K x - theta
+        // M x itself cannot go below the rounding of K x (K spans ten decades here).
         let residuals: Vec<f64> = (0..keep)
             .map(|j| {
-                let r: f64 = kx[j]
-                    .iter()
-                    .zip(&mx[j])
-                    .map(|(a, b)| (a - theta[j] * b).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                let scale = dot(&kx[j], &kx[j]).sqrt() + theta[j].abs() * dot(&mx[j], &mx[j]).sqrt();
-                if scale > 0.0 {
-                    r / scale
-                } else {
-                    r
-                }
+                let nu = 1.0 / (theta[j] - shift);
+                let mut y = op(&x[j]);
+                axpy(&mut y, -nu, &x[j]);
+                let my = m.mul_vec(&y);
+                dot(&y, &my).max(0.0).sqrt() / nu.abs()
             })
             .collect();
         let unconverged: Vec<usize> = (0..wanted).filter(|&j| residuals[j] > tolerance).collect();
@@ -348,5 +347,102 @@ mod tests {
             assert!((lambda - exact).abs() < 1e-9 * exact, "{j}: {lambda} vs {exact}");
         }
         assert_eq!(pairs.sturm.1, 10);
+    }
+}
+
+/// Roots of the small dense quadratic eigenproblem `(r² m + r c + k) q = 0` of Eq. 19,
+/// through the companion form `A z = r z`, `z = [q; r q]`,
+/// `A = [[0, I], [-m⁻¹ k, -m⁻¹ c]]`.
+#[derive(Debug, Clone)]
+pub struct QuadraticEigen {
+    pub roots: Vec<faer::c64>,
+    /// Right eigenvectors `z` of `A` (columns).
+    pub right: Mat<faer::c64>,
+    /// Left eigenvectors `w` of `A` (`w^H A = r w^H`, columns).
+    pub left: Mat<faer::c64>,
+}
+
+/// Solves Eq. 19 for all `2n` roots with their left and right eigenvectors.
+pub fn quadratic_eigen(
+    m: &Mat<f64>,
+    c: &Mat<f64>,
+    k: &Mat<f64>,
+) -> Result<QuadraticEigen, ModalError> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{evd_cplx, evd_scratch, ComputeEigenvectors};
+    use faer::linalg::solvers::Solve;
+    let n = m.nrows();
+    let lu = m.partial_piv_lu();
+    let minv_k = lu.solve(k);
+    let minv_c = lu.solve(c);
+    let a = Mat::<faer::c64>::from_fn(2 * n, 2 * n, |i, j| {
+        let v = if i < n {
+            if j == i + n {
+                1.0
+            } else {
+                0.0
+            }
+        } else if j < n {
+            -minv_k[(i - n, j)]
+        } else {
+            -minv_c[(i - n, j - n)]
+        };
+        faer::c64::new(v, 0.0)
+    });
+    let dim = 2 * n;
+    let mut s = faer::diag::Diag::<faer::c64>::zeros(dim);
+    let mut left = Mat::<faer::c64>::zeros(dim, dim);
+    let mut right = Mat::<faer::c64>::zeros(dim, dim);
+    let par = faer::Par::Seq;
+    let mut buffer = MemBuffer::new(evd_scratch::<faer::c64>(
+        dim,
+        ComputeEigenvectors::Yes,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    ));
+    evd_cplx(
+        a.as_ref(),
+        s.as_mut(),
+        Some(left.as_mut()),
+        Some(right.as_mut()),
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    )
+    .map_err(|_| ModalError::Dense)?;
+    let roots = (0..dim).map(|i| s[i]).collect();
+    Ok(QuadraticEigen { roots, right, left })
+}
+
+#[cfg(test)]
+mod quadratic_tests {
+    use super::*;
+
+    #[test]
+    fn quadratic_roots_of_a_damped_oscillator_and_left_vectors() {
+        // Two uncoupled oscillators: r² + 2 zeta w r + w² = 0.
+        let m = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 0.0 });
+        let c = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { 0.2 } else { 0.0 });
+        let k = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { [4.0, 9.0][i] } else { 0.0 });
+        let q = quadratic_eigen(&m, &c, &k).expect("eigen");
+        for w in [2.0f64, 3.0] {
+            let zeta = 0.1 / w;
+            let expected = faer::c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt());
+            assert!(q.roots.iter().any(|r| (r - expected).norm() < 1e-12), "{w}");
+        }
+        // w_i^H z_j = 0 for i != j.
+        for i in 0..4 {
+            for j in 0..4 {
+                if i == j {
+                    continue;
+                }
+                let mut s = faer::c64::new(0.0, 0.0);
+                for p in 0..4 {
+                    s += q.left[(p, i)].conj() * q.right[(p, j)];
+                }
+                assert!(s.norm() < 1e-10, "{i} {j}: {s}");
+            }
+        }
     }
 }

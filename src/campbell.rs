@@ -1,0 +1,561 @@
+//! The Campbell diagram (MODEL.md §8–10; the paper's Eq. 18–20).
+//!
+//! Every Omega-independent matrix is projected once on the modal basis; for each speed
+//! only the small reduced `m`, `c(Omega) = c_M m_a + c_K k_s + Omega (g + c_fe) + c_eta`
+//! and `k(Omega) = k1 + Omega² k_fe` are formed and the companion form of
+//! `(r² m + r c + k) q = 0` is solved densely. Modes are classified by Eq. 20, tracked
+//! across speeds by the NC2O criterion with a one-to-one assignment, and the critical
+//! speeds and instability onsets are refined between grid speeds.
+
+use crate::basis::{ModalBasis, SystemMatrices};
+use crate::kind::{project, EnergySplit, Kind, ModeKind};
+use crate::modal::{self, ModalError};
+use crate::Model;
+use faer::{c64, Mat};
+
+/// The reduced matrices of Eq. 19, projected once.
+#[derive(Debug, Clone)]
+pub struct ReducedSystem {
+    pub mass: Mat<f64>,
+    pub structural_mass: Mat<f64>,
+    pub structural_stiffness: Mat<f64>,
+    pub stiffness: Mat<f64>,
+    pub gyroscopic: Mat<f64>,
+    pub fluid_damping: Mat<f64>,
+    pub fluid_stiffness: Mat<f64>,
+    /// Diagonal `c_eta` (Sect. 3.2): each mode's viscous damping at its own frequency.
+    pub viscous: Vec<f64>,
+    pub rayleigh_mass: f64,
+    pub rayleigh_stiffness: f64,
+}
+
+impl ReducedSystem {
+    pub fn new(model: &Model, system: &SystemMatrices, basis: &ModalBasis) -> ReducedSystem {
+        let phi = &basis.vectors;
+        let viscous = phi
+            .iter()
+            .zip(&basis.eigenvalues)
+            .map(|(p, &l)| l.abs().sqrt().sqrt() * system.viscous_unit.bilinear(p, p))
+            .collect();
+        ReducedSystem {
+            mass: project(&system.mass, phi),
+            structural_mass: project(&system.structural_mass, phi),
+            structural_stiffness: project(&system.structural_stiffness, phi),
+            stiffness: project(&system.stiffness, phi),
+            gyroscopic: project(&system.gyroscopic, phi),
+            fluid_damping: project(&system.fluid_damping, phi),
+            fluid_stiffness: project(&system.fluid_stiffness, phi),
+            viscous,
+            rayleigh_mass: model.case.damping.mass,
+            rayleigh_stiffness: model.case.damping.stiffness,
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// `c(Omega)` and `k(Omega)` at `omega` rad/s.
+    pub fn at_speed(&self, omega: f64) -> (Mat<f64>, Mat<f64>) {
+        let n = self.size();
+        let c = Mat::from_fn(n, n, |i, j| {
+            self.rayleigh_mass * self.structural_mass[(i, j)]
+                + self.rayleigh_stiffness * self.structural_stiffness[(i, j)]
+                + omega * (self.gyroscopic[(i, j)] + self.fluid_damping[(i, j)])
+                + if i == j { self.viscous[i] } else { 0.0 }
+        });
+        let k = Mat::from_fn(n, n, |i, j| {
+            self.stiffness[(i, j)] + omega * omega * self.fluid_stiffness[(i, j)]
+        });
+        (c, k)
+    }
+}
+
+/// One mode at one speed.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// The root `r = 2 pi (alpha + j f)`.
+    pub root: c64,
+    pub frequency_hz: f64,
+    /// alpha (1/s); stable when <= 0.
+    pub growth_rate: f64,
+    /// `-Re r / |r|`.
+    pub damping_ratio: f64,
+    pub kind: ModeKind,
+    /// Right eigenvector of the companion form (`[q; r q]`).
+    right: Vec<c64>,
+    /// Left eigenvector of the companion form.
+    left: Vec<c64>,
+}
+
+impl Mode {
+    pub fn stable(&self) -> bool {
+        self.growth_rate <= 0.0
+    }
+
+    /// Reduced coordinates `q`.
+    pub fn coordinates(&self) -> &[c64] {
+        &self.right[..self.right.len() / 2]
+    }
+}
+
+/// All kept modes at one speed, in solver order.
+#[derive(Debug, Clone)]
+pub struct SpeedSolution {
+    pub speed_rpm: f64,
+    pub modes: Vec<Mode>,
+}
+
+fn dot_h(w: &[c64], z: &[c64]) -> c64 {
+    let mut s = c64::new(0.0, 0.0);
+    for (a, b) in w.iter().zip(z) {
+        s += a.conj() * b;
+    }
+    s
+}
+
+/// NC2O (Mogenier et al.): normalized cross complex orthogonality of mode `a` and mode
+/// `b` from the bi-orthogonality of left and right eigenvectors; 1 for the same mode,
+/// 0 for two different modes of the same system.
+pub fn nc2o(a: &Mode, b: &Mode) -> f64 {
+    let cross = dot_h(&a.left, &b.right).norm() * dot_h(&b.left, &a.right).norm();
+    let own = dot_h(&a.left, &a.right).norm() * dot_h(&b.left, &b.right).norm();
+    if own > 0.0 {
+        cross / own
+    } else {
+        0.0
+    }
+}
+
+/// Solves Eq. 19 at one speed and keeps one root of each conjugate pair.
+pub fn solve_speed(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    speed_rpm: f64,
+) -> Result<SpeedSolution, ModalError> {
+    let omega = speed_rpm * 2.0 * std::f64::consts::PI / 60.0;
+    let (c, k) = reduced.at_speed(omega);
+    let q = modal::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let n = reduced.size();
+    // The n roots with the largest imaginary part: one of each conjugate pair (real roots,
+    // if any, fill the rest, the larger real part first).
+    let mut order: Vec<usize> = (0..2 * n).collect();
+    order.sort_by(|&a, &b| {
+        let (ra, rb) = (q.roots[a], q.roots[b]);
+        rb.im
+            .partial_cmp(&ra.im)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(rb.re.partial_cmp(&ra.re).unwrap_or(std::cmp::Ordering::Equal))
+    });
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let modes = order[..n]
+        .iter()
+        .map(|&i| {
+            let r = q.roots[i];
+            let right: Vec<c64> = (0..2 * n).map(|p| q.right[(p, i)]).collect();
+            let left: Vec<c64> = (0..2 * n).map(|p| q.left[(p, i)]).collect();
+            let kind = energy.classify(&right[..n]);
+            Mode {
+                root: r,
+                frequency_hz: r.im.abs() / two_pi,
+                growth_rate: r.re / two_pi,
+                damping_ratio: if r.norm() > 0.0 { -r.re / r.norm() } else { 0.0 },
+                kind,
+                right,
+                left,
+            }
+        })
+        .collect();
+    Ok(SpeedSolution { speed_rpm, modes })
+}
+
+/// One-to-one assignment maximizing the total score (Hungarian algorithm, O(n³)).
+/// `score[i][j]`: row i (previous speed) against column j (next speed). Returns for
+/// each row the column assigned to it.
+pub fn assign(score: &[Vec<f64>]) -> Vec<usize> {
+    let n = score.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let cost = |i: usize, j: usize| 1.0 - score[i][j];
+    // Potentials formulation (1-based with a dummy row/column 0).
+    let inf = f64::INFINITY;
+    let mut u = vec![0.0; n + 1];
+    let mut v = vec![0.0; n + 1];
+    let mut p = vec![0usize; n + 1];
+    let mut way = vec![0usize; n + 1];
+    for i in 1..=n {
+        p[0] = i;
+        let mut j0 = 0;
+        let mut minv = vec![inf; n + 1];
+        let mut used = vec![false; n + 1];
+        loop {
+            used[j0] = true;
+            let i0 = p[j0];
+            let mut delta = inf;
+            let mut j1 = 0;
+            for j in 1..=n {
+                if !used[j] {
+                    let cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
+                    if cur < minv[j] {
+                        minv[j] = cur;
+                        way[j] = j0;
+                    }
+                    if minv[j] < delta {
+                        delta = minv[j];
+                        j1 = j;
+                    }
+                }
+            }
+            for j in 0..=n {
+                if used[j] {
+                    u[p[j]] += delta;
+                    v[j] -= delta;
+                } else {
+                    minv[j] -= delta;
+                }
+            }
+            j0 = j1;
+            if p[j0] == 0 {
+                break;
+            }
+        }
+        loop {
+            let j1 = way[j0];
+            p[j0] = p[j1];
+            j0 = j1;
+            if j0 == 0 {
+                break;
+            }
+        }
+    }
+    let mut out = vec![0; n];
+    for j in 1..=n {
+        if p[j] > 0 {
+            out[p[j] - 1] = j - 1;
+        }
+    }
+    out
+}
+
+/// The modes of consecutive speeds, re-ordered so that index `t` is track `t`.
+pub fn track(solutions: &mut [SpeedSolution]) {
+    for s in 1..solutions.len() {
+        let (before, after) = solutions.split_at_mut(s);
+        let prev = &before[s - 1];
+        let next = &mut after[0];
+        let score: Vec<Vec<f64>> = prev
+            .modes
+            .iter()
+            .map(|a| next.modes.iter().map(|b| nc2o(a, b)).collect())
+            .collect();
+        let assignment = assign(&score);
+        let mut reordered = Vec::with_capacity(next.modes.len());
+        for &j in &assignment {
+            reordered.push(next.modes[j].clone());
+        }
+        next.modes = reordered;
+    }
+}
+
+/// A crossing of a track with an excitation line `f = order * rpm / 60`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalSpeed {
+    pub track: usize,
+    pub order: f64,
+    pub speed_rpm: f64,
+    pub frequency_hz: f64,
+    pub kind: Kind,
+}
+
+/// A speed range where a track is unstable (alpha > 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstabilityRange {
+    pub track: usize,
+    pub kind: Kind,
+    pub from_rpm: f64,
+    /// End of the range (the last speed of the sweep when it stays unstable).
+    pub to_rpm: f64,
+    /// Whether `from_rpm` was refined (false when the track is unstable from the first speed).
+    pub onset_refined: bool,
+}
+
+/// The Campbell diagram: the tracked sweep and what is read from it.
+#[derive(Debug, Clone)]
+pub struct Campbell {
+    pub speeds: Vec<SpeedSolution>,
+    pub critical_speeds: Vec<CriticalSpeed>,
+    pub instabilities: Vec<InstabilityRange>,
+    /// Buckled at rest: a real non-negative root at Omega = 0 (MODEL.md §7).
+    pub buckled_at_rest: bool,
+}
+
+impl Campbell {
+    /// Lowest speed at which any track becomes unstable.
+    pub fn instability_onset_rpm(&self) -> Option<f64> {
+        self.instabilities
+            .iter()
+            .map(|r| r.from_rpm)
+            .fold(None, |a: Option<f64>, b| Some(a.map_or(b, |a| a.min(b))))
+    }
+
+    pub fn track_count(&self) -> usize {
+        self.speeds.first().map(|s| s.modes.len()).unwrap_or(0)
+    }
+}
+
+/// Whether the reduced system at rest has a real non-negative root (buckled).
+pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
+    let (c, k) = reduced.at_speed(0.0);
+    let q = modal::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let scale = q.roots.iter().map(|r| r.norm()).fold(0.0, f64::max).max(1e-30);
+    Ok(q
+        .roots
+        .iter()
+        .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale))
+}
+
+/// The sweep over the case's speeds, in parallel over `threads` workers.
+pub fn sweep(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    speeds_rpm: &[f64],
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<SpeedSolution>, ModalError> {
+    let threads = threads.clamp(1, speeds_rpm.len().max(1));
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = speeds_rpm.len();
+    let chunks: Vec<Result<Vec<SpeedSolution>, ModalError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                let done = &done;
+                scope.spawn(move || {
+                    // Interleaved speeds keep the workers equally loaded.
+                    let mut out = Vec::new();
+                    for (i, &s) in speeds_rpm.iter().enumerate() {
+                        if i % threads != t {
+                            continue;
+                        }
+                        out.push(solve_speed(reduced, energy, s)?);
+                        let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        progress(d, total);
+                    }
+                    Ok(out)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or(Err(ModalError::Dense)))
+            .collect()
+    });
+    let mut per_thread = Vec::new();
+    for c in chunks {
+        per_thread.push(c?.into_iter());
+    }
+    let mut all = Vec::with_capacity(total);
+    for i in 0..total {
+        if let Some(s) = per_thread[i % threads].next() {
+            all.push(s);
+        }
+    }
+    Ok(all)
+}
+
+/// Solves at `speed` and returns the mode that continues `reference`.
+fn follow(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    speed: f64,
+) -> Result<Mode, ModalError> {
+    let s = solve_speed(reduced, energy, speed)?;
+    let best = s
+        .modes
+        .into_iter()
+        .map(|m| (nc2o(reference, &m), m))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, m)| m);
+    best.ok_or(ModalError::Dense)
+}
+
+/// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
+/// the Illinois variant of regula falsi, following one mode.
+#[allow(clippy::too_many_arguments)]
+fn refine(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    (mut a, mut ha): (f64, f64),
+    (mut b, mut hb): (f64, f64),
+    h: &dyn Fn(&Mode, f64) -> f64,
+    tolerance_rpm: f64,
+) -> Result<(f64, Mode), ModalError> {
+    let mut best = reference.clone();
+    let mut x = a;
+    let mut side = 0;
+    for _ in 0..30 {
+        x = if hb != ha { (a * hb - b * ha) / (hb - ha) } else { 0.5 * (a + b) };
+        if !(x > a.min(b) && x < a.max(b)) {
+            x = 0.5 * (a + b);
+        }
+        let mode = follow(reduced, energy, &best, x)?;
+        let hx = h(&mode, x);
+        best = mode;
+        if hx == 0.0 || (b - a).abs() < tolerance_rpm {
+            break;
+        }
+        if (hx > 0.0) == (hb > 0.0) {
+            b = x;
+            hb = hx;
+            if side == -1 {
+                ha *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = x;
+            ha = hx;
+            if side == 1 {
+                hb *= 0.5;
+            }
+            side = 1;
+        }
+        if (b - a).abs() < tolerance_rpm {
+            break;
+        }
+    }
+    Ok((x, best))
+}
+
+/// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds.
+pub fn analyse(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    speeds: &[SpeedSolution],
+    orders: &[f64],
+) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), ModalError> {
+    let mut critical = Vec::new();
+    let mut unstable = Vec::new();
+    let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
+    let tolerance = 1e-6;
+    for t in 0..tracks {
+        for &order in orders {
+            let h = move |m: &Mode, rpm: f64| m.frequency_hz - order * rpm / 60.0;
+            for w in speeds.windows(2) {
+                let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
+                let (ha, hb) = (h(ma, w[0].speed_rpm), h(mb, w[1].speed_rpm));
+                if ha == 0.0 && w[0].speed_rpm > 0.0 {
+                    critical.push(CriticalSpeed {
+                        track: t,
+                        order,
+                        speed_rpm: w[0].speed_rpm,
+                        frequency_hz: ma.frequency_hz,
+                        kind: ma.kind.kind,
+                    });
+                }
+                if ha * hb < 0.0 {
+                    let (x, mode) = refine(
+                        reduced,
+                        energy,
+                        ma,
+                        (w[0].speed_rpm, ha),
+                        (w[1].speed_rpm, hb),
+                        &h,
+                        tolerance,
+                    )?;
+                    critical.push(CriticalSpeed {
+                        track: t,
+                        order,
+                        speed_rpm: x,
+                        frequency_hz: mode.frequency_hz,
+                        kind: mode.kind.kind,
+                    });
+                }
+            }
+        }
+        // Instability ranges.
+        let growth = |m: &Mode, _: f64| m.growth_rate;
+        let mut start: Option<(f64, bool)> = None;
+        if speeds.first().map(|s| s.modes[t].growth_rate > 0.0).unwrap_or(false) {
+            start = Some((speeds[0].speed_rpm, false));
+        }
+        for w in speeds.windows(2) {
+            let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
+            let (ga, gb) = (ma.growth_rate, mb.growth_rate);
+            if (ga > 0.0) != (gb > 0.0) {
+                let (x, _) = refine(
+                    reduced,
+                    energy,
+                    ma,
+                    (w[0].speed_rpm, ga),
+                    (w[1].speed_rpm, gb),
+                    &growth,
+                    tolerance,
+                )?;
+                if gb > 0.0 {
+                    start = Some((x, true));
+                } else if let Some((from, refined)) = start.take() {
+                    unstable.push(InstabilityRange {
+                        track: t,
+                        kind: ma.kind.kind,
+                        from_rpm: from,
+                        to_rpm: x,
+                        onset_refined: refined,
+                    });
+                }
+            }
+        }
+        if let (Some((from, refined)), Some(last)) = (start, speeds.last()) {
+            unstable.push(InstabilityRange {
+                track: t,
+                kind: last.modes[t].kind.kind,
+                from_rpm: from,
+                to_rpm: last.speed_rpm,
+                onset_refined: refined,
+            });
+        }
+    }
+    critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm).then(a.track.cmp(&b.track)));
+    unstable.sort_by(|a, b| a.from_rpm.total_cmp(&b.from_rpm).then(a.track.cmp(&b.track)));
+    Ok((critical, unstable))
+}
+
+/// The whole Campbell stage: reduce, sweep, track, analyse.
+pub fn campbell(
+    model: &Model,
+    reduced: &ReducedSystem,
+    basis: &ModalBasis,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Campbell, ModalError> {
+    let energy = &basis.energy;
+    let mut speeds = sweep(reduced, energy, &model.case.campbell.speeds_rpm, threads, progress)?;
+    track(&mut speeds);
+    let (critical_speeds, instabilities) =
+        analyse(reduced, energy, &speeds, &model.case.campbell.excitation_orders)?;
+    Ok(Campbell {
+        speeds,
+        critical_speeds,
+        instabilities,
+        buckled_at_rest: buckled_at_rest(reduced)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn assignment_finds_the_best_permutation() {
+        let score = vec![
+            vec![0.1, 0.9, 0.0],
+            vec![0.8, 0.2, 0.1],
+            vec![0.0, 0.3, 0.7],
+        ];
+        assert_eq!(assign(&score), vec![1, 0, 2]);
+        // The greedy choice (row 0 takes its best) is not always the optimum.
+        let score = vec![vec![0.9, 0.8], vec![0.85, 0.1]];
+        assert_eq!(assign(&score), vec![1, 0]);
+    }
+}

@@ -1,0 +1,145 @@
+//! Mode kind by energy ratios (MODEL.md §9, the paper's Eq. 20).
+//!
+//! In each element's own frame the element dofs split into flexural (u, v, rx, ry),
+//! torsional (rz) and longitudinal (w) parts, and the Timoshenko element's `M_a^e` and
+//! `K_a^e` are block-diagonal over that split. So the sums over elements of Eq. 20 are
+//! quadratic forms of the reduced coordinates `q` with small matrices projected once on
+//! the basis: `sum_e E_ci^e = |r|²/2 q^H M_i q`, `sum_e E_di^e = 1/2 q^H K_i q`, and
+//! `N_i = q^H M_i q / sum_j q^H M_j q + q^H K_i q / sum_j q^H K_j q` (the `|r|²` cancels).
+//! Done in element frames: nodal frames mix axial and lateral dofs where the well curves.
+
+use crate::assembly::{self, Coupling};
+use crate::banded::BandMatrix;
+use crate::element;
+use crate::Model;
+use faer::{c64, Mat};
+
+/// F, T or L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    Flexural,
+    Torsional,
+    Longitudinal,
+}
+
+impl Kind {
+    pub fn letter(self) -> &'static str {
+        match self {
+            Kind::Flexural => "F",
+            Kind::Torsional => "T",
+            Kind::Longitudinal => "L",
+        }
+    }
+}
+
+/// The kind of one mode and its three energy ratios (each in [0, 2], summing to 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeKind {
+    pub kind: Kind,
+    pub n_f: f64,
+    pub n_t: f64,
+    pub n_l: f64,
+}
+
+/// Element-frame dof indices of each part.
+const FLEXURAL: [usize; 8] = [0, 1, 3, 4, 6, 7, 9, 10];
+const TORSIONAL: [usize; 2] = [5, 11];
+const LONGITUDINAL: [usize; 2] = [2, 8];
+
+fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
+    let mut out = element::ZERO12;
+    for &i in dofs {
+        for &j in dofs {
+            out[i][j] = a[i][j];
+        }
+    }
+    out
+}
+
+/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`.
+pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
+    let images: Vec<Vec<f64>> = phi.iter().map(|p| a.mul_vec(p)).collect();
+    Mat::from_fn(phi.len(), phi.len(), |i, j| {
+        phi[i].iter().zip(&images[j]).map(|(x, y)| x * y).sum()
+    })
+}
+
+/// The six reduced energy matrices of Eq. 20.
+#[derive(Debug, Clone)]
+pub struct EnergySplit {
+    /// Kinetic: flexural, torsional, longitudinal.
+    pub mass: [Mat<f64>; 3],
+    /// Strain: flexural, torsional, longitudinal.
+    pub stiffness: [Mat<f64>; 3],
+}
+
+impl EnergySplit {
+    /// Projects the part matrices of `M_a` and `K_a` on the basis (free-dof vectors).
+    pub fn new(model: &Model, phi: &[Vec<f64>]) -> EnergySplit {
+        let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
+        let mesh = &model.mesh;
+        let matrix = |p: &[usize], mass: bool| -> Mat<f64> {
+            let band = assembly::assemble(mesh, &model.dofs, Coupling::Full, |e| {
+                let el = &mesh.elements[e];
+                let full = if mass {
+                    element::mass(&el.section, el.length)
+                } else {
+                    element::stiffness(&el.section, el.length)
+                };
+                Some(part(&full, p))
+            });
+            project(&band, phi)
+        };
+        EnergySplit {
+            mass: parts.map(|p| matrix(p, true)),
+            stiffness: parts.map(|p| matrix(p, false)),
+        }
+    }
+
+    /// Eq. 20 for reduced coordinates `q`.
+    pub fn classify(&self, q: &[c64]) -> ModeKind {
+        // q^H A q for a real symmetric A: a^T A a + b^T A b with q = a + i b.
+        let (re, im): (Vec<f64>, Vec<f64>) = q.iter().map(|z| (z.re, z.im)).unzip();
+        let form = |a: &Mat<f64>| -> f64 {
+            let mut s = 0.0;
+            for j in 0..q.len() {
+                let col = a.col(j);
+                let (mut sr, mut si) = (0.0, 0.0);
+                for i in 0..q.len() {
+                    sr += col[i] * re[i];
+                    si += col[i] * im[i];
+                }
+                s += sr * re[j] + si * im[j];
+            }
+            s.abs()
+        };
+        let kinetic = [form(&self.mass[0]), form(&self.mass[1]), form(&self.mass[2])];
+        let strain = [
+            form(&self.stiffness[0]),
+            form(&self.stiffness[1]),
+            form(&self.stiffness[2]),
+        ];
+        let (tk, ts): (f64, f64) = (kinetic.iter().sum(), strain.iter().sum());
+        let ratio = |i: usize| {
+            (if tk > 0.0 { kinetic[i] / tk } else { 0.0 })
+                + if ts > 0.0 { strain[i] / ts } else { 0.0 }
+        };
+        let (n_f, n_t, n_l) = (ratio(0), ratio(1), ratio(2));
+        let kind = if n_f >= n_t && n_f >= n_l {
+            Kind::Flexural
+        } else if n_t >= n_l {
+            Kind::Torsional
+        } else {
+            Kind::Longitudinal
+        };
+        ModeKind { kind, n_f, n_t, n_l }
+    }
+
+    /// The kind of basis mode `m` at rest (`q = e_m`).
+    pub fn classify_basis_mode(&self, m: usize, size: usize) -> ModeKind {
+        let q: Vec<c64> = (0..size)
+            .map(|i| c64::new(if i == m { 1.0 } else { 0.0 }, 0.0))
+            .collect();
+        self.classify(&q)
+    }
+}
