@@ -559,3 +559,44 @@ mod tests {
         assert_eq!(assign(&score), vec![1, 0]);
     }
 }
+
+/// The mode of `track` at any `speed_rpm`, continued from the nearest grid speed.
+pub fn mode_at(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    campbell: &Campbell,
+    track: usize,
+    speed_rpm: f64,
+) -> Result<Mode, ModalError> {
+    let nearest = campbell
+        .speeds
+        .iter()
+        .min_by(|a, b| {
+            (a.speed_rpm - speed_rpm)
+                .abs()
+                .total_cmp(&(b.speed_rpm - speed_rpm).abs())
+        })
+        .ok_or(ModalError::Dense)?;
+    let reference = nearest.modes.get(track).ok_or(ModalError::Dense)?;
+    if nearest.speed_rpm == speed_rpm {
+        return Ok(reference.clone());
+    }
+    follow(reduced, energy, reference, speed_rpm)
+}
+
+/// The physical shape `X = Phi q` of a mode: 6 complex dofs per node, nodal frames,
+/// zeros on constrained dofs.
+pub fn physical_shape(model: &Model, basis: &ModalBasis, mode: &Mode) -> Vec<c64> {
+    let q = mode.coordinates();
+    let mut free = vec![c64::new(0.0, 0.0); model.dofs.free_count()];
+    for (qm, phi) in q.iter().zip(&basis.vectors) {
+        for (x, p) in free.iter_mut().zip(phi) {
+            *x += qm * p;
+        }
+    }
+    let mut full = vec![c64::new(0.0, 0.0); model.mesh.dof_count()];
+    for (k, &f) in model.dofs.full_index.iter().enumerate() {
+        full[f] = free[k];
+    }
+    full
+}

@@ -20,6 +20,8 @@ pub mod element;
 pub mod kind;
 pub mod mesh;
 pub mod modal;
+pub mod output;
+pub mod plot;
 pub mod statics;
 pub mod vec3;
 pub mod well;
