@@ -6,6 +6,26 @@
 //! a 2000 m string factorizes in well under a millisecond. This beats a general sparse
 //! factorization for this structure and needs no ordering.
 
+/// `a · b` with eight independent accumulators, so that the sum vectorizes (a plain
+/// iterator sum of f64 is sequential: the additions cannot be reassociated).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let chunks = n / 8;
+    for c in 0..chunks {
+        let (x, y) = (&a[8 * c..8 * c + 8], &b[8 * c..8 * c + 8]);
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[4]) + (acc[1] + acc[5]) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for k in 8 * chunks..n {
+        s += a[k] * b[k];
+    }
+    s
+}
+
 /// A square matrix with `half_bandwidth` diagonals on each side of the main one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
@@ -71,15 +91,16 @@ impl BandMatrix {
     pub fn mul_vec_into(&self, x: &[f64], y: &mut [f64]) {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
-        for i in 0..self.n {
-            let row = &self.data[i * w..(i + 1) * w];
-            let j0 = i.saturating_sub(b);
-            let j1 = (i + b).min(self.n - 1);
-            let mut s = 0.0;
-            for j in j0..=j1 {
-                s += row[j + b - i] * x[j];
+        let n = self.n;
+        for (i, (yi, row)) in y.iter_mut().zip(self.data.chunks_exact(w)).enumerate() {
+            if i >= b && i + b < n {
+                // Interior row: the whole band, no bounds to clip.
+                *yi = dot(row, &x[i - b..i + b + 1]);
+            } else {
+                let j0 = i.saturating_sub(b);
+                let j1 = (i + b).min(n - 1);
+                *yi = (j0..=j1).map(|j| row[j + b - i] * x[j]).sum();
             }
-            y[i] = s;
         }
     }
 
@@ -143,7 +164,7 @@ impl BandMatrix {
     /// `x^T A y`.
     pub fn bilinear(&self, x: &[f64], y: &[f64]) -> f64 {
         let ay = self.mul_vec(y);
-        x.iter().zip(&ay).map(|(a, b)| a * b).sum()
+        dot(x, &ay)
     }
 
     /// Largest absolute entry.
@@ -219,21 +240,29 @@ impl BandMatrix {
                 return Err(FactorError::Singular { row: k, pivot: best });
             }
             let last_col = (k + kl + ku).min(n - 1);
+            let len = last_col - k + 1;
             if p != k {
-                for j in k..=last_col {
-                    a.swap(at(k, j), at(p, j));
-                }
+                let (head, tail) = a.split_at_mut(p * w);
+                let row_k = &mut head[k * w + kl..k * w + kl + len];
+                let off = k + kl - p;
+                let row_p = &mut tail[off..off + len];
+                row_k.swap_with_slice(row_p);
             }
-            let pivot = a[at(k, k)];
+            let (head, tail) = a.split_at_mut((k + 1) * w);
+            let row_k = &head[k * w + kl..k * w + kl + len];
+            let pivot = row_k[0];
             for i in k + 1..=last_row {
-                let m = a[at(i, k)] / pivot;
+                // Row i, columns k ..= last_col, as a contiguous slice.
+                let off = (i - k - 1) * w + (k + kl - i);
+                let row_i = &mut tail[off..off + len];
+                let m = row_i[0] / pivot;
                 multipliers[k * kl + (i - k - 1)] = m;
+                row_i[0] = 0.0;
                 if m != 0.0 {
-                    for j in k + 1..=last_col {
-                        a[at(i, j)] -= m * a[at(k, j)];
+                    for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
+                        *x -= m * y;
                     }
                 }
-                a[at(i, k)] = 0.0;
             }
         }
         Ok(BandLu {

@@ -60,7 +60,7 @@ fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
 pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
     let images: Vec<Vec<f64>> = phi.iter().map(|p| a.mul_vec(p)).collect();
     Mat::from_fn(phi.len(), phi.len(), |i, j| {
-        phi[i].iter().zip(&images[j]).map(|(x, y)| x * y).sum()
+        crate::banded::dot(&phi[i], &images[j])
     })
 }
 

@@ -62,9 +62,7 @@ impl Lcg {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
+use crate::banded::dot;
 
 fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
@@ -83,18 +81,18 @@ impl Subspace {
     /// M-orthogonalizes `w` against the subspace (two passes) and appends it when it is
     /// not (numerically) inside it. Returns whether it was appended.
     fn push(&mut self, mut w: Vec<f64>, k: &BandMatrix, m: &BandMatrix) -> bool {
-        let mut mw = m.mul_vec(&w);
-        let norm0 = dot(&w, &mw).max(0.0).sqrt();
+        let norm0 = dot(&w, &m.mul_vec(&w)).max(0.0).sqrt();
         if norm0 == 0.0 || !norm0.is_finite() {
             return false;
         }
+        // Classical Gram–Schmidt twice; <v_j, w>_M = (M v_j) . w from the cache.
         for _ in 0..2 {
-            for (vj, mvj) in self.v.iter().zip(&self.mv) {
-                let c = dot(mvj, &w);
+            let coefficients: Vec<f64> = self.mv.iter().map(|mvj| dot(mvj, &w)).collect();
+            for (vj, c) in self.v.iter().zip(coefficients) {
                 axpy(&mut w, -c, vj);
             }
-            mw = m.mul_vec(&w);
         }
+        let mut mw = m.mul_vec(&w);
         let norm = dot(&w, &mw).max(0.0).sqrt();
         if norm < 1e-10 * norm0 {
             return false;
@@ -198,9 +196,14 @@ pub fn lowest_eigenpairs(
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
-        let h = Mat::<f64>::from_fn(dim, dim, |i, j| {
-            0.5 * (dot(&space.v[i], &space.kv[j]) + dot(&space.v[j], &space.kv[i]))
-        });
+        let mut h = Mat::<f64>::zeros(dim, dim);
+        for i in 0..dim {
+            for j in i..dim {
+                let v = 0.5 * (dot(&space.v[i], &space.kv[j]) + dot(&space.v[j], &space.kv[i]));
+                h[(i, j)] = v;
+                h[(j, i)] = v;
+            }
+        }
         let eig = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::Dense)?;
         let y = eig.U();
         let theta: Vec<f64> = (0..dim).map(|i| eig.S()[i]).collect();

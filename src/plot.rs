@@ -1,12 +1,20 @@
 //! SVG plots for reports (plotters): well trajectory (Fig. 5), static displacements
 //! (Fig. 6), contact forces (Fig. 7), cross-section (Fig. 8), axial force and torque
 //! (Fig. 9), Campbell diagram (Fig. 10), growth rates, mode shapes and orbits (Fig. 11–12).
+//!
+//! Every plot is one SVG file drawn by [`render`]; line charts share [`chart`],
+//! [`draw_curves`] and [`legend`]. Text is left to the SVG viewer (no font files), so
+//! label widths are estimates.
 
 use crate::campbell::Campbell;
 use crate::kind::Kind;
 use crate::statics::StaticSolution;
 use crate::Model;
 use faer::c64;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
 use std::path::Path;
 
 #[derive(Debug, thiserror::Error)]
@@ -27,49 +35,1189 @@ pub struct ModeShape {
     pub shape: Vec<c64>,
 }
 
-pub fn well_trajectory(_model: &Model, _path: &Path) -> Result<(), PlotError> {
+// ---------------------------------------------------------------------------
+// Shared drawing helpers.
+// ---------------------------------------------------------------------------
+
+type Area<'b> = DrawingArea<SVGBackend<'b>, Shift>;
+type Chart<'c, 'b> = ChartContext<'c, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type Drawn<T = ()> = Result<T, Box<dyn std::error::Error>>;
+
+const FONT: &str = "sans-serif";
+const TITLE_FONT: f64 = 26.0;
+const CAPTION_FONT: f64 = 19.0;
+const TICK_FONT: f64 = 15.0;
+const DESC_FONT: f64 = 17.0;
+const LEGEND_FONT: f64 = 15.0;
+/// Margin around each chart and the sizes of its tick-label areas (px).
+const MARGIN: u32 = 14;
+const X_LABEL_AREA: u32 = 52;
+const Y_LABEL_AREA: u32 = 84;
+/// Largest numbers of tick labels on the x and y axes.
+const X_LABELS: usize = 10;
+const Y_LABELS: usize = 8;
+/// Extra right margin of the charts whose legend sits outside the plotting area.
+const OUTSIDE_LEGEND: u32 = 250;
+
+const SIZE: (u32, u32) = (1000, 700);
+const TALL: (u32, u32) = (1000, 960);
+
+const C_BLUE: RGBColor = RGBColor(31, 90, 200);
+const C_RED: RGBColor = RGBColor(214, 39, 40);
+const C_GREEN: RGBColor = RGBColor(30, 150, 40);
+const C_BLACK: RGBColor = RGBColor(0, 0, 0);
+const C_GREY: RGBColor = RGBColor(150, 150, 150);
+const C_LIGHT_GREY: RGBColor = RGBColor(200, 200, 200);
+const C_CYAN: RGBColor = RGBColor(0, 200, 230);
+const C_MAGENTA: RGBColor = RGBColor(220, 0, 220);
+const C_ORANGE: RGBColor = RGBColor(240, 130, 0);
+
+/// Creates the SVG, draws the title and hands the area below it to `draw`.
+fn render(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    draw: impl FnOnce(&Area) -> Drawn,
+) -> Result<(), PlotError> {
+    let run = || -> Drawn {
+        let root = SVGBackend::new(path, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let body = root.titled(title, (FONT, TITLE_FONT))?;
+        draw(&body)?;
+        root.present()?;
+        Ok(())
+    };
+    run().map_err(|e| PlotError {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The axes of one 2D chart.
+struct Axes<'s> {
+    caption: &'s str,
+    x_desc: &'s str,
+    y_desc: &'s str,
+    x: (f64, f64),
+    y: (f64, f64),
+    /// Widen one range so that a unit is as long on both axes.
+    equal_aspect: bool,
+    /// Plot `-y` (depth downward) and label the ticks with `y`.
+    y_down: bool,
+    /// Leave room at the right for a legend outside the plotting area.
+    legend_outside: bool,
+}
+
+impl<'s> Axes<'s> {
+    fn new(caption: &'s str, x_desc: &'s str, y_desc: &'s str, x: (f64, f64), y: (f64, f64)) -> Self {
+        Axes {
+            caption,
+            x_desc,
+            y_desc,
+            x,
+            y,
+            equal_aspect: false,
+            y_down: false,
+            legend_outside: false,
+        }
+    }
+}
+
+/// Pixel size of the plotting area a chart of `axes` gets in an area of `(w, h)` px
+/// (after its caption).
+fn plotting_size((w, h): (u32, u32), axes: &Axes) -> (f64, f64) {
+    let right = if axes.legend_outside { OUTSIDE_LEGEND } else { MARGIN };
+    (
+        (w as f64 - (MARGIN + right + Y_LABEL_AREA) as f64).max(10.0),
+        (h as f64 - (2 * MARGIN + X_LABEL_AREA) as f64).max(10.0),
+    )
+}
+
+/// Widens `x` or `y` about its centre so both axes have the same scale.
+fn equal_aspect(x: (f64, f64), y: (f64, f64), (pw, ph): (f64, f64)) -> ((f64, f64), (f64, f64)) {
+    let scale = ((x.1 - x.0) / pw).max((y.1 - y.0) / ph);
+    let widen = |r: (f64, f64), px: f64| {
+        let c = 0.5 * (r.0 + r.1);
+        (c - 0.5 * scale * px, c + 0.5 * scale * px)
+    };
+    (widen(x, pw), widen(y, ph))
+}
+
+/// The tick step plotters picks: the smallest 1, 2 or 5 times a power of ten that puts
+/// at most `labels` ticks on `span`.
+fn tick_step(span: f64, labels: usize) -> f64 {
+    let least = span.abs() / (labels.max(2) - 1) as f64;
+    if least <= 0.0 || !least.is_finite() {
+        return 1.0;
+    }
+    let power = 10f64.powf(least.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * power)
+        .find(|&s| s >= least * (1.0 - 1e-9))
+        .unwrap_or(10.0 * power)
+}
+
+/// A tick label with the decimals of the tick step of an axis of `span` and `labels`.
+fn tick_text(v: f64, span: f64, labels: usize) -> String {
+    let step = tick_step(span, labels);
+    if step < 1e-4 || v.abs() >= 1e6 {
+        return format!("{v:.1e}");
+    }
+    let decimals = (-step.log10() - 1e-9).ceil().max(0.0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// Builds a chart on `area`: caption, axes, grid, tick labels and axis names.
+fn chart<'c, 'b>(area: &Area<'b>, axes: &Axes) -> Drawn<Chart<'c, 'b>> {
+    let area = if axes.caption.is_empty() {
+        area.clone()
+    } else {
+        area.titled(axes.caption, (FONT, CAPTION_FONT))?
+    };
+    let (mut x, mut y) = (axes.x, axes.y);
+    if axes.y_down {
+        y = (-y.1, -y.0);
+    }
+    if axes.equal_aspect {
+        (x, y) = equal_aspect(x, y, plotting_size(area.dim_in_pixel(), axes));
+    }
+    let mut chart = ChartBuilder::on(&area)
+        .margin(MARGIN)
+        .margin_right(if axes.legend_outside { OUTSIDE_LEGEND } else { MARGIN })
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    let (x_span, y_span, down) = (x.1 - x.0, y.1 - y.0, axes.y_down);
+    let x_fmt = move |v: &f64| tick_text(*v, x_span, X_LABELS);
+    let y_fmt = move |v: &f64| tick_text(if down { -*v } else { *v }, y_span, Y_LABELS);
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .label_style((FONT, TICK_FONT))
+        .axis_desc_style((FONT, DESC_FONT))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(242, 242, 242))
+        .x_labels(X_LABELS)
+        .y_labels(Y_LABELS)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .draw()?;
+    Ok(chart)
+}
+
+/// One polyline of a chart.
+struct Curve {
+    label: String,
+    points: Vec<(f64, f64)>,
+    color: RGBColor,
+    width: u32,
+    dashed: bool,
+}
+
+impl Curve {
+    fn new(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Curve {
+            label: label.into(),
+            points,
+            color,
+            width: 2,
+            dashed: false,
+        }
+    }
+    fn width(mut self, width: u32) -> Self {
+        self.width = width;
+        self
+    }
+    fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
+    }
+}
+
+fn finite(p: &(f64, f64)) -> bool {
+    p.0.is_finite() && p.1.is_finite()
+}
+
+/// A short legend sample of a line.
+fn legend_line<DB: DrawingBackend>(x: i32, y: i32, style: ShapeStyle, dashed: bool) -> DynElement<'static, DB, (i32, i32)> {
+    if dashed {
+        DashedPathElement::new(vec![(x, y), (x + 24, y)], 7, 4, style).into_dyn()
+    } else {
+        PathElement::new(vec![(x, y), (x + 24, y)], style).into_dyn()
+    }
+}
+
+/// Draws the curves (non-finite points dropped), each with its legend entry.
+fn draw_curves<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, curves: &[Curve]) -> Drawn {
+    for c in curves {
+        let style = c.color.stroke_width(c.width);
+        let points: Vec<(f64, f64)> = c.points.iter().copied().filter(finite).collect();
+        let anno = if c.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 9, 6, style))?
+        } else {
+            chart.draw_series(LineSeries::new(points, style))?
+        };
+        if !c.label.is_empty() {
+            let dashed = c.dashed;
+            anno.label(c.label.as_str())
+                .legend(move |(x, y)| legend_line(x, y, style, dashed));
+        }
+    }
     Ok(())
 }
 
-pub fn static_displacements(_model: &Model, _st: &StaticSolution, _path: &Path) -> Result<(), PlotError> {
+/// The legend box of the labelled series drawn so far.
+fn legend<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, position: SeriesLabelPosition) -> Drawn {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .margin(12)
+        .legend_area_size(30)
+        .label_font((FONT, LEGEND_FONT))
+        .background_style(WHITE.mix(0.88))
+        .border_style(RGBColor(140, 140, 140))
+        .draw()?;
     Ok(())
 }
 
-pub fn contact_forces(_model: &Model, _st: &StaticSolution, _path: &Path) -> Result<(), PlotError> {
+/// The legend to the right of the plotting area (charts with `legend_outside`).
+fn legend_outside<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>) -> Drawn {
+    let (w, _) = chart.plotting_area().dim_in_pixel();
+    legend(chart, SeriesLabelPosition::Coordinate(w as i32 + 12, 0))
+}
+
+/// The legend in the corner of the plotting area the curves cross least.
+fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, axes_x: (f64, f64), axes_y: (f64, f64), curves: &[Curve]) -> Drawn {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, 1.0, 1.0),
+        (SeriesLabelPosition::UpperLeft, 0.0, 1.0),
+        (SeriesLabelPosition::LowerRight, 1.0, 0.0),
+        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
+    ];
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, cx, cy) in corners {
+        let count = curves
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .filter(|p| {
+                let fx = (p.0 - axes_x.0) / (axes_x.1 - axes_x.0);
+                let fy = (p.1 - axes_y.0) / (axes_y.1 - axes_y.0);
+                (fx - cx).abs() < 0.38 && (fy - cy).abs() < 0.42
+            })
+            .count();
+        if count < best.0 {
+            best = (count, pos);
+        }
+    }
+    legend(chart, best.1)
+}
+
+/// A stacked panel of curves against MD with its legend.
+fn line_panel(area: &Area, axes: &Axes, curves: &[Curve]) -> Drawn {
+    let mut c = chart(area, axes)?;
+    draw_curves(&mut c, curves)?;
+    if curves.iter().any(|c| !c.label.is_empty()) {
+        legend_in_free_corner(&mut c, axes.x, axes.y, curves)?;
+    }
     Ok(())
 }
 
+/// Smallest and largest finite values (0, 1 when there is none).
+fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo.is_finite() {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// A range widened by `frac` of its span on both sides; a degenerate one made visible.
+fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span <= 1e-12 * lo.abs().max(hi.abs()).max(1e-300) {
+        let d = if lo.abs() > 0.0 { 0.1 * lo.abs() } else { 1.0 };
+        return (lo - d, hi + d);
+    }
+    (lo - frac * span, hi + frac * span)
+}
+
+/// The range of all the curves' points.
+fn curves_range(curves: &[Curve]) -> ((f64, f64), (f64, f64)) {
+    let pts = || curves.iter().flat_map(|c| c.points.iter()).filter(|p| finite(p));
+    (extent(pts().map(|p| p.0)), extent(pts().map(|p| p.1)))
+}
+
+/// The MD axis range of the string.
+fn md_range(model: &Model) -> (f64, f64) {
+    (0.0, model.mesh.string_length().max(1e-9))
+}
+
+/// The MD axis name.
+const MD: &str = "MD, curvilinear position from the surface (m)";
+
+fn mode_label(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Flexural => "F (flexural)",
+        Kind::Torsional => "T (torsional)",
+        Kind::Longitudinal => "L (longitudinal)",
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Fig. 5: the well trajectory.
+// ---------------------------------------------------------------------------
+
+/// Plan view, vertical section and a 3D view of the well's centre line, with the
+/// bottoms of the well sections (casing shoes, then the hole bottom).
+pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
+    let well = &model.well;
+    let bottom = well.bottom_md().max(model.mesh.string_length()).max(1e-9);
+    let n = 800;
+    let line: Vec<[f64; 3]> = (0..=n)
+        .map(|i| well.position_at(bottom * i as f64 / n as f64))
+        .collect();
+    let shoes: Vec<(String, [f64; 3])> = well
+        .sections
+        .iter()
+        .map(|s| (format!("{} ({:.0} m)", s.name, s.bottom_md), well.position_at(s.bottom_md)))
+        .collect();
+    // The vertical section is drawn along the azimuth of the bottom of the well.
+    let end = line[n];
+    let azimuth = if end[0].hypot(end[1]) > 1e-6 { end[1].atan2(end[0]) } else { 0.0 };
+    let departure = |p: &[f64; 3]| p[0] * azimuth.cos() + p[1] * azimuth.sin();
+    let mut azimuth_deg = azimuth.to_degrees();
+    if azimuth_deg < 0.0 {
+        azimuth_deg += 360.0;
+    }
+    let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg (m)");
+    let title = format!("Well trajectory: {}", model.case.name);
+    render(path, (1500, 640), &title, |area| {
+        let panels = area.split_evenly((1, 3));
+        let plan: Vec<(f64, f64)> = line.iter().map(|p| (p[1], p[0])).collect();
+        let plan_shoes: Vec<(String, (f64, f64))> =
+            shoes.iter().map(|(l, p)| (l.clone(), (p[1], p[0]))).collect();
+        well_view(&panels[0], "(a) Plan view", "East (m)", "North (m)", false, plan, &plan_shoes)?;
+        let section: Vec<(f64, f64)> = line.iter().map(|p| (departure(p), p[2])).collect();
+        let section_shoes: Vec<(String, (f64, f64))> =
+            shoes.iter().map(|(l, p)| (l.clone(), (departure(p), p[2]))).collect();
+        well_view(
+            &panels[1],
+            "(b) Vertical section",
+            &section_desc,
+            "TVD (m)",
+            true,
+            section,
+            &section_shoes,
+        )?;
+        well_3d(&panels[2], &line, &shoes)
+    })
+}
+
+/// One 2D view of the well at true scale, with its section bottoms.
+fn well_view(
+    area: &Area,
+    caption: &str,
+    x_desc: &str,
+    y_desc: &str,
+    y_down: bool,
+    line: Vec<(f64, f64)>,
+    shoes: &[(String, (f64, f64))],
+) -> Drawn {
+    let curves = [Curve::new("well centre line", C_BLUE, line)];
+    let (x, y) = curves_range(&curves);
+    let mut axes = Axes::new(caption, x_desc, y_desc, padded(x, 0.08), padded(y, 0.05));
+    axes.equal_aspect = true;
+    axes.y_down = y_down;
+    let mut c = chart(area, &axes)?;
+    let sign = if y_down { -1.0 } else { 1.0 };
+    let curves = [Curve {
+        points: curves[0].points.iter().map(|p| (p.0, sign * p.1)).collect(),
+        ..Curve::new("well centre line", C_BLUE, Vec::new())
+    }];
+    draw_curves(&mut c, &curves)?;
+    c.draw_series(shoes.iter().map(|(l, p)| {
+        EmptyElement::at((p.0, sign * p.1))
+            + Circle::new((0, 0), 5, C_RED.filled())
+            + Text::new(l.clone(), (8, -18), (FONT, 14.0))
+    }))?
+    .label("bottom of each well section")
+    .legend(|(x, y)| Circle::new((x + 12, y), 5, C_RED.filled()));
+    let position = if y_down {
+        SeriesLabelPosition::LowerLeft
+    } else {
+        SeriesLabelPosition::UpperLeft
+    };
+    legend(&mut c, position)
+}
+
+/// An oblique 3D view of the centre line (East, North, TVD downward), its shadow on
+/// the bottom plane, and the section bottoms.
+fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Drawn {
+    let area = area.titled("(c) 3D view", (FONT, CAPTION_FONT))?;
+    let east = padded(extent(line.iter().map(|p| p[1])), 0.05);
+    let north = padded(extent(line.iter().map(|p| p[0])), 0.05);
+    let tvd = extent(line.iter().map(|p| p[2]));
+    let depth = (-tvd.1 - 0.02 * (tvd.1 - tvd.0).max(1.0), -tvd.0.min(0.0));
+    let mut c = ChartBuilder::on(&area)
+        .margin(30)
+        .build_cartesian_3d(east.0..east.1, depth.0..depth.1, north.0..north.1)?;
+    // Box sides in proportion to the spans, none thinner than 35 % of the largest.
+    let spans = [east.1 - east.0, depth.1 - depth.0, north.1 - north.0];
+    let largest = spans.iter().cloned().fold(0.0, f64::max);
+    let (w, h) = c.plotting_area().dim_in_pixel();
+    let size = 0.62 * w.min(h) as f64;
+    let side = |s: f64| (size * (s / largest).max(0.35)) as i32;
+    c.set_3d_pixel_range((side(spans[0]), side(spans[1]), side(spans[2])));
+    c.with_projection(|mut p| {
+        p.yaw = 0.7;
+        p.pitch = 0.35;
+        p.scale = 0.95;
+        p.into_matrix()
+    });
+    let depth_fmt = |v: &f64| format!("{:.0}", -v);
+    let plain_fmt = |v: &f64| format!("{v:.0}");
+    c.configure_axes()
+        .label_style((FONT, 13.0))
+        .max_light_lines(2)
+        .light_grid_style(RGBColor(238, 238, 238))
+        .bold_grid_style(RGBColor(205, 205, 205))
+        .axis_panel_style(RGBColor(250, 250, 250))
+        .x_labels(5)
+        .y_labels(6)
+        .z_labels(5)
+        .x_formatter(&plain_fmt)
+        .y_formatter(&depth_fmt)
+        .z_formatter(&plain_fmt)
+        .draw()?;
+    c.draw_series(LineSeries::new(
+        line.iter().map(|p| (p[1], depth.0, p[0])),
+        C_LIGHT_GREY.stroke_width(2),
+    ))?;
+    c.draw_series(LineSeries::new(
+        line.iter().map(|p| (p[1], -p[2], p[0])),
+        C_BLUE.stroke_width(2),
+    ))?;
+    c.draw_series(shoes.iter().map(|(l, p)| {
+        EmptyElement::at((p[1], -p[2], p[0]))
+            + Circle::new((0, 0), 5, C_RED.filled())
+            + Text::new(l.clone(), (8, -16), (FONT, 13.0))
+    }))?;
+    let name = |s: &str| Text::new(s.to_string(), (0, 0), (FONT, 15.0));
+    c.draw_series([
+        EmptyElement::at((east.1, depth.0, north.0)) + name("East (m)"),
+        EmptyElement::at((east.0, depth.1, north.0)) + name("TVD (m)"),
+        EmptyElement::at((east.0, depth.0, north.1)) + name("North (m)"),
+    ])?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// Fig. 6–9: the static equilibrium.
+// ---------------------------------------------------------------------------
+
+/// Nodal displacement `dof` (0..6) of every node against its MD.
+fn nodal(model: &Model, st: &StaticSolution, dof: usize) -> Vec<(f64, f64)> {
+    model
+        .mesh
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(k, n)| (n.md, st.displacements.get(6 * k + dof).copied().unwrap_or(f64::NAN)))
+        .collect()
+}
+
+/// The smallest clearance over bins of MD: the wall a string of tool joints meets.
+fn clearance_envelope(model: &Model, bins: usize) -> Vec<(f64, f64)> {
+    let nodes = &model.mesh.nodes;
+    let length = model.mesh.string_length().max(1e-9);
+    let mut lowest = vec![f64::INFINITY; bins];
+    for n in nodes {
+        let b = ((n.md / length * bins as f64) as usize).min(bins - 1);
+        lowest[b] = lowest[b].min(n.clearance);
+    }
+    let mut out = Vec::new();
+    for (b, j) in lowest.iter().enumerate() {
+        if j.is_finite() {
+            out.push((length * b as f64 / bins as f64, *j));
+            out.push((length * (b + 1) as f64 / bins as f64, *j));
+        }
+    }
+    out
+}
+
+/// Stacked panels of curves against MD, one `Axes` and curve set a panel.
+fn md_panels(area: &Area, model: &Model, panels: Vec<(String, String, Vec<Curve>)>) -> Drawn {
+    let areas = area.split_evenly((panels.len().max(1), 1));
+    for (a, (caption, y_desc, curves)) in areas.iter().zip(&panels) {
+        let (_, y) = curves_range(curves);
+        let axes = Axes::new(caption, MD, y_desc, md_range(model), padded(y, 0.06));
+        line_panel(a, &axes, curves)?;
+    }
+    Ok(())
+}
+
+/// Fig. 6: lateral displacements u, v (with the clearance), radial displacement
+/// against the clearance, and the axial displacement w, against MD.
+pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
+    let u = nodal(model, st, 0);
+    let v = nodal(model, st, 1);
+    let w = nodal(model, st, 2);
+    let radial: Vec<(f64, f64)> = u.iter().zip(&v).map(|(a, b)| (a.0, a.1.hypot(b.1))).collect();
+    let envelope = clearance_envelope(model, 400);
+    let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
+    let node_clearance: Vec<(f64, f64)> = model.mesh.nodes.iter().map(|n| (n.md, n.clearance)).collect();
+    let title = format!(
+        "Static displacements ({}, {} friction), nodal frames",
+        model.case.name,
+        if st.friction { "with" } else { "no" }
+    );
+    render(path, TALL, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Lateral displacements u, v".into(),
+                    "u, v (m)".into(),
+                    vec![
+                        Curve::new("±j0 (tightest clearance)", C_GREY, envelope.clone()).width(1).dashed(),
+                        Curve::new("", C_GREY, minus).width(1).dashed(),
+                        Curve::new("u", C_BLUE, u.clone()),
+                        Curve::new("v", C_RED, v.clone()),
+                    ],
+                ),
+                (
+                    "(b) Radial displacement against the clearance".into(),
+                    "r = sqrt(u² + v²) (m)".into(),
+                    vec![
+                        Curve::new("clearance j0 of the node", C_LIGHT_GREY, node_clearance).width(1),
+                        Curve::new("r", C_BLUE, radial),
+                    ],
+                ),
+                (
+                    "(c) Axial displacement w".into(),
+                    "w (m)".into(),
+                    vec![Curve::new("w", C_GREEN, w.clone())],
+                ),
+            ],
+        )
+    })
+}
+
+/// Fig. 7: normal contact force, friction force and friction torque at the nodes.
+pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
+    let nodes = &model.mesh.nodes;
+    let series = |f: &dyn Fn(&crate::contact::NodeContact) -> f64| -> Vec<(f64, f64)> {
+        nodes.iter().zip(&st.contacts).map(|(n, c)| (n.md, f(c))).collect()
+    };
+    let normal = series(&|c| c.normal_force);
+    let friction = series(&|c| c.friction_force);
+    let torque = series(&|c| c.friction_torque);
+    let title = format!(
+        "Contact forces ({}, {} friction, {} nodes in contact)",
+        model.case.name,
+        if st.friction { "with" } else { "no" },
+        st.contact_count()
+    );
+    render(path, SIZE, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Normal contact force and friction force".into(),
+                    "force (N)".into(),
+                    vec![
+                        Curve::new("normal force", C_RED, normal.clone()).width(1),
+                        Curve::new("friction force", C_BLUE, friction.clone()).width(1),
+                    ],
+                ),
+                (
+                    "(b) Friction torque about the nodal axis".into(),
+                    "torque (N.m)".into(),
+                    vec![Curve::new("friction torque", C_GREEN, torque.clone()).width(1)],
+                ),
+            ],
+        )
+    })
+}
+
+/// Points of a circle of radius `r` about `c`.
+fn circle(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
+    (0..=180)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / 180.0;
+            (c.0 + r * t.cos(), c.1 + r * t.sin())
+        })
+        .collect()
+}
+
+/// Fig. 8: the cross-section at the node nearest `md` in its nodal frame: the hole,
+/// the pipe at its static offset with (blue) and without (black) friction, and the
+/// contact directions.
 pub fn cross_section(
-    _model: &Model,
-    _with_friction: &StaticSolution,
-    _without_friction: Option<&StaticSolution>,
-    _md: f64,
-    _path: &Path,
+    model: &Model,
+    with_friction: &StaticSolution,
+    without_friction: Option<&StaticSolution>,
+    md: f64,
+    path: &Path,
 ) -> Result<(), PlotError> {
-    Ok(())
+    let k = model.mesh.node_nearest(md);
+    let node = &model.mesh.nodes[k];
+    let hole = 1e3 * node.hole_radius;
+    let pipe = 1e3 * node.outer_radius;
+    let section = model.well.sections.get(node.section).map(|s| s.name.as_str()).unwrap_or("");
+    let mut states = vec![("with friction", C_BLUE, with_friction)];
+    if let Some(st) = without_friction {
+        states.push(("no friction", C_BLACK, st));
+    }
+    let title = format!("Cross-section at MD {:.1} m ({}, node {k}, {section})", node.md, model.case.name);
+    let frame = model.mesh.node_frames[k];
+    render(path, SIZE, &title, |area| {
+        let (left, right) = area.split_horizontally(690);
+        let lim = 1.08 * hole;
+        let mut axes = Axes::new("", "x, nodal frame (mm)", "y, nodal frame (mm)", (-lim, lim), (-lim, lim));
+        axes.equal_aspect = true;
+        let mut c = chart(&left, &axes)?;
+        c.draw_series(std::iter::once(Polygon::new(circle((0.0, 0.0), hole), RGBColor(245, 240, 228).filled())))?;
+        let mut curves = vec![Curve::new(format!("hole wall, R = {hole:.1} mm"), RGBColor(90, 70, 40), circle((0.0, 0.0), hole)).width(3)];
+        let mut text = vec![
+            format!("node {k}, MD {:.2} m, {section}", node.md),
+            format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
+            format!("clearance j0 {:.1} mm", 1e3 * node.clearance),
+            "nodal frame axes (North, East, TVD):".to_string(),
+            format!("  x = ({:.3}, {:.3}, {:.3})", frame[0][0], frame[0][1], frame[0][2]),
+            format!("  y = ({:.3}, {:.3}, {:.3})", frame[1][0], frame[1][1], frame[1][2]),
+            format!("  z = ({:.3}, {:.3}, {:.3})", frame[2][0], frame[2][1], frame[2][2]),
+        ];
+        for (name, color, st) in &states {
+            let u = 1e3 * st.displacements.get(6 * k).copied().unwrap_or(0.0);
+            let v = 1e3 * st.displacements.get(6 * k + 1).copied().unwrap_or(0.0);
+            let r = u.hypot(v);
+            let angle = v.atan2(u).to_degrees();
+            let contact = st.contacts.get(k).copied().unwrap_or_default();
+            c.draw_series(std::iter::once(Polygon::new(circle((u, v), pipe), color.mix(0.12).filled())))?;
+            curves.push(Curve::new(format!("pipe, {name}"), *color, circle((u, v), pipe)));
+            if r > 1e-9 {
+                let wall = (hole * u / r, hole * v / r);
+                curves.push(
+                    Curve::new(format!("contact direction, {name} ({angle:.1} deg)"), *color, vec![(0.0, 0.0), wall])
+                        .width(1)
+                        .dashed(),
+                );
+            }
+            text.push(String::new());
+            text.push(format!("{name}:"));
+            text.push(format!("  offset u = {u:.2} mm, v = {v:.2} mm"));
+            text.push(format!("  r = {r:.2} mm at {angle:.1} deg from x"));
+            text.push(format!("  gap G = r - j0 = {:.3} mm", 1e3 * contact.gap));
+            text.push(format!("  normal force {:.1} N", contact.normal_force));
+            text.push(format!("  friction force {:.1} N", contact.friction_force));
+        }
+        draw_curves(&mut c, &curves)?;
+        let mut centres: Vec<((f64, f64), RGBColor)> = vec![((0.0, 0.0), C_ORANGE)];
+        for (_, color, st) in &states {
+            let u = 1e3 * st.displacements.get(6 * k).copied().unwrap_or(0.0);
+            let v = 1e3 * st.displacements.get(6 * k + 1).copied().unwrap_or(0.0);
+            centres.push(((u, v), *color));
+        }
+        c.draw_series(centres.iter().map(|(p, col)| Circle::new(*p, 4, col.filled())))?;
+        c.draw_series(std::iter::once(Cross::new((0.0, 0.0), 9, C_ORANGE.stroke_width(2))))?
+            .label("well axis")
+            .legend(|(x, y)| Cross::new((x + 12, y), 6, C_ORANGE.stroke_width(2)));
+        legend(&mut c, SeriesLabelPosition::UpperLeft)?;
+        let style = TextStyle::from((FONT, 16.0).into_font()).color(&BLACK);
+        for (i, line) in text.iter().enumerate() {
+            right.draw_text(line, &style, (10, 60 + 24 * i as i32))?;
+        }
+        Ok(())
+    })
 }
 
+/// Fig. 9: element axial force and torque against the elements' mid-MD, with friction
+/// (solid) and without (dashed).
 pub fn axial_force_and_torque(
-    _model: &Model,
-    _with_friction: &StaticSolution,
-    _without_friction: Option<&StaticSolution>,
-    _path: &Path,
+    model: &Model,
+    with_friction: &StaticSolution,
+    without_friction: Option<&StaticSolution>,
+    path: &Path,
 ) -> Result<(), PlotError> {
+    let mid = |e: &crate::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
+    let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
+        model.mesh.elements.iter().zip(v).map(|(e, x)| (mid(e), x * scale)).collect()
+    };
+    let mut force = vec![Curve::new("with friction", C_BLUE, series(&with_friction.axial_force, 1e-3))];
+    let mut torque = vec![Curve::new("with friction", C_BLUE, series(&with_friction.torque, 1e-3))];
+    if let Some(st) = without_friction {
+        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
+        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
+    }
+    let title = format!("Element axial force and torque ({})", model.case.name);
+    render(path, SIZE, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                ("(a) Axial force (tension positive)".into(), "axial force (kN)".into(), force),
+                ("(b) Torque about the downhole axis".into(), "torque (kN.m)".into(), torque),
+            ],
+        )
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Fig. 10: Campbell diagram and growth rates.
+// ---------------------------------------------------------------------------
+
+/// The point categories of the Campbell diagram: kind and stability, with colours.
+const CATEGORIES: [(&str, RGBColor); 5] = [
+    ("F modes (flexural)", C_BLUE),
+    ("T modes (torsional)", C_RED),
+    ("L modes (longitudinal)", C_BLACK),
+    ("unstable F modes", C_CYAN),
+    ("unstable T / L modes", C_MAGENTA),
+];
+
+fn category(kind: Kind, stable: bool) -> usize {
+    match (kind, stable) {
+        (Kind::Flexural, true) => 0,
+        (Kind::Torsional, true) => 1,
+        (Kind::Longitudinal, true) => 2,
+        (Kind::Flexural, false) => 3,
+        (_, false) => 4,
+    }
+}
+
+/// Draws every track of `value(mode)` against speed: a thin grey line a track and
+/// points coloured by kind and stability.
+fn track_points<'c, 'b: 'c>(c: &mut Chart<'c, 'b>, campbell: &Campbell, value: impl Fn(&crate::campbell::Mode) -> f64) -> Drawn {
+    let tracks = campbell.track_count();
+    for t in 0..tracks {
+        let line = campbell
+            .speeds
+            .iter()
+            .filter_map(|s| s.modes.get(t).map(|m| (s.speed_rpm, value(m))))
+            .filter(finite);
+        let anno = c.draw_series(LineSeries::new(line, C_LIGHT_GREY.stroke_width(1)))?;
+        if t == 0 {
+            anno.label("mode tracking (NC2O)")
+                .legend(|(x, y)| legend_line(x, y, C_LIGHT_GREY.stroke_width(1), false));
+        }
+    }
+    let mut groups: Vec<Vec<(f64, f64)>> = vec![Vec::new(); CATEGORIES.len()];
+    for s in &campbell.speeds {
+        for m in &s.modes {
+            let p = (s.speed_rpm, value(m));
+            if finite(&p) {
+                groups[category(m.kind.kind, m.stable())].push(p);
+            }
+        }
+    }
+    for ((label, color), points) in CATEGORIES.iter().zip(&groups) {
+        if points.is_empty() {
+            continue;
+        }
+        let color = *color;
+        c.draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled())))?
+            .label(*label)
+            .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.filled()));
+    }
     Ok(())
 }
 
-pub fn campbell_diagram(_model: &Model, _c: &Campbell, _path: &Path) -> Result<(), PlotError> {
+fn speed_range(campbell: &Campbell) -> (f64, f64) {
+    padded(extent(campbell.speeds.iter().map(|s| s.speed_rpm)), 0.02)
+}
+
+/// A dotted vertical line at the first speed where a track is unstable.
+fn onset_line<'c, 'b: 'c>(c: &mut Chart<'c, 'b>, campbell: &Campbell, y: (f64, f64)) -> Drawn {
+    if let Some(onset) = campbell.instability_onset_rpm() {
+        let style = C_MAGENTA.stroke_width(1);
+        c.draw_series(DashedLineSeries::new(vec![(onset, y.0), (onset, y.1)], 3, 4, style))?
+            .label(format!("instability onset {onset:.1} rpm"))
+            .legend(move |(x, y)| legend_line(x, y, style, true));
+    }
     Ok(())
 }
 
-pub fn growth_rates(_model: &Model, _c: &Campbell, _path: &Path) -> Result<(), PlotError> {
-    Ok(())
+/// Fig. 10: frequency against speed for every track, the excitation lines
+/// `f = k rpm / 60` and the critical speeds at their crossings.
+pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), PlotError> {
+    let f_max = extent(c.speeds.iter().flat_map(|s| s.modes.iter().map(|m| m.frequency_hz))).1;
+    let y = (0.0, if f_max > 0.0 { 1.08 * f_max } else { 1.0 });
+    let x = speed_range(c);
+    let title = format!("Campbell diagram ({})", model.case.name);
+    render(path, SIZE, &title, |area| {
+        let mut axes = Axes::new("", "rotation speed (rpm)", "frequency (Hz)", x, y);
+        axes.legend_outside = true;
+        let mut chart = chart(area, &axes)?;
+        track_points(&mut chart, c, |m| m.frequency_hz)?;
+        for &k in &model.case.campbell.excitation_orders {
+            // The line f = k rpm / 60, cut at the top of the chart.
+            let end = x.1.min(y.1 * 60.0 / k);
+            let start = x.0.max(0.0);
+            if end <= start {
+                continue;
+            }
+            let style = C_BLACK.stroke_width(1);
+            let label = if k == 1.0 {
+                "critical line f = rpm / 60".to_string()
+            } else {
+                format!("f = {k} rpm / 60")
+            };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(start, k * start / 60.0), (end, k * end / 60.0)],
+                    8,
+                    5,
+                    style,
+                ))?
+                .label(label)
+                .legend(move |(x, y)| legend_line(x, y, style, true));
+        }
+        if !c.critical_speeds.is_empty() {
+            chart
+                .draw_series(
+                    c.critical_speeds
+                        .iter()
+                        .map(|s| Circle::new((s.speed_rpm, s.frequency_hz), 6, C_BLACK.stroke_width(2))),
+                )?
+                .label(format!("critical speeds ({})", c.critical_speeds.len()))
+                .legend(|(x, y)| Circle::new((x + 12, y), 6, C_BLACK.stroke_width(2)));
+        }
+        onset_line(&mut chart, c, y)?;
+        legend_outside(&mut chart)
+    })
 }
 
-pub fn mode_shapes(_model: &Model, _shapes: &[ModeShape], _path: &Path) -> Result<(), PlotError> {
-    Ok(())
+/// Growth rate alpha of every track against speed, the unstable half-plane shaded.
+pub fn growth_rates(model: &Model, c: &Campbell, path: &Path) -> Result<(), PlotError> {
+    let (lo, hi) = extent(c.speeds.iter().flat_map(|s| s.modes.iter().map(|m| m.growth_rate)));
+    let y = padded((lo.min(0.0), hi.max(0.0)), 0.06);
+    let x = speed_range(c);
+    let title = format!("Growth rates of the tracks ({})", model.case.name);
+    render(path, SIZE, &title, |area| {
+        let mut axes = Axes::new("", "rotation speed (rpm)", "growth rate alpha (1/s)", x, y);
+        axes.legend_outside = true;
+        let mut chart = chart(area, &axes)?;
+        if y.1 > 0.0 {
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x.0, 0.0), (x.1, y.1)],
+                    RGBColor(255, 200, 200).mix(0.35).filled(),
+                )))?
+                .label("unstable: alpha > 0")
+                .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], RGBColor(255, 200, 200).filled()));
+        }
+        chart.draw_series(LineSeries::new(vec![(x.0, 0.0), (x.1, 0.0)], C_BLACK.stroke_width(2)))?;
+        track_points(&mut chart, c, |m| m.growth_rate)?;
+        onset_line(&mut chart, c, y)?;
+        legend_outside(&mut chart)
+    })
 }
 
-pub fn orbits(_model: &Model, _shapes: &[ModeShape], _path: &Path) -> Result<(), PlotError> {
-    Ok(())
+// ---------------------------------------------------------------------------
+// Fig. 11–12: mode shapes and orbits.
+// ---------------------------------------------------------------------------
+
+/// The shape node by node, turned in phase so that its largest lateral dof is real
+/// and positive at t = 0 (the largest dof of all when it has no lateral motion).
+fn phased(shape: &[c64], nodes: usize) -> Vec<[c64; 6]> {
+    let dof = |k: usize, d: usize| shape.get(6 * k + d).copied().unwrap_or(c64::new(0.0, 0.0));
+    let largest = |dofs: &[usize]| {
+        (0..nodes)
+            .flat_map(|k| dofs.iter().map(move |&d| (k, d)))
+            .map(|(k, d)| dof(k, d))
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .unwrap_or(c64::new(0.0, 0.0))
+    };
+    let mut reference = largest(&[0, 1]);
+    if reference.norm() == 0.0 {
+        reference = largest(&[0, 1, 2, 3, 4, 5]);
+    }
+    let turn = if reference.norm() > 0.0 {
+        reference.conj() / reference.norm()
+    } else {
+        c64::new(1.0, 0.0)
+    };
+    (0..nodes)
+        .map(|k| std::array::from_fn(|d| dof(k, d) * turn))
+        .collect()
+}
+
+fn shape_caption(s: &ModeShape) -> String {
+    format!(
+        "track {}: f = {:.4} Hz, {} mode, at {:.0} rpm",
+        s.track,
+        s.frequency_hz,
+        mode_label(s.kind),
+        s.speed_rpm
+    )
+}
+
+/// One panel a mode, stacked; `draw` fills a panel.
+fn mode_panels(
+    path: &Path,
+    title: &str,
+    shapes: &[ModeShape],
+    panel_height: u32,
+    draw: impl Fn(&Area, &ModeShape) -> Drawn,
+) -> Result<(), PlotError> {
+    let height = 60 + panel_height * shapes.len().max(1) as u32;
+    render(path, (1000, height), title, |area| {
+        if shapes.is_empty() {
+            area.draw_text("no mode shape asked for", &(FONT, 20.0).into_text_style(area), (40, 40))?;
+            return Ok(());
+        }
+        for (a, s) in area.split_evenly((shapes.len(), 1)).iter().zip(shapes) {
+            draw(a, s)?;
+        }
+        Ok(())
+    })
+}
+
+/// Figs. 11–12 (shapes): the real parts at t = 0 of u, v, w along MD, normalized by the
+/// largest translation, and of rz normalized by its own largest value.
+pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
+    let nodes = &model.mesh.nodes;
+    let title = format!("Mode shapes at t = 0, nodal frames ({})", model.case.name);
+    mode_panels(path, &title, shapes, 330, |area, s| {
+        let x = phased(&s.shape, nodes.len());
+        let translation = x
+            .iter()
+            .flat_map(|d| d[..3].iter().map(|z| z.norm()))
+            .fold(0.0, f64::max);
+        let rotation = x.iter().map(|d| d[5].norm()).fold(0.0, f64::max);
+        let part = |d: usize, scale: f64| -> Vec<(f64, f64)> {
+            let scale = if scale > 0.0 { 1.0 / scale } else { 0.0 };
+            nodes.iter().zip(&x).map(|(n, z)| (n.md, z[d].re * scale)).collect()
+        };
+        let curves = [
+            Curve::new("u", C_BLUE, part(0, translation)),
+            Curve::new("v", C_GREEN, part(1, translation)),
+            Curve::new("w", C_BLACK, part(2, translation)),
+            Curve::new("rz (own scale)", C_RED, part(5, rotation)).dashed(),
+        ];
+        let caption = shape_caption(s);
+        let axes = Axes::new(&caption, MD, "normalized shape", md_range(model), (-1.12, 1.12));
+        line_panel(area, &axes, &curves)
+    })
+}
+
+/// Figs. 11–12 (orbits): at nodes spread along the string, the ellipse traced by
+/// `(Re(u e^{it}), Re(v e^{it}))`, drawn at the node's MD with u horizontal and v
+/// vertical on the same scale; green, the shape at t = 0 through all nodes.
+pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
+    const ORBITS: usize = 14;
+    let nodes = &model.mesh.nodes;
+    let length = model.mesh.string_length().max(1e-9);
+    let mut picked: Vec<usize> = (0..ORBITS)
+        .map(|i| model.mesh.node_nearest(length * (i as f64 + 0.5) / ORBITS as f64))
+        .collect();
+    picked.dedup();
+    let spacing = length / ORBITS as f64;
+    let title = format!("Lateral orbits, nodal frames ({})", model.case.name);
+    mode_panels(path, &title, shapes, 300, |area, s| {
+        let x = phased(&s.shape, nodes.len());
+        let lateral = x.iter().map(|d| d[0].norm().hypot(d[1].norm())).fold(0.0, f64::max);
+        let norm = if lateral > 0.0 { 1.0 / lateral } else { 0.0 };
+        let caption = shape_caption(s);
+        let area = area.titled(&caption, (FONT, CAPTION_FONT))?;
+        // Same pixel scale for u (along MD, in metres of MD per unit) and v.
+        let x_range = (-0.5 * spacing, length + 0.5 * spacing);
+        let mut axes = Axes::new("", "MD (m); orbit: u horizontal, v vertical, same scale", "v (normalized)", x_range, (-1.0, 1.0));
+        let (pw, ph) = plotting_size(area.dim_in_pixel(), &axes);
+        let px_per_m = pw / (x_range.1 - x_range.0);
+        let mut half_width = 0.48 * spacing;
+        let mut y_lim = 0.5 * ph / (half_width * px_per_m);
+        if y_lim < 1.12 {
+            y_lim = 1.12;
+            half_width = 0.5 * ph / (y_lim * px_per_m);
+        }
+        axes.y = (-y_lim, y_lim);
+        let mut c = chart(&area, &axes)?;
+        let at = |k: usize, t: f64| {
+            let e = c64::new(t.cos(), t.sin());
+            let (u, v) = ((x[k][0] * e).re * norm, (x[k][1] * e).re * norm);
+            (nodes[k].md + half_width * u, v)
+        };
+        let shape: Vec<(f64, f64)> = (0..nodes.len()).map(|k| at(k, 0.0)).collect();
+        let mut curves = vec![
+            Curve::new("", C_LIGHT_GREY, vec![(x_range.0, 0.0), (x_range.1, 0.0)]).width(1),
+            Curve::new("mode shape at t = 0", C_GREEN, shape).width(1),
+        ];
+        for (i, &k) in picked.iter().enumerate() {
+            let orbit: Vec<(f64, f64)> = (0..=72).map(|j| at(k, std::f64::consts::TAU * j as f64 / 72.0)).collect();
+            let start: Vec<(f64, f64)> = (0..=12).map(|j| at(k, std::f64::consts::FRAC_PI_3 * j as f64 / 12.0)).collect();
+            let first = i == 0;
+            curves.push(Curve::new(if first { "orbit" } else { "" }, C_BLUE, orbit).width(1));
+            curves.push(Curve::new(if first { "motion from t = 0 (thick)" } else { "" }, C_BLUE, start).width(3));
+        }
+        draw_curves(&mut c, &curves)?;
+        c.draw_series(picked.iter().map(|&k| Circle::new(at(k, 0.0), 3, C_GREEN.filled())))?
+            .label("position at t = 0")
+            .legend(|(x, y)| Circle::new((x + 12, y), 3, C_GREEN.filled()));
+        legend(&mut c, SeriesLabelPosition::UpperRight)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::basis::{ModalBasis, SystemMatrices};
+    use crate::campbell::{self, ReducedSystem};
+    use crate::case::Case;
+    use crate::statics;
+
+    const CASE: &str = r#"
+name = "plot_test"
+
+[well]
+stations = [[0.0, 0.0, 0.0], [20.0, 0.0, 0.0], [80.0, 30.0, 45.0]]
+
+[[well.sections]]
+name = "casing"
+bottom_md = 30.0
+diameter = 0.2224
+friction = 0.2
+
+[[well.sections]]
+name = "open hole"
+bottom_md = 80.0
+diameter = 0.2159
+friction = 0.3
+
+[materials.steel]
+density = 7860.0
+young_modulus = 2.1e11
+poisson_ratio = 0.3
+
+[fluid]
+density = 1200.0
+friction_factor = 0.013
+kinematic_viscosity = 1.0e-6
+
+[loads]
+wob = 5000.0
+tob = 500.0
+
+[[string]]
+type = "bit"
+name = "bit"
+length = 0.3
+od = 0.2159
+id = 0.0714
+elements = 1
+
+[[string]]
+type = "collar"
+name = "collars"
+count = 2
+length = 9.14
+od = 0.1588
+id = 0.0714
+elements = 4
+
+[[string]]
+type = "drill_pipe"
+name = "pipe"
+length = 9.5
+od = 0.127
+id = 0.1086
+elements = 3
+tool_joint = { length = 0.3, od = 0.162, id = 0.095 }
+
+[campbell]
+speeds_rpm = { from = 0.0, to = 120.0, step = 40.0 }
+modes = 4
+"#;
+
+    fn check(path: &Path, title: &str) {
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(text.len() > 500, "{}: only {} bytes", path.display(), text.len());
+        assert!(text.contains(title), "{}: no title {title:?}", path.display());
+    }
+
+    #[test]
+    fn every_plot_draws_an_svg_with_its_title() {
+        let case = Case::from_str_in(CASE, Path::new("plot_test.toml"), Path::new(".")).unwrap();
+        let model = Model::new(case).unwrap();
+        let st = statics::solve(&model.case, &model.mesh, &model.dofs).unwrap();
+        let mut other = model.case.clone();
+        other.statics.friction = !other.statics.friction;
+        let no_friction = statics::solve(&other, &model.mesh, &model.dofs).unwrap();
+        let system = SystemMatrices::new(&model, &st);
+        let basis = ModalBasis::new(&model, &system).unwrap();
+        let reduced = ReducedSystem::new(&model, &system, &basis);
+        let c = campbell::campbell(&model, &reduced, &basis, 1, &|_, _| {}).unwrap();
+        let shapes: Vec<ModeShape> = [0, 1]
+            .iter()
+            .map(|&t| {
+                let mode = campbell::mode_at(&reduced, &basis.energy, &c, t, 60.0).unwrap();
+                ModeShape {
+                    track: t,
+                    speed_rpm: 60.0,
+                    frequency_hz: mode.frequency_hz,
+                    kind: mode.kind.kind,
+                    shape: campbell::physical_shape(&model, &basis, &mode),
+                }
+            })
+            .collect();
+
+        let dir = std::env::temp_dir().join(format!("drillstring_plot_test_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = |name: &str| dir.join(name);
+        well_trajectory(&model, &p("well.svg")).unwrap();
+        static_displacements(&model, &st, &p("disp.svg")).unwrap();
+        contact_forces(&model, &st, &p("contact.svg")).unwrap();
+        cross_section(&model, &st, Some(&no_friction), 25.0, &p("section.svg")).unwrap();
+        cross_section(&model, &st, None, 60.0, &p("section_alone.svg")).unwrap();
+        axial_force_and_torque(&model, &st, Some(&no_friction), &p("force.svg")).unwrap();
+        campbell_diagram(&model, &c, &p("campbell.svg")).unwrap();
+        growth_rates(&model, &c, &p("growth.svg")).unwrap();
+        mode_shapes(&model, &shapes, &p("shapes.svg")).unwrap();
+        orbits(&model, &shapes, &p("orbits.svg")).unwrap();
+
+        check(&p("well.svg"), "Well trajectory: plot_test");
+        check(&p("disp.svg"), "Static displacements (plot_test");
+        check(&p("contact.svg"), "Contact forces (plot_test");
+        check(&p("section.svg"), "Cross-section at MD");
+        check(&p("section_alone.svg"), "Cross-section at MD");
+        check(&p("force.svg"), "Element axial force and torque (plot_test)");
+        check(&p("campbell.svg"), "Campbell diagram (plot_test)");
+        check(&p("growth.svg"), "Growth rates of the tracks (plot_test)");
+        check(&p("shapes.svg"), "Mode shapes at t = 0");
+        check(&p("orbits.svg"), "Lateral orbits");
+        check(&p("shapes.svg"), "track 1: f =");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn an_unwritable_path_is_an_error() {
+        let case = Case::from_str_in(CASE, Path::new("plot_test.toml"), Path::new(".")).unwrap();
+        let model = Model::new(case).unwrap();
+        let err = well_trajectory(&model, Path::new("/nonexistent_dir_for_plots/well.svg")).unwrap_err();
+        assert!(err.path.contains("well.svg"));
+    }
+
+    #[test]
+    fn tick_labels_follow_the_span() {
+        assert_eq!(tick_step(2000.0, 10), 500.0);
+        assert_eq!(tick_step(0.1, 8), 0.02);
+        assert_eq!(tick_text(1500.0, 2000.0, 10), "1500");
+        assert_eq!(tick_text(0.04, 0.1, 8), "0.04");
+        assert_eq!(tick_text(0.5, 2.0, 8), "0.5");
+        assert_eq!(tick_text(-0.0001, 0.1, 8), "0.00");
+    }
 }

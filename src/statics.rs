@@ -133,6 +133,73 @@ pub fn stiffness(
     })
 }
 
+/// The element stiffnesses of the static problem in nodal frames, computed once:
+/// `K(F0) = sum_e (K_a^e + F0_e K_GF^e(1))` is then re-assembled at every Newton
+/// iteration by additions only.
+struct StaticStiffness {
+    transforms: Vec<element::Mat12>,
+    elastic: Vec<element::Mat12>,
+    geometric_unit: Vec<element::Mat12>,
+}
+
+impl StaticStiffness {
+    fn new(mesh: &Mesh, coupling: Coupling) -> StaticStiffness {
+        let transforms: Vec<element::Mat12> = (0..mesh.elements.len())
+            .map(|e| assembly::element_transform(mesh, e, coupling))
+            .collect();
+        let elastic = mesh
+            .elements
+            .iter()
+            .zip(&transforms)
+            .map(|(el, t)| element::congruence(&element::stiffness(&el.section, el.length), t))
+            .collect();
+        let geometric_unit = mesh
+            .elements
+            .iter()
+            .zip(&transforms)
+            .map(|(el, t)| {
+                element::congruence(&element::geometric_stiffness_axial(el.length, 1.0), t)
+            })
+            .collect();
+        StaticStiffness {
+            transforms,
+            elastic,
+            geometric_unit,
+        }
+    }
+
+    fn assemble(&self, mesh: &Mesh, dofs: &DofMap, axial_force: Option<&[f64]>) -> BandMatrix {
+        let mut k = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+        for (e, el) in mesh.elements.iter().enumerate() {
+            let mut m = self.elastic[e];
+            if let Some(f0) = axial_force {
+                let g = &self.geometric_unit[e];
+                for i in 0..12 {
+                    for j in 0..12 {
+                        m[i][j] += f0[e] * g[i][j];
+                    }
+                }
+            }
+            assembly::add_element(&mut k, dofs, el.top, &m);
+        }
+        k
+    }
+
+    /// Element axial forces (`E S (w2 - w1) / l`) of a full displacement vector.
+    fn axial_forces(&self, mesh: &Mesh, full: &[f64]) -> Vec<f64> {
+        mesh.elements
+            .iter()
+            .zip(&self.transforms)
+            .map(|(el, t)| {
+                let top = 6 * el.top;
+                let w = |row: usize| -> f64 { (0..12).map(|j| t[row][j] * full[top + j]).sum() };
+                el.section.young_modulus * el.section.area * (w(6 + element::W) - w(element::W))
+                    / el.length
+            })
+            .collect()
+    }
+}
+
 /// One evaluation of the contact forces at every candidate node.
 struct ContactState {
     nodes: Vec<NodeContact>,
@@ -212,7 +279,7 @@ impl Problem<'_> {
     }
 
     fn norm(v: &[f64]) -> f64 {
-        v.iter().map(|x| x * x).sum::<f64>().sqrt()
+        crate::banded::dot(v, v).sqrt()
     }
 
     /// The nodes with the largest residual, for messages.
@@ -261,7 +328,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         loads,
         load_norm,
     };
-    let k_a = stiffness(mesh, dofs, coupling, None);
+    let static_stiffness = StaticStiffness::new(mesh, coupling);
+    let k_a = static_stiffness.assemble(mesh, dofs, None);
     let singular = |e: crate::banded::FactorError| {
         let crate::banded::FactorError::Singular { row, .. } = e;
         let full = dofs.full_index.get(row).copied().unwrap_or(0);
@@ -287,8 +355,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let tension = case.statics.tension_stiffening;
     let stiffness_at = |d: &[f64]| -> BandMatrix {
         if tension {
-            let (axial, _) = element_forces(mesh, coupling, &dofs.expand(d));
-            stiffness(mesh, dofs, coupling, Some(&axial))
+            let axial = static_stiffness.axial_forces(mesh, &dofs.expand(d));
+            static_stiffness.assemble(mesh, dofs, Some(&axial))
         } else {
             k_a.clone()
         }
@@ -412,6 +480,9 @@ impl NewtonFailure {
     }
 }
 
+/// Largest lateral step of a node in one iteration, as a fraction of its clearance.
+const STEP_BOUND: f64 = 0.5;
+
 /// Relative residual below which (with a small step) the equilibrium is accepted.
 const RESIDUAL_TOLERANCE: f64 = 1e-7;
 
@@ -431,11 +502,12 @@ fn newton(
         .filter(|&k| problem.candidates[k])
         .filter_map(|k| {
             let (iu, iv) = (dofs.free_index[6 * k]?, dofs.free_index[6 * k + 1]?);
-            Some((iu, iv, 0.5 * mesh.nodes[k].clearance.max(2e-3)))
+            Some((iu, iv, STEP_BOUND * mesh.nodes[k].clearance.max(2e-3)))
         })
         .collect();
     let mut last_step = f64::INFINITY;
     let mut relative = f64::INFINITY;
+    let mut history: Vec<f64> = Vec::new();
     for _ in 0..settings.max_iterations {
         let k = stiffness_at(&d);
         let state = problem.contacts(law, &dofs.expand(&d));
@@ -458,20 +530,30 @@ fn newton(
                 alpha = alpha.min(bound / s);
             }
         }
-        // Backtracking line search on |R|.
+        // Non-monotone backtracking line search on |R| (Grippo et al.): a step is
+        // accepted against the largest of the last few residuals, so that nodes entering
+        // or leaving contact do not force tiny steps one at a time.
+        history.push(r_norm);
+        if history.len() > 5 {
+            history.remove(0);
+        }
+        let reference = history.iter().cloned().fold(0.0, f64::max);
         let mut accepted = None;
         let mut trial_alpha = alpha;
         for _ in 0..12 {
             let trial: Vec<f64> = d.iter().zip(&step).map(|(a, b)| a + trial_alpha * b).collect();
             let trial_state = problem.contacts(law, &dofs.expand(&trial));
             let trial_r = Problem::norm(&problem.residual(&k, &trial, &trial_state));
-            if trial_r <= (1.0 - 1e-4 * trial_alpha) * r_norm || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm {
+            if trial_r <= (1.0 - 1e-4 * trial_alpha) * reference || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm {
                 accepted = Some(trial);
                 break;
             }
             trial_alpha *= 0.5;
         }
         let d_norm = Problem::norm(&d).max(1e-30);
+        if std::env::var("DS_DEBUG").is_ok() {
+            eprintln!("it {} r {:.3e} alpha0 {:.3e} alpha {:.3e} accepted {} contacts {}", *iterations, relative, alpha, trial_alpha, accepted.is_some(), state.nodes.iter().filter(|c| c.gap > 0.0).count());
+        }
         match accepted {
             Some(next) => {
                 last_step = trial_alpha * Problem::norm(&step) / d_norm;
