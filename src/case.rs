@@ -159,10 +159,44 @@ struct StaticFile {
 }
 
 #[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[serde(deny_unknown_fields)]
+struct SpeedRangeFile {
+    from: f64,
+    to: f64,
+    step: f64,
+}
+
+/// `speeds_rpm`: a range table or a list (read by hand for clear messages).
+#[derive(Debug)]
 enum SpeedsFile {
-    Range { from: f64, to: f64, step: f64 },
+    Range(SpeedRangeFile),
     List(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for SpeedsFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let value = toml::Value::deserialize(d)?;
+        match value {
+            toml::Value::Array(items) => items
+                .into_iter()
+                .map(|v| match v {
+                    toml::Value::Float(x) => Ok(x),
+                    toml::Value::Integer(i) => Ok(i as f64),
+                    other => Err(D::Error::custom(format!(
+                        "speeds_rpm: {other} is not a number"
+                    ))),
+                })
+                .collect::<Result<Vec<f64>, _>>()
+                .map(SpeedsFile::List),
+            toml::Value::Table(t) => SpeedRangeFile::deserialize(toml::Value::Table(t))
+                .map(SpeedsFile::Range)
+                .map_err(|e| D::Error::custom(format!("speeds_rpm: {}", e.message()))),
+            other => Err(D::Error::custom(format!(
+                "speeds_rpm must be {{ from, to, step }} or a list of speeds, got {other}"
+            ))),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -500,14 +534,15 @@ fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
             if !gravity.is_finite() {
                 return Err(invalid(file, "loads.gravity", "must be a finite number"));
             }
-            let wob = l.wob.unwrap_or(0.0);
-            let tob = l.tob.unwrap_or(0.0);
-            if !wob.is_finite() {
-                return Err(invalid(file, "loads.wob", "must be a finite number"));
+            if gravity < 0.0 {
+                return Err(invalid(
+                    file,
+                    "loads.gravity",
+                    format!("must be zero or positive (it acts downhole), got {gravity}"),
+                ));
             }
-            if !tob.is_finite() {
-                return Err(invalid(file, "loads.tob", "must be a finite number"));
-            }
+            let wob = non_negative(file, "loads.wob", l.wob.unwrap_or(0.0))?;
+            let tob = non_negative(file, "loads.tob", l.tob.unwrap_or(0.0))?;
             Loads { gravity, wob, tob }
         }
     };
@@ -619,7 +654,7 @@ fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
         });
         let speeds_rpm = match c.speeds_rpm {
             None => (0..=60).map(|k| 10.0 * k as f64).collect(),
-            Some(SpeedsFile::Range { from, to, step }) => {
+            Some(SpeedsFile::Range(SpeedRangeFile { from, to, step })) => {
                 let key = "campbell.speeds_rpm";
                 non_negative(file, &format!("{key}.from"), from)?;
                 positive(file, &format!("{key}.step"), step)?;

@@ -13,7 +13,7 @@
 //!   which goes to zero far from the wall (as `1/G²`) and to `kc G` in deep contact;
 //!   with the paper's values the change is 14 mN;
 //! - at `r = 0` the direction is undefined: `f` is multiplied by a smooth step `s(r)`
-//!   that is 0 below `r1 = j/4` and 1 above `r2 = j/2` (`j = max(j0, 20 µm)`), so a
+//!   that is 0 below `r1 = j/4` and 1 above `r2 = j/2` (`j = max(j0, 0.1 µm)`), so a
 //!   centred node feels no force and no `f/r` stiffness is ever evaluated near the axis.
 
 use std::f64::consts::PI;
@@ -103,7 +103,7 @@ impl ContactLaw {
     pub fn evaluate(&self, u: f64, v: f64, j0: f64, mu: f64, re: f64) -> NodeContact {
         let r = (u * u + v * v).sqrt();
         let gap = r - j0;
-        let j = j0.max(2e-5);
+        let j = j0.max(1e-7);
         let (r1, r2) = (0.25 * j, 0.5 * j);
         if r <= r1 {
             return NodeContact {

@@ -80,6 +80,7 @@ struct Piece {
 impl Mesh {
     /// Builds the mesh of `case` in `well`.
     pub fn new(case: &Case, well: &Well) -> Result<Mesh, MeshError> {
+        let file = case.file.display().to_string();
         let pieces = layout(case, well)?;
         let total: f64 = pieces.iter().map(|p| p.length).sum();
         // Bottom-up lengths -> top-down MDs; the top node is at MD 0.
@@ -158,6 +159,26 @@ impl Mesh {
                 friction: well.sections[section].friction,
                 section,
             });
+        }
+        // A component wider than the hole cannot be placed: name it.
+        for el in &elements {
+            let section = well.section_at(0.5 * (el.md_top + el.md_bottom));
+            if el.section.outer_radius > 0.5 * section.diameter + 1e-9 {
+                let c = &case.components[el.component];
+                return Err(MeshError::Layout {
+                    file,
+                    message: format!(
+                        "component '{}' (OD {} m) is wider than the hole of section '{}' \
+                         (diameter {} m) at MD {:.2}-{:.2} m",
+                        c.name,
+                        2.0 * el.section.outer_radius,
+                        section.name,
+                        section.diameter,
+                        el.md_top,
+                        el.md_bottom
+                    ),
+                });
+            }
         }
         let node_frames = (0..=n_el)
             .map(|k| elements[k.saturating_sub(1).min(n_el - 1)].frame)

@@ -15,6 +15,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 #[derive(Debug, thiserror::Error)]
@@ -44,11 +45,13 @@ type Chart<'c, 'b> = ChartContext<'c, SVGBackend<'b>, Cartesian2d<RangedCoordf64
 type Drawn<T = ()> = Result<T, Box<dyn std::error::Error>>;
 
 const FONT: &str = "sans-serif";
-const TITLE_FONT: f64 = 26.0;
-const CAPTION_FONT: f64 = 19.0;
-const TICK_FONT: f64 = 15.0;
-const DESC_FONT: f64 = 17.0;
-const LEGEND_FONT: f64 = 15.0;
+// Sizes as plotters takes them: its SVG backend writes `size / 1.24` px.
+const TITLE_FONT: f64 = 32.0;
+const CAPTION_FONT: f64 = 23.0;
+const TICK_FONT: f64 = 18.0;
+const DESC_FONT: f64 = 20.0;
+const LEGEND_FONT: f64 = 18.0;
+const NOTE_FONT: f64 = 17.0;
 /// Margin around each chart and the sizes of its tick-label areas (px).
 const MARGIN: u32 = 14;
 const X_LABEL_AREA: u32 = 52;
@@ -56,8 +59,8 @@ const Y_LABEL_AREA: u32 = 84;
 /// Largest numbers of tick labels on the x and y axes.
 const X_LABELS: usize = 10;
 const Y_LABELS: usize = 8;
-/// Extra right margin of the charts whose legend sits outside the plotting area.
-const OUTSIDE_LEGEND: u32 = 250;
+/// Width of the legend column at the right of the Campbell and growth-rate charts.
+const SIDE_LEGEND: u32 = 270;
 
 const SIZE: (u32, u32) = (1000, 700);
 const TALL: (u32, u32) = (1000, 960);
@@ -104,8 +107,6 @@ struct Axes<'s> {
     equal_aspect: bool,
     /// Plot `-y` (depth downward) and label the ticks with `y`.
     y_down: bool,
-    /// Leave room at the right for a legend outside the plotting area.
-    legend_outside: bool,
 }
 
 impl<'s> Axes<'s> {
@@ -118,17 +119,15 @@ impl<'s> Axes<'s> {
             y,
             equal_aspect: false,
             y_down: false,
-            legend_outside: false,
         }
     }
 }
 
 /// Pixel size of the plotting area a chart of `axes` gets in an area of `(w, h)` px
 /// (after its caption).
-fn plotting_size((w, h): (u32, u32), axes: &Axes) -> (f64, f64) {
-    let right = if axes.legend_outside { OUTSIDE_LEGEND } else { MARGIN };
+fn plotting_size((w, h): (u32, u32)) -> (f64, f64) {
     (
-        (w as f64 - (MARGIN + right + Y_LABEL_AREA) as f64).max(10.0),
+        (w as f64 - (2 * MARGIN + Y_LABEL_AREA) as f64).max(10.0),
         (h as f64 - (2 * MARGIN + X_LABEL_AREA) as f64).max(10.0),
     )
 }
@@ -143,28 +142,25 @@ fn equal_aspect(x: (f64, f64), y: (f64, f64), (pw, ph): (f64, f64)) -> ((f64, f6
     (widen(x, pw), widen(y, ph))
 }
 
-/// The tick step plotters picks: the smallest 1, 2 or 5 times a power of ten that puts
-/// at most `labels` ticks on `span`.
-fn tick_step(span: f64, labels: usize) -> f64 {
-    let least = span.abs() / (labels.max(2) - 1) as f64;
-    if least <= 0.0 || !least.is_finite() {
-        return 1.0;
+/// Decimals of the tick labels plotters puts on `range` (at most `labels` of them).
+fn tick_decimals(range: (f64, f64), labels: usize) -> usize {
+    let ticks = RangedCoordf64::from(range.0..range.1).key_points(labels);
+    let step = match ticks.as_slice() {
+        [a, b, ..] => b - a,
+        _ => range.1 - range.0,
+    };
+    if step > 0.0 && step.is_finite() {
+        ((-step.log10() - 1e-9).ceil().max(0.0) as usize).min(9)
+    } else {
+        0
     }
-    let power = 10f64.powf(least.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * power)
-        .find(|&s| s >= least * (1.0 - 1e-9))
-        .unwrap_or(10.0 * power)
 }
 
-/// A tick label with the decimals of the tick step of an axis of `span` and `labels`.
-fn tick_text(v: f64, span: f64, labels: usize) -> String {
-    let step = tick_step(span, labels);
-    if step < 1e-4 || v.abs() >= 1e6 {
-        return format!("{v:.1e}");
+/// A tick label with `decimals` decimals (no "-0").
+fn tick_text(v: f64, decimals: usize) -> String {
+    if v != 0.0 && (v.abs() >= 1e7 || decimals > 6) {
+        return format!("{v:.2e}");
     }
-    let decimals = (-step.log10() - 1e-9).ceil().max(0.0) as usize;
     let s = format!("{v:.decimals$}");
     if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
         s.trim_start_matches('-').to_string()
@@ -185,17 +181,16 @@ fn chart<'c, 'b>(area: &Area<'b>, axes: &Axes) -> Drawn<Chart<'c, 'b>> {
         y = (-y.1, -y.0);
     }
     if axes.equal_aspect {
-        (x, y) = equal_aspect(x, y, plotting_size(area.dim_in_pixel(), axes));
+        (x, y) = equal_aspect(x, y, plotting_size(area.dim_in_pixel()));
     }
     let mut chart = ChartBuilder::on(&area)
         .margin(MARGIN)
-        .margin_right(if axes.legend_outside { OUTSIDE_LEGEND } else { MARGIN })
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    let (x_span, y_span, down) = (x.1 - x.0, y.1 - y.0, axes.y_down);
-    let x_fmt = move |v: &f64| tick_text(*v, x_span, X_LABELS);
-    let y_fmt = move |v: &f64| tick_text(if down { -*v } else { *v }, y_span, Y_LABELS);
+    let (x_dec, y_dec, down) = (tick_decimals(x, X_LABELS), tick_decimals(y, Y_LABELS), axes.y_down);
+    let x_fmt = move |v: &f64| tick_text(*v, x_dec);
+    let y_fmt = move |v: &f64| tick_text(if down { -*v } else { *v }, y_dec);
     chart
         .configure_mesh()
         .x_desc(axes.x_desc)
@@ -213,6 +208,7 @@ fn chart<'c, 'b>(area: &Area<'b>, axes: &Axes) -> Drawn<Chart<'c, 'b>> {
 }
 
 /// One polyline of a chart.
+#[derive(Clone)]
 struct Curve {
     label: String,
     points: Vec<(f64, f64)>,
@@ -287,14 +283,39 @@ fn legend<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, position: SeriesLabelPosition) 
     Ok(())
 }
 
-/// The legend to the right of the plotting area (charts with `legend_outside`).
-fn legend_outside<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>) -> Drawn {
-    let (w, _) = chart.plotting_area().dim_in_pixel();
-    legend(chart, SeriesLabelPosition::Coordinate(w as i32 + 12, 0))
+/// The sample drawn before a label of a side legend.
+#[derive(Clone, Copy)]
+enum Sample {
+    Line(ShapeStyle, bool),
+    Dot(RGBColor, u32),
+    Ring(RGBColor, u32),
+    Band(RGBColor),
+}
+
+/// A legend of its own in `area` (for charts whose legend would hide data).
+fn side_legend(area: &Area, entries: &[(String, Sample)]) -> Drawn {
+    let style = TextStyle::from((FONT, LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let (x0, y0, row) = (12, (MARGIN + 6) as i32, 28);
+    let height = row * entries.len() as i32 + 12;
+    let (w, _) = area.dim_in_pixel();
+    area.draw(&Rectangle::new([(x0 - 8, y0 - 14), (w as i32 - 6, y0 + height - 14)], RGBColor(140, 140, 140)))?;
+    for (i, (label, sample)) in entries.iter().enumerate() {
+        let y = y0 + row * i as i32;
+        match *sample {
+            Sample::Line(style, dashed) => area.draw(&legend_line(x0, y, style, dashed))?,
+            Sample::Dot(color, r) => area.draw(&Circle::new((x0 + 12, y), r, color.filled()))?,
+            Sample::Ring(color, r) => area.draw(&Circle::new((x0 + 12, y), r, color.stroke_width(2)))?,
+            Sample::Band(color) => area.draw(&Rectangle::new([(x0, y - 7), (x0 + 24, y + 7)], color.filled()))?,
+        }
+        area.draw(&Text::new(label.clone(), (x0 + 34, y), style.clone()))?;
+    }
+    Ok(())
 }
 
 /// The legend in the corner of the plotting area the curves cross least.
-fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, axes_x: (f64, f64), axes_y: (f64, f64), curves: &[Curve]) -> Drawn {
+fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, curves: &[Curve]) -> Drawn {
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let (axes_x, axes_y) = ((xr.start, xr.end), (yr.start, yr.end));
     let corners = [
         (SeriesLabelPosition::UpperRight, 1.0, 1.0),
         (SeriesLabelPosition::UpperLeft, 0.0, 1.0),
@@ -324,7 +345,7 @@ fn line_panel(area: &Area, axes: &Axes, curves: &[Curve]) -> Drawn {
     let mut c = chart(area, axes)?;
     draw_curves(&mut c, curves)?;
     if curves.iter().any(|c| !c.label.is_empty()) {
-        legend_in_free_corner(&mut c, axes.x, axes.y, curves)?;
+        legend_in_free_corner(&mut c, curves)?;
     }
     Ok(())
 }
@@ -403,7 +424,8 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
     let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg (m)");
     let title = format!("Well trajectory: {}", model.case.name);
     render(path, (1500, 640), &title, |area| {
-        let panels = area.split_evenly((1, 3));
+        let (views, view_3d) = area.split_horizontally(880);
+        let panels = views.split_evenly((1, 2));
         let plan: Vec<(f64, f64)> = line.iter().map(|p| (p[1], p[0])).collect();
         let plan_shoes: Vec<(String, (f64, f64))> =
             shoes.iter().map(|(l, p)| (l.clone(), (p[1], p[0]))).collect();
@@ -420,7 +442,7 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
             section,
             &section_shoes,
         )?;
-        well_3d(&panels[2], &line, &shoes)
+        well_3d(&view_3d, &line, &shoes)
     })
 }
 
@@ -446,79 +468,141 @@ fn well_view(
         ..Curve::new("well centre line", C_BLUE, Vec::new())
     }];
     draw_curves(&mut c, &curves)?;
+    let shoes: Vec<(String, (f64, f64))> = shoes.iter().map(|(l, p)| (l.clone(), (p.0, sign * p.1))).collect();
+    let x_mid = {
+        let r = c.x_range();
+        0.5 * (r.start + r.end)
+    };
     c.draw_series(shoes.iter().map(|(l, p)| {
-        EmptyElement::at((p.0, sign * p.1))
-            + Circle::new((0, 0), 5, C_RED.filled())
-            + Text::new(l.clone(), (8, -18), (FONT, 14.0))
+        // Labels of the points in the right half go to their left.
+        let (offset, h) = if p.0 > x_mid { ((-8, -12), HPos::Right) } else { ((8, -12), HPos::Left) };
+        let style = TextStyle::from((FONT, 15.0).into_font()).pos(Pos::new(h, VPos::Center));
+        EmptyElement::at(*p) + Circle::new((0, 0), 5, C_RED.filled()) + Text::new(l.clone(), offset, style)
     }))?
     .label("bottom of each well section")
     .legend(|(x, y)| Circle::new((x + 12, y), 5, C_RED.filled()));
-    let position = if y_down {
-        SeriesLabelPosition::LowerLeft
-    } else {
-        SeriesLabelPosition::UpperLeft
-    };
-    legend(&mut c, position)
+    // Shoes (and their labels) count as data where the legend may go.
+    let mut occupied = curves.to_vec();
+    occupied.push(Curve::new("", C_RED, shoes.iter().map(|s| s.1).collect()));
+    legend_in_free_corner(&mut c, &occupied)
 }
 
-/// An oblique 3D view of the centre line (East, North, TVD downward), its shadow on
-/// the bottom plane, and the section bottoms.
+/// A parallel oblique projection onto the page of a point of the unit view box: east
+/// to the right and a little down, north to the right and up (away from the viewer),
+/// depth straight down.
+fn oblique([e, n, t]: [f64; 3]) -> (f64, f64) {
+    (0.94 * e + 0.50 * n, -0.34 * e + 0.45 * n - t)
+}
+
+/// An oblique 3D view of the centre line (East, North, TVD downward) in a box: the
+/// floor and two back walls with grids, the line's shadow on the floor, and the
+/// section bottoms. Each axis is scaled to the box, none thinner than 35 % of the
+/// largest, so the view is not at true scale.
 fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Drawn {
-    let area = area.titled("(c) 3D view", (FONT, CAPTION_FONT))?;
-    let east = padded(extent(line.iter().map(|p| p[1])), 0.05);
-    let north = padded(extent(line.iter().map(|p| p[0])), 0.05);
-    let tvd = extent(line.iter().map(|p| p[2]));
-    let depth = (-tvd.1 - 0.02 * (tvd.1 - tvd.0).max(1.0), -tvd.0.min(0.0));
-    let mut c = ChartBuilder::on(&area)
-        .margin(30)
-        .build_cartesian_3d(east.0..east.1, depth.0..depth.1, north.0..north.1)?;
-    // Box sides in proportion to the spans, none thinner than 35 % of the largest.
-    let spans = [east.1 - east.0, depth.1 - depth.0, north.1 - north.0];
+    let area = area.titled("(c) 3D view (axes not to scale)", (FONT, CAPTION_FONT))?;
+    // Ranges of east, north and tvd, and the box sides.
+    let ranges = [
+        padded(extent(line.iter().map(|p| p[1])), 0.05),
+        padded(extent(line.iter().map(|p| p[0])), 0.05),
+        (0.0f64.min(extent(line.iter().map(|p| p[2])).0), extent(line.iter().map(|p| p[2])).1.max(1e-9)),
+    ];
+    let spans = ranges.map(|r| r.1 - r.0);
     let largest = spans.iter().cloned().fold(0.0, f64::max);
-    let (w, h) = c.plotting_area().dim_in_pixel();
-    let size = 0.62 * w.min(h) as f64;
-    let side = |s: f64| (size * (s / largest).max(0.35)) as i32;
-    c.set_3d_pixel_range((side(spans[0]), side(spans[1]), side(spans[2])));
-    c.with_projection(|mut p| {
-        p.yaw = 0.7;
-        p.pitch = 0.35;
-        p.scale = 0.95;
-        p.into_matrix()
-    });
-    let depth_fmt = |v: &f64| format!("{:.0}", -v);
-    let plain_fmt = |v: &f64| format!("{v:.0}");
-    c.configure_axes()
-        .label_style((FONT, 13.0))
-        .max_light_lines(2)
-        .light_grid_style(RGBColor(238, 238, 238))
-        .bold_grid_style(RGBColor(205, 205, 205))
-        .axis_panel_style(RGBColor(250, 250, 250))
-        .x_labels(5)
-        .y_labels(6)
-        .z_labels(5)
-        .x_formatter(&plain_fmt)
-        .y_formatter(&depth_fmt)
-        .z_formatter(&plain_fmt)
-        .draw()?;
-    c.draw_series(LineSeries::new(
-        line.iter().map(|p| (p[1], depth.0, p[0])),
-        C_LIGHT_GREY.stroke_width(2),
-    ))?;
-    c.draw_series(LineSeries::new(
-        line.iter().map(|p| (p[1], -p[2], p[0])),
-        C_BLUE.stroke_width(2),
-    ))?;
-    c.draw_series(shoes.iter().map(|(l, p)| {
-        EmptyElement::at((p[1], -p[2], p[0]))
-            + Circle::new((0, 0), 5, C_RED.filled())
-            + Text::new(l.clone(), (8, -16), (FONT, 13.0))
-    }))?;
-    let name = |s: &str| Text::new(s.to_string(), (0, 0), (FONT, 15.0));
+    let sides = spans.map(|s| (s / largest).max(0.35));
+    let to_box = |enu: [f64; 3]| -> [f64; 3] {
+        std::array::from_fn(|i| (enu[i] - ranges[i].0) / spans[i] * sides[i])
+    };
+    let page = |p: &[f64; 3]| oblique(to_box([p[1], p[0], p[2]]));
+    let [le, ln, lt] = sides;
+    let corners: Vec<(f64, f64)> = (0..8)
+        .map(|i| oblique([le * (i & 1) as f64, ln * ((i >> 1) & 1) as f64, lt * ((i >> 2) & 1) as f64]))
+        .collect();
+    let (x, y) = (extent(corners.iter().map(|p| p.0)), extent(corners.iter().map(|p| p.1)));
+    let (w, h) = area.dim_in_pixel();
+    let px = ((w - 2 * MARGIN) as f64, (h - 2 * MARGIN) as f64);
+    let span = (x.1 - x.0).max(y.1 - y.0);
+    let (x, y) = equal_aspect(
+        (x.0 - 0.30 * span, x.1 + 0.22 * span),
+        (y.0 - 0.16 * span, y.1 + 0.06 * span),
+        px,
+    );
+    let mut c = ChartBuilder::on(&area).margin(MARGIN).build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+
+    // Floor (t = lt) and back walls (n = ln, e = 0), with grids at the ticks.
+    let panel = |pts: [[f64; 3]; 4]| Polygon::new(pts.map(oblique).to_vec(), RGBColor(248, 248, 248).filled());
     c.draw_series([
-        EmptyElement::at((east.1, depth.0, north.0)) + name("East (m)"),
-        EmptyElement::at((east.0, depth.1, north.0)) + name("TVD (m)"),
-        EmptyElement::at((east.0, depth.0, north.1)) + name("North (m)"),
+        panel([[0.0, 0.0, lt], [le, 0.0, lt], [le, ln, lt], [0.0, ln, lt]]),
+        panel([[0.0, ln, 0.0], [le, ln, 0.0], [le, ln, lt], [0.0, ln, lt]]),
+        panel([[0.0, 0.0, 0.0], [0.0, ln, 0.0], [0.0, ln, lt], [0.0, 0.0, lt]]),
     ])?;
+    let ticks = |i: usize| RangedCoordf64::from(ranges[i].0..ranges[i].1).key_points(5usize);
+    let decimals = |i: usize| tick_decimals(ranges[i], 5);
+    let grid = C_LIGHT_GREY.stroke_width(1);
+    let seg = |a: [f64; 3], b: [f64; 3]| PathElement::new(vec![oblique(a), oblique(b)], grid);
+    let mut lines = Vec::new();
+    for v in ticks(0) {
+        let e = (v - ranges[0].0) / spans[0] * le;
+        lines.push(seg([e, 0.0, lt], [e, ln, lt]));
+        lines.push(seg([e, ln, lt], [e, ln, 0.0]));
+    }
+    for v in ticks(1) {
+        let n = (v - ranges[1].0) / spans[1] * ln;
+        lines.push(seg([0.0, n, lt], [le, n, lt]));
+        lines.push(seg([0.0, n, lt], [0.0, n, 0.0]));
+    }
+    for v in ticks(2) {
+        let t = (v - ranges[2].0) / spans[2] * lt;
+        lines.push(seg([0.0, 0.0, t], [0.0, ln, t]));
+        lines.push(seg([0.0, ln, t], [le, ln, t]));
+    }
+    let edge = RGBColor(120, 120, 120).stroke_width(1);
+    for (a, b) in [
+        ([0.0, 0.0, lt], [le, 0.0, lt]),
+        ([le, 0.0, lt], [le, ln, lt]),
+        ([0.0, 0.0, 0.0], [0.0, 0.0, lt]),
+    ] {
+        lines.push(PathElement::new(vec![oblique(a), oblique(b)], edge));
+    }
+    c.draw_series(lines)?;
+
+    // Tick labels on the front edges of the floor and the front vertical edge.
+    let styled = |size: f64, h: HPos, v: VPos| TextStyle::from((FONT, size).into_font()).pos(Pos::new(h, v));
+    let label = |h: HPos, v: VPos| styled(15.0, h, v);
+    let mut texts = Vec::new();
+    for v in ticks(0) {
+        let at = oblique([(v - ranges[0].0) / spans[0] * le, 0.0, lt]);
+        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(0)), (0, 8), label(HPos::Center, VPos::Top)));
+    }
+    for v in ticks(1) {
+        let at = oblique([le, (v - ranges[1].0) / spans[1] * ln, lt]);
+        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(1)), (8, 4), label(HPos::Left, VPos::Center)));
+    }
+    for v in ticks(2) {
+        let at = oblique([0.0, 0.0, (v - ranges[2].0) / spans[2] * lt]);
+        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(2)), (-8, 0), label(HPos::Right, VPos::Center)));
+    }
+    let name = |s: &str, at: [f64; 3], offset: (i32, i32), h: HPos| {
+        EmptyElement::at(oblique(at)) + Text::new(s.to_string(), offset, styled(18.0, h, VPos::Center))
+    };
+    texts.push(name("East (m)", [0.5 * le, 0.0, lt], (0, 40), HPos::Center));
+    texts.push(name("North (m)", [le, 0.5 * ln, lt], (20, 36), HPos::Left));
+    texts.push(name("TVD (m)", [0.0, 0.0, 0.0], (0, -22), HPos::Center));
+    c.draw_series(texts)?;
+
+    c.draw_series(LineSeries::new(
+        line.iter().map(|p| oblique({
+            let mut b = to_box([p[1], p[0], p[2]]);
+            b[2] = lt;
+            b
+        })),
+        RGBColor(185, 185, 185).stroke_width(2),
+    ))?;
+    c.draw_series(LineSeries::new(line.iter().map(page), C_BLUE.stroke_width(2)))?;
+    c.draw_series(shoes.iter().map(|(l, p)| {
+        EmptyElement::at(page(p))
+            + Circle::new((0, 0), 5, C_RED.filled())
+            + Text::new(l.clone(), (8, -18), (FONT, 15.0))
+    }))?;
     Ok(())
 }
 
@@ -800,21 +884,23 @@ fn category(kind: Kind, stable: bool) -> usize {
 }
 
 /// Draws every track of `value(mode)` against speed: a thin grey line a track and
-/// points coloured by kind and stability.
-fn track_points<'c, 'b: 'c>(c: &mut Chart<'c, 'b>, campbell: &Campbell, value: impl Fn(&crate::campbell::Mode) -> f64) -> Drawn {
-    let tracks = campbell.track_count();
-    for t in 0..tracks {
+/// points coloured by kind and stability; adds their legend entries.
+fn track_points<'c, 'b: 'c>(
+    c: &mut Chart<'c, 'b>,
+    campbell: &Campbell,
+    value: impl Fn(&crate::campbell::Mode) -> f64,
+    entries: &mut Vec<(String, Sample)>,
+) -> Drawn {
+    let track_style = C_LIGHT_GREY.stroke_width(1);
+    for t in 0..campbell.track_count() {
         let line = campbell
             .speeds
             .iter()
             .filter_map(|s| s.modes.get(t).map(|m| (s.speed_rpm, value(m))))
             .filter(finite);
-        let anno = c.draw_series(LineSeries::new(line, C_LIGHT_GREY.stroke_width(1)))?;
-        if t == 0 {
-            anno.label("mode tracking (NC2O)")
-                .legend(|(x, y)| legend_line(x, y, C_LIGHT_GREY.stroke_width(1), false));
-        }
+        c.draw_series(LineSeries::new(line, track_style))?;
     }
+    entries.push(("mode tracking (NC2O)".into(), Sample::Line(track_style, false)));
     let mut groups: Vec<Vec<(f64, f64)>> = vec![Vec::new(); CATEGORIES.len()];
     for s in &campbell.speeds {
         for m in &s.modes {
@@ -825,13 +911,10 @@ fn track_points<'c, 'b: 'c>(c: &mut Chart<'c, 'b>, campbell: &Campbell, value: i
         }
     }
     for ((label, color), points) in CATEGORIES.iter().zip(&groups) {
-        if points.is_empty() {
-            continue;
+        if !points.is_empty() {
+            c.draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
+            entries.push((label.to_string(), Sample::Dot(*color, 4)));
         }
-        let color = *color;
-        c.draw_series(points.iter().map(|&p| Circle::new(p, 2, color.filled())))?
-            .label(*label)
-            .legend(move |(x, y)| Circle::new((x + 12, y), 4, color.filled()));
     }
     Ok(())
 }
@@ -841,14 +924,32 @@ fn speed_range(campbell: &Campbell) -> (f64, f64) {
 }
 
 /// A dotted vertical line at the first speed where a track is unstable.
-fn onset_line<'c, 'b: 'c>(c: &mut Chart<'c, 'b>, campbell: &Campbell, y: (f64, f64)) -> Drawn {
+fn onset_line<'c, 'b: 'c>(
+    c: &mut Chart<'c, 'b>,
+    campbell: &Campbell,
+    y: (f64, f64),
+    entries: &mut Vec<(String, Sample)>,
+) -> Drawn {
     if let Some(onset) = campbell.instability_onset_rpm() {
-        let style = C_MAGENTA.stroke_width(1);
-        c.draw_series(DashedLineSeries::new(vec![(onset, y.0), (onset, y.1)], 3, 4, style))?
-            .label(format!("instability onset {onset:.1} rpm"))
-            .legend(move |(x, y)| legend_line(x, y, style, true));
+        let style = C_MAGENTA.stroke_width(2);
+        c.draw_series(DashedLineSeries::new(vec![(onset, y.0), (onset, y.1)], 3, 4, style))?;
+        entries.push((format!("instability onset {onset:.1} rpm"), Sample::Line(style, true)));
     }
     Ok(())
+}
+
+/// A chart of `axes` with a legend column at its right, filled by `draw`.
+fn chart_with_side_legend<'b>(
+    area: &Area<'b>,
+    axes: &Axes,
+    draw: impl FnOnce(&mut Chart<'b, 'b>, &mut Vec<(String, Sample)>) -> Drawn,
+) -> Drawn {
+    let (w, _) = area.dim_in_pixel();
+    let (left, right) = area.split_horizontally(w.saturating_sub(SIDE_LEGEND));
+    let mut c = chart(&left, axes)?;
+    let mut entries = Vec::new();
+    draw(&mut c, &mut entries)?;
+    side_legend(&right, &entries)
 }
 
 /// Fig. 10: frequency against speed for every track, the excitation lines
@@ -858,46 +959,43 @@ pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), 
     let y = (0.0, if f_max > 0.0 { 1.08 * f_max } else { 1.0 });
     let x = speed_range(c);
     let title = format!("Campbell diagram ({})", model.case.name);
+    let axes = Axes::new("", "rotation speed (rpm)", "frequency (Hz)", x, y);
     render(path, SIZE, &title, |area| {
-        let mut axes = Axes::new("", "rotation speed (rpm)", "frequency (Hz)", x, y);
-        axes.legend_outside = true;
-        let mut chart = chart(area, &axes)?;
-        track_points(&mut chart, c, |m| m.frequency_hz)?;
-        for &k in &model.case.campbell.excitation_orders {
-            // The line f = k rpm / 60, cut at the top of the chart.
-            let end = x.1.min(y.1 * 60.0 / k);
-            let start = x.0.max(0.0);
-            if end <= start {
-                continue;
-            }
+        chart_with_side_legend(area, &axes, |chart, entries| {
+            track_points(chart, c, |m| m.frequency_hz, entries)?;
             let style = C_BLACK.stroke_width(1);
-            let label = if k == 1.0 {
-                "critical line f = rpm / 60".to_string()
-            } else {
-                format!("f = {k} rpm / 60")
-            };
-            chart
-                .draw_series(DashedLineSeries::new(
+            for &k in &model.case.campbell.excitation_orders {
+                // The line f = k rpm / 60, cut at the top of the chart.
+                let (start, end) = (x.0.max(0.0), x.1.min(y.1 * 60.0 / k));
+                if end <= start {
+                    continue;
+                }
+                chart.draw_series(DashedLineSeries::new(
                     vec![(start, k * start / 60.0), (end, k * end / 60.0)],
                     8,
                     5,
                     style,
-                ))?
-                .label(label)
-                .legend(move |(x, y)| legend_line(x, y, style, true));
-        }
-        if !c.critical_speeds.is_empty() {
-            chart
-                .draw_series(
+                ))?;
+                let label = if k == 1.0 {
+                    "critical line f = rpm / 60".to_string()
+                } else {
+                    format!("f = {k} rpm / 60")
+                };
+                entries.push((label, Sample::Line(style, true)));
+            }
+            if !c.critical_speeds.is_empty() {
+                chart.draw_series(
                     c.critical_speeds
                         .iter()
                         .map(|s| Circle::new((s.speed_rpm, s.frequency_hz), 6, C_BLACK.stroke_width(2))),
-                )?
-                .label(format!("critical speeds ({})", c.critical_speeds.len()))
-                .legend(|(x, y)| Circle::new((x + 12, y), 6, C_BLACK.stroke_width(2)));
-        }
-        onset_line(&mut chart, c, y)?;
-        legend_outside(&mut chart)
+                )?;
+                entries.push((
+                    format!("critical speeds ({})", c.critical_speeds.len()),
+                    Sample::Ring(C_BLACK, 6),
+                ));
+            }
+            onset_line(chart, c, y, entries)
+        })
     })
 }
 
@@ -907,23 +1005,18 @@ pub fn growth_rates(model: &Model, c: &Campbell, path: &Path) -> Result<(), Plot
     let y = padded((lo.min(0.0), hi.max(0.0)), 0.06);
     let x = speed_range(c);
     let title = format!("Growth rates of the tracks ({})", model.case.name);
+    let axes = Axes::new("", "rotation speed (rpm)", "growth rate alpha (1/s)", x, y);
     render(path, SIZE, &title, |area| {
-        let mut axes = Axes::new("", "rotation speed (rpm)", "growth rate alpha (1/s)", x, y);
-        axes.legend_outside = true;
-        let mut chart = chart(area, &axes)?;
-        if y.1 > 0.0 {
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x.0, 0.0), (x.1, y.1)],
-                    RGBColor(255, 200, 200).mix(0.35).filled(),
-                )))?
-                .label("unstable: alpha > 0")
-                .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], RGBColor(255, 200, 200).filled()));
-        }
-        chart.draw_series(LineSeries::new(vec![(x.0, 0.0), (x.1, 0.0)], C_BLACK.stroke_width(2)))?;
-        track_points(&mut chart, c, |m| m.growth_rate)?;
-        onset_line(&mut chart, c, y)?;
-        legend_outside(&mut chart)
+        chart_with_side_legend(area, &axes, |chart, entries| {
+            let band = RGBColor(255, 222, 222);
+            if y.1 > 0.0 {
+                chart.draw_series(std::iter::once(Rectangle::new([(x.0, 0.0), (x.1, y.1)], band.filled())))?;
+                entries.push(("unstable: alpha > 0".into(), Sample::Band(band)));
+            }
+            chart.draw_series(LineSeries::new(vec![(x.0, 0.0), (x.1, 0.0)], C_BLACK.stroke_width(2)))?;
+            track_points(chart, c, |m| m.growth_rate, entries)?;
+            onset_line(chart, c, y, entries)
+        })
     })
 }
 
@@ -1037,7 +1130,7 @@ pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), Pl
         // Same pixel scale for u (along MD, in metres of MD per unit) and v.
         let x_range = (-0.5 * spacing, length + 0.5 * spacing);
         let mut axes = Axes::new("", "MD (m); orbit: u horizontal, v vertical, same scale", "v (normalized)", x_range, (-1.0, 1.0));
-        let (pw, ph) = plotting_size(area.dim_in_pixel(), &axes);
+        let (pw, ph) = plotting_size(area.dim_in_pixel());
         let px_per_m = pw / (x_range.1 - x_range.0);
         let mut half_width = 0.48 * spacing;
         let mut y_lim = 0.5 * ph / (half_width * px_per_m);
@@ -1213,11 +1306,12 @@ modes = 4
 
     #[test]
     fn tick_labels_follow_the_span() {
-        assert_eq!(tick_step(2000.0, 10), 500.0);
-        assert_eq!(tick_step(0.1, 8), 0.02);
-        assert_eq!(tick_text(1500.0, 2000.0, 10), "1500");
-        assert_eq!(tick_text(0.04, 0.1, 8), "0.04");
-        assert_eq!(tick_text(0.5, 2.0, 8), "0.5");
-        assert_eq!(tick_text(-0.0001, 0.1, 8), "0.00");
+        assert_eq!(tick_decimals((0.0, 2000.0), 10), 0);
+        assert_eq!(tick_decimals((-0.22, 0.13), 8), 2);
+        assert_eq!(tick_decimals((0.0, 2.5), 8), 1);
+        assert_eq!(tick_text(1500.0, 0), "1500");
+        assert_eq!(tick_text(0.05, 2), "0.05");
+        assert_eq!(tick_text(-0.0001, 2), "0.00");
+        assert_eq!(tick_text(-0.0, 0), "0");
     }
 }
