@@ -127,6 +127,40 @@ pub fn nc2o(a: &Mode, b: &Mode) -> f64 {
     }
 }
 
+/// NC2O of every mode of `a` against every mode of `b`, with the cross products
+/// `W_a^H Z_b` and `W_b^H Z_a` as two matrix products.
+pub fn nc2o_matrix(a: &[Mode], b: &[Mode]) -> Vec<Vec<f64>> {
+    let dim = a.first().map(|m| m.right.len()).unwrap_or(0);
+    let stack = |modes: &[Mode], left: bool| {
+        Mat::<c64>::from_fn(dim, modes.len(), |p, j| {
+            if left {
+                modes[j].left[p]
+            } else {
+                modes[j].right[p]
+            }
+        })
+    };
+    let (wa, za, wb, zb) = (stack(a, true), stack(a, false), stack(b, true), stack(b, false));
+    let ab = wa.adjoint() * &zb;
+    let ba = wb.adjoint() * &za;
+    let own_a: Vec<f64> = a.iter().map(|m| dot_h(&m.left, &m.right).norm()).collect();
+    let own_b: Vec<f64> = b.iter().map(|m| dot_h(&m.left, &m.right).norm()).collect();
+    (0..a.len())
+        .map(|i| {
+            (0..b.len())
+                .map(|j| {
+                    let own = own_a[i] * own_b[j];
+                    if own > 0.0 {
+                        ab[(i, j)].norm() * ba[(j, i)].norm() / own
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// Solves Eq. 19 at one speed and keeps one root of each conjugate pair.
 pub fn solve_speed(
     reduced: &ReducedSystem,
@@ -148,13 +182,18 @@ pub fn solve_speed(
             .then(rb.re.partial_cmp(&ra.re).unwrap_or(std::cmp::Ordering::Equal))
     });
     let two_pi = 2.0 * std::f64::consts::PI;
+    let coordinates: Vec<Vec<c64>> = order[..n]
+        .iter()
+        .map(|&i| (0..n).map(|p| q.right[(p, i)]).collect())
+        .collect();
+    let kinds = energy.classify_many(&coordinates.iter().map(|v| &v[..]).collect::<Vec<_>>());
     let modes = order[..n]
         .iter()
-        .map(|&i| {
+        .zip(kinds)
+        .map(|(&i, kind)| {
             let r = q.roots[i];
             let right: Vec<c64> = (0..2 * n).map(|p| q.right[(p, i)]).collect();
             let left: Vec<c64> = (0..2 * n).map(|p| q.left[(p, i)]).collect();
-            let kind = energy.classify(&right[..n]);
             Mode {
                 root: r,
                 frequency_hz: r.im.abs() / two_pi,
@@ -244,11 +283,7 @@ pub fn track(solutions: &mut [SpeedSolution]) {
         let (before, after) = solutions.split_at_mut(s);
         let prev = &before[s - 1];
         let next = &mut after[0];
-        let score: Vec<Vec<f64>> = prev
-            .modes
-            .iter()
-            .map(|a| next.modes.iter().map(|b| nc2o(a, b)).collect())
-            .collect();
+        let score = nc2o_matrix(&prev.modes, &next.modes);
         let assignment = assign(&score);
         let mut reordered = Vec::with_capacity(next.modes.len());
         for &j in &assignment {
@@ -395,7 +430,7 @@ fn refine(
     let mut best = reference.clone();
     let mut x = a;
     let mut side = 0;
-    for _ in 0..30 {
+    for _ in 0..20 {
         x = if hb != ha { (a * hb - b * ha) / (hb - ha) } else { 0.5 * (a + b) };
         if !(x > a.min(b) && x < a.max(b)) {
             x = 0.5 * (a + b);
@@ -438,7 +473,8 @@ pub fn analyse(
     let mut critical = Vec::new();
     let mut unstable = Vec::new();
     let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
-    let tolerance = 1e-6;
+    // Illinois regula falsi converges superlinearly: 1e-4 rpm takes a handful of solves.
+    let tolerance = 1e-4;
     for t in 0..tracks {
         for &order in orders {
             let h = move |m: &Mode, rpm: f64| m.frequency_hz - order * rpm / 60.0;

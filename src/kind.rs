@@ -64,6 +64,24 @@ pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
     })
 }
 
+/// `N_i` of Eq. 20 from the kinetic and strain energies of the three parts.
+fn ratios(kinetic: [f64; 3], strain: [f64; 3]) -> ModeKind {
+    let (tk, ts): (f64, f64) = (kinetic.iter().sum(), strain.iter().sum());
+    let ratio = |i: usize| {
+        (if tk > 0.0 { kinetic[i] / tk } else { 0.0 })
+            + if ts > 0.0 { strain[i] / ts } else { 0.0 }
+    };
+    let (n_f, n_t, n_l) = (ratio(0), ratio(1), ratio(2));
+    let kind = if n_f >= n_t && n_f >= n_l {
+        Kind::Flexural
+    } else if n_t >= n_l {
+        Kind::Torsional
+    } else {
+        Kind::Longitudinal
+    };
+    ModeKind { kind, n_f, n_t, n_l }
+}
+
 /// The six reduced energy matrices of Eq. 20.
 #[derive(Debug, Clone)]
 pub struct EnergySplit {
@@ -119,20 +137,33 @@ impl EnergySplit {
             form(&self.stiffness[1]),
             form(&self.stiffness[2]),
         ];
-        let (tk, ts): (f64, f64) = (kinetic.iter().sum(), strain.iter().sum());
-        let ratio = |i: usize| {
-            (if tk > 0.0 { kinetic[i] / tk } else { 0.0 })
-                + if ts > 0.0 { strain[i] / ts } else { 0.0 }
+        ratios(kinetic, strain)
+    }
+
+    /// Eq. 20 for many modes at once (the quadratic forms as matrix products).
+    pub fn classify_many(&self, modes: &[&[c64]]) -> Vec<ModeKind> {
+        let n = self.mass[0].nrows();
+        let count = modes.len();
+        let re = Mat::<f64>::from_fn(n, count, |i, j| modes[j][i].re);
+        let im = Mat::<f64>::from_fn(n, count, |i, j| modes[j][i].im);
+        let forms = |a: &Mat<f64>| -> Vec<f64> {
+            let ar = a * &re;
+            let ai = a * &im;
+            (0..count)
+                .map(|j| {
+                    let mut s = 0.0;
+                    for i in 0..n {
+                        s += re[(i, j)] * ar[(i, j)] + im[(i, j)] * ai[(i, j)];
+                    }
+                    s.abs()
+                })
+                .collect()
         };
-        let (n_f, n_t, n_l) = (ratio(0), ratio(1), ratio(2));
-        let kind = if n_f >= n_t && n_f >= n_l {
-            Kind::Flexural
-        } else if n_t >= n_l {
-            Kind::Torsional
-        } else {
-            Kind::Longitudinal
-        };
-        ModeKind { kind, n_f, n_t, n_l }
+        let kinetic: Vec<Vec<f64>> = self.mass.iter().map(forms).collect();
+        let strain: Vec<Vec<f64>> = self.stiffness.iter().map(forms).collect();
+        (0..count)
+            .map(|j| ratios([kinetic[0][j], kinetic[1][j], kinetic[2][j]], [strain[0][j], strain[1][j], strain[2][j]]))
+            .collect()
     }
 
     /// The kind of basis mode `m` at rest (`q = e_m`).

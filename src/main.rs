@@ -32,6 +32,9 @@ struct Common {
     /// Skip the SVG plots.
     #[arg(long)]
     no_plots: bool,
+    /// Size of the modal basis (overrides `[campbell] modes`).
+    #[arg(long)]
+    modes: Option<usize>,
 }
 
 #[derive(Subcommand)]
@@ -168,7 +171,14 @@ struct Run {
 impl Run {
     fn start(common: &Common) -> Result<Run, Error> {
         let clock = Instant::now();
-        let model = Model::from_file(&common.case)?;
+        let mut case = drillstring::case::Case::from_file(&common.case)?;
+        if let Some(modes) = common.modes {
+            if modes == 0 {
+                return Err(Error::Output("--modes must be at least 1".into()));
+            }
+            case.campbell.modes = modes;
+        }
+        let model = Model::new(case)?;
         let dir = output_dir(common, &model);
         let mut run = Run {
             model,

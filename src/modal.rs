@@ -366,20 +366,23 @@ pub struct QuadraticEigen {
 }
 
 /// Solves Eq. 19 for all `2n` roots with their left and right eigenvectors.
+///
+/// The real companion matrix is reduced in real arithmetic (faer's real Hessenberg–QR,
+/// several times faster than a complex one); the left eigenvectors are the rows of the
+/// inverse of the right eigenvector matrix (`V^-1 A V = diag(r)`), conjugated so that
+/// `w^H A = r w^H`.
 pub fn quadratic_eigen(
     m: &Mat<f64>,
     c: &Mat<f64>,
     k: &Mat<f64>,
 ) -> Result<QuadraticEigen, ModalError> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::evd::{evd_cplx, evd_scratch, ComputeEigenvectors};
-    use faer::linalg::solvers::Solve;
+    use faer::linalg::solvers::{DenseSolveCore, Solve};
     let n = m.nrows();
     let lu = m.partial_piv_lu();
     let minv_k = lu.solve(k);
     let minv_c = lu.solve(c);
-    let a = Mat::<faer::c64>::from_fn(2 * n, 2 * n, |i, j| {
-        let v = if i < n {
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
+        if i < n {
             if j == i + n {
                 1.0
             } else {
@@ -389,32 +392,17 @@ pub fn quadratic_eigen(
             -minv_k[(i - n, j)]
         } else {
             -minv_c[(i - n, j - n)]
-        };
-        faer::c64::new(v, 0.0)
+        }
     });
+    let eig = a.eigen().map_err(|_| ModalError::Dense)?;
     let dim = 2 * n;
-    let mut s = faer::diag::Diag::<faer::c64>::zeros(dim);
-    let mut left = Mat::<faer::c64>::zeros(dim, dim);
-    let mut right = Mat::<faer::c64>::zeros(dim, dim);
-    let par = faer::Par::Seq;
-    let mut buffer = MemBuffer::new(evd_scratch::<faer::c64>(
-        dim,
-        ComputeEigenvectors::Yes,
-        ComputeEigenvectors::Yes,
-        par,
-        Default::default(),
-    ));
-    evd_cplx(
-        a.as_ref(),
-        s.as_mut(),
-        Some(left.as_mut()),
-        Some(right.as_mut()),
-        par,
-        MemStack::new(&mut buffer),
-        Default::default(),
-    )
-    .map_err(|_| ModalError::Dense)?;
-    let roots = (0..dim).map(|i| s[i]).collect();
+    let right = eig.U().to_owned();
+    let roots: Vec<faer::c64> = (0..dim).map(|i| eig.S()[i]).collect();
+    let inverse = right.partial_piv_lu().inverse();
+    let left = Mat::<faer::c64>::from_fn(dim, dim, |p, i| inverse[(i, p)].conj());
+    if left.as_ref().col_iter().flat_map(|col| col.iter().copied().collect::<Vec<_>>()).any(|z: faer::c64| !z.re.is_finite() || !z.im.is_finite()) {
+        return Err(ModalError::Dense);
+    }
     Ok(QuadraticEigen { roots, right, left })
 }
 

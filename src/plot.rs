@@ -312,32 +312,126 @@ fn side_legend(area: &Area, entries: &[(String, Sample)]) -> Drawn {
     Ok(())
 }
 
-/// The legend in the corner of the plotting area the curves cross least.
-fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, curves: &[Curve]) -> Drawn {
-    let (xr, yr) = (chart.x_range(), chart.y_range());
-    let (axes_x, axes_y) = ((xr.start, xr.end), (yr.start, yr.end));
-    let corners = [
-        (SeriesLabelPosition::UpperRight, 1.0, 1.0),
-        (SeriesLabelPosition::UpperLeft, 0.0, 1.0),
-        (SeriesLabelPosition::LowerRight, 1.0, 0.0),
-        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
-    ];
-    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
-    for (pos, cx, cy) in corners {
-        let count = curves
-            .iter()
-            .flat_map(|c| c.points.iter())
-            .filter(|p| {
-                let fx = (p.0 - axes_x.0) / (axes_x.1 - axes_x.0);
-                let fy = (p.1 - axes_y.0) / (axes_y.1 - axes_y.0);
-                (fx - cx).abs() < 0.38 && (fy - cy).abs() < 0.42
-            })
-            .count();
-        if count < best.0 {
-            best = (count, pos);
+/// Which 6 px cells of a chart's plotting area the curves (and placed labels) cover:
+/// to put legends and labels where they hide the least.
+struct Occupancy {
+    origin: (f64, f64),
+    size: (usize, usize),
+    cells: Vec<bool>,
+}
+
+/// A box in backend pixels: left, top, width, height.
+type PixelBox = (f64, f64, f64, f64);
+
+impl Occupancy {
+    const CELL: f64 = 6.0;
+
+    fn new(chart: &Chart, curves: &[Curve]) -> Occupancy {
+        let (xs, ys) = chart.plotting_area().get_pixel_range();
+        let size = (
+            ((xs.end - xs.start) as f64 / Self::CELL).ceil() as usize + 1,
+            ((ys.end - ys.start) as f64 / Self::CELL).ceil() as usize + 1,
+        );
+        let mut o = Occupancy {
+            origin: (xs.start as f64, ys.start as f64),
+            size,
+            cells: vec![false; size.0 * size.1],
+        };
+        for c in curves {
+            let pixels: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .filter(|p| finite(p))
+                .map(|p| {
+                    let q = chart.backend_coord(p);
+                    (q.0 as f64, q.1 as f64)
+                })
+                .collect();
+            if let [only] = pixels.as_slice() {
+                o.mark(*only);
+            }
+            for s in pixels.windows(2) {
+                let length = (s[1].0 - s[0].0).hypot(s[1].1 - s[0].1);
+                let steps = (length / (0.5 * Self::CELL)).ceil().min(1e4) as usize;
+                for t in 0..=steps {
+                    let f = t as f64 / steps.max(1) as f64;
+                    o.mark((s[0].0 + f * (s[1].0 - s[0].0), s[0].1 + f * (s[1].1 - s[0].1)));
+                }
+            }
+        }
+        o
+    }
+
+    fn mark(&mut self, p: (f64, f64)) {
+        let (i, j) = ((p.0 - self.origin.0) / Self::CELL, (p.1 - self.origin.1) / Self::CELL);
+        if i >= 0.0 && j >= 0.0 && (i as usize) < self.size.0 && (j as usize) < self.size.1 {
+            self.cells[j as usize * self.size.0 + i as usize] = true;
         }
     }
-    legend(chart, best.1)
+
+    /// Cell index ranges of a box (clipped to the area) and whether it sticks out.
+    fn span(&self, (x, y, w, h): PixelBox) -> (std::ops::Range<usize>, std::ops::Range<usize>, bool) {
+        let cells = |from: f64, size: f64, n: usize| {
+            let a = (from / Self::CELL).floor();
+            let b = ((from + size) / Self::CELL).ceil();
+            (a.max(0.0) as usize..(b.max(0.0) as usize).min(n), a < 0.0 || b as usize > n)
+        };
+        let (i, out_x) = cells(x - self.origin.0, w, self.size.0);
+        let (j, out_y) = cells(y - self.origin.1, h, self.size.1);
+        (i, j, out_x || out_y)
+    }
+
+    /// Covered cells under a box; a box sticking out of the area counts as covered.
+    fn covered(&self, b: PixelBox) -> usize {
+        let (i, j, out) = self.span(b);
+        let n = j.flat_map(|j| i.clone().map(move |i| (i, j))).filter(|&(i, j)| self.cells[j * self.size.0 + i]).count();
+        n + if out { 10_000 } else { 0 }
+    }
+
+    fn mark_box(&mut self, b: PixelBox) {
+        let (i, j, _) = self.span(b);
+        for j in j {
+            for i in i.clone() {
+                self.cells[j * self.size.0 + i] = true;
+            }
+        }
+    }
+}
+
+/// Estimated pixel size of a line of text at font `size` (plotters' units).
+fn text_size(text: &str, size: f64) -> (f64, f64) {
+    let px = size / 1.24;
+    (0.57 * px * text.chars().count() as f64, 1.2 * px)
+}
+
+/// The legend where it hides the least of the curves: at the candidate place with the
+/// fewest covered cells under its box (sized from the labels as plotters lays them out:
+/// `legend` margins, estimated text widths).
+fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, curves: &[Curve]) -> Drawn {
+    let labels: Vec<&str> = curves.iter().map(|c| c.label.as_str()).filter(|l| !l.is_empty()).collect();
+    let widest = labels.iter().map(|l| text_size(l, LEGEND_FONT).0).fold(0.0, f64::max);
+    let (w, h) = (widest + 30.0 + 24.0, 1.18 * LEGEND_FONT / 1.24 * labels.len().max(1) as f64 + 24.0);
+    let occupancy = Occupancy::new(chart, curves);
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let (x0, x1, y0, y1) = (xs.start as f64, xs.end as f64, ys.start as f64, ys.end as f64);
+    let (left, right, top, bottom) = (x0 + 5.0, x1 - 5.0 - w, y0 + 5.0, y1 - 5.0 - h);
+    let (centre, middle) = (0.5 * (x0 + x1 - w), 0.5 * (y0 + y1 - h));
+    let candidates = [
+        (SeriesLabelPosition::UpperRight, right, top),
+        (SeriesLabelPosition::UpperLeft, left, top),
+        (SeriesLabelPosition::LowerRight, right, bottom),
+        (SeriesLabelPosition::LowerLeft, left, bottom),
+        (SeriesLabelPosition::UpperMiddle, centre, top),
+        (SeriesLabelPosition::LowerMiddle, centre, bottom),
+        (SeriesLabelPosition::MiddleRight, right, middle),
+        (SeriesLabelPosition::MiddleLeft, left, middle),
+    ];
+    let best = candidates
+        .into_iter()
+        .min_by_key(|&(_, x, y)| occupancy.covered((x - 4.0, y - 4.0, w + 8.0, h + 8.0)))
+        .map(|c| c.0)
+        .unwrap_or(SeriesLabelPosition::UpperRight);
+    legend(chart, best)
 }
 
 /// A stacked panel of curves against MD with its legend.
@@ -422,7 +516,7 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
         azimuth_deg += 360.0;
     }
     let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg (m)");
-    let title = format!("Well trajectory: {}", model.case.name);
+    let title = format!("Well trajectory: {} (dots: bottom of each well section, at its MD)", model.case.name);
     render(path, (1500, 640), &title, |area| {
         let (views, view_3d) = area.split_horizontally(880);
         let panels = views.split_evenly((1, 2));
@@ -456,7 +550,7 @@ fn well_view(
     line: Vec<(f64, f64)>,
     shoes: &[(String, (f64, f64))],
 ) -> Drawn {
-    let curves = [Curve::new("well centre line", C_BLUE, line)];
+    let curves = [Curve::new("", C_BLUE, line)];
     let (x, y) = curves_range(&curves);
     let mut axes = Axes::new(caption, x_desc, y_desc, padded(x, 0.08), padded(y, 0.05));
     axes.equal_aspect = true;
@@ -465,26 +559,36 @@ fn well_view(
     let sign = if y_down { -1.0 } else { 1.0 };
     let curves = [Curve {
         points: curves[0].points.iter().map(|p| (p.0, sign * p.1)).collect(),
-        ..Curve::new("well centre line", C_BLUE, Vec::new())
+        ..Curve::new("", C_BLUE, Vec::new())
     }];
     draw_curves(&mut c, &curves)?;
-    let shoes: Vec<(String, (f64, f64))> = shoes.iter().map(|(l, p)| (l.clone(), (p.0, sign * p.1))).collect();
-    let x_mid = {
-        let r = c.x_range();
-        0.5 * (r.start + r.end)
-    };
-    c.draw_series(shoes.iter().map(|(l, p)| {
-        // Labels of the points in the right half go to their left.
-        let (offset, h) = if p.0 > x_mid { ((-8, -12), HPos::Right) } else { ((8, -12), HPos::Left) };
+    // Each label beside its dot where it covers the least of the line and of the
+    // labels placed before it.
+    let mut occupancy = Occupancy::new(&c, &curves);
+    let places = [(9, -12, HPos::Left), (9, 14, HPos::Left), (-9, -12, HPos::Right), (-9, 14, HPos::Right)];
+    let mut labels = Vec::new();
+    for (label, p) in shoes {
+        let p = (p.0, sign * p.1);
+        let q = c.backend_coord(&p);
+        let (tw, th) = text_size(label, 15.0);
+        let text_box = |&(dx, dy, h): &(i32, i32, HPos)| {
+            let left = if matches!(h, HPos::Left) { q.0 + dx } else { q.0 + dx - tw as i32 };
+            (left as f64, (q.1 + dy) as f64 - 0.5 * th, tw, th)
+        };
+        let place = places
+            .iter()
+            .min_by_key(|pl| occupancy.covered(text_box(pl)))
+            .copied()
+            .unwrap_or(places[0]);
+        occupancy.mark_box(text_box(&place));
+        occupancy.mark((q.0 as f64, q.1 as f64));
+        labels.push((p, label.clone(), place));
+    }
+    c.draw_series(labels.into_iter().map(|(p, label, (dx, dy, h))| {
         let style = TextStyle::from((FONT, 15.0).into_font()).pos(Pos::new(h, VPos::Center));
-        EmptyElement::at(*p) + Circle::new((0, 0), 5, C_RED.filled()) + Text::new(l.clone(), offset, style)
-    }))?
-    .label("bottom of each well section")
-    .legend(|(x, y)| Circle::new((x + 12, y), 5, C_RED.filled()));
-    // Shoes (and their labels) count as data where the legend may go.
-    let mut occupied = curves.to_vec();
-    occupied.push(Curve::new("", C_RED, shoes.iter().map(|s| s.1).collect()));
-    legend_in_free_corner(&mut c, &occupied)
+        EmptyElement::at(p) + Circle::new((0, 0), 5, C_RED.filled()) + Text::new(label, (dx, dy), style)
+    }))?;
+    Ok(())
 }
 
 /// A parallel oblique projection onto the page of a point of the unit view box: east
@@ -621,23 +725,25 @@ fn nodal(model: &Model, st: &StaticSolution, dof: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The smallest clearance over bins of MD: the wall a string of tool joints meets.
-fn clearance_envelope(model: &Model, bins: usize) -> Vec<(f64, f64)> {
+/// The smallest clearance within `window` m of MD of each node: the wall the string
+/// meets (at its tool joints when the window is longer than a joint).
+fn clearance_envelope(model: &Model, window: f64) -> Vec<(f64, f64)> {
     let nodes = &model.mesh.nodes;
-    let length = model.mesh.string_length().max(1e-9);
-    let mut lowest = vec![f64::INFINITY; bins];
-    for n in nodes {
-        let b = ((n.md / length * bins as f64) as usize).min(bins - 1);
-        lowest[b] = lowest[b].min(n.clearance);
-    }
-    let mut out = Vec::new();
-    for (b, j) in lowest.iter().enumerate() {
-        if j.is_finite() {
-            out.push((length * b as f64 / bins as f64, *j));
-            out.push((length * (b + 1) as f64 / bins as f64, *j));
-        }
-    }
-    out
+    let mut first = 0;
+    nodes
+        .iter()
+        .map(|n| {
+            while nodes[first].md < n.md - window {
+                first += 1;
+            }
+            let j = nodes[first..]
+                .iter()
+                .take_while(|m| m.md <= n.md + window)
+                .map(|m| m.clearance)
+                .fold(f64::INFINITY, f64::min);
+            (n.md, j)
+        })
+        .collect()
 }
 
 /// Stacked panels of curves against MD, one `Axes` and curve set a panel.
@@ -658,9 +764,11 @@ pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> 
     let v = nodal(model, st, 1);
     let w = nodal(model, st, 2);
     let radial: Vec<(f64, f64)> = u.iter().zip(&v).map(|(a, b)| (a.0, a.1.hypot(b.1))).collect();
-    let envelope = clearance_envelope(model, 400);
+    // A window longer than half of the longest component (a drill-pipe joint) always
+    // holds a tool joint.
+    let window = 0.6 * model.case.components.iter().map(|c| c.length).fold(1.0, f64::max);
+    let envelope = clearance_envelope(model, window);
     let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
-    let node_clearance: Vec<(f64, f64)> = model.mesh.nodes.iter().map(|n| (n.md, n.clearance)).collect();
     let title = format!(
         "Static displacements ({}, {} friction), nodal frames",
         model.case.name,
@@ -675,7 +783,7 @@ pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> 
                     "(a) Lateral displacements u, v".into(),
                     "u, v (m)".into(),
                     vec![
-                        Curve::new("±j0 (tightest clearance)", C_GREY, envelope.clone()).width(1).dashed(),
+                        Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone()).width(1).dashed(),
                         Curve::new("", C_GREY, minus).width(1).dashed(),
                         Curve::new("u", C_BLUE, u.clone()),
                         Curve::new("v", C_RED, v.clone()),
@@ -685,7 +793,7 @@ pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> 
                     "(b) Radial displacement against the clearance".into(),
                     "r = sqrt(u² + v²) (m)".into(),
                     vec![
-                        Curve::new("clearance j0 of the node", C_LIGHT_GREY, node_clearance).width(1),
+                        Curve::new("j0 (smallest nearby)", C_GREY, envelope.clone()).width(1),
                         Curve::new("r", C_BLUE, radial),
                     ],
                 ),
@@ -737,19 +845,9 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
     })
 }
 
-/// Points of a circle of radius `r` about `c`.
-fn circle(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
-    (0..=180)
-        .map(|i| {
-            let t = std::f64::consts::TAU * i as f64 / 180.0;
-            (c.0 + r * t.cos(), c.1 + r * t.sin())
-        })
-        .collect()
-}
-
 /// Fig. 8: the cross-section at the node nearest `md` in its nodal frame: the hole,
 /// the pipe at its static offset with (blue) and without (black) friction, and the
-/// contact directions.
+/// directions of the offsets (the contact directions when the pipe touches).
 pub fn cross_section(
     model: &Model,
     with_friction: &StaticSolution,
@@ -766,64 +864,70 @@ pub fn cross_section(
     if let Some(st) = without_friction {
         states.push(("no friction", C_BLACK, st));
     }
+    let offset = |st: &StaticSolution| {
+        let d = |i: usize| 1e3 * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
+        (d(0), d(1))
+    };
     let title = format!("Cross-section at MD {:.1} m ({}, node {k}, {section})", node.md, model.case.name);
     let frame = model.mesh.node_frames[k];
+    let wall_color = RGBColor(90, 70, 40);
     render(path, SIZE, &title, |area| {
-        let (left, right) = area.split_horizontally(690);
+        let (left, right) = area.split_horizontally(680);
         let lim = 1.08 * hole;
         let mut axes = Axes::new("", "x, nodal frame (mm)", "y, nodal frame (mm)", (-lim, lim), (-lim, lim));
         axes.equal_aspect = true;
         let mut c = chart(&left, &axes)?;
-        c.draw_series(std::iter::once(Polygon::new(circle((0.0, 0.0), hole), RGBColor(245, 240, 228).filled())))?;
-        let mut curves = vec![Curve::new(format!("hole wall, R = {hole:.1} mm"), RGBColor(90, 70, 40), circle((0.0, 0.0), hole)).width(3)];
+        // Circles as SVG circles (true scale: the chart has equal axes).
+        let px_per_mm = (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
+        let radius = |mm: f64| (mm * px_per_mm).round().max(1.0) as u32;
+        c.draw_series([
+            Circle::new((0.0, 0.0), radius(hole), RGBColor(245, 240, 228).filled()),
+            Circle::new((0.0, 0.0), radius(hole), wall_color.stroke_width(3)),
+        ])?;
+        let mut entries = vec![("hole wall".to_string(), Sample::Line(wall_color.stroke_width(3), false))];
+        // (indent, text) lines of the notes under the legend.
         let mut text = vec![
-            format!("node {k}, MD {:.2} m, {section}", node.md),
-            format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
-            format!("clearance j0 {:.1} mm", 1e3 * node.clearance),
-            "nodal frame axes (North, East, TVD):".to_string(),
-            format!("  x = ({:.3}, {:.3}, {:.3})", frame[0][0], frame[0][1], frame[0][2]),
-            format!("  y = ({:.3}, {:.3}, {:.3})", frame[1][0], frame[1][1], frame[1][2]),
-            format!("  z = ({:.3}, {:.3}, {:.3})", frame[2][0], frame[2][1], frame[2][2]),
+            (0, format!("node {k}, MD {:.2} m, {section}", node.md)),
+            (0, format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm")),
+            (0, format!("clearance j0 = {:.1} mm", 1e3 * node.clearance)),
+            (0, "nodal axes in (North, East, TVD):".to_string()),
+            (1, format!("x = ({:.3}, {:.3}, {:.3})", frame[0][0], frame[0][1], frame[0][2])),
+            (1, format!("y = ({:.3}, {:.3}, {:.3})", frame[1][0], frame[1][1], frame[1][2])),
+            (1, format!("z = ({:.3}, {:.3}, {:.3})", frame[2][0], frame[2][1], frame[2][2])),
         ];
+        let mut directions = Vec::new();
         for (name, color, st) in &states {
-            let u = 1e3 * st.displacements.get(6 * k).copied().unwrap_or(0.0);
-            let v = 1e3 * st.displacements.get(6 * k + 1).copied().unwrap_or(0.0);
+            let (u, v) = offset(st);
             let r = u.hypot(v);
             let angle = v.atan2(u).to_degrees();
             let contact = st.contacts.get(k).copied().unwrap_or_default();
-            c.draw_series(std::iter::once(Polygon::new(circle((u, v), pipe), color.mix(0.12).filled())))?;
-            curves.push(Curve::new(format!("pipe, {name}"), *color, circle((u, v), pipe)));
+            c.draw_series([
+                Circle::new((u, v), radius(pipe), color.mix(0.12).filled()),
+                Circle::new((u, v), radius(pipe), color.stroke_width(2)),
+            ])?;
+            entries.push((format!("pipe, {name}"), Sample::Line(color.stroke_width(2), false)));
             if r > 1e-9 {
-                let wall = (hole * u / r, hole * v / r);
-                curves.push(
-                    Curve::new(format!("contact direction, {name} ({angle:.1} deg)"), *color, vec![(0.0, 0.0), wall])
-                        .width(1)
-                        .dashed(),
-                );
+                directions.push(Curve::new("", *color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)]).width(1).dashed());
+                let what = if contact.gap > 0.0 { "contact" } else { "offset" };
+                entries.push((format!("{what} direction, {name}"), Sample::Line(color.stroke_width(1), true)));
             }
-            text.push(String::new());
-            text.push(format!("{name}:"));
-            text.push(format!("  offset u = {u:.2} mm, v = {v:.2} mm"));
-            text.push(format!("  r = {r:.2} mm at {angle:.1} deg from x"));
-            text.push(format!("  gap G = r - j0 = {:.3} mm", 1e3 * contact.gap));
-            text.push(format!("  normal force {:.1} N", contact.normal_force));
-            text.push(format!("  friction force {:.1} N", contact.friction_force));
+            text.push((0, format!("{name}:")));
+            text.push((1, format!("u = {u:.2} mm, v = {v:.2} mm")));
+            text.push((1, format!("r = {r:.2} mm at {angle:.1} deg from x")));
+            text.push((1, format!("gap G = r - j0 = {:.3} mm", 1e3 * contact.gap)));
+            text.push((1, format!("normal {:.1} N, friction {:.1} N", contact.normal_force, contact.friction_force)));
         }
-        draw_curves(&mut c, &curves)?;
-        let mut centres: Vec<((f64, f64), RGBColor)> = vec![((0.0, 0.0), C_ORANGE)];
-        for (_, color, st) in &states {
-            let u = 1e3 * st.displacements.get(6 * k).copied().unwrap_or(0.0);
-            let v = 1e3 * st.displacements.get(6 * k + 1).copied().unwrap_or(0.0);
-            centres.push(((u, v), *color));
-        }
+        draw_curves(&mut c, &directions)?;
+        let mut centres = vec![((0.0, 0.0), C_ORANGE)];
+        centres.extend(states.iter().map(|(_, color, st)| (offset(st), *color)));
         c.draw_series(centres.iter().map(|(p, col)| Circle::new(*p, 4, col.filled())))?;
-        c.draw_series(std::iter::once(Cross::new((0.0, 0.0), 9, C_ORANGE.stroke_width(2))))?
-            .label("well axis")
-            .legend(|(x, y)| Cross::new((x + 12, y), 6, C_ORANGE.stroke_width(2)));
-        legend(&mut c, SeriesLabelPosition::UpperLeft)?;
-        let style = TextStyle::from((FONT, 16.0).into_font()).color(&BLACK);
-        for (i, line) in text.iter().enumerate() {
-            right.draw_text(line, &style, (10, 60 + 24 * i as i32))?;
+        c.draw_series(std::iter::once(Cross::new((0.0, 0.0), 9, C_ORANGE.stroke_width(2))))?;
+        entries.push(("well axis".into(), Sample::Dot(C_ORANGE, 5)));
+        side_legend(&right, &entries)?;
+        let style = TextStyle::from((FONT, NOTE_FONT).into_font()).color(&BLACK);
+        let top = MARGIN as i32 + 28 * entries.len() as i32 + 20;
+        for (i, (indent, line)) in text.iter().enumerate() {
+            right.draw_text(line, &style, (8 + 16 * indent, top + 21 * i as i32))?;
         }
         Ok(())
     })
@@ -1080,11 +1184,11 @@ fn mode_panels(
     })
 }
 
-/// Figs. 11–12 (shapes): the real parts at t = 0 of u, v, w along MD, normalized by the
-/// largest translation, and of rz normalized by its own largest value.
+/// Figs. 11–12 (shapes): the amplitudes |u|, |v|, |w| along MD, normalized by the
+/// largest translation, and |rz| normalized by its own largest value.
 pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
     let nodes = &model.mesh.nodes;
-    let title = format!("Mode shapes at t = 0, nodal frames ({})", model.case.name);
+    let title = format!("Mode shape amplitudes, nodal frames ({})", model.case.name);
     mode_panels(path, &title, shapes, 330, |area, s| {
         let x = phased(&s.shape, nodes.len());
         let translation = x
@@ -1094,51 +1198,69 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
         let rotation = x.iter().map(|d| d[5].norm()).fold(0.0, f64::max);
         let part = |d: usize, scale: f64| -> Vec<(f64, f64)> {
             let scale = if scale > 0.0 { 1.0 / scale } else { 0.0 };
-            nodes.iter().zip(&x).map(|(n, z)| (n.md, z[d].re * scale)).collect()
+            nodes.iter().zip(&x).map(|(n, z)| (n.md, z[d].norm() * scale)).collect()
         };
         let curves = [
-            Curve::new("u", C_BLUE, part(0, translation)),
-            Curve::new("v", C_GREEN, part(1, translation)),
-            Curve::new("w", C_BLACK, part(2, translation)),
-            Curve::new("rz (own scale)", C_RED, part(5, rotation)).dashed(),
+            Curve::new("|u|", C_BLUE, part(0, translation)),
+            Curve::new("|v|", C_GREEN, part(1, translation)).dashed(),
+            Curve::new("|w|", C_BLACK, part(2, translation)),
+            Curve::new("|rz| (own scale)", C_RED, part(5, rotation)).width(1),
         ];
         let caption = shape_caption(s);
-        let axes = Axes::new(&caption, MD, "normalized shape", md_range(model), (-1.12, 1.12));
+        let axes = Axes::new(&caption, MD, "normalized amplitude", md_range(model), (0.0, 1.15));
         line_panel(area, &axes, &curves)
     })
 }
 
-/// Figs. 11–12 (orbits): at nodes spread along the string, the ellipse traced by
-/// `(Re(u e^{it}), Re(v e^{it}))`, drawn at the node's MD with u horizontal and v
-/// vertical on the same scale; green, the shape at t = 0 through all nodes.
+/// Figs. 11–12 (orbits): at nodes spread along the string (the largest orbit of each
+/// of equal MD slots), the ellipse traced by `(Re(u e^{it}), Re(v e^{it}))`, drawn at the
+/// node's MD with u horizontal and v vertical on the same scale; green, the shape at
+/// t = 0 through all nodes in the same projection.
 pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
-    const ORBITS: usize = 14;
+    const ORBITS: usize = 12;
     let nodes = &model.mesh.nodes;
     let length = model.mesh.string_length().max(1e-9);
-    let mut picked: Vec<usize> = (0..ORBITS)
-        .map(|i| model.mesh.node_nearest(length * (i as f64 + 0.5) / ORBITS as f64))
-        .collect();
-    picked.dedup();
     let spacing = length / ORBITS as f64;
     let title = format!("Lateral orbits, nodal frames ({})", model.case.name);
-    mode_panels(path, &title, shapes, 300, |area, s| {
+    mode_panels(path, &title, shapes, 290, |area, s| {
         let x = phased(&s.shape, nodes.len());
-        let lateral = x.iter().map(|d| d[0].norm().hypot(d[1].norm())).fold(0.0, f64::max);
-        let norm = if lateral > 0.0 { 1.0 / lateral } else { 0.0 };
+        let lateral: Vec<f64> = x.iter().map(|d| d[0].norm().hypot(d[1].norm())).collect();
+        let largest = lateral.iter().cloned().fold(0.0, f64::max);
+        let norm = if largest > 0.0 { 1.0 / largest } else { 0.0 };
+        // One orbit in each of ORBITS equal MD slots: at its node of largest lateral
+        // amplitude (an evenly spaced node would often fall on a node of the shape).
+        let mut picked: Vec<usize> = Vec::new();
+        for i in 0..ORBITS {
+            // The middle 80 % of the slot, keeping neighbouring orbits apart.
+            let (lo, hi) = (spacing * (i as f64 + 0.1), spacing * (i as f64 + 0.9));
+            let best = (0..nodes.len())
+                .filter(|&k| nodes[k].md >= lo && nodes[k].md <= hi)
+                .max_by(|&a, &b| lateral[a].total_cmp(&lateral[b]));
+            match best {
+                Some(k) if lateral[k] > 0.01 * largest => picked.push(k),
+                Some(_) => picked.push(model.mesh.node_nearest(0.5 * (lo + hi))),
+                None => {}
+            }
+        }
         let caption = shape_caption(s);
         let area = area.titled(&caption, (FONT, CAPTION_FONT))?;
-        // Same pixel scale for u (along MD, in metres of MD per unit) and v.
-        let x_range = (-0.5 * spacing, length + 0.5 * spacing);
-        let mut axes = Axes::new("", "MD (m); orbit: u horizontal, v vertical, same scale", "v (normalized)", x_range, (-1.0, 1.0));
+        // u is drawn along MD: `half_width` m of MD a unit, the pixel length of a unit of v.
+        let x_range = (-0.6 * spacing, length + 0.6 * spacing);
         let (pw, ph) = plotting_size(area.dim_in_pixel());
         let px_per_m = pw / (x_range.1 - x_range.0);
-        let mut half_width = 0.48 * spacing;
+        let mut half_width = 0.45 * spacing;
         let mut y_lim = 0.5 * ph / (half_width * px_per_m);
         if y_lim < 1.12 {
             y_lim = 1.12;
             half_width = 0.5 * ph / (y_lim * px_per_m);
         }
-        axes.y = (-y_lim, y_lim);
+        let axes = Axes::new(
+            "",
+            "MD (m); orbits: u horizontal, v vertical, same scale",
+            "v (normalized)",
+            x_range,
+            (-y_lim, y_lim),
+        );
         let mut c = chart(&area, &axes)?;
         let at = |k: usize, t: f64| {
             let e = c64::new(t.cos(), t.sin());
@@ -1155,13 +1277,14 @@ pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), Pl
             let start: Vec<(f64, f64)> = (0..=12).map(|j| at(k, std::f64::consts::FRAC_PI_3 * j as f64 / 12.0)).collect();
             let first = i == 0;
             curves.push(Curve::new(if first { "orbit" } else { "" }, C_BLUE, orbit).width(1));
-            curves.push(Curve::new(if first { "motion from t = 0 (thick)" } else { "" }, C_BLUE, start).width(3));
+            curves.push(Curve::new(if first { "first 60 deg of motion" } else { "" }, C_BLUE, start).width(3));
         }
         draw_curves(&mut c, &curves)?;
         c.draw_series(picked.iter().map(|&k| Circle::new(at(k, 0.0), 3, C_GREEN.filled())))?
             .label("position at t = 0")
             .legend(|(x, y)| Circle::new((x + 12, y), 3, C_GREEN.filled()));
-        legend(&mut c, SeriesLabelPosition::UpperRight)
+        curves.push(Curve::new("position at t = 0", C_GREEN, Vec::new()));
+        legend_in_free_corner(&mut c, &curves)
     })
 }
 
@@ -1283,6 +1406,7 @@ modes = 4
         orbits(&model, &shapes, &p("orbits.svg")).unwrap();
 
         check(&p("well.svg"), "Well trajectory: plot_test");
+        check(&p("well.svg"), "open hole (80 m)");
         check(&p("disp.svg"), "Static displacements (plot_test");
         check(&p("contact.svg"), "Contact forces (plot_test");
         check(&p("section.svg"), "Cross-section at MD");
@@ -1290,7 +1414,7 @@ modes = 4
         check(&p("force.svg"), "Element axial force and torque (plot_test)");
         check(&p("campbell.svg"), "Campbell diagram (plot_test)");
         check(&p("growth.svg"), "Growth rates of the tracks (plot_test)");
-        check(&p("shapes.svg"), "Mode shapes at t = 0");
+        check(&p("shapes.svg"), "Mode shape amplitudes");
         check(&p("orbits.svg"), "Lateral orbits");
         check(&p("shapes.svg"), "track 1: f =");
         std::fs::remove_dir_all(&dir).ok();
