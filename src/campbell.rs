@@ -463,78 +463,144 @@ fn refine(
     Ok((x, best))
 }
 
-/// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds.
+/// What a refinement between two grid speeds looks for.
+#[derive(Debug, Clone, Copy)]
+enum Crossing {
+    /// `f = order * rpm / 60`.
+    Excitation(f64),
+    /// `alpha = 0`, the track becoming unstable (`true`) or stable again (`false`).
+    Stability(bool),
+}
+
+/// One bracket to refine: track `track` between grid speeds `index` and `index + 1`.
+#[derive(Debug, Clone, Copy)]
+struct Bracket {
+    track: usize,
+    index: usize,
+    crossing: Crossing,
+}
+
+fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
+    match crossing {
+        Crossing::Excitation(order) => mode.frequency_hz - order * rpm / 60.0,
+        Crossing::Stability(_) => mode.growth_rate,
+    }
+}
+
+/// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
+/// (the refinements run in parallel on `threads` workers).
 pub fn analyse(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     speeds: &[SpeedSolution],
     orders: &[f64],
+    threads: usize,
 ) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), ModalError> {
-    let mut critical = Vec::new();
-    let mut unstable = Vec::new();
     let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
-    // Illinois regula falsi converges superlinearly: 1e-4 rpm takes a handful of solves.
-    let tolerance = 1e-4;
+    let mut brackets = Vec::new();
+    let mut critical = Vec::new();
     for t in 0..tracks {
         for &order in orders {
-            let h = move |m: &Mode, rpm: f64| m.frequency_hz - order * rpm / 60.0;
-            for w in speeds.windows(2) {
-                let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
-                let (ha, hb) = (h(ma, w[0].speed_rpm), h(mb, w[1].speed_rpm));
+            let crossing = Crossing::Excitation(order);
+            for (i, w) in speeds.windows(2).enumerate() {
+                let ha = crossing_value(crossing, &w[0].modes[t], w[0].speed_rpm);
+                let hb = crossing_value(crossing, &w[1].modes[t], w[1].speed_rpm);
                 if ha == 0.0 && w[0].speed_rpm > 0.0 {
+                    let m = &w[0].modes[t];
                     critical.push(CriticalSpeed {
                         track: t,
                         order,
                         speed_rpm: w[0].speed_rpm,
-                        frequency_hz: ma.frequency_hz,
-                        kind: ma.kind.kind,
+                        frequency_hz: m.frequency_hz,
+                        kind: m.kind.kind,
                     });
                 }
                 if ha * hb < 0.0 {
-                    let (x, mode) = refine(
-                        reduced,
-                        energy,
-                        ma,
-                        (w[0].speed_rpm, ha),
-                        (w[1].speed_rpm, hb),
-                        &h,
-                        tolerance,
-                    )?;
-                    critical.push(CriticalSpeed {
-                        track: t,
-                        order,
-                        speed_rpm: x,
-                        frequency_hz: mode.frequency_hz,
-                        kind: mode.kind.kind,
-                    });
+                    brackets.push(Bracket { track: t, index: i, crossing });
                 }
             }
         }
-        // Instability ranges.
-        let growth = |m: &Mode, _: f64| m.growth_rate;
-        let mut start: Option<(f64, bool)> = None;
-        if speeds.first().map(|s| s.modes[t].growth_rate > 0.0).unwrap_or(false) {
-            start = Some((speeds[0].speed_rpm, false));
-        }
-        for w in speeds.windows(2) {
-            let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
-            let (ga, gb) = (ma.growth_rate, mb.growth_rate);
+        for (i, w) in speeds.windows(2).enumerate() {
+            let (ga, gb) = (w[0].modes[t].growth_rate, w[1].modes[t].growth_rate);
             if (ga > 0.0) != (gb > 0.0) {
-                let (x, _) = refine(
-                    reduced,
-                    energy,
-                    ma,
-                    (w[0].speed_rpm, ga),
-                    (w[1].speed_rpm, gb),
-                    &growth,
-                    tolerance,
-                )?;
-                if gb > 0.0 {
-                    start = Some((x, true));
-                } else if let Some((from, refined)) = start.take() {
+                brackets.push(Bracket {
+                    track: t,
+                    index: i,
+                    crossing: Crossing::Stability(gb > 0.0),
+                });
+            }
+        }
+    }
+    // Refine every bracket; each is independent.
+    let threads = threads.clamp(1, brackets.len().max(1));
+    let refine_one = |b: &Bracket| -> Result<(f64, Mode), ModalError> {
+        let (sa, sb) = (&speeds[b.index], &speeds[b.index + 1]);
+        let (ma, mb) = (&sa.modes[b.track], &sb.modes[b.track]);
+        let crossing = b.crossing;
+        let h = move |m: &Mode, rpm: f64| crossing_value(crossing, m, rpm);
+        // Relative to the grid: a thousandth of the step, at most 1e-4 rpm finer.
+        let tolerance = (1e-3 * (sb.speed_rpm - sa.speed_rpm)).max(1e-4);
+        refine(
+            reduced,
+            energy,
+            ma,
+            (sa.speed_rpm, h(ma, sa.speed_rpm)),
+            (sb.speed_rpm, h(mb, sb.speed_rpm)),
+            &h,
+            tolerance,
+        )
+    };
+    let refined: Vec<Result<(f64, Mode), ModalError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|w| {
+                let brackets = &brackets;
+                let refine_one = &refine_one;
+                scope.spawn(move || {
+                    brackets
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| i % threads == w)
+                        .map(|(i, b)| (i, refine_one(b)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut all: Vec<Option<Result<(f64, Mode), ModalError>>> =
+            (0..brackets.len()).map(|_| None).collect();
+        for h in handles {
+            for (i, r) in h.join().unwrap_or_default() {
+                all[i] = Some(r);
+            }
+        }
+        all.into_iter()
+            .map(|r| r.unwrap_or(Err(ModalError::Dense)))
+            .collect()
+    });
+    let mut unstable = Vec::new();
+    let mut start: Vec<Option<(f64, bool)>> = (0..tracks)
+        .map(|t| {
+            speeds
+                .first()
+                .filter(|s| s.modes[t].growth_rate > 0.0)
+                .map(|s| (s.speed_rpm, false))
+        })
+        .collect();
+    for (b, r) in brackets.iter().zip(refined) {
+        let (x, mode) = r?;
+        match b.crossing {
+            Crossing::Excitation(order) => critical.push(CriticalSpeed {
+                track: b.track,
+                order,
+                speed_rpm: x,
+                frequency_hz: mode.frequency_hz,
+                kind: mode.kind.kind,
+            }),
+            Crossing::Stability(true) => start[b.track] = Some((x, true)),
+            Crossing::Stability(false) => {
+                if let Some((from, refined)) = start[b.track].take() {
                     unstable.push(InstabilityRange {
-                        track: t,
-                        kind: ma.kind.kind,
+                        track: b.track,
+                        kind: speeds[b.index].modes[b.track].kind.kind,
                         from_rpm: from,
                         to_rpm: x,
                         onset_refined: refined,
@@ -542,14 +608,18 @@ pub fn analyse(
                 }
             }
         }
-        if let (Some((from, refined)), Some(last)) = (start, speeds.last()) {
-            unstable.push(InstabilityRange {
-                track: t,
-                kind: last.modes[t].kind.kind,
-                from_rpm: from,
-                to_rpm: last.speed_rpm,
-                onset_refined: refined,
-            });
+    }
+    if let Some(last) = speeds.last() {
+        for (t, s) in start.into_iter().enumerate() {
+            if let Some((from, refined)) = s {
+                unstable.push(InstabilityRange {
+                    track: t,
+                    kind: last.modes[t].kind.kind,
+                    from_rpm: from,
+                    to_rpm: last.speed_rpm,
+                    onset_refined: refined,
+                });
+            }
         }
     }
     critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm).then(a.track.cmp(&b.track)));
@@ -569,7 +639,7 @@ pub fn campbell(
     let mut speeds = sweep(reduced, energy, &model.case.campbell.speeds_rpm, threads, progress)?;
     track(&mut speeds);
     let (critical_speeds, instabilities) =
-        analyse(reduced, energy, &speeds, &model.case.campbell.excitation_orders)?;
+        analyse(reduced, energy, &speeds, &model.case.campbell.excitation_orders, threads)?;
     Ok(Campbell {
         speeds,
         critical_speeds,

@@ -56,12 +56,20 @@ fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
     out
 }
 
-/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`.
+/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`: `n` band products, then one
+/// dense `Phi^T (A Phi)` product.
 pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
-    let images: Vec<Vec<f64>> = phi.iter().map(|p| a.mul_vec(p)).collect();
-    Mat::from_fn(phi.len(), phi.len(), |i, j| {
-        crate::banded::dot(&phi[i], &images[j])
-    })
+    let rows = phi.first().map(|p| p.len()).unwrap_or(0);
+    let basis = Mat::<f64>::from_fn(rows, phi.len(), |i, j| phi[j][i]);
+    let mut image = Mat::<f64>::zeros(rows, phi.len());
+    let mut buffer = vec![0.0; rows];
+    for (j, p) in phi.iter().enumerate() {
+        a.mul_vec_into(p, &mut buffer);
+        for (i, &v) in buffer.iter().enumerate() {
+            image[(i, j)] = v;
+        }
+    }
+    basis.transpose() * &image
 }
 
 /// `N_i` of Eq. 20 from the kinetic and strain energies of the three parts.
