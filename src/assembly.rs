@@ -164,7 +164,7 @@ pub fn assemble(
     for e in 0..mesh.elements.len() {
         let Some(a) = element_matrix(e) else { continue };
         let t = element_transform(mesh, e, coupling);
-        let nodal = crate::element::congruence(&a, &t);
+        let nodal = crate::element::congruence_blocks(&a, &t);
         add_element(&mut global, dofs, mesh.elements[e].top, &nodal);
     }
     global

@@ -188,16 +188,16 @@ impl BandMatrix {
             for j in k0..i {
                 let mut s = self.get(i, j);
                 let kk0 = k0.max(j.saturating_sub(b));
-                for k in kk0..j {
-                    s -= work[k - k0] * l[j * b + (j - 1 - k)];
+                if kk0 < j {
+                    s -= dot(&work[kk0 - k0..j - k0], &l[j * b + kk0 + b - j..j * b + b]);
                 }
                 let lij = s / d[j];
-                l[i * b + (i - 1 - j)] = lij;
+                l[i * b + j + b - i] = lij;
                 work[j - k0] = lij * d[j];
             }
             let mut di = self.get(i, i);
-            for k in k0..i {
-                di -= work[k - k0] * l[i * b + (i - 1 - k)];
+            if k0 < i {
+                di -= dot(&work[..i - k0], &l[i * b + k0 + b - i..i * b + b]);
             }
             if di == 0.0 || !di.is_finite() || di.abs() < 1e-300 * scale {
                 return Err(FactorError::Singular { row: i, pivot: di });
@@ -281,7 +281,7 @@ impl BandMatrix {
 pub struct BandLdlt {
     n: usize,
     b: usize,
-    /// Row `i`: `L(i, i-1-k)` at offset `k`.
+    /// Row `i`: `L(i, k)` for `k = i-b .. i-1` at offsets `k + b - i` (contiguous).
     l: Vec<f64>,
     d: Vec<f64>,
 }
@@ -296,19 +296,23 @@ impl BandLdlt {
     pub fn solve_in_place(&self, x: &mut [f64]) {
         let (n, b) = (self.n, self.b);
         for i in 0..n {
-            let mut s = x[i];
-            for k in i.saturating_sub(b)..i {
-                s -= self.l[i * b + (i - 1 - k)] * x[k];
+            let k0 = i.saturating_sub(b);
+            if k0 < i {
+                let row = &self.l[i * b + k0 + b - i..i * b + b];
+                x[i] -= dot(row, &x[k0..i]);
             }
-            x[i] = s;
         }
-        for i in 0..n {
-            x[i] /= self.d[i];
+        for (xi, di) in x.iter_mut().zip(&self.d) {
+            *xi /= di;
         }
         for i in (0..n).rev() {
+            let k0 = i.saturating_sub(b);
             let xi = x[i];
-            for k in i.saturating_sub(b)..i {
-                x[k] -= self.l[i * b + (i - 1 - k)] * xi;
+            if k0 < i && xi != 0.0 {
+                let row = &self.l[i * b + k0 + b - i..i * b + b];
+                for (xk, lk) in x[k0..i].iter_mut().zip(row) {
+                    *xk -= lk * xi;
+                }
             }
         }
     }

@@ -403,6 +403,60 @@ pub fn scaled(m: &Mat12, c: f64) -> Mat12 {
     out
 }
 
+/// `T^T A T` for a block-diagonal `T` of four 3×3 blocks (translations and rotations of
+/// the two nodes): 16 products of 3×3 blocks instead of two 12×12 products, and none at
+/// all for identity blocks. Equal to [`congruence`] for such a `T`.
+pub fn congruence_blocks(a: &Mat12, t: &Mat12) -> Mat12 {
+    let block = |b: usize| -> [[f64; 3]; 3] {
+        let mut r = [[0.0; 3]; 3];
+        for (i, row) in r.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = t[3 * b + i][3 * b + j];
+            }
+        }
+        r
+    };
+    let blocks = [block(0), block(1), block(2), block(3)];
+    let identity = |r: &[[f64; 3]; 3]| {
+        (0..3).all(|i| (0..3).all(|j| r[i][j] == if i == j { 1.0 } else { 0.0 }))
+    };
+    let is_identity = [
+        identity(&blocks[0]),
+        identity(&blocks[1]),
+        identity(&blocks[2]),
+        identity(&blocks[3]),
+    ];
+    let mut out = ZERO12;
+    for bi in 0..4 {
+        for bj in 0..4 {
+            // A_IJ R_J
+            let mut ar = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    ar[i][j] = if is_identity[bj] {
+                        a[3 * bi + i][3 * bj + j]
+                    } else {
+                        (0..3)
+                            .map(|k| a[3 * bi + i][3 * bj + k] * blocks[bj][k][j])
+                            .sum()
+                    };
+                }
+            }
+            // R_I^T (A_IJ R_J)
+            for i in 0..3 {
+                for j in 0..3 {
+                    out[3 * bi + i][3 * bj + j] = if is_identity[bi] {
+                        ar[i][j]
+                    } else {
+                        (0..3).map(|k| blocks[bi][k][i] * ar[k][j]).sum()
+                    };
+                }
+            }
+        }
+    }
+    out
+}
+
 /// `T^T A T`: a 12×12 matrix written in another pair of frames. `t` maps the new dofs
 /// onto the element's (`q_element = t q_new`).
 pub fn congruence(a: &Mat12, t: &Mat12) -> Mat12 {
@@ -520,6 +574,30 @@ mod tests {
         assert!((k[U][U] - 12.0 * c).abs() < 1e-9 * k[U][U]);
         assert!((k[RY][RY] - (4.0 + a) * l * l * c).abs() < 1e-9 * k[RY][RY]);
         assert!((k[RY][6 + RY] - (2.0 - a) * l * l * c).abs() < 1e-9 * k[RY][RY]);
+    }
+
+    #[test]
+    fn block_congruence_equals_the_full_product() {
+        let s = section();
+        let k = stiffness(&s, 1.3);
+        let r = crate::vec3::minimal_rotation([0.0, 0.0, 1.0], crate::vec3::normalized([0.2, -0.1, 0.9]));
+        let mut t = ZERO12;
+        for b in 0..2 {
+            for i in 0..3 {
+                for j in 0..3 {
+                    t[3 * b + i][3 * b + j] = r[i][j];
+                }
+                t[6 + 3 * b + i][6 + 3 * b + i] = 1.0;
+            }
+        }
+        let full = congruence(&k, &t);
+        let fast = congruence_blocks(&k, &t);
+        let scale = max_abs(&full);
+        for i in 0..12 {
+            for j in 0..12 {
+                assert!((full[i][j] - fast[i][j]).abs() < 1e-12 * scale);
+            }
+        }
     }
 
     #[test]

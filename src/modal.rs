@@ -70,45 +70,84 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
-/// The subspace: M-orthonormal vectors with their images by K and M.
+/// The subspace: M-orthonormal vectors with their images by K and M, stored as the
+/// first `len` columns of dense `n × capacity` matrices so that the Gram–Schmidt and
+/// Rayleigh–Ritz products run as matrix products.
 struct Subspace {
-    v: Vec<Vec<f64>>,
-    kv: Vec<Vec<f64>>,
-    mv: Vec<Vec<f64>>,
+    v: Mat<f64>,
+    kv: Mat<f64>,
+    mv: Mat<f64>,
+    len: usize,
 }
 
 impl Subspace {
-    /// M-orthogonalizes `w` against the subspace (two passes) and appends it when it is
-    /// not (numerically) inside it. Returns whether it was appended.
+    fn new(n: usize, capacity: usize) -> Subspace {
+        Subspace {
+            v: Mat::zeros(n, capacity),
+            kv: Mat::zeros(n, capacity),
+            mv: Mat::zeros(n, capacity),
+            len: 0,
+        }
+    }
+
+    /// M-orthogonalizes `w` against the subspace (classical Gram–Schmidt twice, the
+    /// M-inner products from the cached `M v_j`) and appends it when it is not
+    /// (numerically) inside it. Returns whether it was appended.
     fn push(&mut self, mut w: Vec<f64>, k: &BandMatrix, m: &BandMatrix) -> bool {
+        if self.len >= self.v.ncols() {
+            return false;
+        }
         let norm0 = dot(&w, &m.mul_vec(&w)).max(0.0).sqrt();
         if norm0 == 0.0 || !norm0.is_finite() {
             return false;
         }
-        // Classical Gram–Schmidt twice; <v_j, w>_M = (M v_j) . w from the cache.
-        for _ in 0..2 {
-            let coefficients: Vec<f64> = self.mv.iter().map(|mvj| dot(mvj, &w)).collect();
-            for (vj, c) in self.v.iter().zip(coefficients) {
-                axpy(&mut w, -c, vj);
+        if self.len > 0 {
+            for _ in 0..2 {
+                let wc = faer::col::ColRef::from_slice(&w);
+                let c = self.mv.as_ref().subcols(0, self.len).transpose() * wc;
+                let vc = self.v.as_ref().subcols(0, self.len) * &c;
+                for (x, y) in w.iter_mut().zip(vc.iter()) {
+                    *x -= y;
+                }
             }
         }
-        let mut mw = m.mul_vec(&w);
+        let mw = m.mul_vec(&w);
         let norm = dot(&w, &mw).max(0.0).sqrt();
         if norm < 1e-10 * norm0 {
             return false;
         }
-        for (x, y) in w.iter_mut().zip(mw.iter_mut()) {
-            *x /= norm;
-            *y /= norm;
+        let j = self.len;
+        let kw = k.mul_vec(&w);
+        for (dst, src) in [(&mut self.v, &w), (&mut self.mv, &mw), (&mut self.kv, &kw)] {
+            for (d, s) in dst.col_as_slice_mut(j).iter_mut().zip(src.iter()) {
+                *d = s / norm;
+            }
         }
-        self.kv.push(k.mul_vec(&w));
-        self.mv.push(mw);
-        self.v.push(w);
+        self.len += 1;
         true
     }
 
     fn len(&self) -> usize {
-        self.v.len()
+        self.len
+    }
+
+    fn column(&self, j: usize) -> Vec<f64> {
+        self.v.col_as_slice(j).to_vec()
+    }
+
+    /// Replaces the subspace by `V Y[:, ..keep]` (Ritz vectors), with their images.
+    fn restart(&mut self, y: &Mat<f64>, keep: usize) {
+        let len = self.len;
+        let ys = y.as_ref().subrows(0, len).subcols(0, keep);
+        let nv = self.v.as_ref().subcols(0, len) * ys;
+        let nk = self.kv.as_ref().subcols(0, len) * ys;
+        let nm = self.mv.as_ref().subcols(0, len) * ys;
+        for j in 0..keep {
+            self.v.col_as_slice_mut(j).copy_from_slice(nv.col_as_slice(j));
+            self.kv.col_as_slice_mut(j).copy_from_slice(nk.col_as_slice(j));
+            self.mv.col_as_slice_mut(j).copy_from_slice(nm.col_as_slice(j));
+        }
+        self.len = keep;
     }
 }
 
@@ -160,11 +199,7 @@ pub fn lowest_eigenpairs(
     // of a symmetric pencil are accurate to the square of the residual (1e-12 here).
     let tolerance = 1e-6;
     let mut rng = Lcg(0x5eed_1234_abcd_0001);
-    let mut space = Subspace {
-        v: Vec::new(),
-        kv: Vec::new(),
-        mv: Vec::new(),
-    };
+    let mut space = Subspace::new(n, max_dim);
     let mut next_block: Vec<Vec<f64>> = (0..block)
         .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
         .collect();
@@ -192,32 +227,19 @@ pub fn lowest_eigenpairs(
                     .collect();
                 continue;
             }
-            next_block = added.iter().map(|&j| op(&space.v[j])).collect();
+            next_block = added.iter().map(|&j| op(&space.column(j))).collect();
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
-        let mut h = Mat::<f64>::zeros(dim, dim);
-        for i in 0..dim {
-            for j in i..dim {
-                let v = 0.5 * (dot(&space.v[i], &space.kv[j]) + dot(&space.v[j], &space.kv[i]));
-                h[(i, j)] = v;
-                h[(j, i)] = v;
-            }
-        }
+        let vt_kv = space.v.as_ref().subcols(0, dim).transpose() * space.kv.as_ref().subcols(0, dim);
+        let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (vt_kv[(i, j)] + vt_kv[(j, i)]));
         let eig = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::Dense)?;
-        let y = eig.U();
+        let y = eig.U().to_owned();
         let theta: Vec<f64> = (0..dim).map(|i| eig.S()[i]).collect();
         let keep = (wanted + block).min(dim);
-        let combine = |cols: &Vec<Vec<f64>>, j: usize| -> Vec<f64> {
-            let mut x = vec![0.0; n];
-            for (i, c) in cols.iter().enumerate() {
-                axpy(&mut x, y[(i, j)], c);
-            }
-            x
-        };
-        let x: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.v, j)).collect();
-        let kx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.kv, j)).collect();
-        let mx: Vec<Vec<f64>> = (0..keep).map(|j| combine(&space.mv, j)).collect();
+        // The Ritz vectors replace the subspace (a thick restart keeps them all).
+        space.restart(&y, keep);
+        let x: Vec<Vec<f64>> = (0..keep).map(|j| space.column(j)).collect();
         // Residual of the operator's eigenproblem (as ARPACK measures it):
         // |Op x - nu x|_M / |nu| with nu = 1 / (theta - shift). A residual of K x - theta
         // M x itself cannot go below the rounding of K x (K spans ten decades here).
@@ -240,7 +262,6 @@ pub fn lowest_eigenpairs(
                     if extra_random < 3 {
                         // A copy was missed: widen the space with new random directions.
                         extra_random += 1;
-                        restart(&mut space, x, kx, mx);
                         next_block = (0..block)
                             .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
                             .collect();
@@ -281,15 +302,8 @@ pub fn lowest_eigenpairs(
             .take(block)
             .map(|&j| op(&x[j]))
             .collect();
-        restart(&mut space, x, kx, mx);
     }
     unreachable!("the loop returns")
-}
-
-fn restart(space: &mut Subspace, x: Vec<Vec<f64>>, kx: Vec<Vec<f64>>, mx: Vec<Vec<f64>>) {
-    space.v = x;
-    space.kv = kx;
-    space.mv = mx;
 }
 
 /// The inertia of `K - s M` at a shift `s` in the first clear gap after the `count`-th

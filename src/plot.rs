@@ -107,10 +107,18 @@ struct Axes<'s> {
     equal_aspect: bool,
     /// Plot `-y` (depth downward) and label the ticks with `y`.
     y_down: bool,
+    /// Largest number of y tick labels.
+    y_labels: usize,
 }
 
 impl<'s> Axes<'s> {
-    fn new(caption: &'s str, x_desc: &'s str, y_desc: &'s str, x: (f64, f64), y: (f64, f64)) -> Self {
+    fn new(
+        caption: &'s str,
+        x_desc: &'s str,
+        y_desc: &'s str,
+        x: (f64, f64),
+        y: (f64, f64),
+    ) -> Self {
         Axes {
             caption,
             x_desc,
@@ -119,6 +127,7 @@ impl<'s> Axes<'s> {
             y,
             equal_aspect: false,
             y_down: false,
+            y_labels: Y_LABELS,
         }
     }
 }
@@ -162,7 +171,10 @@ fn tick_text(v: f64, decimals: usize) -> String {
         return format!("{v:.2e}");
     }
     let s = format!("{v:.decimals$}");
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         s.trim_start_matches('-').to_string()
     } else {
         s
@@ -188,7 +200,11 @@ fn chart<'c, 'b>(area: &Area<'b>, axes: &Axes) -> Drawn<Chart<'c, 'b>> {
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
-    let (x_dec, y_dec, down) = (tick_decimals(x, X_LABELS), tick_decimals(y, Y_LABELS), axes.y_down);
+    let (x_dec, y_dec, down) = (
+        tick_decimals(x, X_LABELS),
+        tick_decimals(y, axes.y_labels),
+        axes.y_down,
+    );
     let x_fmt = move |v: &f64| tick_text(*v, x_dec);
     let y_fmt = move |v: &f64| tick_text(if down { -*v } else { *v }, y_dec);
     chart
@@ -200,7 +216,7 @@ fn chart<'c, 'b>(area: &Area<'b>, axes: &Axes) -> Drawn<Chart<'c, 'b>> {
         .bold_line_style(RGBColor(215, 215, 215))
         .light_line_style(RGBColor(242, 242, 242))
         .x_labels(X_LABELS)
-        .y_labels(Y_LABELS)
+        .y_labels(axes.y_labels)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .draw()?;
@@ -242,7 +258,12 @@ fn finite(p: &(f64, f64)) -> bool {
 }
 
 /// A short legend sample of a line.
-fn legend_line<DB: DrawingBackend>(x: i32, y: i32, style: ShapeStyle, dashed: bool) -> DynElement<'static, DB, (i32, i32)> {
+fn legend_line<DB: DrawingBackend>(
+    x: i32,
+    y: i32,
+    style: ShapeStyle,
+    dashed: bool,
+) -> DynElement<'static, DB, (i32, i32)> {
     if dashed {
         DashedPathElement::new(vec![(x, y), (x + 24, y)], 7, 4, style).into_dyn()
     } else {
@@ -294,18 +315,27 @@ enum Sample {
 
 /// A legend of its own in `area` (for charts whose legend would hide data).
 fn side_legend(area: &Area, entries: &[(String, Sample)]) -> Drawn {
-    let style = TextStyle::from((FONT, LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let style =
+        TextStyle::from((FONT, LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
     let (x0, y0, row) = (12, (MARGIN + 6) as i32, 28);
     let height = row * entries.len() as i32 + 12;
     let (w, _) = area.dim_in_pixel();
-    area.draw(&Rectangle::new([(x0 - 8, y0 - 14), (w as i32 - 6, y0 + height - 14)], RGBColor(140, 140, 140)))?;
+    area.draw(&Rectangle::new(
+        [(x0 - 8, y0 - 14), (w as i32 - 6, y0 + height - 14)],
+        RGBColor(140, 140, 140),
+    ))?;
     for (i, (label, sample)) in entries.iter().enumerate() {
         let y = y0 + row * i as i32;
         match *sample {
             Sample::Line(style, dashed) => area.draw(&legend_line(x0, y, style, dashed))?,
             Sample::Dot(color, r) => area.draw(&Circle::new((x0 + 12, y), r, color.filled()))?,
-            Sample::Ring(color, r) => area.draw(&Circle::new((x0 + 12, y), r, color.stroke_width(2)))?,
-            Sample::Band(color) => area.draw(&Rectangle::new([(x0, y - 7), (x0 + 24, y + 7)], color.filled()))?,
+            Sample::Ring(color, r) => {
+                area.draw(&Circle::new((x0 + 12, y), r, color.stroke_width(2)))?
+            }
+            Sample::Band(color) => area.draw(&Rectangle::new(
+                [(x0, y - 7), (x0 + 24, y + 7)],
+                color.filled(),
+            ))?,
         }
         area.draw(&Text::new(label.clone(), (x0 + 34, y), style.clone()))?;
     }
@@ -355,7 +385,10 @@ impl Occupancy {
                 let steps = (length / (0.5 * Self::CELL)).ceil().min(1e4) as usize;
                 for t in 0..=steps {
                     let f = t as f64 / steps.max(1) as f64;
-                    o.mark((s[0].0 + f * (s[1].0 - s[0].0), s[0].1 + f * (s[1].1 - s[0].1)));
+                    o.mark((
+                        s[0].0 + f * (s[1].0 - s[0].0),
+                        s[0].1 + f * (s[1].1 - s[0].1),
+                    ));
                 }
             }
         }
@@ -363,18 +396,27 @@ impl Occupancy {
     }
 
     fn mark(&mut self, p: (f64, f64)) {
-        let (i, j) = ((p.0 - self.origin.0) / Self::CELL, (p.1 - self.origin.1) / Self::CELL);
+        let (i, j) = (
+            (p.0 - self.origin.0) / Self::CELL,
+            (p.1 - self.origin.1) / Self::CELL,
+        );
         if i >= 0.0 && j >= 0.0 && (i as usize) < self.size.0 && (j as usize) < self.size.1 {
             self.cells[j as usize * self.size.0 + i as usize] = true;
         }
     }
 
     /// Cell index ranges of a box (clipped to the area) and whether it sticks out.
-    fn span(&self, (x, y, w, h): PixelBox) -> (std::ops::Range<usize>, std::ops::Range<usize>, bool) {
+    fn span(
+        &self,
+        (x, y, w, h): PixelBox,
+    ) -> (std::ops::Range<usize>, std::ops::Range<usize>, bool) {
         let cells = |from: f64, size: f64, n: usize| {
             let a = (from / Self::CELL).floor();
             let b = ((from + size) / Self::CELL).ceil();
-            (a.max(0.0) as usize..(b.max(0.0) as usize).min(n), a < 0.0 || b as usize > n)
+            (
+                a.max(0.0) as usize..(b.max(0.0) as usize).min(n),
+                a < 0.0 || b as usize > n,
+            )
         };
         let (i, out_x) = cells(x - self.origin.0, w, self.size.0);
         let (j, out_y) = cells(y - self.origin.1, h, self.size.1);
@@ -384,7 +426,10 @@ impl Occupancy {
     /// Covered cells under a box; a box sticking out of the area counts as covered.
     fn covered(&self, b: PixelBox) -> usize {
         let (i, j, out) = self.span(b);
-        let n = j.flat_map(|j| i.clone().map(move |i| (i, j))).filter(|&(i, j)| self.cells[j * self.size.0 + i]).count();
+        let n = j
+            .flat_map(|j| i.clone().map(move |i| (i, j)))
+            .filter(|&(i, j)| self.cells[j * self.size.0 + i])
+            .count();
         n + if out { 10_000 } else { 0 }
     }
 
@@ -408,12 +453,27 @@ fn text_size(text: &str, size: f64) -> (f64, f64) {
 /// fewest covered cells under its box (sized from the labels as plotters lays them out:
 /// `legend` margins, estimated text widths).
 fn legend_in_free_corner<'c, 'b: 'c>(chart: &mut Chart<'c, 'b>, curves: &[Curve]) -> Drawn {
-    let labels: Vec<&str> = curves.iter().map(|c| c.label.as_str()).filter(|l| !l.is_empty()).collect();
-    let widest = labels.iter().map(|l| text_size(l, LEGEND_FONT).0).fold(0.0, f64::max);
-    let (w, h) = (widest + 30.0 + 24.0, 1.18 * LEGEND_FONT / 1.24 * labels.len().max(1) as f64 + 24.0);
+    let labels: Vec<&str> = curves
+        .iter()
+        .map(|c| c.label.as_str())
+        .filter(|l| !l.is_empty())
+        .collect();
+    let widest = labels
+        .iter()
+        .map(|l| text_size(l, LEGEND_FONT).0)
+        .fold(0.0, f64::max);
+    let (w, h) = (
+        widest + 30.0 + 24.0,
+        1.18 * LEGEND_FONT / 1.24 * labels.len().max(1) as f64 + 24.0,
+    );
     let occupancy = Occupancy::new(chart, curves);
     let (xs, ys) = chart.plotting_area().get_pixel_range();
-    let (x0, x1, y0, y1) = (xs.start as f64, xs.end as f64, ys.start as f64, ys.end as f64);
+    let (x0, x1, y0, y1) = (
+        xs.start as f64,
+        xs.end as f64,
+        ys.start as f64,
+        ys.end as f64,
+    );
     let (left, right, top, bottom) = (x0 + 5.0, x1 - 5.0 - w, y0 + 5.0, y1 - 5.0 - h);
     let (centre, middle) = (0.5 * (x0 + x1 - w), 0.5 * (y0 + y1 - h));
     let candidates = [
@@ -449,7 +509,9 @@ fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .into_iter()
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
     if lo.is_finite() {
         (lo, hi)
     } else {
@@ -469,7 +531,12 @@ fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
 
 /// The range of all the curves' points.
 fn curves_range(curves: &[Curve]) -> ((f64, f64), (f64, f64)) {
-    let pts = || curves.iter().flat_map(|c| c.points.iter()).filter(|p| finite(p));
+    let pts = || {
+        curves
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .filter(|p| finite(p))
+    };
     (extent(pts().map(|p| p.0)), extent(pts().map(|p| p.1)))
 }
 
@@ -505,28 +572,52 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
     let shoes: Vec<(String, [f64; 3])> = well
         .sections
         .iter()
-        .map(|s| (format!("{} ({:.0} m)", s.name, s.bottom_md), well.position_at(s.bottom_md)))
+        .map(|s| {
+            (
+                format!("{} ({:.0} m)", s.name, s.bottom_md),
+                well.position_at(s.bottom_md),
+            )
+        })
         .collect();
     // The vertical section is drawn along the azimuth of the bottom of the well.
     let end = line[n];
-    let azimuth = if end[0].hypot(end[1]) > 1e-6 { end[1].atan2(end[0]) } else { 0.0 };
+    let azimuth = if end[0].hypot(end[1]) > 1e-6 {
+        end[1].atan2(end[0])
+    } else {
+        0.0
+    };
     let departure = |p: &[f64; 3]| p[0] * azimuth.cos() + p[1] * azimuth.sin();
     let mut azimuth_deg = azimuth.to_degrees();
     if azimuth_deg < 0.0 {
         azimuth_deg += 360.0;
     }
     let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg (m)");
-    let title = format!("Well trajectory: {} (dots: bottom of each well section, at its MD)", model.case.name);
+    let title = format!(
+        "Well trajectory: {} (dots: bottom of each well section, at its MD)",
+        model.case.name
+    );
     render(path, (1500, 640), &title, |area| {
         let (views, view_3d) = area.split_horizontally(880);
         let panels = views.split_evenly((1, 2));
         let plan: Vec<(f64, f64)> = line.iter().map(|p| (p[1], p[0])).collect();
-        let plan_shoes: Vec<(String, (f64, f64))> =
-            shoes.iter().map(|(l, p)| (l.clone(), (p[1], p[0]))).collect();
-        well_view(&panels[0], "(a) Plan view", "East (m)", "North (m)", false, plan, &plan_shoes)?;
+        let plan_shoes: Vec<(String, (f64, f64))> = shoes
+            .iter()
+            .map(|(l, p)| (l.clone(), (p[1], p[0])))
+            .collect();
+        well_view(
+            &panels[0],
+            "(a) Plan view",
+            "East (m)",
+            "North (m)",
+            false,
+            plan,
+            &plan_shoes,
+        )?;
         let section: Vec<(f64, f64)> = line.iter().map(|p| (departure(p), p[2])).collect();
-        let section_shoes: Vec<(String, (f64, f64))> =
-            shoes.iter().map(|(l, p)| (l.clone(), (departure(p), p[2]))).collect();
+        let section_shoes: Vec<(String, (f64, f64))> = shoes
+            .iter()
+            .map(|(l, p)| (l.clone(), (departure(p), p[2])))
+            .collect();
         well_view(
             &panels[1],
             "(b) Vertical section",
@@ -565,14 +656,23 @@ fn well_view(
     // Each label beside its dot where it covers the least of the line and of the
     // labels placed before it.
     let mut occupancy = Occupancy::new(&c, &curves);
-    let places = [(9, -12, HPos::Left), (9, 14, HPos::Left), (-9, -12, HPos::Right), (-9, 14, HPos::Right)];
+    let places = [
+        (9, -12, HPos::Left),
+        (9, 14, HPos::Left),
+        (-9, -12, HPos::Right),
+        (-9, 14, HPos::Right),
+    ];
     let mut labels = Vec::new();
     for (label, p) in shoes {
         let p = (p.0, sign * p.1);
         let q = c.backend_coord(&p);
         let (tw, th) = text_size(label, 15.0);
         let text_box = |&(dx, dy, h): &(i32, i32, HPos)| {
-            let left = if matches!(h, HPos::Left) { q.0 + dx } else { q.0 + dx - tw as i32 };
+            let left = if matches!(h, HPos::Left) {
+                q.0 + dx
+            } else {
+                q.0 + dx - tw as i32
+            };
             (left as f64, (q.1 + dy) as f64 - 0.5 * th, tw, th)
         };
         let place = places
@@ -586,7 +686,9 @@ fn well_view(
     }
     c.draw_series(labels.into_iter().map(|(p, label, (dx, dy, h))| {
         let style = TextStyle::from((FONT, 15.0).into_font()).pos(Pos::new(h, VPos::Center));
-        EmptyElement::at(p) + Circle::new((0, 0), 5, C_RED.filled()) + Text::new(label, (dx, dy), style)
+        EmptyElement::at(p)
+            + Circle::new((0, 0), 5, C_RED.filled())
+            + Text::new(label, (dx, dy), style)
     }))?;
     Ok(())
 }
@@ -608,7 +710,10 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
     let ranges = [
         padded(extent(line.iter().map(|p| p[1])), 0.05),
         padded(extent(line.iter().map(|p| p[0])), 0.05),
-        (0.0f64.min(extent(line.iter().map(|p| p[2])).0), extent(line.iter().map(|p| p[2])).1.max(1e-9)),
+        (
+            0.0f64.min(extent(line.iter().map(|p| p[2])).0),
+            extent(line.iter().map(|p| p[2])).1.max(1e-9),
+        ),
     ];
     let spans = ranges.map(|r| r.1 - r.0);
     let largest = spans.iter().cloned().fold(0.0, f64::max);
@@ -619,9 +724,18 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
     let page = |p: &[f64; 3]| oblique(to_box([p[1], p[0], p[2]]));
     let [le, ln, lt] = sides;
     let corners: Vec<(f64, f64)> = (0..8)
-        .map(|i| oblique([le * (i & 1) as f64, ln * ((i >> 1) & 1) as f64, lt * ((i >> 2) & 1) as f64]))
+        .map(|i| {
+            oblique([
+                le * (i & 1) as f64,
+                ln * ((i >> 1) & 1) as f64,
+                lt * ((i >> 2) & 1) as f64,
+            ])
+        })
         .collect();
-    let (x, y) = (extent(corners.iter().map(|p| p.0)), extent(corners.iter().map(|p| p.1)));
+    let (x, y) = (
+        extent(corners.iter().map(|p| p.0)),
+        extent(corners.iter().map(|p| p.1)),
+    );
     let (w, h) = area.dim_in_pixel();
     let px = ((w - 2 * MARGIN) as f64, (h - 2 * MARGIN) as f64);
     let span = (x.1 - x.0).max(y.1 - y.0);
@@ -630,34 +744,55 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
         (y.0 - 0.16 * span, y.1 + 0.06 * span),
         px,
     );
-    let mut c = ChartBuilder::on(&area).margin(MARGIN).build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    let mut c = ChartBuilder::on(&area)
+        .margin(MARGIN)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
 
     // Floor (t = lt) and back walls (n = ln, e = 0), with grids at the ticks.
-    let panel = |pts: [[f64; 3]; 4]| Polygon::new(pts.map(oblique).to_vec(), RGBColor(248, 248, 248).filled());
+    let panel = |pts: [[f64; 3]; 4]| {
+        Polygon::new(pts.map(oblique).to_vec(), RGBColor(248, 248, 248).filled())
+    };
     c.draw_series([
         panel([[0.0, 0.0, lt], [le, 0.0, lt], [le, ln, lt], [0.0, ln, lt]]),
         panel([[0.0, ln, 0.0], [le, ln, 0.0], [le, ln, lt], [0.0, ln, lt]]),
-        panel([[0.0, 0.0, 0.0], [0.0, ln, 0.0], [0.0, ln, lt], [0.0, 0.0, lt]]),
+        panel([
+            [0.0, 0.0, 0.0],
+            [0.0, ln, 0.0],
+            [0.0, ln, lt],
+            [0.0, 0.0, lt],
+        ]),
     ])?;
-    let ticks = |i: usize| RangedCoordf64::from(ranges[i].0..ranges[i].1).key_points(5usize);
-    let decimals = |i: usize| tick_decimals(ranges[i], 5);
+    // Per axis, at a tick of box coordinate f: the grid line over the floor and up a
+    // back wall, then the tick label on a front edge (offset and anchor).
+    let grid_line = |i: usize, f: f64| -> [[f64; 3]; 3] {
+        match i {
+            0 => [[f, 0.0, lt], [f, ln, lt], [f, ln, 0.0]],
+            1 => [[le, f, lt], [0.0, f, lt], [0.0, f, 0.0]],
+            _ => [[0.0, 0.0, f], [0.0, ln, f], [le, ln, f]],
+        }
+    };
+    let anchors = [
+        ((0, 8), HPos::Center, VPos::Top),
+        ((8, 4), HPos::Left, VPos::Center),
+        ((-8, 0), HPos::Right, VPos::Center),
+    ];
+    let styled =
+        |size: f64, h: HPos, v: VPos| TextStyle::from((FONT, size).into_font()).pos(Pos::new(h, v));
     let grid = C_LIGHT_GREY.stroke_width(1);
-    let seg = |a: [f64; 3], b: [f64; 3]| PathElement::new(vec![oblique(a), oblique(b)], grid);
     let mut lines = Vec::new();
-    for v in ticks(0) {
-        let e = (v - ranges[0].0) / spans[0] * le;
-        lines.push(seg([e, 0.0, lt], [e, ln, lt]));
-        lines.push(seg([e, ln, lt], [e, ln, 0.0]));
-    }
-    for v in ticks(1) {
-        let n = (v - ranges[1].0) / spans[1] * ln;
-        lines.push(seg([0.0, n, lt], [le, n, lt]));
-        lines.push(seg([0.0, n, lt], [0.0, n, 0.0]));
-    }
-    for v in ticks(2) {
-        let t = (v - ranges[2].0) / spans[2] * lt;
-        lines.push(seg([0.0, 0.0, t], [0.0, ln, t]));
-        lines.push(seg([0.0, ln, t], [le, ln, t]));
+    let mut texts = Vec::new();
+    for (i, &(offset, h, v)) in anchors.iter().enumerate() {
+        for value in RangedCoordf64::from(ranges[i].0..ranges[i].1).key_points(5usize) {
+            let [floor, corner, wall] = grid_line(i, (value - ranges[i].0) / spans[i] * sides[i]);
+            lines.push(PathElement::new(
+                vec![oblique(floor), oblique(corner), oblique(wall)],
+                grid,
+            ));
+            let text = tick_text(value, tick_decimals(ranges[i], 5));
+            texts.push(
+                EmptyElement::at(oblique(floor)) + Text::new(text, offset, styled(15.0, h, v)),
+            );
+        }
     }
     let edge = RGBColor(120, 120, 120).stroke_width(1);
     for (a, b) in [
@@ -668,25 +803,9 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
         lines.push(PathElement::new(vec![oblique(a), oblique(b)], edge));
     }
     c.draw_series(lines)?;
-
-    // Tick labels on the front edges of the floor and the front vertical edge.
-    let styled = |size: f64, h: HPos, v: VPos| TextStyle::from((FONT, size).into_font()).pos(Pos::new(h, v));
-    let label = |h: HPos, v: VPos| styled(15.0, h, v);
-    let mut texts = Vec::new();
-    for v in ticks(0) {
-        let at = oblique([(v - ranges[0].0) / spans[0] * le, 0.0, lt]);
-        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(0)), (0, 8), label(HPos::Center, VPos::Top)));
-    }
-    for v in ticks(1) {
-        let at = oblique([le, (v - ranges[1].0) / spans[1] * ln, lt]);
-        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(1)), (8, 4), label(HPos::Left, VPos::Center)));
-    }
-    for v in ticks(2) {
-        let at = oblique([0.0, 0.0, (v - ranges[2].0) / spans[2] * lt]);
-        texts.push(EmptyElement::at(at) + Text::new(tick_text(v, decimals(2)), (-8, 0), label(HPos::Right, VPos::Center)));
-    }
     let name = |s: &str, at: [f64; 3], offset: (i32, i32), h: HPos| {
-        EmptyElement::at(oblique(at)) + Text::new(s.to_string(), offset, styled(18.0, h, VPos::Center))
+        EmptyElement::at(oblique(at))
+            + Text::new(s.to_string(), offset, styled(18.0, h, VPos::Center))
     };
     texts.push(name("East (m)", [0.5 * le, 0.0, lt], (0, 40), HPos::Center));
     texts.push(name("North (m)", [le, 0.5 * ln, lt], (20, 36), HPos::Left));
@@ -694,14 +813,19 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
     c.draw_series(texts)?;
 
     c.draw_series(LineSeries::new(
-        line.iter().map(|p| oblique({
-            let mut b = to_box([p[1], p[0], p[2]]);
-            b[2] = lt;
-            b
-        })),
+        line.iter().map(|p| {
+            oblique({
+                let mut b = to_box([p[1], p[0], p[2]]);
+                b[2] = lt;
+                b
+            })
+        }),
         RGBColor(185, 185, 185).stroke_width(2),
     ))?;
-    c.draw_series(LineSeries::new(line.iter().map(page), C_BLUE.stroke_width(2)))?;
+    c.draw_series(LineSeries::new(
+        line.iter().map(page),
+        C_BLUE.stroke_width(2),
+    ))?;
     c.draw_series(shoes.iter().map(|(l, p)| {
         EmptyElement::at(page(p))
             + Circle::new((0, 0), 5, C_RED.filled())
@@ -721,7 +845,15 @@ fn nodal(model: &Model, st: &StaticSolution, dof: usize) -> Vec<(f64, f64)> {
         .nodes
         .iter()
         .enumerate()
-        .map(|(k, n)| (n.md, st.displacements.get(6 * k + dof).copied().unwrap_or(f64::NAN)))
+        .map(|(k, n)| {
+            (
+                n.md,
+                st.displacements
+                    .get(6 * k + dof)
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            )
+        })
         .collect()
 }
 
@@ -759,14 +891,28 @@ fn md_panels(area: &Area, model: &Model, panels: Vec<(String, String, Vec<Curve>
 
 /// Fig. 6: lateral displacements u, v (with the clearance), radial displacement
 /// against the clearance, and the axial displacement w, against MD.
-pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
+pub fn static_displacements(
+    model: &Model,
+    st: &StaticSolution,
+    path: &Path,
+) -> Result<(), PlotError> {
     let u = nodal(model, st, 0);
     let v = nodal(model, st, 1);
     let w = nodal(model, st, 2);
-    let radial: Vec<(f64, f64)> = u.iter().zip(&v).map(|(a, b)| (a.0, a.1.hypot(b.1))).collect();
+    let radial: Vec<(f64, f64)> = u
+        .iter()
+        .zip(&v)
+        .map(|(a, b)| (a.0, a.1.hypot(b.1)))
+        .collect();
     // A window longer than half of the longest component (a drill-pipe joint) always
     // holds a tool joint.
-    let window = 0.6 * model.case.components.iter().map(|c| c.length).fold(1.0, f64::max);
+    let window = 0.6
+        * model
+            .case
+            .components
+            .iter()
+            .map(|c| c.length)
+            .fold(1.0, f64::max);
     let envelope = clearance_envelope(model, window);
     let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
     let title = format!(
@@ -783,7 +929,9 @@ pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> 
                     "(a) Lateral displacements u, v".into(),
                     "u, v (m)".into(),
                     vec![
-                        Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone()).width(1).dashed(),
+                        Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone())
+                            .width(1)
+                            .dashed(),
                         Curve::new("", C_GREY, minus).width(1).dashed(),
                         Curve::new("u", C_BLUE, u.clone()),
                         Curve::new("v", C_RED, v.clone()),
@@ -811,7 +959,11 @@ pub fn static_displacements(model: &Model, st: &StaticSolution, path: &Path) -> 
 pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
     let nodes = &model.mesh.nodes;
     let series = |f: &dyn Fn(&crate::contact::NodeContact) -> f64| -> Vec<(f64, f64)> {
-        nodes.iter().zip(&st.contacts).map(|(n, c)| (n.md, f(c))).collect()
+        nodes
+            .iter()
+            .zip(&st.contacts)
+            .map(|(n, c)| (n.md, f(c)))
+            .collect()
     };
     let normal = series(&|c| c.normal_force);
     let friction = series(&|c| c.friction_force);
@@ -859,7 +1011,12 @@ pub fn cross_section(
     let node = &model.mesh.nodes[k];
     let hole = 1e3 * node.hole_radius;
     let pipe = 1e3 * node.outer_radius;
-    let section = model.well.sections.get(node.section).map(|s| s.name.as_str()).unwrap_or("");
+    let section = model
+        .well
+        .sections
+        .get(node.section)
+        .map(|s| s.name.as_str())
+        .unwrap_or("");
     let mut states = vec![("with friction", C_BLUE, with_friction)];
     if let Some(st) = without_friction {
         states.push(("no friction", C_BLACK, st));
@@ -868,32 +1025,66 @@ pub fn cross_section(
         let d = |i: usize| 1e3 * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
         (d(0), d(1))
     };
-    let title = format!("Cross-section at MD {:.1} m ({}, node {k}, {section})", node.md, model.case.name);
+    let title = format!(
+        "Cross-section at MD {:.1} m ({}, node {k}, {section})",
+        node.md, model.case.name
+    );
     let frame = model.mesh.node_frames[k];
     let wall_color = RGBColor(90, 70, 40);
     render(path, SIZE, &title, |area| {
         let (left, right) = area.split_horizontally(680);
         let lim = 1.08 * hole;
-        let mut axes = Axes::new("", "x, nodal frame (mm)", "y, nodal frame (mm)", (-lim, lim), (-lim, lim));
+        let mut axes = Axes::new(
+            "",
+            "x, nodal frame (mm)",
+            "y, nodal frame (mm)",
+            (-lim, lim),
+            (-lim, lim),
+        );
         axes.equal_aspect = true;
         let mut c = chart(&left, &axes)?;
         // Circles as SVG circles (true scale: the chart has equal axes).
-        let px_per_mm = (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
+        let px_per_mm =
+            (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
         let radius = |mm: f64| (mm * px_per_mm).round().max(1.0) as u32;
         c.draw_series([
             Circle::new((0.0, 0.0), radius(hole), RGBColor(245, 240, 228).filled()),
             Circle::new((0.0, 0.0), radius(hole), wall_color.stroke_width(3)),
         ])?;
-        let mut entries = vec![("hole wall".to_string(), Sample::Line(wall_color.stroke_width(3), false))];
+        let mut entries = vec![(
+            "hole wall".to_string(),
+            Sample::Line(wall_color.stroke_width(3), false),
+        )];
         // (indent, text) lines of the notes under the legend.
         let mut text = vec![
             (0, format!("node {k}, MD {:.2} m, {section}", node.md)),
-            (0, format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm")),
+            (
+                0,
+                format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
+            ),
             (0, format!("clearance j0 = {:.1} mm", 1e3 * node.clearance)),
             (0, "nodal axes in (North, East, TVD):".to_string()),
-            (1, format!("x = ({:.3}, {:.3}, {:.3})", frame[0][0], frame[0][1], frame[0][2])),
-            (1, format!("y = ({:.3}, {:.3}, {:.3})", frame[1][0], frame[1][1], frame[1][2])),
-            (1, format!("z = ({:.3}, {:.3}, {:.3})", frame[2][0], frame[2][1], frame[2][2])),
+            (
+                1,
+                format!(
+                    "x = ({:.3}, {:.3}, {:.3})",
+                    frame[0][0], frame[0][1], frame[0][2]
+                ),
+            ),
+            (
+                1,
+                format!(
+                    "y = ({:.3}, {:.3}, {:.3})",
+                    frame[1][0], frame[1][1], frame[1][2]
+                ),
+            ),
+            (
+                1,
+                format!(
+                    "z = ({:.3}, {:.3}, {:.3})",
+                    frame[2][0], frame[2][1], frame[2][2]
+                ),
+            ),
         ];
         let mut directions = Vec::new();
         for (name, color, st) in &states {
@@ -905,23 +1096,51 @@ pub fn cross_section(
                 Circle::new((u, v), radius(pipe), color.mix(0.12).filled()),
                 Circle::new((u, v), radius(pipe), color.stroke_width(2)),
             ])?;
-            entries.push((format!("pipe, {name}"), Sample::Line(color.stroke_width(2), false)));
+            entries.push((
+                format!("pipe, {name}"),
+                Sample::Line(color.stroke_width(2), false),
+            ));
             if r > 1e-9 {
-                directions.push(Curve::new("", *color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)]).width(1).dashed());
-                let what = if contact.gap > 0.0 { "contact" } else { "offset" };
-                entries.push((format!("{what} direction, {name}"), Sample::Line(color.stroke_width(1), true)));
+                directions.push(
+                    Curve::new("", *color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)])
+                        .width(1)
+                        .dashed(),
+                );
+                let what = if contact.gap > 0.0 {
+                    "contact"
+                } else {
+                    "offset"
+                };
+                entries.push((
+                    format!("{what} direction, {name}"),
+                    Sample::Line(color.stroke_width(1), true),
+                ));
             }
             text.push((0, format!("{name}:")));
             text.push((1, format!("u = {u:.2} mm, v = {v:.2} mm")));
             text.push((1, format!("r = {r:.2} mm at {angle:.1} deg from x")));
             text.push((1, format!("gap G = r - j0 = {:.3} mm", 1e3 * contact.gap)));
-            text.push((1, format!("normal {:.1} N, friction {:.1} N", contact.normal_force, contact.friction_force)));
+            text.push((
+                1,
+                format!(
+                    "normal {:.1} N, friction {:.1} N",
+                    contact.normal_force, contact.friction_force
+                ),
+            ));
         }
         draw_curves(&mut c, &directions)?;
         let mut centres = vec![((0.0, 0.0), C_ORANGE)];
         centres.extend(states.iter().map(|(_, color, st)| (offset(st), *color)));
-        c.draw_series(centres.iter().map(|(p, col)| Circle::new(*p, 4, col.filled())))?;
-        c.draw_series(std::iter::once(Cross::new((0.0, 0.0), 9, C_ORANGE.stroke_width(2))))?;
+        c.draw_series(
+            centres
+                .iter()
+                .map(|(p, col)| Circle::new(*p, 4, col.filled())),
+        )?;
+        c.draw_series(std::iter::once(Cross::new(
+            (0.0, 0.0),
+            9,
+            C_ORANGE.stroke_width(2),
+        )))?;
         entries.push(("well axis".into(), Sample::Dot(C_ORANGE, 5)));
         side_legend(&right, &entries)?;
         let style = TextStyle::from((FONT, NOTE_FONT).into_font()).color(&BLACK);
@@ -943,10 +1162,24 @@ pub fn axial_force_and_torque(
 ) -> Result<(), PlotError> {
     let mid = |e: &crate::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
     let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
-        model.mesh.elements.iter().zip(v).map(|(e, x)| (mid(e), x * scale)).collect()
+        model
+            .mesh
+            .elements
+            .iter()
+            .zip(v)
+            .map(|(e, x)| (mid(e), x * scale))
+            .collect()
     };
-    let mut force = vec![Curve::new("with friction", C_BLUE, series(&with_friction.axial_force, 1e-3))];
-    let mut torque = vec![Curve::new("with friction", C_BLUE, series(&with_friction.torque, 1e-3))];
+    let mut force = vec![Curve::new(
+        "with friction",
+        C_BLUE,
+        series(&with_friction.axial_force, 1e-3),
+    )];
+    let mut torque = vec![Curve::new(
+        "with friction",
+        C_BLUE,
+        series(&with_friction.torque, 1e-3),
+    )];
     if let Some(st) = without_friction {
         force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
         torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
@@ -957,8 +1190,16 @@ pub fn axial_force_and_torque(
             area,
             model,
             vec![
-                ("(a) Axial force (tension positive)".into(), "axial force (kN)".into(), force),
-                ("(b) Torque about the downhole axis".into(), "torque (kN.m)".into(), torque),
+                (
+                    "(a) Axial force (tension positive)".into(),
+                    "axial force (kN)".into(),
+                    force,
+                ),
+                (
+                    "(b) Torque about the downhole axis".into(),
+                    "torque (kN.m)".into(),
+                    torque,
+                ),
             ],
         )
     })
@@ -1004,7 +1245,10 @@ fn track_points<'c, 'b: 'c>(
             .filter(finite);
         c.draw_series(LineSeries::new(line, track_style))?;
     }
-    entries.push(("mode tracking (NC2O)".into(), Sample::Line(track_style, false)));
+    entries.push((
+        "mode tracking (NC2O)".into(),
+        Sample::Line(track_style, false),
+    ));
     let mut groups: Vec<Vec<(f64, f64)>> = vec![Vec::new(); CATEGORIES.len()];
     for s in &campbell.speeds {
         for m in &s.modes {
@@ -1036,8 +1280,16 @@ fn onset_line<'c, 'b: 'c>(
 ) -> Drawn {
     if let Some(onset) = campbell.instability_onset_rpm() {
         let style = C_MAGENTA.stroke_width(2);
-        c.draw_series(DashedLineSeries::new(vec![(onset, y.0), (onset, y.1)], 3, 4, style))?;
-        entries.push((format!("instability onset {onset:.1} rpm"), Sample::Line(style, true)));
+        c.draw_series(DashedLineSeries::new(
+            vec![(onset, y.0), (onset, y.1)],
+            3,
+            4,
+            style,
+        ))?;
+        entries.push((
+            format!("instability onset {onset:.1} rpm"),
+            Sample::Line(style, true),
+        ));
     }
     Ok(())
 }
@@ -1059,7 +1311,12 @@ fn chart_with_side_legend<'b>(
 /// Fig. 10: frequency against speed for every track, the excitation lines
 /// `f = k rpm / 60` and the critical speeds at their crossings.
 pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), PlotError> {
-    let f_max = extent(c.speeds.iter().flat_map(|s| s.modes.iter().map(|m| m.frequency_hz))).1;
+    let f_max = extent(
+        c.speeds
+            .iter()
+            .flat_map(|s| s.modes.iter().map(|m| m.frequency_hz)),
+    )
+    .1;
     let y = (0.0, if f_max > 0.0 { 1.08 * f_max } else { 1.0 });
     let x = speed_range(c);
     let title = format!("Campbell diagram ({})", model.case.name);
@@ -1088,11 +1345,9 @@ pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), 
                 entries.push((label, Sample::Line(style, true)));
             }
             if !c.critical_speeds.is_empty() {
-                chart.draw_series(
-                    c.critical_speeds
-                        .iter()
-                        .map(|s| Circle::new((s.speed_rpm, s.frequency_hz), 6, C_BLACK.stroke_width(2))),
-                )?;
+                chart.draw_series(c.critical_speeds.iter().map(|s| {
+                    Circle::new((s.speed_rpm, s.frequency_hz), 6, C_BLACK.stroke_width(2))
+                }))?;
                 entries.push((
                     format!("critical speeds ({})", c.critical_speeds.len()),
                     Sample::Ring(C_BLACK, 6),
@@ -1105,7 +1360,11 @@ pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), 
 
 /// Growth rate alpha of every track against speed, the unstable half-plane shaded.
 pub fn growth_rates(model: &Model, c: &Campbell, path: &Path) -> Result<(), PlotError> {
-    let (lo, hi) = extent(c.speeds.iter().flat_map(|s| s.modes.iter().map(|m| m.growth_rate)));
+    let (lo, hi) = extent(
+        c.speeds
+            .iter()
+            .flat_map(|s| s.modes.iter().map(|m| m.growth_rate)),
+    );
     let y = padded((lo.min(0.0), hi.max(0.0)), 0.06);
     let x = speed_range(c);
     let title = format!("Growth rates of the tracks ({})", model.case.name);
@@ -1114,10 +1373,16 @@ pub fn growth_rates(model: &Model, c: &Campbell, path: &Path) -> Result<(), Plot
         chart_with_side_legend(area, &axes, |chart, entries| {
             let band = RGBColor(255, 222, 222);
             if y.1 > 0.0 {
-                chart.draw_series(std::iter::once(Rectangle::new([(x.0, 0.0), (x.1, y.1)], band.filled())))?;
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(x.0, 0.0), (x.1, y.1)],
+                    band.filled(),
+                )))?;
                 entries.push(("unstable: alpha > 0".into(), Sample::Band(band)));
             }
-            chart.draw_series(LineSeries::new(vec![(x.0, 0.0), (x.1, 0.0)], C_BLACK.stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                vec![(x.0, 0.0), (x.1, 0.0)],
+                C_BLACK.stroke_width(2),
+            ))?;
             track_points(chart, c, |m| m.growth_rate, entries)?;
             onset_line(chart, c, y, entries)
         })
@@ -1163,18 +1428,29 @@ fn shape_caption(s: &ModeShape) -> String {
     )
 }
 
-/// One panel a mode, stacked; `draw` fills a panel.
+/// One panel a mode, stacked, under an optional note line; `draw` fills a panel.
 fn mode_panels(
     path: &Path,
     title: &str,
+    note: &str,
     shapes: &[ModeShape],
     panel_height: u32,
     draw: impl Fn(&Area, &ModeShape) -> Drawn,
 ) -> Result<(), PlotError> {
-    let height = 60 + panel_height * shapes.len().max(1) as u32;
+    let note_height = if note.is_empty() { 0 } else { 30 };
+    let height = 60 + note_height + panel_height * shapes.len().max(1) as u32;
     render(path, (1000, height), title, |area| {
+        let area = if note.is_empty() {
+            area.clone()
+        } else {
+            area.titled(note, (FONT, NOTE_FONT))?
+        };
         if shapes.is_empty() {
-            area.draw_text("no mode shape asked for", &(FONT, 20.0).into_text_style(area), (40, 40))?;
+            area.draw_text(
+                "no mode shape asked for",
+                &(FONT, 20.0).into_text_style(&area),
+                (40, 40),
+            )?;
             return Ok(());
         }
         for (a, s) in area.split_evenly((shapes.len(), 1)).iter().zip(shapes) {
@@ -1189,7 +1465,7 @@ fn mode_panels(
 pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
     let nodes = &model.mesh.nodes;
     let title = format!("Mode shape amplitudes, nodal frames ({})", model.case.name);
-    mode_panels(path, &title, shapes, 330, |area, s| {
+    mode_panels(path, &title, "", shapes, 330, |area, s| {
         let x = phased(&s.shape, nodes.len());
         let translation = x
             .iter()
@@ -1198,7 +1474,11 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
         let rotation = x.iter().map(|d| d[5].norm()).fold(0.0, f64::max);
         let part = |d: usize, scale: f64| -> Vec<(f64, f64)> {
             let scale = if scale > 0.0 { 1.0 / scale } else { 0.0 };
-            nodes.iter().zip(&x).map(|(n, z)| (n.md, z[d].norm() * scale)).collect()
+            nodes
+                .iter()
+                .zip(&x)
+                .map(|(n, z)| (n.md, z[d].norm() * scale))
+                .collect()
         };
         let curves = [
             Curve::new("|u|", C_BLUE, part(0, translation)),
@@ -1207,22 +1487,35 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
             Curve::new("|rz| (own scale)", C_RED, part(5, rotation)).width(1),
         ];
         let caption = shape_caption(s);
-        let axes = Axes::new(&caption, MD, "normalized amplitude", md_range(model), (0.0, 1.15));
+        let axes = Axes::new(
+            &caption,
+            MD,
+            "normalized amplitude",
+            md_range(model),
+            (0.0, 1.15),
+        );
         line_panel(area, &axes, &curves)
     })
 }
 
 /// Figs. 11–12 (orbits): at nodes spread along the string (the largest orbit of each
 /// of equal MD slots), the ellipse traced by `(Re(u e^{it}), Re(v e^{it}))`, drawn at the
-/// node's MD with u horizontal and v vertical on the same scale; green, the shape at
-/// t = 0 through all nodes in the same projection.
+/// node's MD with u horizontal and v vertical on the same scale; green, v at t = 0
+/// along the string.
 pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
     const ORBITS: usize = 12;
     let nodes = &model.mesh.nodes;
     let length = model.mesh.string_length().max(1e-9);
     let spacing = length / ORBITS as f64;
     let title = format!("Lateral orbits, nodal frames ({})", model.case.name);
-    mode_panels(path, &title, shapes, 290, |area, s| {
+    // Panels just tall enough for v in +-1.5 at the pixel scale of the orbits' u.
+    let (pw, _) = plotting_size(SIZE);
+    let unit_px = 0.45 * pw / (ORBITS as f64 + 1.2);
+    let caption_px = 1.8 * CAPTION_FONT / 1.24;
+    let panel = (3.0 * unit_px + caption_px) as u32 + 2 * MARGIN + X_LABEL_AREA;
+    let note = "blue: orbit at a node (thick: the first 60 deg of motion from t = 0; dot: t = 0); \
+                green: v along the string at t = 0";
+    mode_panels(path, &title, note, shapes, panel, |area, s| {
         let x = phased(&s.shape, nodes.len());
         let lateral: Vec<f64> = x.iter().map(|d| d[0].norm().hypot(d[1].norm())).collect();
         let largest = lateral.iter().cloned().fold(0.0, f64::max);
@@ -1254,37 +1547,48 @@ pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), Pl
             y_lim = 1.12;
             half_width = 0.5 * ph / (y_lim * px_per_m);
         }
-        let axes = Axes::new(
+        let mut axes = Axes::new(
             "",
             "MD (m); orbits: u horizontal, v vertical, same scale",
             "v (normalized)",
             x_range,
             (-y_lim, y_lim),
         );
+        axes.y_labels = 5;
         let mut c = chart(&area, &axes)?;
         let at = |k: usize, t: f64| {
             let e = c64::new(t.cos(), t.sin());
             let (u, v) = ((x[k][0] * e).re * norm, (x[k][1] * e).re * norm);
             (nodes[k].md + half_width * u, v)
         };
-        let shape: Vec<(f64, f64)> = (0..nodes.len()).map(|k| at(k, 0.0)).collect();
+        // v at t = 0 at every node, unshifted (shifting by u would fold the line back
+        // wherever u changes faster along MD than the orbits' scale).
+        let shape: Vec<(f64, f64)> = nodes
+            .iter()
+            .zip(&x)
+            .map(|(n, d)| (n.md, d[1].re * norm))
+            .collect();
         let mut curves = vec![
             Curve::new("", C_LIGHT_GREY, vec![(x_range.0, 0.0), (x_range.1, 0.0)]).width(1),
-            Curve::new("mode shape at t = 0", C_GREEN, shape).width(1),
+            Curve::new("", C_GREEN, shape).width(1),
         ];
-        for (i, &k) in picked.iter().enumerate() {
-            let orbit: Vec<(f64, f64)> = (0..=72).map(|j| at(k, std::f64::consts::TAU * j as f64 / 72.0)).collect();
-            let start: Vec<(f64, f64)> = (0..=12).map(|j| at(k, std::f64::consts::FRAC_PI_3 * j as f64 / 12.0)).collect();
-            let first = i == 0;
-            curves.push(Curve::new(if first { "orbit" } else { "" }, C_BLUE, orbit).width(1));
-            curves.push(Curve::new(if first { "first 60 deg of motion" } else { "" }, C_BLUE, start).width(3));
+        for &k in &picked {
+            let orbit: Vec<(f64, f64)> = (0..=72)
+                .map(|j| at(k, std::f64::consts::TAU * j as f64 / 72.0))
+                .collect();
+            let start: Vec<(f64, f64)> = (0..=12)
+                .map(|j| at(k, std::f64::consts::FRAC_PI_3 * j as f64 / 12.0))
+                .collect();
+            curves.push(Curve::new("", C_BLUE, orbit).width(1));
+            curves.push(Curve::new("", C_BLUE, start).width(3));
         }
         draw_curves(&mut c, &curves)?;
-        c.draw_series(picked.iter().map(|&k| Circle::new(at(k, 0.0), 3, C_GREEN.filled())))?
-            .label("position at t = 0")
-            .legend(|(x, y)| Circle::new((x + 12, y), 3, C_GREEN.filled()));
-        curves.push(Curve::new("position at t = 0", C_GREEN, Vec::new()));
-        legend_in_free_corner(&mut c, &curves)
+        c.draw_series(
+            picked
+                .iter()
+                .map(|&k| Circle::new(at(k, 0.0), 3, C_BLUE.filled())),
+        )?;
+        Ok(())
     })
 }
 
@@ -1360,9 +1664,19 @@ modes = 4
 "#;
 
     fn check(path: &Path, title: &str) {
-        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(text.len() > 500, "{}: only {} bytes", path.display(), text.len());
-        assert!(text.contains(title), "{}: no title {title:?}", path.display());
+        let text =
+            std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            text.len() > 500,
+            "{}: only {} bytes",
+            path.display(),
+            text.len()
+        );
+        assert!(
+            text.contains(title),
+            "{}: no title {title:?}",
+            path.display()
+        );
     }
 
     #[test]
@@ -1391,7 +1705,8 @@ modes = 4
             })
             .collect();
 
-        let dir = std::env::temp_dir().join(format!("drillstring_plot_test_{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("drillstring_plot_test_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let p = |name: &str| dir.join(name);
         well_trajectory(&model, &p("well.svg")).unwrap();
@@ -1411,20 +1726,67 @@ modes = 4
         check(&p("contact.svg"), "Contact forces (plot_test");
         check(&p("section.svg"), "Cross-section at MD");
         check(&p("section_alone.svg"), "Cross-section at MD");
-        check(&p("force.svg"), "Element axial force and torque (plot_test)");
+        check(
+            &p("force.svg"),
+            "Element axial force and torque (plot_test)",
+        );
         check(&p("campbell.svg"), "Campbell diagram (plot_test)");
         check(&p("growth.svg"), "Growth rates of the tracks (plot_test)");
         check(&p("shapes.svg"), "Mode shape amplitudes");
         check(&p("orbits.svg"), "Lateral orbits");
         check(&p("shapes.svg"), "track 1: f =");
-        std::fs::remove_dir_all(&dir).ok();
+        // DRILLSTRING_KEEP_PLOTS=1 keeps them to look at.
+        if std::env::var_os("DRILLSTRING_KEEP_PLOTS").is_none() {
+            std::fs::remove_dir_all(&dir).ok();
+        } else {
+            eprintln!("plots kept in {}", dir.display());
+        }
+    }
+
+    /// `cargo test --release -- --ignored time_a_large`: the drawing time of the Campbell
+    /// and growth-rate plots of 100 tracks at 601 speeds (about 0.1 s for both).
+    #[test]
+    #[ignore]
+    fn time_a_large_campbell_diagram() {
+        let case = Case::from_str_in(CASE, Path::new("plot_test.toml"), Path::new(".")).unwrap();
+        let model = Model::new(case).unwrap();
+        let st = statics::solve(&model.case, &model.mesh, &model.dofs).unwrap();
+        let system = SystemMatrices::new(&model, &st);
+        let basis = ModalBasis::new(&model, &system).unwrap();
+        let reduced = ReducedSystem::new(&model, &system, &basis);
+        let mut c = campbell::campbell(&model, &reduced, &basis, 1, &|_, _| {}).unwrap();
+        let base = c.speeds[0].modes.clone();
+        c.speeds = (0..601)
+            .map(|i| crate::campbell::SpeedSolution {
+                speed_rpm: i as f64,
+                modes: (0..100)
+                    .map(|t| {
+                        let mut m = base[t % base.len()].clone();
+                        m.frequency_hz = 0.01 * t as f64 + 1e-4 * i as f64;
+                        m.growth_rate = 1e-3 * (i as f64 - 300.0) * ((t % 3) as f64 - 1.0);
+                        m
+                    })
+                    .collect(),
+            })
+            .collect();
+        let path = std::env::temp_dir().join("drillstring_large_campbell.svg");
+        let clock = std::time::Instant::now();
+        campbell_diagram(&model, &c, &path).unwrap();
+        growth_rates(&model, &c, &path.with_extension("growth.svg")).unwrap();
+        eprintln!(
+            "two plots of 100 x 601 in {:.3} s",
+            clock.elapsed().as_secs_f64()
+        );
+        std::fs::remove_file(&path).ok();
+        std::fs::remove_file(path.with_extension("growth.svg")).ok();
     }
 
     #[test]
     fn an_unwritable_path_is_an_error() {
         let case = Case::from_str_in(CASE, Path::new("plot_test.toml"), Path::new(".")).unwrap();
         let model = Model::new(case).unwrap();
-        let err = well_trajectory(&model, Path::new("/nonexistent_dir_for_plots/well.svg")).unwrap_err();
+        let err =
+            well_trajectory(&model, Path::new("/nonexistent_dir_for_plots/well.svg")).unwrap_err();
         assert!(err.path.contains("well.svg"));
     }
 

@@ -151,14 +151,14 @@ impl StaticStiffness {
             .elements
             .iter()
             .zip(&transforms)
-            .map(|(el, t)| element::congruence(&element::stiffness(&el.section, el.length), t))
+            .map(|(el, t)| element::congruence_blocks(&element::stiffness(&el.section, el.length), t))
             .collect();
         let geometric_unit = mesh
             .elements
             .iter()
             .zip(&transforms)
             .map(|(el, t)| {
-                element::congruence(&element::geometric_stiffness_axial(el.length, 1.0), t)
+                element::congruence_blocks(&element::geometric_stiffness_axial(el.length, 1.0), t)
             })
             .collect();
         StaticStiffness {
@@ -599,7 +599,7 @@ fn top_reaction(
         }
     }
     let t = assembly::element_transform(mesh, 0, coupling);
-    let nodal = element::congruence(&k, &t);
+    let nodal = element::congruence_blocks(&k, &t);
     let mut reaction = [0.0; 6];
     for (i, r) in reaction.iter_mut().enumerate() {
         *r = (0..12).map(|j| nodal[i][j] * full[j]).sum::<f64>() - loads[i];
