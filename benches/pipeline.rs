@@ -50,7 +50,8 @@ fn run(case: Case, runs: usize, threads: usize) -> Times {
     let (campbell_s, _) = min_of(runs, || {
         let t = Instant::now();
         let reduced = ReducedSystem::new(&model, &system, &basis);
-        let c = campbell::campbell(&model, &reduced, &basis, threads, &|_, _| {}).expect("campbell");
+        let c =
+            campbell::campbell(&model, &reduced, &basis, threads, &|_, _| {}).expect("campbell");
         (t.elapsed().as_secs_f64(), c.speeds.len())
     });
     Times {
@@ -121,7 +122,9 @@ fn main() {
     for (modes, step, threads) in [(10usize, 10.0, 1usize), (100, 1.0, 1), (100, 1.0, 2)] {
         let mut case = paper_case();
         case.campbell.modes = modes;
-        case.campbell.speeds_rpm = (0..=((600.0 / step) as usize)).map(|k| step * k as f64).collect();
+        case.campbell.speeds_rpm = (0..=((600.0 / step) as usize))
+            .map(|k| step * k as f64)
+            .collect();
         let speeds = case.campbell.speeds_rpm.len();
         let t = run(case, 1, threads);
         println!(

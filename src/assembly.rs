@@ -173,9 +173,13 @@ pub fn assemble(
 /// Adds a 12×12 nodal-frame matrix of the element whose top node is `top`.
 pub fn add_element(global: &mut BandMatrix, dofs: &DofMap, top: usize, nodal: &Mat12) {
     for i in 0..12 {
-        let Some(gi) = dofs.free_index[6 * top + i] else { continue };
+        let Some(gi) = dofs.free_index[6 * top + i] else {
+            continue;
+        };
         for j in 0..12 {
-            let Some(gj) = dofs.free_index[6 * top + j] else { continue };
+            let Some(gj) = dofs.free_index[6 * top + j] else {
+                continue;
+            };
             if nodal[i][j] != 0.0 {
                 global.add(gi, gj, nodal[i][j]);
             }
@@ -222,7 +226,7 @@ mod tests {
         let map = DofMap::from_fixed(&fixed);
         assert_eq!(map.free_count(), 18);
         assert_eq!(map.half_bandwidth, 11);
-        let full = map.expand(&vec![1.0; 18]);
+        let full = map.expand(&[1.0; 18]);
         assert_eq!(full.iter().sum::<f64>(), 18.0);
         assert_eq!(map.restrict(&full).len(), 18);
     }

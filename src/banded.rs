@@ -76,7 +76,10 @@ impl BandMatrix {
     pub fn add(&mut self, i: usize, j: usize, value: f64) {
         match self.index(i, j) {
             Some(k) => self.data[k] += value,
-            None => panic!("entry ({i}, {j}) outside the band of half-width {}", self.half_bandwidth),
+            None => panic!(
+                "entry ({i}, {j}) outside the band of half-width {}",
+                self.half_bandwidth
+            ),
         }
     }
 
@@ -237,7 +240,10 @@ impl BandMatrix {
             }
             pivots[k] = p;
             if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
-                return Err(FactorError::Singular { row: k, pivot: best });
+                return Err(FactorError::Singular {
+                    row: k,
+                    pivot: best,
+                });
             }
             let last_col = (k + kl + ku).min(n - 1);
             let len = last_col - k + 1;
@@ -365,7 +371,9 @@ mod tests {
         let mut a = BandMatrix::zeros(n, b);
         let mut seed = 12345u64;
         let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         for i in 0..n {
@@ -386,7 +394,10 @@ mod tests {
 
     fn residual(a: &BandMatrix, x: &[f64], rhs: &[f64]) -> f64 {
         let ax = a.mul_vec(x);
-        ax.iter().zip(rhs).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)
+        ax.iter()
+            .zip(rhs)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
     }
 
     #[test]

@@ -56,8 +56,12 @@ impl SystemMatrices {
             let el = &mesh.elements[e];
             let mut m = element::mass(&el.section, el.length);
             if let Some(f) = &fluid {
-                add(&mut m, &element::inner_fluid_mass(&el.section, el.length, f.density));
-                if let Some(outer) = element::outer_fluid(&el.section, el.length, el.hole_radius, f) {
+                add(
+                    &mut m,
+                    &element::inner_fluid_mass(&el.section, el.length, f.density),
+                );
+                if let Some(outer) = element::outer_fluid(&el.section, el.length, el.hole_radius, f)
+                {
                     add(&mut m, &outer.mass);
                 }
             }
@@ -66,8 +70,14 @@ impl SystemMatrices {
         let structural_stiffness = assembly::assemble(mesh, dofs, full, |e| {
             let el = &mesh.elements[e];
             let mut k = element::stiffness(&el.section, el.length);
-            add(&mut k, &element::geometric_stiffness_axial(el.length, statics.axial_force[e]));
-            add(&mut k, &element::geometric_stiffness_torque(el.length, statics.torque[e]));
+            add(
+                &mut k,
+                &element::geometric_stiffness_axial(el.length, statics.axial_force[e]),
+            );
+            add(
+                &mut k,
+                &element::geometric_stiffness_torque(el.length, statics.torque[e]),
+            );
             Some(k)
         });
         let mut stiffness = structural_stiffness.clone();
@@ -77,10 +87,9 @@ impl SystemMatrices {
             }
             for a in 0..2 {
                 for b in 0..2 {
-                    if let (Some(i), Some(j)) = (
-                        dofs.free_index[6 * node + a],
-                        dofs.free_index[6 * node + b],
-                    ) {
+                    if let (Some(i), Some(j)) =
+                        (dofs.free_index[6 * node + a], dofs.free_index[6 * node + b])
+                    {
                         stiffness.add(i, j, c.normal_stiffness[a][b]);
                     }
                 }
@@ -100,8 +109,14 @@ impl SystemMatrices {
         let viscous_unit = assembly::assemble(mesh, dofs, full, |e| {
             let el = &mesh.elements[e];
             let f = fluid?;
-            let c = element::viscous_damping_per_length(&f, el.section.outer_radius, el.hole_radius, 1.0);
-            (c > 0.0).then(|| element::scaled(&element::lateral_mass_shape(&el.section, el.length), c))
+            let c = element::viscous_damping_per_length(
+                &f,
+                el.section.outer_radius,
+                el.hole_radius,
+                1.0,
+            );
+            (c > 0.0)
+                .then(|| element::scaled(&element::lateral_mass_shape(&el.section, el.length), c))
         });
         SystemMatrices {
             mass,

@@ -140,7 +140,12 @@ pub fn nc2o_matrix(a: &[Mode], b: &[Mode]) -> Vec<Vec<f64>> {
             }
         })
     };
-    let (wa, za, wb, zb) = (stack(a, true), stack(a, false), stack(b, true), stack(b, false));
+    let (wa, za, wb, zb) = (
+        stack(a, true),
+        stack(a, false),
+        stack(b, true),
+        stack(b, false),
+    );
     let ab = wa.adjoint() * &zb;
     let ba = wb.adjoint() * &za;
     let own_a: Vec<f64> = a.iter().map(|m| dot_h(&m.left, &m.right).norm()).collect();
@@ -179,7 +184,11 @@ pub fn solve_speed(
         rb.im
             .partial_cmp(&ra.im)
             .unwrap_or(std::cmp::Ordering::Equal)
-            .then(rb.re.partial_cmp(&ra.re).unwrap_or(std::cmp::Ordering::Equal))
+            .then(
+                rb.re
+                    .partial_cmp(&ra.re)
+                    .unwrap_or(std::cmp::Ordering::Equal),
+            )
     });
     let two_pi = 2.0 * std::f64::consts::PI;
     let coordinates: Vec<Vec<c64>> = order[..n]
@@ -198,7 +207,11 @@ pub fn solve_speed(
                 root: r,
                 frequency_hz: r.im.abs() / two_pi,
                 growth_rate: r.re / two_pi,
-                damping_ratio: if r.norm() > 0.0 { -r.re / r.norm() } else { 0.0 },
+                damping_ratio: if r.norm() > 0.0 {
+                    -r.re / r.norm()
+                } else {
+                    0.0
+                },
                 kind,
                 right,
                 left,
@@ -343,9 +356,13 @@ impl Campbell {
 pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
     let (c, k) = reduced.at_speed(0.0);
     let q = modal::quadratic_eigen(&reduced.mass, &c, &k)?;
-    let scale = q.roots.iter().map(|r| r.norm()).fold(0.0, f64::max).max(1e-30);
-    Ok(q
+    let scale = q
         .roots
+        .iter()
+        .map(|r| r.norm())
+        .fold(0.0, f64::max)
+        .max(1e-30);
+    Ok(q.roots
         .iter()
         .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale))
 }
@@ -431,7 +448,11 @@ fn refine(
     let mut x = a;
     let mut side = 0;
     for _ in 0..20 {
-        x = if hb != ha { (a * hb - b * ha) / (hb - ha) } else { 0.5 * (a + b) };
+        x = if hb != ha {
+            (a * hb - b * ha) / (hb - ha)
+        } else {
+            0.5 * (a + b)
+        };
         if !(x > a.min(b) && x < a.max(b)) {
             x = 0.5 * (a + b);
         }
@@ -516,7 +537,11 @@ pub fn analyse(
                     });
                 }
                 if ha * hb < 0.0 {
-                    brackets.push(Bracket { track: t, index: i, crossing });
+                    brackets.push(Bracket {
+                        track: t,
+                        index: i,
+                        crossing,
+                    });
                 }
             }
         }
@@ -622,8 +647,16 @@ pub fn analyse(
             }
         }
     }
-    critical.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm).then(a.track.cmp(&b.track)));
-    unstable.sort_by(|a, b| a.from_rpm.total_cmp(&b.from_rpm).then(a.track.cmp(&b.track)));
+    critical.sort_by(|a, b| {
+        a.speed_rpm
+            .total_cmp(&b.speed_rpm)
+            .then(a.track.cmp(&b.track))
+    });
+    unstable.sort_by(|a, b| {
+        a.from_rpm
+            .total_cmp(&b.from_rpm)
+            .then(a.track.cmp(&b.track))
+    });
     Ok((critical, unstable))
 }
 
@@ -636,34 +669,27 @@ pub fn campbell(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Campbell, ModalError> {
     let energy = &basis.energy;
-    let mut speeds = sweep(reduced, energy, &model.case.campbell.speeds_rpm, threads, progress)?;
+    let mut speeds = sweep(
+        reduced,
+        energy,
+        &model.case.campbell.speeds_rpm,
+        threads,
+        progress,
+    )?;
     track(&mut speeds);
-    let (critical_speeds, instabilities) =
-        analyse(reduced, energy, &speeds, &model.case.campbell.excitation_orders, threads)?;
+    let (critical_speeds, instabilities) = analyse(
+        reduced,
+        energy,
+        &speeds,
+        &model.case.campbell.excitation_orders,
+        threads,
+    )?;
     Ok(Campbell {
         speeds,
         critical_speeds,
         instabilities,
         buckled_at_rest: buckled_at_rest(reduced)?,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn assignment_finds_the_best_permutation() {
-        let score = vec![
-            vec![0.1, 0.9, 0.0],
-            vec![0.8, 0.2, 0.1],
-            vec![0.0, 0.3, 0.7],
-        ];
-        assert_eq!(assign(&score), vec![1, 0, 2]);
-        // The greedy choice (row 0 takes its best) is not always the optimum.
-        let score = vec![vec![0.9, 0.8], vec![0.85, 0.1]];
-        assert_eq!(assign(&score), vec![1, 0]);
-    }
 }
 
 /// The mode of `track` at any `speed_rpm`, continued from the nearest grid speed.
@@ -705,4 +731,22 @@ pub fn physical_shape(model: &Model, basis: &ModalBasis, mode: &Mode) -> Vec<c64
         full[f] = free[k];
     }
     full
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn assignment_finds_the_best_permutation() {
+        let score = vec![
+            vec![0.1, 0.9, 0.0],
+            vec![0.8, 0.2, 0.1],
+            vec![0.0, 0.3, 0.7],
+        ];
+        assert_eq!(assign(&score), vec![1, 0, 2]);
+        // The greedy choice (row 0 takes its best) is not always the optimum.
+        let score = vec![vec![0.9, 0.8], vec![0.85, 0.1]];
+        assert_eq!(assign(&score), vec![1, 0]);
+    }
 }

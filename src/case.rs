@@ -827,8 +827,7 @@ fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseEr
     let mut stations = Vec::new();
     for (i, record) in reader.records().enumerate() {
         let row = i + 2;
-        let record =
-            record.map_err(|e| invalid(case_file, &key, format!("line {row}: {e}")))?;
+        let record = record.map_err(|e| invalid(case_file, &key, format!("line {row}: {e}")))?;
         let field = |c: usize, name: &str| -> Result<f64, CaseError> {
             let text = record.get(c).unwrap_or("");
             text.parse::<f64>().map_err(|_| {
@@ -850,12 +849,19 @@ fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseEr
 
 fn validate_sections(list: &[SectionFile], file: &Path) -> Result<Vec<Section>, CaseError> {
     if list.is_empty() {
-        return Err(invalid(file, "well.sections", "no section: the hole is undefined"));
+        return Err(invalid(
+            file,
+            "well.sections",
+            "no section: the hole is undefined",
+        ));
     }
     let mut out: Vec<Section> = Vec::new();
     for (i, s) in list.iter().enumerate() {
         let key = format!("well.sections[{}]", i + 1);
-        let name = s.name.clone().unwrap_or_else(|| format!("section {}", i + 1));
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("section {}", i + 1));
         positive(file, &format!("{key}.bottom_md"), s.bottom_md)?;
         positive(file, &format!("{key}.diameter"), s.diameter)?;
         non_negative(file, &format!("{key}.friction"), s.friction)?;
@@ -969,9 +975,11 @@ fn validate_components(
             })?,
             None => {
                 if materials.len() == 1 {
-                    materials.values().next().cloned().ok_or_else(|| {
-                        invalid(file, "materials", "no material is defined")
-                    })?
+                    materials
+                        .values()
+                        .next()
+                        .cloned()
+                        .ok_or_else(|| invalid(file, "materials", "no material is defined"))?
                 } else {
                     return Err(invalid(
                         file,
@@ -1102,7 +1110,9 @@ elements = 10
 
     #[test]
     fn speed_range_includes_the_end() {
-        let text = format!("{MINIMAL}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 25.0, step = 10.0 }}\n");
+        let text = format!(
+            "{MINIMAL}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 25.0, step = 10.0 }}\n"
+        );
         let case = parse(&text).expect("valid");
         assert_eq!(case.campbell.speeds_rpm, vec![0.0, 10.0, 20.0, 25.0]);
     }

@@ -89,7 +89,10 @@ impl ContactLaw {
                 let a = (1.0 / y).atan();
                 (1.0 - y * a, -a + y / (1.0 + y * y))
             };
-            return (self.tail() * g, -self.tail() * dg * PI * self.regularization);
+            return (
+                self.tail() * g,
+                -self.tail() * dg * PI * self.regularization,
+            );
         }
         let kc = self.regularized_stiffness(gap);
         (
@@ -123,7 +126,10 @@ impl ContactLaw {
         let er = [u / r, v / r];
         let et = [-er[1], er[0]];
         let outer = |a: [f64; 2], b: [f64; 2], c: f64| -> [[f64; 2]; 2] {
-            [[c * a[0] * b[0], c * a[0] * b[1]], [c * a[1] * b[0], c * a[1] * b[1]]]
+            [
+                [c * a[0] * b[0], c * a[0] * b[1]],
+                [c * a[1] * b[0], c * a[1] * b[1]],
+            ]
         };
         let sum = |ms: &[[[f64; 2]; 2]]| -> [[f64; 2]; 2] {
             let mut out = [[0.0; 2]; 2];
@@ -193,11 +199,22 @@ mod tests {
             for i in 0..2 {
                 let fd = (p.force[i] - m.force[i]) / (2.0 * h);
                 let err = (fd - c.force_jacobian[i][k]).abs() / scale;
-                assert!(err < 1e-6, "dF{i}/dq{k}: fd {fd} exact {} (u {u}, v {v})", c.force_jacobian[i][k]);
+                assert!(
+                    err < 1e-6,
+                    "dF{i}/dq{k}: fd {fd} exact {} (u {u}, v {v})",
+                    c.force_jacobian[i][k]
+                );
             }
             let fd_t = (p.friction_torque - m.friction_torque) / (2.0 * h);
-            let t_scale = c.torque_gradient.iter().fold(0.0f64, |a, &b| a.max(b.abs())).max(1e-300);
-            assert!((fd_t - c.torque_gradient[k]).abs() / t_scale < 1e-6, "dT/dq{k}");
+            let t_scale = c
+                .torque_gradient
+                .iter()
+                .fold(0.0f64, |a, &b| a.max(b.abs()))
+                .max(1e-300);
+            assert!(
+                (fd_t - c.torque_gradient[k]).abs() / t_scale < 1e-6,
+                "dT/dq{k}"
+            );
         }
     }
 
@@ -205,7 +222,12 @@ mod tests {
     fn jacobian_matches_central_differences_away_from_the_kink() {
         let j0 = 0.045;
         for &lambda in &[1e3, 1e5, 7e7] {
-            for &(u, v) in &[(0.0452, 0.0013), (-0.03, 0.0338), (0.04, -0.01), (0.02, 0.015)] {
+            for &(u, v) in &[
+                (0.0452, 0.0013),
+                (-0.03, 0.0338),
+                (0.04, -0.01),
+                (0.02, 0.015),
+            ] {
                 for &mu in &[0.0, 0.3] {
                     check_jacobian(law(lambda), u, v, j0, mu);
                 }

@@ -340,12 +340,7 @@ pub fn fluid_friction_coefficient(friction_factor: f64, rfi: f64, rfe: f64) -> f
 }
 
 /// Eq. 12–13 as matrices; `None` when the element fills the hole (no annulus).
-pub fn outer_fluid(
-    s: &BeamSection,
-    l: f64,
-    hole_radius: f64,
-    fluid: &Fluid,
-) -> Option<OuterFluid> {
+pub fn outer_fluid(s: &BeamSection, l: f64, hole_radius: f64, fluid: &Fluid) -> Option<OuterFluid> {
     let (rfi, rfe) = (s.outer_radius, hole_radius);
     if rfe <= rfi * (1.0 + 1e-9) || fluid.density == 0.0 {
         return None;
@@ -512,7 +507,11 @@ mod tests {
     #[test]
     fn mass_and_stiffness_are_symmetric() {
         let s = section();
-        for m in [mass(&s, 1.78), stiffness(&s, 1.78), geometric_stiffness_axial(1.78, 1e5)] {
+        for m in [
+            mass(&s, 1.78),
+            stiffness(&s, 1.78),
+            geometric_stiffness_axial(1.78, 1e5),
+        ] {
             let scale = max_abs(&m);
             for i in 0..12 {
                 for j in 0..12 {
@@ -580,7 +579,10 @@ mod tests {
     fn block_congruence_equals_the_full_product() {
         let s = section();
         let k = stiffness(&s, 1.3);
-        let r = crate::vec3::minimal_rotation([0.0, 0.0, 1.0], crate::vec3::normalized([0.2, -0.1, 0.9]));
+        let r = crate::vec3::minimal_rotation(
+            [0.0, 0.0, 1.0],
+            crate::vec3::normalized([0.2, -0.1, 0.9]),
+        );
         let mut t = ZERO12;
         for b in 0..2 {
             for i in 0..3 {

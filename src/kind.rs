@@ -76,8 +76,7 @@ pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
 fn ratios(kinetic: [f64; 3], strain: [f64; 3]) -> ModeKind {
     let (tk, ts): (f64, f64) = (kinetic.iter().sum(), strain.iter().sum());
     let ratio = |i: usize| {
-        (if tk > 0.0 { kinetic[i] / tk } else { 0.0 })
-            + if ts > 0.0 { strain[i] / ts } else { 0.0 }
+        (if tk > 0.0 { kinetic[i] / tk } else { 0.0 }) + if ts > 0.0 { strain[i] / ts } else { 0.0 }
     };
     let (n_f, n_t, n_l) = (ratio(0), ratio(1), ratio(2));
     let kind = if n_f >= n_t && n_f >= n_l {
@@ -87,7 +86,12 @@ fn ratios(kinetic: [f64; 3], strain: [f64; 3]) -> ModeKind {
     } else {
         Kind::Longitudinal
     };
-    ModeKind { kind, n_f, n_t, n_l }
+    ModeKind {
+        kind,
+        n_f,
+        n_t,
+        n_l,
+    }
 }
 
 /// The six reduced energy matrices of Eq. 20.
@@ -139,7 +143,11 @@ impl EnergySplit {
             }
             s.abs()
         };
-        let kinetic = [form(&self.mass[0]), form(&self.mass[1]), form(&self.mass[2])];
+        let kinetic = [
+            form(&self.mass[0]),
+            form(&self.mass[1]),
+            form(&self.mass[2]),
+        ];
         let strain = [
             form(&self.stiffness[0]),
             form(&self.stiffness[1]),
@@ -170,7 +178,12 @@ impl EnergySplit {
         let kinetic: Vec<Vec<f64>> = self.mass.iter().map(forms).collect();
         let strain: Vec<Vec<f64>> = self.stiffness.iter().map(forms).collect();
         (0..count)
-            .map(|j| ratios([kinetic[0][j], kinetic[1][j], kinetic[2][j]], [strain[0][j], strain[1][j], strain[2][j]]))
+            .map(|j| {
+                ratios(
+                    [kinetic[0][j], kinetic[1][j], kinetic[2][j]],
+                    [strain[0][j], strain[1][j], strain[2][j]],
+                )
+            })
             .collect()
     }
 

@@ -215,7 +215,10 @@ impl Run {
         self.lap("static");
         output::create_dir(&self.dir).map_err(io)?;
         self.write("mesh_nodes.csv", &output::mesh_nodes_csv(&self.model))?;
-        self.write("static_nodes.csv", &output::static_nodes_csv(&self.model, &st))?;
+        self.write(
+            "static_nodes.csv",
+            &output::static_nodes_csv(&self.model, &st),
+        )?;
         self.write(
             "static_elements.csv",
             &output::static_elements_csv(&self.model, &st),
@@ -263,7 +266,10 @@ impl Run {
     }
 
     fn modal(&mut self) -> Result<(), Error> {
-        let st = self.statics.as_ref().ok_or_else(|| Error::Output("no statics".into()))?;
+        let st = self
+            .statics
+            .as_ref()
+            .ok_or_else(|| Error::Output("no statics".into()))?;
         let system = SystemMatrices::new(&self.model, st);
         let basis = ModalBasis::new(&self.model, &system)?;
         let reduced = ReducedSystem::new(&self.model, &system, &basis);
@@ -317,11 +323,12 @@ impl Run {
         mode_shapes: &[usize],
         speed: f64,
     ) -> Result<(), Error> {
-        let threads = threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-        let show = std::io::stderr().is_terminal() && self.model.case.campbell.speeds_rpm.len() > 20;
+        let threads =
+            threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        let show =
+            std::io::stderr().is_terminal() && self.model.case.campbell.speeds_rpm.len() > 20;
         let progress = move |done: usize, total: usize| {
-            if show && (done % 5 == 0 || done == total) {
+            if show && (done.is_multiple_of(5) || done == total) {
                 let width = 40;
                 let filled = width * done / total.max(1);
                 eprint!(
@@ -404,7 +411,12 @@ fn check_summary(model: &Model) -> String {
     use std::fmt::Write as _;
     let mesh = &model.mesh;
     let mut s = String::new();
-    let _ = writeln!(s, "case       {}  ({})", model.case.name, model.case.file.display());
+    let _ = writeln!(
+        s,
+        "case       {}  ({})",
+        model.case.name,
+        model.case.file.display()
+    );
     let _ = writeln!(
         s,
         "mesh       {} nodes, {} elements, {} dofs ({} free), half bandwidth {}",
@@ -424,7 +436,11 @@ fn check_summary(model: &Model) -> String {
     );
     let _ = writeln!(s, "components (from the bit upward):");
     for c in &model.case.components {
-        let count = mesh.elements.iter().filter(|e| std::ptr::eq(&model.case.components[e.component], c)).count();
+        let count = mesh
+            .elements
+            .iter()
+            .filter(|e| std::ptr::eq(&model.case.components[e.component], c))
+            .count();
         let _ = writeln!(
             s,
             "  {:<11} {:<20} {} x {:.3} m, OD {:.4} m, ID {:.4} m, {} elements",
@@ -447,7 +463,9 @@ fn check_summary(model: &Model) -> String {
             .collect();
         let (lo, hi) = clear
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| (a.min(c), b.max(c)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| {
+                (a.min(c), b.max(c))
+            });
         let _ = writeln!(
             s,
             "  {:<12} to MD {:>8.1} m, diameter {:.4} m, friction {:.2}, clearance {}",
@@ -465,14 +483,20 @@ fn check_summary(model: &Model) -> String {
     let (lo, hi) = mesh
         .nodes
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| (a.min(n.clearance), b.max(n.clearance)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+            (a.min(n.clearance), b.max(n.clearance))
+        });
     let _ = writeln!(s, "clearance  min {lo:.4} m, max {hi:.4} m");
     let max_dls = mesh
         .nodes
         .iter()
         .map(|n| model.well.dogleg_severity_at(n.md))
         .fold(0.0, f64::max);
-    let _ = writeln!(s, "well       max dogleg severity {max_dls:.2} deg/30 m, survey to MD {:.1} m", model.well.survey_end_md());
+    let _ = writeln!(
+        s,
+        "well       max dogleg severity {max_dls:.2} deg/30 m, survey to MD {:.1} m",
+        model.well.survey_end_md()
+    );
     let gauges: Vec<String> = mesh
         .gauge_nodes
         .iter()
@@ -481,7 +505,11 @@ fn check_summary(model: &Model) -> String {
     let _ = writeln!(
         s,
         "gauges     {}",
-        if gauges.is_empty() { "none".to_string() } else { gauges.join(", ") }
+        if gauges.is_empty() {
+            "none".to_string()
+        } else {
+            gauges.join(", ")
+        }
     );
     let fixed: Vec<String> = (0..mesh.nodes.len())
         .filter_map(|k| {
@@ -535,13 +563,29 @@ fn human_summary(run: &Run) -> String {
             .critical_speeds
             .iter()
             .take(5)
-            .map(|x| format!("{:.1} rpm ({} track {}, order {})", x.speed_rpm, x.kind.letter(), x.track, x.order))
+            .map(|x| {
+                format!(
+                    "{:.1} rpm ({} track {}, order {})",
+                    x.speed_rpm,
+                    x.kind.letter(),
+                    x.track,
+                    x.order
+                )
+            })
             .collect();
         let _ = writeln!(
             s,
             "critical speeds: {}{}",
-            if lowest.is_empty() { "none in the range".into() } else { lowest.join(", ") },
-            if c.critical_speeds.len() > 5 { format!(" ... ({} in all)", c.critical_speeds.len()) } else { String::new() }
+            if lowest.is_empty() {
+                "none in the range".into()
+            } else {
+                lowest.join(", ")
+            },
+            if c.critical_speeds.len() > 5 {
+                format!(" ... ({} in all)", c.critical_speeds.len())
+            } else {
+                String::new()
+            }
         );
         if c.instabilities.is_empty() {
             let _ = writeln!(s, "stability: stable over the whole speed range");
@@ -550,14 +594,26 @@ fn human_summary(run: &Run) -> String {
                 .instabilities
                 .iter()
                 .take(6)
-                .map(|r| format!("track {} ({}) {:.1}-{:.1} rpm", r.track, r.kind.letter(), r.from_rpm, r.to_rpm))
+                .map(|r| {
+                    format!(
+                        "track {} ({}) {:.1}-{:.1} rpm",
+                        r.track,
+                        r.kind.letter(),
+                        r.from_rpm,
+                        r.to_rpm
+                    )
+                })
                 .collect();
             let _ = writeln!(
                 s,
                 "UNSTABLE from {:.1} rpm: {}{}",
                 c.instability_onset_rpm().unwrap_or(f64::NAN),
                 ranges.join(", "),
-                if c.instabilities.len() > 6 { format!(" ... ({} ranges)", c.instabilities.len()) } else { String::new() }
+                if c.instabilities.len() > 6 {
+                    format!(" ... ({} ranges)", c.instabilities.len())
+                } else {
+                    String::new()
+                }
             );
         }
     }

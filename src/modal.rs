@@ -15,7 +15,9 @@ use faer::{Mat, Side};
 pub enum ModalError {
     #[error("modal basis: no usable shift: {0}")]
     Shift(FactorError),
-    #[error("modal basis: the model has only {dofs} free dofs, fewer than the {wanted} modes asked")]
+    #[error(
+        "modal basis: the model has only {dofs} free dofs, fewer than the {wanted} modes asked"
+    )]
     TooFewDofs { dofs: usize, wanted: usize },
     #[error("modal basis: the eigensolver did not converge in {cycles} cycles (worst relative residual {residual:e} on mode {mode})")]
     NotConverged {
@@ -143,9 +145,15 @@ impl Subspace {
         let nk = self.kv.as_ref().subcols(0, len) * ys;
         let nm = self.mv.as_ref().subcols(0, len) * ys;
         for j in 0..keep {
-            self.v.col_as_slice_mut(j).copy_from_slice(nv.col_as_slice(j));
-            self.kv.col_as_slice_mut(j).copy_from_slice(nk.col_as_slice(j));
-            self.mv.col_as_slice_mut(j).copy_from_slice(nm.col_as_slice(j));
+            self.v
+                .col_as_slice_mut(j)
+                .copy_from_slice(nv.col_as_slice(j));
+            self.kv
+                .col_as_slice_mut(j)
+                .copy_from_slice(nk.col_as_slice(j));
+            self.mv
+                .col_as_slice_mut(j)
+                .copy_from_slice(nm.col_as_slice(j));
         }
         self.len = keep;
     }
@@ -165,10 +173,9 @@ fn choose_shift(k: &BandMatrix, m: &BandMatrix) -> Result<(f64, BandLdlt), Modal
         }
         shift = -(10f64.powi(attempt));
     }
-    Err(ModalError::Shift(last_error.unwrap_or(FactorError::Singular {
-        row: 0,
-        pivot: 0.0,
-    })))
+    Err(ModalError::Shift(
+        last_error.unwrap_or(FactorError::Singular { row: 0, pivot: 0.0 }),
+    ))
 }
 
 /// The `count` lowest eigenpairs of the symmetric pencil `(k, m)` (`m` positive definite).
@@ -231,9 +238,12 @@ pub fn lowest_eigenpairs(
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
-        let vt_kv = space.v.as_ref().subcols(0, dim).transpose() * space.kv.as_ref().subcols(0, dim);
+        let vt_kv =
+            space.v.as_ref().subcols(0, dim).transpose() * space.kv.as_ref().subcols(0, dim);
         let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (vt_kv[(i, j)] + vt_kv[(j, i)]));
-        let eig = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::Dense)?;
+        let eig = h
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|_| ModalError::Dense)?;
         let y = eig.U().to_owned();
         let theta: Vec<f64> = (0..dim).map(|i| eig.S()[i]).collect();
         let keep = (wanted + block).min(dim);
@@ -297,11 +307,7 @@ pub fn lowest_eigenpairs(
             });
         }
         // Thick restart: keep the Ritz vectors, continue from the unconverged ones.
-        next_block = unconverged
-            .iter()
-            .take(block)
-            .map(|&j| op(&x[j]))
-            .collect();
+        next_block = unconverged.iter().take(block).map(|&j| op(&x[j])).collect();
     }
     unreachable!("the loop returns")
 }
@@ -361,7 +367,10 @@ mod tests {
                 * ((2 * mode - 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64))
                     .sin()
                     .powi(2);
-            assert!((lambda - exact).abs() < 1e-9 * exact, "{j}: {lambda} vs {exact}");
+            assert!(
+                (lambda - exact).abs() < 1e-9 * exact,
+                "{j}: {lambda} vs {exact}"
+            );
         }
         assert_eq!(pairs.sturm.1, 10);
     }
@@ -414,7 +423,12 @@ pub fn quadratic_eigen(
     let roots: Vec<faer::c64> = (0..dim).map(|i| eig.S()[i]).collect();
     let inverse = right.partial_piv_lu().inverse();
     let left = Mat::<faer::c64>::from_fn(dim, dim, |p, i| inverse[(i, p)].conj());
-    if left.as_ref().col_iter().flat_map(|col| col.iter().copied().collect::<Vec<_>>()).any(|z: faer::c64| !z.re.is_finite() || !z.im.is_finite()) {
+    if left
+        .as_ref()
+        .col_iter()
+        .flat_map(|col| col.iter().copied().collect::<Vec<_>>())
+        .any(|z: faer::c64| !z.re.is_finite() || !z.im.is_finite())
+    {
         return Err(ModalError::Dense);
     }
     Ok(QuadraticEigen { roots, right, left })

@@ -195,7 +195,13 @@ pub fn instability_csv(c: &Campbell) -> String {
     table(
         "track,kind,from_rpm,to_rpm",
         c.instabilities.iter().map(|x| {
-            format!("{},{},{},{}", x.track, x.kind.letter(), x.from_rpm, x.to_rpm)
+            format!(
+                "{},{},{},{}",
+                x.track,
+                x.kind.letter(),
+                x.from_rpm,
+                x.to_rpm
+            )
         }),
     )
 }

@@ -75,8 +75,7 @@ pub fn buoyed_weight(case: &Case, section: &element::BeamSection) -> f64 {
     let rho_f = case.fluid.map(|f| f.density).unwrap_or(0.0);
     let pi = std::f64::consts::PI;
     case.loads.gravity
-        * (section.density * section.area
-            + rho_f * pi * section.inner_radius.powi(2)
+        * (section.density * section.area + rho_f * pi * section.inner_radius.powi(2)
             - rho_f * pi * section.outer_radius.powi(2))
 }
 
@@ -151,7 +150,9 @@ impl StaticStiffness {
             .elements
             .iter()
             .zip(&transforms)
-            .map(|(el, t)| element::congruence_blocks(&element::stiffness(&el.section, el.length), t))
+            .map(|(el, t)| {
+                element::congruence_blocks(&element::stiffness(&el.section, el.length), t)
+            })
             .collect();
         let geometric_unit = mesh
             .elements
@@ -247,7 +248,11 @@ impl Problem<'_> {
             if !self.candidates[node] {
                 continue;
             }
-            for (a, value) in [(0usize, c.force[0]), (1, c.force[1]), (5, c.friction_torque)] {
+            for (a, value) in [
+                (0usize, c.force[0]),
+                (1, c.force[1]),
+                (5, c.friction_torque),
+            ] {
                 if let Some(i) = self.dofs.free_index[6 * node + a] {
                     r[i] -= value;
                 }
@@ -372,7 +377,14 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     };
     let mut iterations = 0;
     let mut stages = vec![final_law.regularization];
-    let direct = newton(&problem, &final_law, &stiffness_at, d.clone(), &settings, &mut iterations);
+    let direct = newton(
+        &problem,
+        &final_law,
+        &stiffness_at,
+        d.clone(),
+        &settings,
+        &mut iterations,
+    );
     let (d_final, residual) = match direct {
         Ok(result) => result,
         Err(first_failure) => {
@@ -387,7 +399,14 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                     regularization: lambda,
                     ..final_law
                 };
-                match newton(&problem, &law, &stiffness_at, d.clone(), &settings, &mut iterations) {
+                match newton(
+                    &problem,
+                    &law,
+                    &stiffness_at,
+                    d.clone(),
+                    &settings,
+                    &mut iterations,
+                ) {
                     Ok((next, res)) => {
                         d = next;
                         last = Some(res);
@@ -431,8 +450,14 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let full = dofs.expand(&d_final);
     let state = problem.contacts(&final_law, &full);
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
-    let (hook_load, surface_torque) =
-        top_reaction(case, mesh, coupling, &full, tension.then_some(&axial_force[..]), &problem.loads);
+    let (hook_load, surface_torque) = top_reaction(
+        case,
+        mesh,
+        coupling,
+        &full,
+        tension.then_some(&axial_force[..]),
+        &problem.loads,
+    );
     let max_penetration = state
         .nodes
         .iter()
@@ -473,7 +498,9 @@ impl NewtonFailure {
     fn describe(&self) -> String {
         match self {
             NewtonFailure::Singular(e) => e.to_string(),
-            NewtonFailure::Stalled { reason, residual, .. } => {
+            NewtonFailure::Stalled {
+                reason, residual, ..
+            } => {
                 format!("{reason}, relative residual {residual:.3e}")
             }
         }
@@ -541,10 +568,16 @@ fn newton(
         let mut accepted = None;
         let mut trial_alpha = alpha;
         for _ in 0..12 {
-            let trial: Vec<f64> = d.iter().zip(&step).map(|(a, b)| a + trial_alpha * b).collect();
+            let trial: Vec<f64> = d
+                .iter()
+                .zip(&step)
+                .map(|(a, b)| a + trial_alpha * b)
+                .collect();
             let trial_state = problem.contacts(law, &dofs.expand(&trial));
             let trial_r = Problem::norm(&problem.residual(&k, &trial, &trial_state));
-            if trial_r <= (1.0 - 1e-4 * trial_alpha) * reference || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm {
+            if trial_r <= (1.0 - 1e-4 * trial_alpha) * reference
+                || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm
+            {
                 accepted = Some(trial);
                 break;
             }
@@ -552,7 +585,15 @@ fn newton(
         }
         let d_norm = Problem::norm(&d).max(1e-30);
         if std::env::var("DS_DEBUG").is_ok() {
-            eprintln!("it {} r {:.3e} alpha0 {:.3e} alpha {:.3e} accepted {} contacts {}", *iterations, relative, alpha, trial_alpha, accepted.is_some(), state.nodes.iter().filter(|c| c.gap > 0.0).count());
+            eprintln!(
+                "it {} r {:.3e} alpha0 {:.3e} alpha {:.3e} accepted {} contacts {}",
+                *iterations,
+                relative,
+                alpha,
+                trial_alpha,
+                accepted.is_some(),
+                state.nodes.iter().filter(|c| c.gap > 0.0).count()
+            );
         }
         match accepted {
             Some(next) => {
@@ -572,7 +613,10 @@ fn newton(
     let state = problem.contacts(law, &dofs.expand(&d));
     let r = problem.residual(&k, &d, &state);
     Err(NewtonFailure::Stalled {
-        reason: format!("{} Newton iterations without convergence", settings.max_iterations),
+        reason: format!(
+            "{} Newton iterations without convergence",
+            settings.max_iterations
+        ),
         residual: relative,
         worst: problem.worst_nodes(&r),
     })
@@ -604,6 +648,9 @@ fn top_reaction(
     for (i, r) in reaction.iter_mut().enumerate() {
         *r = (0..12).map(|j| nodal[i][j] * full[j]).sum::<f64>() - loads[i];
     }
-    let global = vec3::mul_transpose_vec(&mesh.node_frames[0], [reaction[0], reaction[1], reaction[2]]);
+    let global = vec3::mul_transpose_vec(
+        &mesh.node_frames[0],
+        [reaction[0], reaction[1], reaction[2]],
+    );
     (-global[2], reaction[5])
 }

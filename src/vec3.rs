@@ -89,7 +89,11 @@ pub fn minimal_rotation(a: Vec3, b: Vec3) -> Mat3 {
     let c = dot(a, b);
     if c < -1.0 + 1e-12 {
         // Opposite vectors: half a turn about any axis normal to `a`.
-        let helper = if a[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        let helper = if a[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
         let k = normalized(cross(a, helper));
         let mut r = [[0.0; 3]; 3];
         for i in 0..3 {

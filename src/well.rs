@@ -114,13 +114,19 @@ impl Well {
     pub fn point_at(&self, md: f64) -> (Vec3, Vec3) {
         if self.stations.len() < 2 {
             let s = self.stations[0];
-            return (vec3::add(s.position, vec3::scale(s.tangent, md - s.md)), s.tangent);
+            return (
+                vec3::add(s.position, vec3::scale(s.tangent, md - s.md)),
+                s.tangent,
+            );
         }
         let i = self.interval(md);
         let a = self.stations[i];
         let b = self.stations[i + 1];
         if md > b.md {
-            return (vec3::add(b.position, vec3::scale(b.tangent, md - b.md)), b.tangent);
+            return (
+                vec3::add(b.position, vec3::scale(b.tangent, md - b.md)),
+                b.tangent,
+            );
         }
         let (offset, t) = arc_point(a.tangent, b.tangent, b.md - a.md, md - a.md);
         (vec3::add(a.position, offset), t)

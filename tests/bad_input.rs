@@ -75,11 +75,18 @@ fn run_check(name: &str, case: &str, survey: &str) -> (i32, String) {
 fn expect_error(name: &str, case: &str, survey: &str, words: &[&str]) {
     let (code, stderr) = run_check(name, case, survey);
     assert_eq!(code, 1, "{name}: exit status {code}, stderr: {stderr}");
-    assert!(stderr.contains("case.toml"), "{name}: the file is not named: {stderr}");
+    assert!(
+        stderr.contains("case.toml"),
+        "{name}: the file is not named: {stderr}"
+    );
     for w in words {
         assert!(stderr.contains(w), "{name}: '{w}' missing from: {stderr}");
     }
-    assert_eq!(stderr.trim().lines().count(), 1, "{name}: not one line: {stderr}");
+    assert_eq!(
+        stderr.trim().lines().count(),
+        1,
+        "{name}: not one line: {stderr}"
+    );
 }
 
 #[test]
@@ -95,20 +102,34 @@ fn inner_diameter_not_smaller_than_outer() {
         "id_ge_od",
         &case,
         SURVEY,
-        &["string[1] 'drill collar'", ".id", "inner diameter 0.2 m is not smaller than outer diameter 0.16 m"],
+        &[
+            "string[1] 'drill collar'",
+            ".id",
+            "inner diameter 0.2 m is not smaller than outer diameter 0.16 m",
+        ],
     );
 }
 
 #[test]
 fn negative_length() {
     let case = VALID.replace("length = 9.0", "length = -9.0");
-    expect_error("negative_length", &case, SURVEY, &["string[1] 'drill collar'.length", "positive"]);
+    expect_error(
+        "negative_length",
+        &case,
+        SURVEY,
+        &["string[1] 'drill collar'.length", "positive"],
+    );
 }
 
 #[test]
 fn survey_md_not_increasing() {
     let survey = "md,inc,azi\n0,0,0\n100,0,0\n90,5,0\n200,10,0\n";
-    expect_error("survey_order", VALID, survey, &["well.survey", "not increasing", "90"]);
+    expect_error(
+        "survey_order",
+        VALID,
+        survey,
+        &["well.survey", "not increasing", "90"],
+    );
 }
 
 #[test]
@@ -126,7 +147,12 @@ fn missing_section_below_the_bit() {
         .expect("split")
         .replace("length = 9.0", "length = 150.0")
         .replace("bottom_md = 200.0", "bottom_md = 100.0");
-    expect_error("missing_section", &case, SURVEY, &["well.sections", "missing section below MD 100"]);
+    expect_error(
+        "missing_section",
+        &case,
+        SURVEY,
+        &["well.sections", "missing section below MD 100"],
+    );
 }
 
 #[test]
@@ -137,7 +163,9 @@ fn unknown_key() {
 
 #[test]
 fn unknown_key_in_the_speed_range() {
-    let case = format!("{VALID}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 100.0, step = 10.0, stpe = 5.0 }}\n");
+    let case = format!(
+        "{VALID}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 100.0, step = 10.0, stpe = 5.0 }}\n"
+    );
     expect_error("unknown_speed_key", &case, SURVEY, &["stpe"]);
 }
 
@@ -148,19 +176,34 @@ fn string_longer_than_the_well() {
         .next()
         .expect("split")
         .replace("length = 9.0", "length = 250.0");
-    expect_error("too_long", &case, SURVEY, &["string", "longer than the well"]);
+    expect_error(
+        "too_long",
+        &case,
+        SURVEY,
+        &["string", "longer than the well"],
+    );
 }
 
 #[test]
 fn component_wider_than_the_hole() {
     let case = VALID.replace("od = 0.16\nid = 0.07", "od = 0.25\nid = 0.07");
-    expect_error("too_wide", &case, SURVEY, &["drill collar", "wider than the hole", "open hole"]);
+    expect_error(
+        "too_wide",
+        &case,
+        SURVEY,
+        &["drill collar", "wider than the hole", "open hole"],
+    );
 }
 
 #[test]
 fn missing_survey_file() {
     let case = VALID.replace("survey.csv", "no_such_survey.csv");
-    expect_error("no_survey", &case, SURVEY, &["well.survey", "no_such_survey.csv"]);
+    expect_error(
+        "no_survey",
+        &case,
+        SURVEY,
+        &["well.survey", "no_such_survey.csv"],
+    );
 }
 
 #[test]

@@ -266,10 +266,8 @@ fn a_tilted_frame_leaves_the_generalized_eigenvalues_unchanged() {
         // A rigid translation along an arbitrary direction, written in the tilted frame.
         let d = [0.3, -1.1, 0.7];
         let mut q = [0.0; 12];
-        for i in 0..3 {
-            q[i] = d[i];
-            q[6 + i] = d[i];
-        }
+        q[..3].copy_from_slice(&d);
+        q[6..9].copy_from_slice(&d);
         let kq = mul(&kt, &q);
         assert!(
             norm(&kq) <= 1e-13 * max_abs(&kt) * norm(&q),

@@ -73,7 +73,12 @@ fn check_well(file: &str, modes: usize, curved: &[(f64, f64)], l_tolerance: f64)
     let tracks = c.track_count();
     let kind_of = |t: usize| {
         // The kind a track has at most speeds.
-        let count = |k: Kind| c.speeds.iter().filter(|s| s.modes[t].kind.kind == k).count();
+        let count = |k: Kind| {
+            c.speeds
+                .iter()
+                .filter(|s| s.modes[t].kind.kind == k)
+                .count()
+        };
         [Kind::Flexural, Kind::Torsional, Kind::Longitudinal]
             .into_iter()
             .max_by_key(|&k| count(k))
@@ -88,18 +93,36 @@ fn check_well(file: &str, modes: usize, curved: &[(f64, f64)], l_tolerance: f64)
             continue;
         }
         let f: Vec<f64> = c.speeds.iter().map(|s| s.modes[t].frequency_hz).collect();
-        let (lo, hi) = f.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
         let spread = (hi - lo) / lo;
-        println!("{file}: track {t} {k:?} {lo:.4}..{hi:.4} Hz, spread {:.3} %", 100.0 * spread);
-        let tolerance = if k == Kind::Longitudinal { l_tolerance } else { 0.01 };
-        assert!(spread < tolerance, "{file}: {k:?} track {t} varies by {:.2} %", 100.0 * spread);
+        println!(
+            "{file}: track {t} {k:?} {lo:.4}..{hi:.4} Hz, spread {:.3} %",
+            100.0 * spread
+        );
+        let tolerance = if k == Kind::Longitudinal {
+            l_tolerance
+        } else {
+            0.01
+        };
+        assert!(
+            spread < tolerance,
+            "{file}: {k:?} track {t} varies by {:.2} %",
+            100.0 * spread
+        );
     }
 }
 
 #[test]
 fn s_well_end_to_end() {
     // Build 300-600 m, drop 1100-1550 m.
-    check_well("cases/paper_s_well.toml", 40, &[(300.0, 600.0), (1100.0, 1550.0)], 0.01);
+    check_well(
+        "cases/paper_s_well.toml",
+        40,
+        &[(300.0, 600.0), (1100.0, 1550.0)],
+        0.01,
+    );
 }
 
 #[test]
