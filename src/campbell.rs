@@ -71,6 +71,9 @@ impl ReducedSystem {
     }
 }
 
+/// Damping ratio below which (negated) a root counts as unstable.
+pub const STABILITY_TOLERANCE: f64 = 1e-8;
+
 /// One mode at one speed.
 #[derive(Debug, Clone)]
 pub struct Mode {
@@ -89,8 +92,16 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// Stable when alpha <= 0, up to rounding: a conservative system's roots sit on the
+    /// imaginary axis and the dense eigensolver puts them at |alpha| ~ 1e-10 |r|, so a
+    /// mode counts as unstable only when its damping ratio is below -1e-8.
     pub fn stable(&self) -> bool {
-        self.growth_rate <= 0.0
+        self.instability_margin() <= 0.0
+    }
+
+    /// `alpha - 1e-8 |r| / 2 pi`: positive when the mode is unstable.
+    pub fn instability_margin(&self) -> f64 {
+        self.growth_rate - STABILITY_TOLERANCE * self.root.norm() / (2.0 * std::f64::consts::PI)
     }
 
     /// Reduced coordinates `q`.
@@ -504,7 +515,7 @@ struct Bracket {
 fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
     match crossing {
         Crossing::Excitation(order) => mode.frequency_hz - order * rpm / 60.0,
-        Crossing::Stability(_) => mode.growth_rate,
+        Crossing::Stability(_) => mode.instability_margin(),
     }
 }
 
@@ -546,7 +557,10 @@ pub fn analyse(
             }
         }
         for (i, w) in speeds.windows(2).enumerate() {
-            let (ga, gb) = (w[0].modes[t].growth_rate, w[1].modes[t].growth_rate);
+            let (ga, gb) = (
+                w[0].modes[t].instability_margin(),
+                w[1].modes[t].instability_margin(),
+            );
             if (ga > 0.0) != (gb > 0.0) {
                 brackets.push(Bracket {
                     track: t,
@@ -606,7 +620,7 @@ pub fn analyse(
         .map(|t| {
             speeds
                 .first()
-                .filter(|s| s.modes[t].growth_rate > 0.0)
+                .filter(|s| !s.modes[t].stable())
                 .map(|s| (s.speed_rpm, false))
         })
         .collect();
