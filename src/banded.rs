@@ -188,8 +188,9 @@ impl BandMatrix {
         for i in 0..n {
             let k0 = i.saturating_sub(b);
             // work[k - k0] = L(i, k) d_k for k < i.
+            let band_row = &self.data[i * (2 * b + 1)..(i + 1) * (2 * b + 1)];
             for j in k0..i {
-                let mut s = self.get(i, j);
+                let mut s = band_row[j + b - i];
                 let kk0 = k0.max(j.saturating_sub(b));
                 if kk0 < j {
                     s -= dot(&work[kk0 - k0..j - k0], &l[j * b + kk0 + b - j..j * b + b]);
@@ -198,7 +199,7 @@ impl BandMatrix {
                 l[i * b + j + b - i] = lij;
                 work[j - k0] = lij * d[j];
             }
-            let mut di = self.get(i, i);
+            let mut di = band_row[b];
             if k0 < i {
                 di -= dot(&work[..i - k0], &l[i * b + k0 + b - i..i * b + b]);
             }
@@ -218,10 +219,11 @@ impl BandMatrix {
         // Row i holds columns i - kl ..= i + kl + ku (room for the fill of pivoting).
         let w = 2 * kl + ku + 1;
         let mut a = vec![0.0; n * w];
-        for i in 0..n {
-            for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
-                a[i * w + (j + kl - i)] = self.get(i, j);
-            }
+        // Row i of the band holds columns i - b ..= i + b at offsets 0 ..= 2b (zeros
+        // outside the matrix), which is where the working row starts too.
+        let bw = 2 * kl + 1;
+        for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
+            row[..bw].copy_from_slice(band);
         }
         let at = |i: usize, j: usize| i * w + (j + kl - i);
         let mut pivots = vec![0usize; n];

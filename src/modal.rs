@@ -99,7 +99,9 @@ impl Subspace {
         if self.len >= self.v.ncols() {
             return false;
         }
-        let norm0 = dot(&w, &m.mul_vec(&w)).max(0.0).sqrt();
+        // Deflation is judged on the Euclidean norm (before and after the projection),
+        // which saves a product with M per vector.
+        let norm0 = dot(&w, &w).sqrt();
         if norm0 == 0.0 || !norm0.is_finite() {
             return false;
         }
@@ -113,9 +115,12 @@ impl Subspace {
                 }
             }
         }
+        if dot(&w, &w).sqrt() < 1e-10 * norm0 {
+            return false;
+        }
         let mw = m.mul_vec(&w);
         let norm = dot(&w, &mw).max(0.0).sqrt();
-        if norm < 1e-10 * norm0 {
+        if norm == 0.0 || !norm.is_finite() {
             return false;
         }
         let j = self.len;
