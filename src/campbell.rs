@@ -433,6 +433,11 @@ fn follow(
     reference: &Mode,
     speed: f64,
 ) -> Result<Mode, ModalError> {
+    if let Some(m) = follow_by_inverse_iteration(reduced, energy, reference, speed) {
+        if nc2o(reference, &m) > 0.5 {
+            return Ok(m);
+        }
+    }
     let s = solve_speed(reduced, energy, speed)?;
     let best = s
         .modes
@@ -441,6 +446,101 @@ fn follow(
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, m)| m);
     best.ok_or(ModalError::Dense)
+}
+
+/// The root near `reference.root` at `speed` by two-sided inverse iteration on the
+/// companion matrix, shifted at the reference root, from the reference's own left and
+/// right vectors: one complex LU instead of a full eigendecomposition. `None` when it has
+/// not converged (relative residual above 1e-9) after four steps.
+fn follow_by_inverse_iteration(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    speed: f64,
+) -> Option<Mode> {
+    use faer::linalg::solvers::Solve;
+    let omega = speed * 2.0 * std::f64::consts::PI / 60.0;
+    let (c, k) = reduced.at_speed(omega);
+    let a = modal::companion(&reduced.mass, &c, &k);
+    let dim = a.nrows();
+    let n = dim / 2;
+    let normalize = |v: &mut Mat<c64>| {
+        let norm = (0..dim).map(|i| v[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+        if norm > 0.0 && norm.is_finite() {
+            for i in 0..dim {
+                v[(i, 0)] /= norm;
+            }
+        }
+    };
+    let mut z = Mat::<c64>::from_fn(dim, 1, |i, _| reference.right[i]);
+    let mut w = Mat::<c64>::from_fn(dim, 1, |i, _| reference.left[i]);
+    normalize(&mut z);
+    normalize(&mut w);
+    // Two-sided Rayleigh quotient iteration: the shift is updated after each pair of
+    // solves (cubic convergence), three factorizations at most.
+    let mut root = reference.root;
+    let mut residual = f64::INFINITY;
+    for _ in 0..3 {
+        let shifted = Mat::<c64>::from_fn(dim, dim, |i, j| {
+            c64::new(a[(i, j)], 0.0) - if i == j { root } else { c64::new(0.0, 0.0) }
+        });
+        let lu = shifted.partial_piv_lu();
+        for _ in 0..2 {
+            z = lu.solve(&z);
+            normalize(&mut z);
+            w = lu.solve_adjoint(&w);
+            normalize(&mut w);
+        }
+        let az: Vec<c64> = (0..dim)
+            .map(|i| (0..dim).map(|j| z[(j, 0)] * a[(i, j)]).sum())
+            .collect();
+        let wz: c64 = (0..dim).map(|i| w[(i, 0)].conj() * z[(i, 0)]).sum();
+        if wz.norm() < 1e-12 {
+            return None;
+        }
+        let waz: c64 = (0..dim).map(|i| w[(i, 0)].conj() * az[i]).sum();
+        root = waz / wz;
+        residual = (0..dim)
+            .map(|i| (az[i] - root * z[(i, 0)]).norm_sqr())
+            .sum::<f64>()
+            .sqrt()
+            / root.norm().max(1e-300);
+        if residual < 1e-10 {
+            break;
+        }
+    }
+    if !(residual < 1e-9) {
+        return None;
+    }
+    // Keep the member of the conjugate pair with f >= 0, as the sweep does.
+    let (root, right, left): (c64, Vec<c64>, Vec<c64>) = if root.im < 0.0 {
+        (
+            root.conj(),
+            (0..dim).map(|i| z[(i, 0)].conj()).collect(),
+            (0..dim).map(|i| w[(i, 0)].conj()).collect(),
+        )
+    } else {
+        (
+            root,
+            (0..dim).map(|i| z[(i, 0)]).collect(),
+            (0..dim).map(|i| w[(i, 0)]).collect(),
+        )
+    };
+    let kind = energy.classify(&right[..n]);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    Some(Mode {
+        root,
+        frequency_hz: root.im.abs() / two_pi,
+        growth_rate: root.re / two_pi,
+        damping_ratio: if root.norm() > 0.0 {
+            -root.re / root.norm()
+        } else {
+            0.0
+        },
+        kind,
+        right,
+        left,
+    })
 }
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by

@@ -393,23 +393,14 @@ pub struct QuadraticEigen {
     pub left: Mat<faer::c64>,
 }
 
-/// Solves Eq. 19 for all `2n` roots with their left and right eigenvectors.
-///
-/// The real companion matrix is reduced in real arithmetic (faer's real Hessenberg–QR,
-/// several times faster than a complex one); the left eigenvectors are the rows of the
-/// inverse of the right eigenvector matrix (`V^-1 A V = diag(r)`), conjugated so that
-/// `w^H A = r w^H`.
-pub fn quadratic_eigen(
-    m: &Mat<f64>,
-    c: &Mat<f64>,
-    k: &Mat<f64>,
-) -> Result<QuadraticEigen, ModalError> {
-    use faer::linalg::solvers::{DenseSolveCore, Solve};
+/// The companion matrix `[[0, I], [-m⁻¹ k, -m⁻¹ c]]` of Eq. 19 (`z = [q; r q]`).
+pub fn companion(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>) -> Mat<f64> {
+    use faer::linalg::solvers::Solve;
     let n = m.nrows();
     let lu = m.partial_piv_lu();
     let minv_k = lu.solve(k);
     let minv_c = lu.solve(c);
-    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
+    Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| {
         if i < n {
             if j == i + n {
                 1.0
@@ -421,7 +412,23 @@ pub fn quadratic_eigen(
         } else {
             -minv_c[(i - n, j - n)]
         }
-    });
+    })
+}
+
+/// Solves Eq. 19 for all `2n` roots with their left and right eigenvectors.
+///
+/// The real companion matrix is reduced in real arithmetic (faer's real Hessenberg–QR,
+/// several times faster than a complex one); the left eigenvectors are the rows of the
+/// inverse of the right eigenvector matrix (`V^-1 A V = diag(r)`), conjugated so that
+/// `w^H A = r w^H`.
+pub fn quadratic_eigen(
+    m: &Mat<f64>,
+    c: &Mat<f64>,
+    k: &Mat<f64>,
+) -> Result<QuadraticEigen, ModalError> {
+    use faer::linalg::solvers::DenseSolveCore;
+    let n = m.nrows();
+    let a = companion(m, c, k);
     let eig = a.eigen().map_err(|_| ModalError::Dense)?;
     let dim = 2 * n;
     let right = eig.U().to_owned();
