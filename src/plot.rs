@@ -1461,30 +1461,38 @@ fn mode_panels(
 }
 
 /// Figs. 11–12 (shapes): the amplitudes |u|, |v|, |w| along MD, normalized by the
-/// largest translation, and |rz| normalized by its own largest value.
+/// largest of them and of the twist at the pipe surface |rz| Re.
 pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), PlotError> {
     let nodes = &model.mesh.nodes;
     let title = format!("Mode shape amplitudes, nodal frames ({})", model.case.name);
     mode_panels(path, &title, "", shapes, 330, |area, s| {
         let x = phased(&s.shape, nodes.len());
-        let translation = x
+        // The twist is drawn as the displacement it gives at the pipe surface, |rz| Re,
+        // on the same scale as the translations, so a mode with little torsion shows
+        // little of it.
+        let twist = |k: usize, z: &[c64; 6]| z[5].norm() * nodes[k].outer_radius;
+        let scale = x
             .iter()
-            .flat_map(|d| d[..3].iter().map(|z| z.norm()))
+            .enumerate()
+            .flat_map(|(k, d)| d[..3].iter().map(|z| z.norm()).chain([twist(k, d)]))
             .fold(0.0, f64::max);
-        let rotation = x.iter().map(|d| d[5].norm()).fold(0.0, f64::max);
-        let part = |d: usize, scale: f64| -> Vec<(f64, f64)> {
-            let scale = if scale > 0.0 { 1.0 / scale } else { 0.0 };
+        let inverse = if scale > 0.0 { 1.0 / scale } else { 0.0 };
+        let part = |d: usize| -> Vec<(f64, f64)> {
             nodes
                 .iter()
                 .zip(&x)
-                .map(|(n, z)| (n.md, z[d].norm() * scale))
+                .enumerate()
+                .map(|(k, (n, z))| {
+                    let value = if d == 5 { twist(k, z) } else { z[d].norm() };
+                    (n.md, value * inverse)
+                })
                 .collect()
         };
         let curves = [
-            Curve::new("|u|", C_BLUE, part(0, translation)),
-            Curve::new("|v|", C_GREEN, part(1, translation)).dashed(),
-            Curve::new("|w|", C_BLACK, part(2, translation)),
-            Curve::new("|rz| (own scale)", C_RED, part(5, rotation)).width(1),
+            Curve::new("|u|", C_BLUE, part(0)),
+            Curve::new("|v|", C_GREEN, part(1)).dashed(),
+            Curve::new("|w|", C_BLACK, part(2)),
+            Curve::new("|rz| Re (twist at the surface)", C_RED, part(5)).width(1),
         ];
         let caption = shape_caption(s);
         let axes = Axes::new(
