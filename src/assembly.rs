@@ -172,19 +172,8 @@ pub fn assemble(
 
 /// Adds a 12×12 nodal-frame matrix of the element whose top node is `top`.
 pub fn add_element(global: &mut BandMatrix, dofs: &DofMap, top: usize, nodal: &Mat12) {
-    for i in 0..12 {
-        let Some(gi) = dofs.free_index[6 * top + i] else {
-            continue;
-        };
-        for j in 0..12 {
-            let Some(gj) = dofs.free_index[6 * top + j] else {
-                continue;
-            };
-            if nodal[i][j] != 0.0 {
-                global.add(gi, gj, nodal[i][j]);
-            }
-        }
-    }
+    let idx: [Option<usize>; 12] = std::array::from_fn(|i| dofs.free_index[6 * top + i]);
+    global.add_block(&idx, nodal);
 }
 
 /// The element's 12 dofs in its own frame, from a full nodal-frame vector.

@@ -83,6 +83,30 @@ impl BandMatrix {
         }
     }
 
+    /// Adds the square block `m` whose rows and columns go to the global indices `idx`
+    /// (`None`: a dropped, constrained dof). Panics outside the band: assembly
+    /// guarantees the band.
+    pub fn add_block<const N: usize>(&mut self, idx: &[Option<usize>; N], m: &[[f64; N]; N]) {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        for (i, gi) in idx.iter().enumerate() {
+            let Some(gi) = *gi else { continue };
+            // Column j of row gi is at gi * w + j + b - gi.
+            let base = gi * w + b;
+            for (j, gj) in idx.iter().enumerate() {
+                let Some(gj) = *gj else { continue };
+                let v = m[i][j];
+                if v != 0.0 {
+                    assert!(
+                        gj + b >= gi && gj <= gi + b,
+                        "entry ({gi}, {gj}) outside the band"
+                    );
+                    self.data[base + gj - gi] += v;
+                }
+            }
+        }
+    }
+
     /// `y = A x`.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];
