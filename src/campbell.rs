@@ -509,7 +509,7 @@ fn follow_by_inverse_iteration(
             break;
         }
     }
-    if !(residual < 1e-9) {
+    if residual.is_nan() || residual >= 1e-9 {
         return None;
     }
     // Keep the member of the conjugate pair with f >= 0, as the sweep does.

@@ -74,12 +74,12 @@
 //! mode by mode and copy by copy; the first torsional (40.07 Hz) and axial (64.62 Hz)
 //! modes are in the 24-mode basis both dry and wet.
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::case::Case;
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
+use drillstring::basis::ModalBasis;
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 20.0;
 const OD: f64 = 0.127;
@@ -95,78 +95,32 @@ fn case_text(with_fluid: bool) -> String {
     } else {
         String::new()
     };
-    format!(
-        r#"
-name = "added_mass_annulus"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-bottom_md = {LENGTH}
-diameter = {HOLE}
-friction = 0.0
-
-[materials.steel]
-density = {RHO}
-young_modulus = {E}
-poisson_ratio = 0.3
-shear_factor = 0.9
-
-{fluid}
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-
-[[string]]
-type = "pipe"
-length = {LENGTH}
-od = {OD}
-id = {ID}
-elements = 40
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rz"]
-
-[[constraints]]
-at = "bit"
-dofs = ["u", "v"]
-
-[campbell]
-speeds_rpm = [0.0]
-modes = 24
-"#
-    )
+    StraightPipe {
+        name: "added_mass_annulus",
+        length: LENGTH,
+        hole: HOLE,
+        od: OD,
+        id: ID,
+        elements: 40,
+        density: RHO,
+        young_modulus: E,
+        constraints: PINNED_ENDS,
+        extra: &format!("{fluid}\n[campbell]\nspeeds_rpm = [0.0]\nmodes = 24"),
+        ..StraightPipe::STEEL
+    }
+    .toml()
 }
 
-/// Basis frequencies at rest (Hz) and kinds, ascending.
-fn modes(with_fluid: bool) -> Vec<(f64, Kind)> {
-    let text = case_text(with_fluid);
-    let case = Case::from_str_in(&text, Path::new("added_mass_annulus.toml"), Path::new("."))
-        .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    basis
-        .frequencies_hz()
-        .into_iter()
-        .zip(basis.kinds.iter().map(|k| k.kind))
-        .collect()
-}
-
-fn of_kind(modes: &[(f64, Kind)], kind: Kind) -> Vec<f64> {
-    modes.iter().filter(|m| m.1 == kind).map(|m| m.0).collect()
+/// The basis at rest of the dry or wet case.
+fn basis(with_fluid: bool) -> ModalBasis {
+    common::analysis("added_mass_annulus.toml", &case_text(with_fluid)).basis
 }
 
 #[test]
 fn bending_frequencies_drop_by_the_added_mass_ratio() {
     let (re, ri, rfe) = (0.5 * OD, 0.5 * ID, 0.5 * HOLE);
-    let area = PI * (re * re - ri * ri);
-    let inertia = PI * (re.powi(4) - ri.powi(4)) / 4.0;
+    let area = common::tube_area(OD, ID);
+    let inertia = common::tube_inertia(OD, ID);
     let m = RHO * area;
     let m_a = RHO_F * PI * re * re * (re * re + rfe * rfe) / (rfe * rfe - re * re);
     let m_fi = RHO_F * PI * ri * ri;
@@ -175,12 +129,17 @@ fn bending_frequencies_drop_by_the_added_mass_ratio() {
         "m = {m:.4} kg/m, m_a = {m_a:.4} kg/m, m_fi = {m_fi:.4} kg/m, ratio {simple_ratio:.6}"
     );
 
-    let dry = modes(false);
-    let wet = modes(true);
-    let (dry_f, wet_f) = (of_kind(&dry, Kind::Flexural), of_kind(&wet, Kind::Flexural));
+    let dry = basis(false);
+    let wet = basis(true);
+    let (dry_f, wet_f) = (
+        common::frequencies_of_kind(&dry, Kind::Flexural),
+        common::frequencies_of_kind(&wet, Kind::Flexural),
+    );
     assert!(
         dry_f.len() >= 8 && wet_f.len() >= 8,
-        "dry {dry:?}\nwet {wet:?}"
+        "dry {:?}\nwet {:?}",
+        dry.kinds,
+        wet.kinds
     );
 
     let euler_1 = PI / (2.0 * LENGTH * LENGTH) * (E * inertia / m).sqrt();
@@ -203,17 +162,26 @@ fn bending_frequencies_drop_by_the_added_mass_ratio() {
                  simple {:+.2e}, Rayleigh {:+.2e}",
                 dry_f[i],
                 wet_f[i],
-                ratio / simple_ratio - 1.0,
-                ratio / rayleigh_ratio - 1.0
+                common::relative_error(ratio, simple_ratio),
+                common::relative_error(ratio, rayleigh_ratio)
             );
-            assert!((ratio / simple_ratio - 1.0).abs() < 5e-3, "mode {n}");
-            assert!((ratio / rayleigh_ratio - 1.0).abs() < 2e-5, "mode {n}");
+            assert!(
+                common::relative_error(ratio, simple_ratio).abs() < 5e-3,
+                "mode {n}"
+            );
+            assert!(
+                common::relative_error(ratio, rayleigh_ratio).abs() < 2e-5,
+                "mode {n}"
+            );
         }
     }
 
     // Torsion and axial motion do not feel the fluid.
     for kind in [Kind::Torsional, Kind::Longitudinal] {
-        let (d, w) = (of_kind(&dry, kind), of_kind(&wet, kind));
+        let (d, w) = (
+            common::frequencies_of_kind(&dry, kind),
+            common::frequencies_of_kind(&wet, kind),
+        );
         assert!(
             !d.is_empty() && !w.is_empty(),
             "no {kind:?} mode in the basis"

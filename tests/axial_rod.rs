@@ -54,12 +54,10 @@
 //! - Convergence: the ratio of errors between N and 2N elements within 4 ± 0.05: the
 //!   O(theta⁴) term moves it from 4 by at most 0.017 on these meshes.
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::case::Case;
+mod common;
+
+use common::{StraightPipe, CLAMPED_TOP};
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
-use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 5.0;
 const DIAMETER: f64 = 0.2;
@@ -70,146 +68,39 @@ const MODES: usize = 40;
 
 /// The case: a clamped–free solid rod in a wide straight vertical hole, `elements` long.
 fn rod_case(elements: usize) -> String {
-    format!(
-        r#"
-name = "axial_rod"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-name = "wide hole"
-bottom_md = {LENGTH}
-diameter = 10.0
-friction = 0.0
-
-[materials.steel]
-density = {DENSITY}
-young_modulus = {YOUNG:e}
-poisson_ratio = 0.3
-
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-
-[[string]]
-type = "pipe"
-name = "rod"
-length = {LENGTH}
-od = {DIAMETER}
-id = 0.0
-elements = {elements}
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rx", "ry", "rz"]
-
-[campbell]
-modes = {MODES}
-"#
-    )
+    StraightPipe {
+        name: "axial_rod",
+        length: LENGTH,
+        hole: 10.0,
+        od: DIAMETER,
+        id: 0.0,
+        elements,
+        density: DENSITY,
+        young_modulus: YOUNG,
+        constraints: CLAMPED_TOP,
+        extra: &format!("[campbell]\nmodes = {MODES}"),
+        ..StraightPipe::STEEL
+    }
+    .toml()
 }
 
 /// The three lowest longitudinal frequencies (Hz) of the basis on `elements` elements.
 fn longitudinal_frequencies(elements: usize) -> [f64; 3] {
-    let text = rod_case(elements);
-    let case =
-        Case::from_str_in(&text, Path::new("axial_rod.toml"), Path::new(".")).expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    let f = basis.frequencies_hz();
-    let indices: Vec<usize> = (0..basis.len())
-        .filter(|&m| basis.kinds[m].kind == Kind::Longitudinal)
-        .collect();
-    assert!(
-        indices.len() >= 3,
-        "{elements} elements: only {} longitudinal modes among {} basis modes; ask more",
-        indices.len(),
-        basis.len()
-    );
+    let basis = common::analysis("axial_rod.toml", &rod_case(elements)).basis;
     // A pure axial mode of a straight rod has all its energy in w: N_L = 2.
-    for &m in &indices {
-        assert!(
-            basis.kinds[m].n_l > 2.0 - 1e-9,
-            "mode {m}: N_L = {}",
-            basis.kinds[m].n_l
-        );
-    }
-    println!(
-        "N = {elements:3}: longitudinal modes at basis positions {:?}",
-        &indices[..3]
-    );
-    [f[indices[0]], f[indices[1]], f[indices[2]]]
+    common::three_lowest_pure_modes(&basis, Kind::Longitudinal, |k| k.n_l, elements)
 }
 
+/// `c = sqrt(E / rho)`.
 fn wave_speed() -> f64 {
     (YOUNG / DENSITY).sqrt()
 }
 
-/// `f_n = (2n - 1) c / (4 L)`.
-fn continuum(n: usize) -> f64 {
-    (2 * n - 1) as f64 * wave_speed() / (4.0 * LENGTH)
-}
-
-/// The exact eigenfrequency of the chain of `elements` linear elements.
-fn discrete(n: usize, elements: usize) -> f64 {
-    let h = LENGTH / elements as f64;
-    let theta = (2 * n - 1) as f64 * PI / (2.0 * elements as f64);
-    wave_speed() / (2.0 * PI * h) * (6.0 * (1.0 - theta.cos()) / (2.0 + theta.cos())).sqrt()
-}
-
 #[test]
 fn longitudinal_modes_of_a_fixed_free_rod_converge_as_h_squared() {
-    let meshes = [10usize, 20, 40, 80];
-    let mut errors = Vec::new();
-    for &elements in &meshes {
-        let f = longitudinal_frequencies(elements);
-        let mut e = [0.0; 3];
-        for n in 1..=3 {
-            let exact_fe = discrete(n, elements);
-            assert!(
-                (f[n - 1] / exact_fe - 1.0).abs() < 1e-9,
-                "{elements} elements, n = {n}: {} Hz vs exact FE {} Hz",
-                f[n - 1],
-                exact_fe
-            );
-            e[n - 1] = f[n - 1] / continuum(n) - 1.0;
-            println!(
-                "N = {elements:3}, n = {n}: f = {:10.4} Hz, continuum {:10.4} Hz, error {:+.3e} \
-                 (against the exact FE value {:+.1e})",
-                f[n - 1],
-                continuum(n),
-                e[n - 1],
-                f[n - 1] / exact_fe - 1.0
-            );
-            // Consistent mass and linear shapes: the FE frequency is above the exact one.
-            assert!(e[n - 1] > 0.0);
-        }
-        errors.push(e);
-    }
-    // Fine mesh: within 0.1 % of the continuum.
-    for n in 1..=3 {
-        assert!(errors[3][n - 1] < 1e-3, "n = {n}: {:e}", errors[3][n - 1]);
-    }
-    // h²: halving h divides the error by 4.
-    for k in 0..meshes.len() - 1 {
-        for n in 1..=3 {
-            let ratio = errors[k][n - 1] / errors[k + 1][n - 1];
-            println!(
-                "n = {n}: error({}) / error({}) = {ratio:.4}",
-                meshes[k],
-                meshes[k + 1]
-            );
-            assert!(
-                (ratio - 4.0).abs() < 0.05,
-                "n = {n}, {} -> {}: {ratio}",
-                meshes[k],
-                meshes[k + 1]
-            );
-        }
-    }
+    let rod = common::FixedFreeChain {
+        length: LENGTH,
+        wave_speed: wave_speed(),
+    };
+    rod.assert_converges_as_h_squared(longitudinal_frequencies);
 }

@@ -9,8 +9,9 @@
 //! Each test writes a small valid case with one mistake into a temporary directory, runs
 //! `drillstring check` on it and checks the exit status and the words of the message.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+
+use std::ffi::OsStr;
 
 const VALID: &str = r#"
 name = "bad input base"
@@ -50,20 +51,11 @@ const SURVEY: &str = "md,inc,azi\n0,0,0\n100,0,0\n200,10,0\n";
 
 /// Writes the case (and a survey) into a fresh directory and runs `drillstring check`.
 fn run_check(name: &str, case: &str, survey: &str) -> (i32, String) {
-    let dir: PathBuf = std::env::temp_dir().join(format!(
-        "drillstring_bad_input_{}_{}",
-        name,
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = common::temp_dir(&format!("bad_input_{name}"));
     let case_path = dir.join("case.toml");
     std::fs::write(&case_path, case).expect("write case");
     std::fs::write(dir.join("survey.csv"), survey).expect("write survey");
-    let out = Command::new(env!("CARGO_BIN_EXE_drillstring"))
-        .arg("check")
-        .arg(&case_path)
-        .output()
-        .expect("run drillstring");
+    let out = common::run_drillstring([OsStr::new("check"), case_path.as_os_str()]);
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(
         !stderr.contains("panicked"),
@@ -214,10 +206,7 @@ fn unknown_material() {
 
 #[test]
 fn missing_case_file() {
-    let out = Command::new(env!("CARGO_BIN_EXE_drillstring"))
-        .args(["check", "/nonexistent/case.toml"])
-        .output()
-        .expect("run");
+    let out = common::run_drillstring(["check", "/nonexistent/case.toml"]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("/nonexistent/case.toml"), "{stderr}");

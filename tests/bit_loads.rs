@@ -75,8 +75,9 @@
 //! 6115.866 N.m, `surface torque - TOB = |sum t_k| = 4115.866 N.m` to 2.7e-11 relative,
 //! and every element's torque matches the nodal balance to 1.4e-7 N.m.
 
-use drillstring::{case::Case, statics, Model};
-use std::path::Path;
+mod common;
+
+use drillstring::{statics, Model};
 
 const WOB: f64 = 20000.0;
 const TOB: f64 = 2000.0;
@@ -144,14 +145,7 @@ friction = {friction}
 }
 
 fn solve(friction: bool) -> (Model, statics::StaticSolution) {
-    let case = Case::from_str_in(
-        &case_text(friction),
-        Path::new("bit_loads.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("mesh");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("converges");
+    let (model, st) = common::statics_of("bit_loads.toml", &case_text(friction));
     println!(
         "friction {friction}: {} nodes, {} iterations, residual {:.3e}, lambda stages {:?}, \
          {} contact nodes, hook load {:.1} N, surface torque {:.4} N.m",

@@ -53,12 +53,11 @@
 //!   vertical string the u and v planes are exact copies of each other, so they differ
 //!   only by the eigensolver's error (Ritz values to the square of its 1e-6 residual).
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::case::Case;
+mod common;
+
+use common::{StraightPipe, CLAMPED_TOP};
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 40.0;
 const OD: f64 = 0.127;
@@ -71,69 +70,33 @@ const ELEMENTS: usize = 40;
 const BETA_L: [f64; 3] = [1.875_104_07, 4.694_091_13, 7.854_757_44];
 
 fn case_text() -> String {
-    format!(
-        r#"
-name = "cantilever_beam"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-name = "wide hole"
-bottom_md = {LENGTH}
-diameter = 10.0
-friction = 0.0
-
-[materials.steel]
-density = {DENSITY}
-young_modulus = {YOUNG:e}
-poisson_ratio = 0.3
-
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-
-[[string]]
-type = "pipe"
-name = "tube"
-length = {LENGTH}
-od = {OD}
-id = {ID}
-elements = {ELEMENTS}
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rx", "ry", "rz"]
-
-[campbell]
-modes = 6
-"#
-    )
+    StraightPipe {
+        name: "cantilever_beam",
+        length: LENGTH,
+        hole: 10.0,
+        od: OD,
+        id: ID,
+        elements: ELEMENTS,
+        density: DENSITY,
+        young_modulus: YOUNG,
+        constraints: CLAMPED_TOP,
+        extra: "[campbell]\nmodes = 6",
+        ..StraightPipe::STEEL
+    }
+    .toml()
 }
 
 /// `f_n = (beta_n L)² / (2 pi L²) sqrt(E I / (rho S))`.
 fn euler_bernoulli(n: usize) -> f64 {
-    let (re, ri) = (0.5 * OD, 0.5 * ID);
-    let area = PI * (re * re - ri * ri);
-    let inertia = PI * (re.powi(4) - ri.powi(4)) / 4.0;
+    let area = common::tube_area(OD, ID);
+    let inertia = common::tube_inertia(OD, ID);
     BETA_L[n - 1].powi(2) / (2.0 * PI * LENGTH * LENGTH)
         * (YOUNG * inertia / (DENSITY * area)).sqrt()
 }
 
 #[test]
 fn cantilever_tube_matches_euler_bernoulli_with_both_copies_of_each_pair() {
-    let case = Case::from_str_in(
-        &case_text(),
-        Path::new("cantilever_beam.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
+    let basis = common::analysis("cantilever_beam.toml", &case_text()).basis;
     let f = basis.frequencies_hz();
     assert!(basis.len() >= 6, "basis of {} modes", basis.len());
     for n in 1..=3 {
@@ -148,7 +111,10 @@ fn cantilever_tube_matches_euler_bernoulli_with_both_copies_of_each_pair() {
         }
         let split = (f[b] - f[a]).abs() / f[a];
         let exact = euler_bernoulli(n);
-        let (ea, eb) = (f[a] / exact - 1.0, f[b] / exact - 1.0);
+        let (ea, eb) = (
+            common::relative_error(f[a], exact),
+            common::relative_error(f[b], exact),
+        );
         println!(
             "n = {n}: f = {:.6} / {:.6} Hz (split {split:.1e}), Euler-Bernoulli {exact:.6} Hz, \
              error {ea:+.3e} / {eb:+.3e}",

@@ -70,14 +70,15 @@
 //!   below 3e-11). The opposite torque gives the same eigenvalues to 1e-9 of that eigenvalue
 //!   (a mirror image: `K(-T) = D K(T) D` with D flipping the signs of v, rx and rz).
 
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
 use drillstring::assembly::{self, Coupling};
 use drillstring::banded::BandMatrix;
 use drillstring::basis::SystemMatrices;
-use drillstring::case::Case;
 use drillstring::{element, statics, Model};
 use faer::{c64, Mat, Side};
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 20.0;
 const OD: f64 = 0.127;
@@ -88,68 +89,37 @@ const SHEAR_FACTOR: f64 = 0.9;
 const ELEMENTS: usize = 20;
 
 fn case_text(tob: f64) -> String {
-    format!(
-        r#"
-name = "greenhill_torque"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-name = "wide hole"
-bottom_md = {LENGTH}
-diameter = 10.0
-friction = 0.0
-
-[materials.steel]
-density = 7860.0
-young_modulus = {YOUNG:e}
-poisson_ratio = {POISSON}
-shear_factor = {SHEAR_FACTOR}
-
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-wob = 0.0
-tob = {tob:e}
-
-[[string]]
-type = "pipe"
-name = "shaft"
-length = {LENGTH}
-od = {OD}
-id = {ID}
-elements = {ELEMENTS}
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rz"]
-
-[[constraints]]
-at = "bit"
-dofs = ["u", "v"]
-"#
-    )
+    StraightPipe {
+        name: "greenhill_torque",
+        length: LENGTH,
+        hole: 10.0,
+        od: OD,
+        id: ID,
+        elements: ELEMENTS,
+        young_modulus: YOUNG,
+        poisson_ratio: POISSON,
+        shear_factor: SHEAR_FACTOR,
+        constraints: PINNED_ENDS,
+        loads: &format!("wob = 0.0\ntob = {tob:e}"),
+        ..StraightPipe::STEEL
+    }
+    .toml()
 }
 
 fn model(tob: f64) -> Model {
-    let case = Case::from_str_in(
+    Model::new(common::case_from_toml(
+        "greenhill_torque.toml",
         &case_text(tob),
-        Path::new("greenhill_torque.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    Model::new(case).expect("model")
+    ))
+    .expect("model")
 }
 
 fn inertia() -> f64 {
-    PI * ((0.5 * OD).powi(4) - (0.5 * ID).powi(4)) / 4.0
+    common::tube_inertia(OD, ID)
 }
 
 fn area() -> f64 {
-    PI * ((0.5 * OD).powi(2) - (0.5 * ID).powi(2))
+    common::tube_area(OD, ID)
 }
 
 /// Greenhill's torque `2 pi E I / L`.
@@ -209,10 +179,10 @@ fn end_torque_buckles_a_pinned_shaft_at_greenhills_torque() {
         "T_G = {tg:.1} N m; T_cr = {t_cr:.1} N m = {:.6} T_G; Timoshenko estimate {estimate:.6} T_G \
          ({:+.1e})",
         t_cr / tg,
-        t_cr / tg / estimate - 1.0
+        common::relative_error(t_cr / tg, estimate)
     );
     assert!((t_cr / tg - 1.0).abs() < 1e-2);
-    assert!((t_cr / tg / estimate - 1.0).abs() < 1e-4);
+    assert!(common::relative_error(t_cr / tg, estimate).abs() < 1e-4);
 
     // A double pair: the determinant does not change sign through T_cr.
     for (side, t) in [("below", 0.99 * t_cr), ("above", 1.01 * t_cr)] {

@@ -60,8 +60,9 @@
 //! relative error of `F0` over the 180 elements 1.0e-12; elongation 0.126002443 m and hook
 //! load 200202.1497 N, both equal to the closed form to all printed digits.
 
-use drillstring::{case::Case, statics, Model};
-use std::path::Path;
+mod common;
+
+use drillstring::statics;
 
 const CASE: &str = r#"
 name = "hanging_string_in_mud"
@@ -105,14 +106,7 @@ const LENGTH: f64 = 900.0;
 
 #[test]
 fn axial_force_elongation_and_hook_load_of_a_hanging_string() {
-    let case = Case::from_str_in(
-        CASE,
-        Path::new("hanging_string_in_mud.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("mesh");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("converges");
+    let (model, st) = common::statics_of("hanging_string_in_mud.toml", CASE);
     let mesh = &model.mesh;
     println!(
         "iterations {}, residual {:.3e}, contacts {}",

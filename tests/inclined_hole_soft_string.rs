@@ -89,9 +89,10 @@
 //! `surface torque - TOB` = sum of friction torques = 3462.710 N.m (3e-12 relative) =
 //! 0.94355 × Johancsik's 3669.880 N.m (0.98509 after the `sqrt(1 + mu²)` factor).
 
+mod common;
+
 use drillstring::assembly::{self, Coupling};
-use drillstring::{case::Case, element, statics, Model};
-use std::path::Path;
+use drillstring::{element, statics, Model};
 
 const INCLINATION_DEG: f64 = 60.0;
 const LENGTH: f64 = 1000.0;
@@ -149,14 +150,7 @@ struct Solved {
 }
 
 fn solve(friction: bool) -> Solved {
-    let case = Case::from_str_in(
-        &case_text(friction),
-        Path::new("inclined_hole_soft_string.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("mesh");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("converges");
+    let (model, st) = common::statics_of("inclined_hole_soft_string.toml", &case_text(friction));
     println!(
         "friction {friction}: {} iterations, residual {:.3e}, lambda stages {:?}, {} contact \
          nodes, hook load {:.1} N, surface torque {:.4} N.m, max penetration {:.3e} m",

@@ -57,12 +57,10 @@
 //! - assign: the total score of its permutation equals the brute-force maximum over all
 //!   720 permutations to 1e-12 (sums of six numbers in [0, 1]).
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::campbell::{self, ReducedSystem};
-use drillstring::case::Case;
+mod common;
+
+use drillstring::campbell;
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
-use std::path::Path;
 
 const CASE: &str = r#"
 name = "mode_tracking_crossing"
@@ -115,18 +113,9 @@ modes = 8
 
 #[test]
 fn tracks_keep_their_kind_and_stay_smooth_through_the_crossing() {
-    let case = Case::from_str_in(
-        CASE,
-        Path::new("mode_tracking_crossing.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    let reduced = ReducedSystem::new(&model, &sys, &basis);
-    let c = campbell::campbell(&model, &reduced, &basis, 2, &|_, _| {}).expect("campbell");
+    let analysis = common::analysis("mode_tracking_crossing.toml", CASE);
+    let c = common::campbell(&analysis);
+    let (basis, reduced) = (&analysis.basis, &analysis.reduced);
     let rest = basis.frequencies_hz();
     let kinds: Vec<Kind> = basis.kinds.iter().map(|k| k.kind).collect();
     println!("basis at rest: {rest:.3?}\n               {kinds:?}");
@@ -156,26 +145,15 @@ fn tracks_keep_their_kind_and_stay_smooth_through_the_crossing() {
     let f_t = series(t_track);
     for (s, f) in c.speeds.iter().zip(&f_t) {
         assert!(
-            (f / f_t[0] - 1.0).abs() < 1e-8,
+            common::relative_error(*f, f_t[0]).abs() < 1e-8,
             "T track at {} rpm: {f} Hz",
             s.speed_rpm
         );
     }
 
     // The first forward whirl crosses it.
-    let first_pair: Vec<usize> = (0..tracks)
-        .filter(|&t| (c.speeds[0].modes[t].frequency_hz / rest[0] - 1.0).abs() < 1e-6)
-        .collect();
-    assert_eq!(first_pair.len(), 2);
     let last = c.speeds.len() - 1;
-    let forward = *first_pair
-        .iter()
-        .max_by(|&&a, &&b| {
-            c.speeds[last].modes[a]
-                .frequency_hz
-                .total_cmp(&c.speeds[last].modes[b].frequency_hz)
-        })
-        .expect("two tracks");
+    let (forward, _) = common::pair_tracks(&c, rest[0], 1e-6, last);
     let f_fw = series(forward);
     let crossing = (0..last)
         .find(|&i| f_fw[i] < f_t[i] && f_fw[i + 1] > f_t[i + 1])
@@ -192,7 +170,7 @@ fn tracks_keep_their_kind_and_stay_smooth_through_the_crossing() {
     // The solver's own order (by frequency) swaps there, so only the tracking keeps the
     // track ids: the test is not passed by the untracked order.
     let position_of_t = |rpm: f64| {
-        campbell::solve_speed(&reduced, &basis.energy, rpm)
+        campbell::solve_speed(reduced, &basis.energy, rpm)
             .expect("solve")
             .modes
             .iter()

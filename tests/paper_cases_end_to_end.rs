@@ -25,18 +25,18 @@
 //! The S well's lowest 10 modes are all lateral (its vertical sections are long and
 //! slack), so the basis is widened to 40 modes to reach the first T and L modes.
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::campbell::{self, ReducedSystem};
+mod common;
+
 use drillstring::case::Case;
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
+use drillstring::{statics, Analysis};
 use std::path::Path;
 
 fn check_well(file: &str, modes: usize, curved: &[(f64, f64)], l_tolerance: f64) {
     let mut case = Case::from_file(Path::new(file)).expect("case");
     case.campbell.modes = modes;
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("static converges");
+    let analysis = Analysis::new(case).expect("statics, basis and reduction");
+    let (model, st) = (&analysis.model, &analysis.statics);
     assert!(st.residual < 1e-6, "{file}: residual {}", st.residual);
 
     // Hook load bounds.
@@ -66,10 +66,7 @@ fn check_well(file: &str, modes: usize, curved: &[(f64, f64)], l_tolerance: f64)
         assert!(n > 0, "{file}: no contact between MD {from} and {to}");
     }
 
-    let system = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &system).expect("basis");
-    let reduced = ReducedSystem::new(&model, &system, &basis);
-    let c = campbell::campbell(&model, &reduced, &basis, 2, &|_, _| {}).expect("campbell");
+    let c = common::campbell(&analysis);
     let tracks = c.track_count();
     let kind_of = |t: usize| {
         // The kind a track has at most speeds.

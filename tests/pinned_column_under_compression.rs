@@ -58,12 +58,11 @@
 //!   `(k r)² (1 + E / (beta G)) / 2 = 8.4e-5`.
 //! - Statics: F0 = -WOB to 1e-9 relative (a linear solve of an axial chain).
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::case::Case;
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 20.0;
 const OD: f64 = 0.127;
@@ -76,11 +75,11 @@ const SHEAR_FACTOR: f64 = 0.9;
 const ELEMENTS: usize = 40;
 
 fn area() -> f64 {
-    PI * ((0.5 * OD).powi(2) - (0.5 * ID).powi(2))
+    common::tube_area(OD, ID)
 }
 
 fn inertia() -> f64 {
-    PI * ((0.5 * OD).powi(4) - (0.5 * ID).powi(4)) / 4.0
+    common::tube_inertia(OD, ID)
 }
 
 /// Euler's load `pi² E I / L²`.
@@ -89,78 +88,34 @@ fn euler_load() -> f64 {
 }
 
 fn case_text(wob: f64) -> String {
-    format!(
-        r#"
-name = "pinned_column_under_compression"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-name = "wide hole"
-bottom_md = {LENGTH}
-diameter = 10.0
-friction = 0.0
-
-[materials.steel]
-density = {DENSITY}
-young_modulus = {YOUNG:e}
-poisson_ratio = {POISSON}
-shear_factor = {SHEAR_FACTOR}
-
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-wob = {wob:e}
-tob = 0.0
-
-[[string]]
-type = "pipe"
-name = "column"
-length = {LENGTH}
-od = {OD}
-id = {ID}
-elements = {ELEMENTS}
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rz"]
-
-[[constraints]]
-at = "bit"
-dofs = ["u", "v"]
-
-[campbell]
-modes = 4
-"#
-    )
+    StraightPipe {
+        name: "pinned_column_under_compression",
+        length: LENGTH,
+        hole: 10.0,
+        od: OD,
+        id: ID,
+        elements: ELEMENTS,
+        density: DENSITY,
+        young_modulus: YOUNG,
+        poisson_ratio: POISSON,
+        shear_factor: SHEAR_FACTOR,
+        constraints: PINNED_ENDS,
+        loads: &format!("wob = {wob:e}\ntob = 0.0"),
+        extra: "[campbell]\nmodes = 4",
+    }
+    .toml()
 }
 
 /// The first lateral frequency (Hz, both copies) and the static axial forces.
 fn first_lateral_mode(wob: f64) -> ([f64; 2], Vec<f64>) {
-    let case = Case::from_str_in(
-        &case_text(wob),
-        Path::new("pinned_column_under_compression.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    let f = basis.frequencies_hz();
-    let lateral: Vec<f64> = (0..basis.len())
-        .filter(|&m| basis.kinds[m].kind == Kind::Flexural)
-        .map(|m| f[m])
-        .collect();
+    let analysis = common::analysis("pinned_column_under_compression.toml", &case_text(wob));
+    let lateral = common::frequencies_of_kind(&analysis.basis, Kind::Flexural);
     assert!(
         lateral.len() >= 2,
         "WOB {wob}: {} flexural modes",
         lateral.len()
     );
-    ([lateral[0], lateral[1]], st.axial_force.clone())
+    ([lateral[0], lateral[1]], analysis.statics.axial_force)
 }
 
 #[test]
@@ -181,7 +136,7 @@ fn half_the_euler_load_lowers_the_first_frequency_by_sqrt_two() {
 
     // The unloaded column against Euler–Bernoulli.
     let eb = PI / (2.0 * LENGTH * LENGTH) * (YOUNG * inertia() / (DENSITY * area())).sqrt();
-    let e0 = f0[0] / eb - 1.0;
+    let e0 = common::relative_error(f0[0], eb);
     println!(
         "Pcr = {pcr:.1} N; f1(0) = {:.6} / {:.6} Hz, Euler-Bernoulli {eb:.6} Hz ({e0:+.2e})",
         f0[0], f0[1]
@@ -196,13 +151,13 @@ fn half_the_euler_load_lowers_the_first_frequency_by_sqrt_two() {
     let timoshenko = (1.0 - wob / pcr * (1.0 + shear)).sqrt();
     for c in 0..2 {
         let ratio = fp[c] / f0[c];
-        let error = ratio / expected - 1.0;
+        let error = common::relative_error(ratio, expected);
         println!(
             "copy {c}: f1(P) = {:.6} Hz, f1(P)/f1(0) = {ratio:.6}, sqrt(1 - P/Pcr) = {expected:.6} ({error:+.2e})",
             fp[c]
         );
         assert!(error.abs() < 5e-3, "{error:e}");
-        let error_t = ratio / timoshenko - 1.0;
+        let error_t = common::relative_error(ratio, timoshenko);
         println!("        Timoshenko ratio {timoshenko:.6} ({error_t:+.2e})");
         assert!(error_t.abs() < 1e-5, "{error_t:e}");
     }

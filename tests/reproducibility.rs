@@ -22,8 +22,10 @@
 //! **Expected.** Identical files (tolerance: none). Each file must also be non-trivial
 //! (a header and at least one data row), so that two empty outputs cannot pass.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use std::ffi::OsStr;
+use std::path::Path;
 
 const CSV_FILES: [&str; 7] = [
     "campbell.csv",
@@ -35,31 +37,15 @@ const CSV_FILES: [&str; 7] = [
     "mesh_nodes.csv",
 ];
 
-/// A fresh, unique directory name under the system's temporary directory.
-fn temp_dir(label: &str) -> PathBuf {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    std::env::temp_dir().join(format!(
-        "drillstring-reproducibility-{}-{nanos}-{label}",
-        std::process::id()
-    ))
-}
-
 /// Runs `drillstring campbell` on the S well into `dir`, with extra arguments.
 fn run_campbell(dir: &Path, extra: &[&str]) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let output = Command::new(env!("CARGO_BIN_EXE_drillstring"))
-        .current_dir(root)
-        .arg("campbell")
-        .arg("cases/paper_s_well.toml")
-        .arg("-o")
-        .arg(dir)
-        .arg("--no-plots")
-        .args(extra)
-        .output()
-        .expect("the drillstring binary runs");
+    let mut args: Vec<&OsStr> = ["campbell", "cases/paper_s_well.toml", "-o"]
+        .map(OsStr::new)
+        .to_vec();
+    args.push(dir.as_os_str());
+    args.push(OsStr::new("--no-plots"));
+    args.extend(extra.iter().map(OsStr::new));
+    let output = common::run_drillstring(args);
     assert!(
         output.status.success(),
         "drillstring campbell failed ({}):\n{}",
@@ -105,7 +91,7 @@ fn remove(dirs: &[&Path]) {
 
 #[test]
 fn two_runs_of_the_s_well_write_identical_csv_files() {
-    let (a, b) = (temp_dir("a"), temp_dir("b"));
+    let (a, b) = (common::temp_dir("a"), common::temp_dir("b"));
     run_campbell(&a, &[]);
     run_campbell(&b, &[]);
     assert_same_csv(&a, &b);
@@ -114,7 +100,10 @@ fn two_runs_of_the_s_well_write_identical_csv_files() {
 
 #[test]
 fn the_number_of_threads_does_not_change_the_csv_files() {
-    let (a, b) = (temp_dir("one-thread"), temp_dir("three-threads"));
+    let (a, b) = (
+        common::temp_dir("one-thread"),
+        common::temp_dir("three-threads"),
+    );
     run_campbell(&a, &["--threads", "1"]);
     run_campbell(&b, &["--threads", "3"]);
     assert_same_csv(&a, &b);

@@ -90,14 +90,15 @@
 //!   (the refinement's delta over 85 rpm is 2.3e-5; measured 85.53043 against 85.53021
 //!   rpm, +2.6e-6), and `f / (Omega / 2)` within 1e-3 of 1 there (measured 0.999997).
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
+use drillstring::basis::ModalBasis;
 use drillstring::campbell::{self, Campbell, ReducedSystem};
-use drillstring::case::Case;
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
+use drillstring::Analysis;
 use faer::c64;
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 20.0;
 const OD: f64 = 0.127;
@@ -109,24 +110,17 @@ const FRICTION_FACTOR: f64 = 0.013;
 const STEP_RPM: f64 = 2.0;
 
 fn case_text(mass_damping: f64, from_rpm: f64, to_rpm: f64) -> String {
-    format!(
-        r#"
-name = "rotating_fluid_instability"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-bottom_md = {LENGTH}
-diameter = {HOLE}
-friction = 0.0
-
-[materials.steel]
-density = {RHO}
-young_modulus = 2.1e11
-poisson_ratio = 0.3
-shear_factor = 0.9
-
+    StraightPipe {
+        name: "rotating_fluid_instability",
+        length: LENGTH,
+        hole: HOLE,
+        od: OD,
+        id: ID,
+        elements: 40,
+        density: RHO,
+        constraints: PINNED_ENDS,
+        extra: &format!(
+            r#"
 [fluid]
 density = {RHO_F}
 friction_factor = {FRICTION_FACTOR}
@@ -136,32 +130,14 @@ kinematic_viscosity = 0.0
 mass = {mass_damping}
 stiffness = 0.0
 
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-
-[[string]]
-type = "pipe"
-length = {LENGTH}
-od = {OD}
-id = {ID}
-elements = 40
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rz"]
-
-[[constraints]]
-at = "bit"
-dofs = ["u", "v"]
-
 [campbell]
 speeds_rpm = {{ from = {from_rpm}, to = {to_rpm}, step = {STEP_RPM} }}
 modes = 10
 "#
-    )
+        ),
+        ..StraightPipe::STEEL
+    }
+    .toml()
 }
 
 /// Per-length quantities of the section and annulus.
@@ -233,47 +209,20 @@ fn single_mode_onset(f0: f64, mass_damping: f64, (mut a, mut b): (f64, f64)) -> 
     0.5 * (a + b)
 }
 
-struct Solved {
-    basis: ModalBasis,
-    reduced: ReducedSystem,
-    campbell: Campbell,
-}
-
-fn solve(mass_damping: f64, from_rpm: f64, to_rpm: f64) -> Solved {
-    let text = case_text(mass_damping, from_rpm, to_rpm);
-    let case = Case::from_str_in(
-        &text,
-        Path::new("rotating_fluid_instability.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    let reduced = ReducedSystem::new(&model, &sys, &basis);
-    let campbell = campbell::campbell(&model, &reduced, &basis, 2, &|_, _| {}).expect("campbell");
-    Solved {
-        basis,
-        reduced,
-        campbell,
-    }
+/// The pipeline and the Campbell diagram of the case.
+fn solve(mass_damping: f64, from_rpm: f64, to_rpm: f64) -> (Analysis, Campbell) {
+    let analysis = common::analysis(
+        "rotating_fluid_instability.toml",
+        &case_text(mass_damping, from_rpm, to_rpm),
+    );
+    let campbell = common::campbell(&analysis);
+    (analysis, campbell)
 }
 
 /// The tracks of the first bending pair: (forward, backward), the forward being the
 /// higher at the second grid speed.
 fn first_pair_tracks(c: &Campbell, f0: f64) -> (usize, usize) {
-    let first = &c.speeds[0].modes;
-    let tracks: Vec<usize> = (0..first.len())
-        .filter(|&t| (first[t].frequency_hz - f0).abs() < 0.25 * f0)
-        .collect();
-    assert_eq!(tracks.len(), 2, "the first pair has two tracks");
-    let next = &c.speeds[1].modes;
-    if next[tracks[0]].frequency_hz > next[tracks[1]].frequency_hz {
-        (tracks[0], tracks[1])
-    } else {
-        (tracks[1], tracks[0])
-    }
+    common::pair_tracks(c, f0, 0.25, 1)
 }
 
 fn max_growth(reduced: &ReducedSystem, basis: &ModalBasis, rpm: f64) -> f64 {
@@ -288,11 +237,8 @@ fn max_growth(reduced: &ReducedSystem, basis: &ModalBasis, rpm: f64) -> f64 {
 #[test]
 fn first_forward_whirl_becomes_unstable_at_the_refined_onset() {
     let mass_damping = 0.1;
-    let Solved {
-        basis,
-        reduced,
-        campbell: c,
-    } = solve(mass_damping, 0.0, 200.0);
+    let (analysis, c) = solve(mass_damping, 0.0, 200.0);
+    let (basis, reduced) = (&analysis.basis, &analysis.reduced);
     let f0 = basis.frequencies_hz()[0];
     let (fw, bw) = first_pair_tracks(&c, f0);
     println!("f0 = {f0:.6} Hz; forward track {fw}, backward track {bw}");
@@ -361,8 +307,8 @@ fn first_forward_whirl_becomes_unstable_at_the_refined_onset() {
     // Direct solves on either side of the onset, within the refinement's tolerance.
     let delta = 1e-3 * STEP_RPM;
     let (g_below, g_above) = (
-        max_growth(&reduced, &basis, onset - delta),
-        max_growth(&reduced, &basis, onset + delta),
+        max_growth(reduced, basis, onset - delta),
+        max_growth(reduced, basis, onset + delta),
     );
     println!("largest alpha at onset - {delta}: {g_below:.3e}, at onset + {delta}: {g_above:.3e}");
     assert!(g_below < 0.0 && g_above > 0.0);
@@ -386,13 +332,13 @@ fn first_forward_whirl_becomes_unstable_at_the_refined_onset() {
     let half_speed_hz = exact / 120.0;
     let whirl_hz = half_speed_hz * gamma * m_a * omega
         / (mass_damping * (m + rho_i * k * k) + gamma * m_a * omega);
-    let at_onset = campbell::mode_at(&reduced, &basis.energy, &c, fw, onset).expect("mode");
+    let at_onset = campbell::mode_at(reduced, &basis.energy, &c, fw, onset).expect("mode");
     println!(
         "whirl at the onset {:.6} Hz (closed form {whirl_hz:.6} Hz) = {:.4} x Omega/2",
         at_onset.frequency_hz,
         at_onset.frequency_hz / half_speed_hz
     );
-    assert!((at_onset.frequency_hz / whirl_hz - 1.0).abs() < 1e-4);
+    assert!(common::relative_error(at_onset.frequency_hz, whirl_hz).abs() < 1e-4);
     assert!(
         at_onset.frequency_hz < half_speed_hz,
         "subsynchronous, below half speed"
@@ -419,11 +365,8 @@ fn first_forward_whirl_becomes_unstable_at_the_refined_onset() {
 #[test]
 fn without_structural_damping_the_whirl_starts_at_half_speed_and_twice_the_bare_frequency() {
     // Speed 0 is left out: undamped, every alpha there is zero up to rounding.
-    let Solved {
-        basis,
-        reduced,
-        campbell: c,
-    } = solve(0.0, 10.0, 120.0);
+    let (analysis, c) = solve(0.0, 10.0, 120.0);
+    let (basis, reduced) = (&analysis.basis, &analysis.reduced);
     let f0 = basis.frequencies_hz()[0];
     let Section {
         m,
@@ -441,14 +384,14 @@ fn without_structural_damping_the_whirl_starts_at_half_speed_and_twice_the_bare_
         .expect("an instability in 10..120 rpm");
     let (fw, _) = first_pair_tracks(&c, f0);
     assert_eq!(c.instabilities[0].track, fw);
-    let at_onset = campbell::mode_at(&reduced, &basis.energy, &c, fw, onset).expect("mode");
+    let at_onset = campbell::mode_at(reduced, &basis.energy, &c, fw, onset).expect("mode");
     let ratio = at_onset.frequency_hz / (onset / 120.0);
     println!(
         "onset {onset:.5} rpm, 2 x bare frequency {expected:.5} rpm ({:+.2e}); whirl {:.5} Hz \
          = {ratio:.6} x Omega/2",
-        onset / expected - 1.0,
+        common::relative_error(onset, expected),
         at_onset.frequency_hz
     );
-    assert!((onset / expected - 1.0).abs() < 2e-4);
+    assert!(common::relative_error(onset, expected).abs() < 2e-4);
     assert!((ratio - 1.0).abs() < 1e-3);
 }

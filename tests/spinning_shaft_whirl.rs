@@ -90,14 +90,14 @@
 //!   most 4.8e-7 1/s for frequencies of 200 to 1700 Hz, i.e. 2.8e-10 of the largest |r|).
 //!   The Campbell analysis must then report no instability range and no onset.
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
-use drillstring::campbell::{self, Campbell, ReducedSystem};
-use drillstring::case::Case;
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
+use drillstring::campbell::{self, Campbell};
 use drillstring::kind::Kind;
-use drillstring::{statics, Model};
+use drillstring::Analysis;
 use faer::c64;
 use std::f64::consts::PI;
-use std::path::Path;
 
 const LENGTH: f64 = 1.0;
 const DIAMETER: f64 = 0.1;
@@ -108,50 +108,22 @@ const BETA: f64 = 0.9;
 const ELEMENTS: usize = 40;
 
 fn case_text() -> String {
-    format!(
-        r#"
-name = "spinning_shaft_whirl"
-
-[well]
-stations = [[0.0, 0.0, 0.0], [{LENGTH}, 0.0, 0.0]]
-
-[[well.sections]]
-bottom_md = {LENGTH}
-diameter = 1.0
-friction = 0.0
-
-[materials.steel]
-density = {RHO}
-young_modulus = {E}
-poisson_ratio = {NU}
-shear_factor = {BETA}
-
-[contact]
-enabled = false
-
-[loads]
-gravity = 0.0
-
-[[string]]
-type = "pipe"
-length = {LENGTH}
-od = {DIAMETER}
-id = 0.0
-elements = {ELEMENTS}
-
-[[constraints]]
-at = "top"
-dofs = ["u", "v", "w", "rz"]
-
-[[constraints]]
-at = "bit"
-dofs = ["u", "v"]
-
-[campbell]
-speeds_rpm = {{ from = 0.0, to = 60000.0, step = 2000.0 }}
-modes = 8
-"#
-    )
+    StraightPipe {
+        name: "spinning_shaft_whirl",
+        length: LENGTH,
+        hole: 1.0,
+        od: DIAMETER,
+        id: 0.0,
+        elements: ELEMENTS,
+        density: RHO,
+        young_modulus: E,
+        poisson_ratio: NU,
+        shear_factor: BETA,
+        constraints: PINNED_ENDS,
+        loads: "",
+        extra: "[campbell]\nspeeds_rpm = { from = 0.0, to = 60000.0, step = 2000.0 }\nmodes = 8",
+    }
+    .toml()
 }
 
 /// Whirl frequency (Hz) of bending mode `n` at `speed_rpm`: the lowest positive root of
@@ -189,46 +161,17 @@ fn exact_whirl_hz(n: usize, speed_rpm: f64, forward: bool) -> f64 {
     0.5 * (a + b) / (2.0 * PI)
 }
 
-struct Solved {
-    model: Model,
-    basis: ModalBasis,
-    campbell: Campbell,
-}
-
-fn solve() -> Solved {
-    let case = Case::from_str_in(
-        &case_text(),
-        Path::new("spinning_shaft_whirl.toml"),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let model = Model::new(case).expect("model");
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("statics");
-    let sys = SystemMatrices::new(&model, &st);
-    let basis = ModalBasis::new(&model, &sys).expect("basis");
-    let reduced = ReducedSystem::new(&model, &sys, &basis);
-    let campbell = campbell::campbell(&model, &reduced, &basis, 2, &|_, _| {}).expect("campbell");
-    Solved {
-        model,
-        basis,
-        campbell,
-    }
+/// The pipeline and the Campbell diagram of the case.
+fn solve() -> (Analysis, Campbell) {
+    let analysis = common::analysis("spinning_shaft_whirl.toml", &case_text());
+    let campbell = common::campbell(&analysis);
+    (analysis, campbell)
 }
 
 /// The two tracks of the bending pair at rest frequency `f0`: (forward, backward), the
 /// forward being the higher one at the last speed.
 fn pair_tracks(c: &Campbell, f0: f64) -> (usize, usize) {
-    let at_rest = &c.speeds[0].modes;
-    let tracks: Vec<usize> = (0..at_rest.len())
-        .filter(|&t| (at_rest[t].frequency_hz - f0).abs() < 1e-6 * f0)
-        .collect();
-    assert_eq!(tracks.len(), 2, "the pair at {f0} Hz has two tracks");
-    let last = &c.speeds.last().expect("speeds").modes;
-    if last[tracks[0]].frequency_hz > last[tracks[1]].frequency_hz {
-        (tracks[0], tracks[1])
-    } else {
-        (tracks[1], tracks[0])
-    }
+    common::pair_tracks(c, f0, 1e-6, c.speeds.len() - 1)
 }
 
 /// (forward, backward) orbit amplitudes `|U ± i V| / 2` at node `node` of a mode shape.
@@ -240,11 +183,8 @@ fn orbit_amplitudes(shape: &[c64], node: usize) -> (f64, f64) {
 
 #[test]
 fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_form() {
-    let Solved {
-        model,
-        basis,
-        campbell: c,
-    } = solve();
+    let (analysis, c) = solve();
+    let (model, basis) = (&analysis.model, &analysis.basis);
     let rest = basis.frequencies_hz();
     let kinds: Vec<Kind> = basis.kinds.iter().map(|k| k.kind).collect();
     println!("basis at rest: {rest:.4?}\n               {kinds:?}");
@@ -260,9 +200,9 @@ fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_fo
         let exact_0 = exact_whirl_hz(n, 0.0, true);
         println!(
             "mode {n}: f0 = {f0:.5} Hz (exact {exact_0:.5} Hz, {:+.2e})",
-            f0 / exact_0 - 1.0
+            common::relative_error(f0, exact_0)
         );
-        assert!((f0 / exact_0 - 1.0).abs() < 5e-4);
+        assert!(common::relative_error(f0, exact_0).abs() < 5e-4);
 
         let (fw, bw) = pair_tracks(&c, f0);
         let mut previous: Option<(f64, f64)> = None;
@@ -280,10 +220,10 @@ fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_fo
                 "mode {n} {:6.0} rpm: bw {f_bw:9.4} ({:+.1e})  fw {f_fw:9.4} ({:+.1e})  \
                  split {split:8.4} (exact {exact_split:8.4}, {:+.1e})  asymmetry {:+.2e}",
                 s.speed_rpm,
-                f_bw / e_bw - 1.0,
-                f_fw / e_fw - 1.0,
+                common::relative_error(f_bw, e_bw),
+                common::relative_error(f_fw, e_fw),
                 if exact_split > 0.0 {
-                    split / exact_split - 1.0
+                    common::relative_error(split, exact_split)
                 } else {
                     0.0
                 },
@@ -294,18 +234,18 @@ fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_fo
                 }
             );
             assert!(
-                (f_fw / e_fw - 1.0).abs() < 5e-4,
+                common::relative_error(f_fw, e_fw).abs() < 5e-4,
                 "mode {n} forward at {}",
                 s.speed_rpm
             );
             assert!(
-                (f_bw / e_bw - 1.0).abs() < 5e-4,
+                common::relative_error(f_bw, e_bw).abs() < 5e-4,
                 "mode {n} backward at {}",
                 s.speed_rpm
             );
             if s.speed_rpm >= 10000.0 {
                 assert!(
-                    (split / exact_split - 1.0).abs() < 1e-3,
+                    common::relative_error(split, exact_split).abs() < 1e-3,
                     "mode {n} split at {}",
                     s.speed_rpm
                 );
@@ -336,7 +276,7 @@ fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_fo
         let quarter = model.mesh.nodes.len() / 4;
         for (track, forward) in [(fw, true), (bw, false)] {
             let mode = &c.speeds[at].modes[track];
-            let shape = campbell::physical_shape(&model, &basis, mode);
+            let shape = campbell::physical_shape(model, basis, mode);
             let (a_fw, a_bw) = orbit_amplitudes(&shape, quarter);
             println!(
                 "mode {n} track {track} at 30000 rpm, node {quarter}, {:.4} Hz: forward amplitude {a_fw:.3e}, \
@@ -360,7 +300,7 @@ fn whirl_frequencies_split_into_forward_and_backward_as_the_timoshenko_closed_fo
 
 #[test]
 fn an_undamped_spinning_shaft_is_not_reported_unstable() {
-    let Solved { campbell: c, .. } = solve();
+    let (_, c) = solve();
     let mut worst = 0.0f64;
     for s in &c.speeds {
         for m in &s.modes {
