@@ -604,11 +604,13 @@ enum Crossing {
     Stability(bool),
 }
 
-/// One bracket to refine: track `track` between grid speeds `index` and `index + 1`.
-#[derive(Debug, Clone, Copy)]
+/// One bracket to refine: track `track` between two speeds where the crossing value
+/// changes sign, with the track's mode at both.
+#[derive(Debug, Clone)]
 struct Bracket {
     track: usize,
-    index: usize,
+    a: (f64, Mode),
+    b: (f64, Mode),
     crossing: Crossing,
 }
 
@@ -619,8 +621,51 @@ fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
     }
 }
 
+/// `f` over `items` on `threads` workers, results in the order of `items`.
+fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: &(dyn Fn(&T) -> R + Sync),
+) -> Vec<R> {
+    let threads = threads.clamp(1, items.len().max(1));
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|w| {
+                scope.spawn(move || {
+                    items
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| i % threads == w)
+                        .map(|(i, x)| (i, f(x)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut all: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+        for h in handles {
+            // A worker that panicked leaves its items unset; they are reported below.
+            if let Ok(results) = h.join() {
+                for (i, r) in results {
+                    all[i] = Some(r);
+                }
+            }
+        }
+        all.into_iter().flatten().collect()
+    })
+}
+
+/// Sub-steps looked at inside a grid interval where a track's frequency may pass through
+/// zero (see [`analyse`]).
+const ZERO_FREQUENCY_SUBSTEPS: usize = 8;
+
 /// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
 /// (the refinements run in parallel on `threads` workers).
+///
+/// A track whose frequency passes through zero between two grid speeds (a backward whirl
+/// pushed down by the fluid) can be unstable over a window narrower than the grid (a
+/// real positive root, divergence) while both grid speeds are stable. Wherever a track's
+/// frequency at an end of an interval is smaller than its change over the interval, the
+/// interval is searched at [`ZERO_FREQUENCY_SUBSTEPS`] sub-speeds, following the mode.
 pub fn analyse(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -631,99 +676,160 @@ pub fn analyse(
     let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
     let mut brackets = Vec::new();
     let mut critical = Vec::new();
+    let mut suspicious = Vec::new();
     for t in 0..tracks {
-        for &order in orders {
-            let crossing = Crossing::Excitation(order);
-            for (i, w) in speeds.windows(2).enumerate() {
-                let ha = crossing_value(crossing, &w[0].modes[t], w[0].speed_rpm);
-                let hb = crossing_value(crossing, &w[1].modes[t], w[1].speed_rpm);
-                if ha == 0.0 && w[0].speed_rpm > 0.0 {
-                    let m = &w[0].modes[t];
+        for w in speeds.windows(2) {
+            let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
+            let (sa, sb) = (w[0].speed_rpm, w[1].speed_rpm);
+            for &order in orders {
+                let crossing = Crossing::Excitation(order);
+                let (ha, hb) = (
+                    crossing_value(crossing, ma, sa),
+                    crossing_value(crossing, mb, sb),
+                );
+                if ha == 0.0 && sa > 0.0 {
                     critical.push(CriticalSpeed {
                         track: t,
                         order,
-                        speed_rpm: w[0].speed_rpm,
-                        frequency_hz: m.frequency_hz,
-                        kind: m.kind.kind,
+                        speed_rpm: sa,
+                        frequency_hz: ma.frequency_hz,
+                        kind: ma.kind.kind,
                     });
                 }
                 if ha * hb < 0.0 {
                     brackets.push(Bracket {
                         track: t,
-                        index: i,
+                        a: (sa, ma.clone()),
+                        b: (sb, mb.clone()),
                         crossing,
                     });
                 }
             }
-        }
-        for (i, w) in speeds.windows(2).enumerate() {
-            let (ga, gb) = (
-                w[0].modes[t].instability_margin(),
-                w[1].modes[t].instability_margin(),
-            );
+            let (ga, gb) = (ma.instability_margin(), mb.instability_margin());
             if (ga > 0.0) != (gb > 0.0) {
                 brackets.push(Bracket {
                     track: t,
-                    index: i,
+                    a: (sa, ma.clone()),
+                    b: (sb, mb.clone()),
                     crossing: Crossing::Stability(gb > 0.0),
                 });
+            } else if ga <= 0.0
+                && gb <= 0.0
+                && ma.frequency_hz.min(mb.frequency_hz) < (mb.frequency_hz - ma.frequency_hz).abs()
+            {
+                suspicious.push((t, sa, ma.clone(), sb));
             }
         }
     }
+    // Search the intervals where a frequency may pass through zero.
+    let searched = parallel_map(&suspicious, threads, &|(t, sa, ma, sb): &(
+        usize,
+        f64,
+        Mode,
+        f64,
+    )|
+     -> Result<
+        Vec<Bracket>,
+        ModalError,
+    > {
+        let mut found = Vec::new();
+        let mut samples = vec![(*sa, ma.clone())];
+        for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
+            let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
+            let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
+            let mode = follow(reduced, energy, &previous.1, s)?;
+            let (ga, gb) = (previous.1.instability_margin(), mode.instability_margin());
+            if (ga > 0.0) != (gb > 0.0) {
+                found.push(Bracket {
+                    track: *t,
+                    a: previous.clone(),
+                    b: (s, mode.clone()),
+                    crossing: Crossing::Stability(gb > 0.0),
+                });
+            }
+            samples.push((s, mode));
+        }
+        if found.is_empty() {
+            // The divergence window sits where the frequency touches zero: find the
+            // lowest frequency around the lowest sample (golden section) and look there.
+            let k = (0..samples.len())
+                .min_by(|&i, &j| {
+                    samples[i]
+                        .1
+                        .frequency_hz
+                        .total_cmp(&samples[j].1.frequency_hz)
+                })
+                .unwrap_or(0);
+            let (lo, hi) = (k.saturating_sub(1), (k + 1).min(samples.len() - 1));
+            if lo < k && k < hi {
+                let golden = 0.5 * (5f64.sqrt() - 1.0);
+                let (mut x0, mut x1) = (samples[lo].0, samples[hi].0);
+                let mut best = samples[k].clone();
+                for _ in 0..16 {
+                    let (c, d) = (x1 - golden * (x1 - x0), x0 + golden * (x1 - x0));
+                    let mc = follow(reduced, energy, &best.1, c)?;
+                    let md = follow(reduced, energy, &best.1, d)?;
+                    if mc.frequency_hz < md.frequency_hz {
+                        x1 = d;
+                        if mc.frequency_hz < best.1.frequency_hz {
+                            best = (c, mc);
+                        }
+                    } else {
+                        x0 = c;
+                        if md.frequency_hz < best.1.frequency_hz {
+                            best = (d, md);
+                        }
+                    }
+                    if !best.1.stable() {
+                        break;
+                    }
+                }
+                if !best.1.stable() {
+                    found.push(Bracket {
+                        track: *t,
+                        a: samples[lo].clone(),
+                        b: best.clone(),
+                        crossing: Crossing::Stability(true),
+                    });
+                    found.push(Bracket {
+                        track: *t,
+                        a: best,
+                        b: samples[hi].clone(),
+                        crossing: Crossing::Stability(false),
+                    });
+                }
+            }
+        }
+        Ok(found)
+    });
+    if searched.len() != suspicious.len() {
+        return Err(ModalError::Dense);
+    }
+    for r in searched {
+        brackets.extend(r?);
+    }
     // Refine every bracket; each is independent.
-    let threads = threads.clamp(1, brackets.len().max(1));
-    let refine_one = |b: &Bracket| -> Result<(f64, Mode), ModalError> {
-        let (sa, sb) = (&speeds[b.index], &speeds[b.index + 1]);
-        let (ma, mb) = (&sa.modes[b.track], &sb.modes[b.track]);
+    let refined = parallel_map(&brackets, threads, &|b: &Bracket| {
         let crossing = b.crossing;
         let h = move |m: &Mode, rpm: f64| crossing_value(crossing, m, rpm);
-        // Relative to the grid: a thousandth of the step, at most 1e-4 rpm finer.
-        let tolerance = (1e-3 * (sb.speed_rpm - sa.speed_rpm)).max(1e-4);
+        let ((sa, ma), (sb, mb)) = (&b.a, &b.b);
+        // A thousandth of the bracket, at most 1e-4 rpm finer.
+        let tolerance = (1e-3 * (sb - sa)).max(1e-4);
         refine(
             reduced,
             energy,
             ma,
-            (sa.speed_rpm, h(ma, sa.speed_rpm)),
-            (sb.speed_rpm, h(mb, sb.speed_rpm)),
+            (*sa, h(ma, *sa)),
+            (*sb, h(mb, *sb)),
             &h,
             tolerance,
         )
-    };
-    let refined: Vec<Result<(f64, Mode), ModalError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|w| {
-                let brackets = &brackets;
-                let refine_one = &refine_one;
-                scope.spawn(move || {
-                    brackets
-                        .iter()
-                        .enumerate()
-                        .filter(|(i, _)| i % threads == w)
-                        .map(|(i, b)| (i, refine_one(b)))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        let mut all: Vec<Option<Result<(f64, Mode), ModalError>>> =
-            (0..brackets.len()).map(|_| None).collect();
-        for h in handles {
-            for (i, r) in h.join().unwrap_or_default() {
-                all[i] = Some(r);
-            }
-        }
-        all.into_iter()
-            .map(|r| r.unwrap_or(Err(ModalError::Dense)))
-            .collect()
     });
-    let mut unstable = Vec::new();
-    let mut start: Vec<Option<(f64, bool)>> = (0..tracks)
-        .map(|t| {
-            speeds
-                .first()
-                .filter(|s| !s.modes[t].stable())
-                .map(|s| (s.speed_rpm, false))
-        })
-        .collect();
+    if refined.len() != brackets.len() {
+        return Err(ModalError::Dense);
+    }
+    // Stability events per track, in speed order, pair into ranges.
+    let mut events: Vec<(usize, f64, bool, Kind)> = Vec::new();
     for (b, r) in brackets.iter().zip(refined) {
         let (x, mode) = r?;
         match b.crossing {
@@ -734,18 +840,32 @@ pub fn analyse(
                 frequency_hz: mode.frequency_hz,
                 kind: mode.kind.kind,
             }),
-            Crossing::Stability(true) => start[b.track] = Some((x, true)),
-            Crossing::Stability(false) => {
-                if let Some((from, refined)) = start[b.track].take() {
-                    unstable.push(InstabilityRange {
-                        track: b.track,
-                        kind: speeds[b.index].modes[b.track].kind.kind,
-                        from_rpm: from,
-                        to_rpm: x,
-                        onset_refined: refined,
-                    });
-                }
+            Crossing::Stability(becomes_unstable) => {
+                events.push((b.track, x, becomes_unstable, b.a.1.kind.kind))
             }
+        }
+    }
+    events.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut unstable = Vec::new();
+    let mut start: Vec<Option<(f64, bool)>> = (0..tracks)
+        .map(|t| {
+            speeds
+                .first()
+                .filter(|s| !s.modes[t].stable())
+                .map(|s| (s.speed_rpm, false))
+        })
+        .collect();
+    for (track, x, becomes_unstable, kind) in events {
+        if becomes_unstable {
+            start[track] = Some((x, true));
+        } else if let Some((from, refined)) = start[track].take() {
+            unstable.push(InstabilityRange {
+                track,
+                kind,
+                from_rpm: from,
+                to_rpm: x,
+                onset_refined: refined,
+            });
         }
     }
     if let Some(last) = speeds.last() {
