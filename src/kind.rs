@@ -108,21 +108,25 @@ impl EnergySplit {
     pub fn new(model: &Model, phi: &[Vec<f64>]) -> EnergySplit {
         let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
         let mesh = &model.mesh;
-        let matrix = |p: &[usize], mass: bool| -> Mat<f64> {
-            let band = assembly::assemble(mesh, &model.dofs, Coupling::Full, |e| {
-                let el = &mesh.elements[e];
-                let full = if mass {
-                    element::mass(&el.section, el.length)
-                } else {
-                    element::stiffness(&el.section, el.length)
-                };
-                Some(part(&full, p))
-            });
-            project(&band, phi)
-        };
+        let dofs = &model.dofs;
+        // One pass over the elements: each element's M_a and K_a once, split six ways.
+        let zero = || BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+        let mut mass = [zero(), zero(), zero()];
+        let mut stiffness = [zero(), zero(), zero()];
+        for (e, el) in mesh.elements.iter().enumerate() {
+            let t = assembly::element_transform(mesh, e, Coupling::Full);
+            let m = element::mass(&el.section, el.length);
+            let k = element::stiffness(&el.section, el.length);
+            for (i, p) in parts.iter().enumerate() {
+                let mp = element::congruence_blocks(&part(&m, p), &t);
+                let kp = element::congruence_blocks(&part(&k, p), &t);
+                assembly::add_element(&mut mass[i], dofs, el.top, &mp);
+                assembly::add_element(&mut stiffness[i], dofs, el.top, &kp);
+            }
+        }
         EnergySplit {
-            mass: parts.map(|p| matrix(p, true)),
-            stiffness: parts.map(|p| matrix(p, false)),
+            mass: [0, 1, 2].map(|i| project(&mass[i], phi)),
+            stiffness: [0, 1, 2].map(|i| project(&stiffness[i], phi)),
         }
     }
 

@@ -92,46 +92,59 @@ impl Subspace {
         }
     }
 
-    /// M-orthogonalizes `w` against the subspace (classical Gram–Schmidt twice, the
-    /// M-inner products from the cached `M v_j`) and appends it when it is not
-    /// (numerically) inside it. Returns whether it was appended.
-    fn push(&mut self, mut w: Vec<f64>, k: &BandMatrix, m: &BandMatrix) -> bool {
-        if self.len >= self.v.ncols() {
-            return false;
+    /// Appends a block of vectors: first made M-orthogonal to the subspace as a block
+    /// (two passes of block Gram–Schmidt, matrix products that read the subspace once per
+    /// block instead of once per vector: this stage is bound by memory traffic), then to
+    /// each other one by one. Returns the columns added.
+    fn push_block(&mut self, ws: Vec<Vec<f64>>, k: &BandMatrix, m: &BandMatrix) -> Vec<usize> {
+        let rows = self.v.nrows();
+        let p = ws.len().min(self.v.ncols() - self.len);
+        if p == 0 {
+            return Vec::new();
         }
-        // Deflation is judged on the Euclidean norm (before and after the projection),
-        // which saves a product with M per vector.
-        let norm0 = dot(&w, &w).sqrt();
-        if norm0 == 0.0 || !norm0.is_finite() {
-            return false;
-        }
+        let mut w = Mat::<f64>::from_fn(rows, p, |i, j| ws[j][i]);
+        let norms0: Vec<f64> = (0..p)
+            .map(|j| dot(w.col_as_slice(j), w.col_as_slice(j)).sqrt())
+            .collect();
         if self.len > 0 {
             for _ in 0..2 {
-                let wc = faer::col::ColRef::from_slice(&w);
-                let c = self.mv.as_ref().subcols(0, self.len).transpose() * wc;
+                let c = self.mv.as_ref().subcols(0, self.len).transpose() * &w;
                 let vc = self.v.as_ref().subcols(0, self.len) * &c;
-                for (x, y) in w.iter_mut().zip(vc.iter()) {
-                    *x -= y;
+                w -= &vc;
+            }
+        }
+        let first = self.len;
+        let mut added = Vec::new();
+        for j in 0..p {
+            let mut x = w.col_as_slice(j).to_vec();
+            if norms0[j] == 0.0 || !norms0[j].is_finite() {
+                continue;
+            }
+            for _ in 0..2 {
+                for q in first..self.len {
+                    let c = dot(self.mv.col_as_slice(q), &x);
+                    axpy(&mut x, -c, self.v.col_as_slice(q));
                 }
             }
-        }
-        if dot(&w, &w).sqrt() < 1e-10 * norm0 {
-            return false;
-        }
-        let mw = m.mul_vec(&w);
-        let norm = dot(&w, &mw).max(0.0).sqrt();
-        if norm == 0.0 || !norm.is_finite() {
-            return false;
-        }
-        let j = self.len;
-        let kw = k.mul_vec(&w);
-        for (dst, src) in [(&mut self.v, &w), (&mut self.mv, &mw), (&mut self.kv, &kw)] {
-            for (d, s) in dst.col_as_slice_mut(j).iter_mut().zip(src.iter()) {
-                *d = s / norm;
+            if dot(&x, &x).sqrt() < 1e-10 * norms0[j] {
+                continue;
             }
+            let mx = m.mul_vec(&x);
+            let norm = dot(&x, &mx).max(0.0).sqrt();
+            if norm == 0.0 || !norm.is_finite() {
+                continue;
+            }
+            let q = self.len;
+            let kx = k.mul_vec(&x);
+            for (dst, src) in [(&mut self.v, &x), (&mut self.mv, &mx), (&mut self.kv, &kx)] {
+                for (d, s) in dst.col_as_slice_mut(q).iter_mut().zip(src.iter()) {
+                    *d = s / norm;
+                }
+            }
+            self.len += 1;
+            added.push(q);
         }
-        self.len += 1;
-        true
+        added
     }
 
     fn len(&self) -> usize {
@@ -220,15 +233,7 @@ pub fn lowest_eigenpairs(
     for cycle in 1..=max_cycles {
         // Expand the subspace block by block.
         while space.len() < max_dim {
-            let mut added = Vec::new();
-            for w in next_block.drain(..) {
-                if space.len() >= max_dim {
-                    break;
-                }
-                if space.push(w, k, m) {
-                    added.push(space.len() - 1);
-                }
-            }
+            let added = space.push_block(std::mem::take(&mut next_block), k, m);
             if added.is_empty() {
                 // Invariant subspace reached: continue from fresh random vectors.
                 if space.len() >= n {
