@@ -92,6 +92,24 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// A root `r = 2 pi (alpha + j f)` with its kind and companion eigenvectors.
+    fn new(root: c64, kind: ModeKind, right: Vec<c64>, left: Vec<c64>) -> Mode {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        Mode {
+            root,
+            frequency_hz: root.im.abs() / two_pi,
+            growth_rate: root.re / two_pi,
+            damping_ratio: if root.norm() > 0.0 {
+                -root.re / root.norm()
+            } else {
+                0.0
+            },
+            kind,
+            right,
+            left,
+        }
+    }
+
     /// Stable when alpha <= 0, up to rounding: a conservative system's roots sit on the
     /// imaginary axis and the dense eigensolver puts them at |alpha| ~ 1e-10 |r|, so a
     /// mode counts as unstable only when its damping ratio is below -1e-8.
@@ -201,7 +219,6 @@ pub fn solve_speed(
                     .unwrap_or(std::cmp::Ordering::Equal),
             )
     });
-    let two_pi = 2.0 * std::f64::consts::PI;
     let coordinates: Vec<Vec<c64>> = order[..n]
         .iter()
         .map(|&i| (0..n).map(|p| q.right[(p, i)]).collect())
@@ -214,19 +231,7 @@ pub fn solve_speed(
             let r = q.roots[i];
             let right: Vec<c64> = (0..2 * n).map(|p| q.right[(p, i)]).collect();
             let left: Vec<c64> = (0..2 * n).map(|p| q.left[(p, i)]).collect();
-            Mode {
-                root: r,
-                frequency_hz: r.im.abs() / two_pi,
-                growth_rate: r.re / two_pi,
-                damping_ratio: if r.norm() > 0.0 {
-                    -r.re / r.norm()
-                } else {
-                    0.0
-                },
-                kind,
-                right,
-                left,
-            }
+            Mode::new(r, kind, right, left)
         })
         .collect();
     Ok(SpeedSolution { speed_rpm, modes })
@@ -527,20 +532,7 @@ fn follow_by_inverse_iteration(
         )
     };
     let kind = energy.classify(&right[..n]);
-    let two_pi = 2.0 * std::f64::consts::PI;
-    Some(Mode {
-        root,
-        frequency_hz: root.im.abs() / two_pi,
-        growth_rate: root.re / two_pi,
-        damping_ratio: if root.norm() > 0.0 {
-            -root.re / root.norm()
-        } else {
-            0.0
-        },
-        kind,
-        right,
-        left,
-    })
+    Some(Mode::new(root, kind, right, left))
 }
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by

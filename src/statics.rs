@@ -451,11 +451,10 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let state = problem.contacts(&final_law, &full);
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
     let (hook_load, surface_torque) = top_reaction(
-        case,
         mesh,
-        coupling,
+        &static_stiffness,
         &full,
-        tension.then_some(&axial_force[..]),
+        tension.then_some(axial_force[0]),
         &problem.loads,
     );
     let max_penetration = state
@@ -624,26 +623,21 @@ fn newton(
 
 /// Hook load and surface torque: the reaction at the top node, `K d - F_s` there.
 fn top_reaction(
-    case: &Case,
     mesh: &Mesh,
-    coupling: Coupling,
+    cache: &StaticStiffness,
     full: &[f64],
-    axial_force: Option<&[f64]>,
+    top_axial_force: Option<f64>,
     loads: &[f64],
 ) -> (f64, f64) {
-    let _ = case;
-    let el = &mesh.elements[0];
-    let mut k = element::stiffness(&el.section, el.length);
-    if let Some(f0) = axial_force {
-        let kg = element::geometric_stiffness_axial(el.length, f0[0]);
+    // The top element's nodal-frame stiffness, as assembled in the Newton iterations.
+    let mut nodal = cache.elastic[0];
+    if let Some(f0) = top_axial_force {
         for i in 0..12 {
             for j in 0..12 {
-                k[i][j] += kg[i][j];
+                nodal[i][j] += f0 * cache.geometric_unit[0][i][j];
             }
         }
     }
-    let t = assembly::element_transform(mesh, 0, coupling);
-    let nodal = element::congruence_blocks(&k, &t);
     let mut reaction = [0.0; 6];
     for (i, r) in reaction.iter_mut().enumerate() {
         *r = (0..12).map(|j| nodal[i][j] * full[j]).sum::<f64>() - loads[i];
