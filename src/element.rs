@@ -628,6 +628,15 @@ mod tests {
                 assert!((skew_k + skew_k_t).abs() < 1e-12);
             }
         }
+        // M_fe positive semi-definite: eigenvalues >= 0 (8 positive on the lateral dofs,
+        // 4 zero on w and rz).
+        let dense = faer::Mat::<f64>::from_fn(12, 12, |i, j| f.mass[i][j]);
+        let eig = dense
+            .self_adjoint_eigenvalues(faer::Side::Lower)
+            .expect("eigenvalues");
+        let top = eig.iter().cloned().fold(0.0, f64::max);
+        assert!(eig.iter().all(|&l| l >= -1e-12 * top), "{eig:?}");
+        assert_eq!(eig.iter().filter(|&&l| l > 1e-9 * top).count(), 8);
         // Total lateral added mass of a rigid translation: m_a l.
         let mut q = [0.0; 12];
         q[U] = 1.0;
