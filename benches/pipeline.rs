@@ -100,6 +100,22 @@ fn main() {
     let threads = 1;
     println!("| case | elements | free dofs | static (s) | Newton iterations | assembly + 10-mode basis (s) | Campbell 10 modes x 61 speeds (s) |");
     println!("|---|---|---|---|---|---|---|");
+    {
+        // The S well drilled only to 1000 m (casing 2 to its end), 1 element per body.
+        let mut case = paper_case();
+        case.sections.truncate(2);
+        if let Some(last) = case.sections.last_mut() {
+            last.bottom_md = 1000.0;
+        }
+        if let Some(dp) = case.components.last_mut() {
+            dp.elements = 1;
+        }
+        let t = run(case, 3, threads);
+        println!(
+            "| S well drilled to 1000 m, 1 element per pipe body | {} | {} | {:.4} | {} | {:.4} | {:.4} |",
+            t.elements, t.dofs, t.static_s, t.iterations, t.basis_s, t.campbell_s
+        );
+    }
     for body_elements in [1usize, 5, 12, 25, 50, 100] {
         let mut case = paper_case();
         if let Some(dp) = case.components.last_mut() {
