@@ -131,6 +131,28 @@ impl BandMatrix {
         }
     }
 
+    /// `A x` for several vectors at once: each band row is read once for all of them.
+    pub fn mul_vecs(&self, xs: &[&[f64]]) -> Vec<Vec<f64>> {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        let n = self.n;
+        let mut ys: Vec<Vec<f64>> = xs.iter().map(|_| vec![0.0; n]).collect();
+        for (i, row) in self.data.chunks_exact(w).enumerate() {
+            if i >= b && i + b < n {
+                for (y, x) in ys.iter_mut().zip(xs) {
+                    y[i] = dot(row, &x[i - b..i + b + 1]);
+                }
+            } else {
+                let j0 = i.saturating_sub(b);
+                let j1 = (i + b).min(n - 1);
+                for (y, x) in ys.iter_mut().zip(xs) {
+                    y[i] = (j0..=j1).map(|j| row[j + b - i] * x[j]).sum();
+                }
+            }
+        }
+        ys
+    }
+
     /// `y = A^T x`.
     pub fn mul_transpose_vec(&self, x: &[f64]) -> Vec<f64> {
         let b = self.half_bandwidth;
@@ -350,6 +372,43 @@ impl BandLdlt {
     }
 }
 
+impl BandLdlt {
+    /// Solves `A x = rhs` for several right-hand sides at once. The substitutions are
+    /// sequential in the row index; interleaving the right-hand sides gives the processor
+    /// independent chains to work on.
+    pub fn solve_many(&self, xs: &mut [Vec<f64>]) {
+        let (n, b) = (self.n, self.b);
+        for i in 0..n {
+            let k0 = i.saturating_sub(b);
+            if k0 < i {
+                let row = &self.l[i * b + k0 + b - i..i * b + b];
+                for x in xs.iter_mut() {
+                    x[i] -= dot(row, &x[k0..i]);
+                }
+            }
+        }
+        for x in xs.iter_mut() {
+            for (xi, di) in x.iter_mut().zip(&self.d) {
+                *xi /= di;
+            }
+        }
+        for i in (0..n).rev() {
+            let k0 = i.saturating_sub(b);
+            if k0 < i {
+                let row = &self.l[i * b + k0 + b - i..i * b + b];
+                for x in xs.iter_mut() {
+                    let xi = x[i];
+                    if xi != 0.0 {
+                        for (xk, lk) in x[k0..i].iter_mut().zip(row) {
+                            *xk -= lk * xi;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Row-pivoted LU of a band matrix.
 #[derive(Debug, Clone)]
 pub struct BandLu {
@@ -441,6 +500,25 @@ mod tests {
             .expect("eigen");
         let negatives = eig.iter().filter(|&&v| v < 0.0).count();
         assert_eq!(f.negative_count(), negatives);
+    }
+
+    #[test]
+    fn block_products_and_solves_equal_the_single_ones() {
+        let a = sample(50, 4, true, 6.0);
+        let f = a.ldlt().expect("factor");
+        let xs: Vec<Vec<f64>> = (0..3)
+            .map(|r| (0..50).map(|i| ((i * (r + 2)) as f64).sin()).collect())
+            .collect();
+        let refs: Vec<&[f64]> = xs.iter().map(|x| &x[..]).collect();
+        let products = a.mul_vecs(&refs);
+        let mut solved = xs.clone();
+        f.solve_many(&mut solved);
+        for (r, x) in xs.iter().enumerate() {
+            assert_eq!(products[r], a.mul_vec(x));
+            let mut single = x.clone();
+            f.solve_in_place(&mut single);
+            assert_eq!(solved[r], single);
+        }
     }
 
     #[test]

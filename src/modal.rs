@@ -113,34 +113,42 @@ impl Subspace {
                 w -= &vc;
             }
         }
-        let first = self.len;
-        let mut added = Vec::new();
-        for j in 0..p {
-            let mut x = w.col_as_slice(j).to_vec();
-            if norms0[j] == 0.0 || !norms0[j].is_finite() {
+        // M W for the block, kept up to date through the in-block orthogonalization.
+        let columns: Vec<Vec<f64>> = (0..p).map(|j| w.col_as_slice(j).to_vec()).collect();
+        let mut images = m.mul_vecs(&columns.iter().map(|c| &c[..]).collect::<Vec<_>>());
+        let mut accepted: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+        for ((mut x, mut mx), &norm0) in columns.into_iter().zip(images.drain(..)).zip(&norms0) {
+            // Deflation is judged against the norm before any projection.
+            if norm0 == 0.0 || !norm0.is_finite() {
                 continue;
             }
             for _ in 0..2 {
-                for q in first..self.len {
-                    let c = dot(self.mv.col_as_slice(q), &x);
-                    axpy(&mut x, -c, self.v.col_as_slice(q));
+                for (v, mv) in &accepted {
+                    let c = dot(mv, &x);
+                    axpy(&mut x, -c, v);
+                    axpy(&mut mx, -c, mv);
                 }
             }
-            if dot(&x, &x).sqrt() < 1e-10 * norms0[j] {
+            if dot(&x, &x).sqrt() < 1e-10 * norm0 {
                 continue;
             }
-            let mx = m.mul_vec(&x);
             let norm = dot(&x, &mx).max(0.0).sqrt();
             if norm == 0.0 || !norm.is_finite() {
                 continue;
             }
-            let q = self.len;
-            let kx = k.mul_vec(&x);
-            for (dst, src) in [(&mut self.v, &x), (&mut self.mv, &mx), (&mut self.kv, &kx)] {
-                for (d, s) in dst.col_as_slice_mut(q).iter_mut().zip(src.iter()) {
-                    *d = s / norm;
-                }
+            for (a, b) in x.iter_mut().zip(mx.iter_mut()) {
+                *a /= norm;
+                *b /= norm;
             }
+            accepted.push((x, mx));
+        }
+        let kx = k.mul_vecs(&accepted.iter().map(|(x, _)| &x[..]).collect::<Vec<_>>());
+        let mut added = Vec::new();
+        for ((x, mx), kx) in accepted.iter().zip(&kx) {
+            let q = self.len;
+            self.v.col_as_slice_mut(q).copy_from_slice(x);
+            self.mv.col_as_slice_mut(q).copy_from_slice(mx);
+            self.kv.col_as_slice_mut(q).copy_from_slice(kx);
             self.len += 1;
             added.push(q);
         }
@@ -217,6 +225,12 @@ pub fn lowest_eigenpairs(
         factor.solve_in_place(&mut y);
         y
     };
+    // The operator on a block of vectors at once.
+    let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> {
+        let mut ys = m.mul_vecs(xs);
+        factor.solve_many(&mut ys);
+        ys
+    };
     let block = 4.min(n);
     let max_dim = (2 * wanted + 2 * block).max(wanted + 6 * block).min(n);
     // The operator is applied through a factorization of a matrix whose condition number
@@ -244,7 +258,8 @@ pub fn lowest_eigenpairs(
                     .collect();
                 continue;
             }
-            next_block = added.iter().map(|&j| op(&space.column(j))).collect();
+            let columns: Vec<Vec<f64>> = added.iter().map(|&j| space.column(j)).collect();
+            next_block = op_many(&columns.iter().map(|c| &c[..]).collect::<Vec<_>>());
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
@@ -263,13 +278,15 @@ pub fn lowest_eigenpairs(
         // Residual of the operator's eigenproblem (as ARPACK measures it):
         // |Op x - nu x|_M / |nu| with nu = 1 / (theta - shift). A residual of K x - theta
         // M x itself cannot go below the rounding of K x (K spans ten decades here).
+        let mut images = op_many(&x.iter().map(|v| &v[..]).collect::<Vec<_>>());
+        for (j, y) in images.iter_mut().enumerate() {
+            axpy(y, -1.0 / (theta[j] - shift), &x[j]);
+        }
+        let m_images = m.mul_vecs(&images.iter().map(|v| &v[..]).collect::<Vec<_>>());
         let residuals: Vec<f64> = (0..keep)
             .map(|j| {
                 let nu = 1.0 / (theta[j] - shift);
-                let mut y = op(&x[j]);
-                axpy(&mut y, -nu, &x[j]);
-                let my = m.mul_vec(&y);
-                dot(&y, &my).max(0.0).sqrt() / nu.abs()
+                dot(&images[j], &m_images[j]).max(0.0).sqrt() / nu.abs()
             })
             .collect();
         let unconverged: Vec<usize> = (0..wanted).filter(|&j| residuals[j] > tolerance).collect();
@@ -317,7 +334,9 @@ pub fn lowest_eigenpairs(
             });
         }
         // Thick restart: keep the Ritz vectors, continue from the unconverged ones.
-        next_block = unconverged.iter().take(block).map(|&j| op(&x[j])).collect();
+        let restart_from: Vec<&[f64]> =
+            unconverged.iter().take(block).map(|&j| &x[j][..]).collect();
+        next_block = op_many(&restart_from);
     }
     unreachable!("the loop returns")
 }
