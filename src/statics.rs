@@ -613,7 +613,7 @@ fn newton(
     let r = problem.residual(&k, &d, &state);
     Err(NewtonFailure::Stalled {
         reason: format!(
-            "{} Newton iterations without convergence",
+            "no convergence within the limit of {} Newton iterations ([static] max_iterations)",
             settings.max_iterations
         ),
         residual: relative,
