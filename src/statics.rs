@@ -376,7 +376,32 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         max_iterations: case.statics.max_iterations,
     };
     let mut iterations = 0;
+    // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
+    // instead of nanometres) finds the contact set in fewer iterations; its solution,
+    // converged loosely, starts the solve with the case's lambda. Measured on the paper
+    // wells: 35 -> 21 and 46 -> 36 iterations in all.
+    let smooth_law = ContactLaw {
+        regularization: final_law.regularization * SMOOTH_START,
+        ..final_law
+    };
+    let smooth = NewtonSettings {
+        tolerance: 1e-4,
+        max_iterations: settings.max_iterations.min(50),
+    };
     let mut stages = vec![final_law.regularization];
+    if case.contact.enabled {
+        if let Ok((next, _)) = newton(
+            &problem,
+            &smooth_law,
+            &stiffness_at,
+            d.clone(),
+            &smooth,
+            &mut iterations,
+        ) {
+            d = next;
+            stages.insert(0, smooth_law.regularization);
+        }
+    }
     let direct = newton(
         &problem,
         &final_law,
@@ -505,6 +530,9 @@ impl NewtonFailure {
         }
     }
 }
+
+/// The regularization of the smooth start, as a fraction of the case's lambda.
+const SMOOTH_START: f64 = 1e-4;
 
 /// Largest lateral step of a node in one iteration, as a fraction of its clearance.
 const STEP_BOUND: f64 = 0.5;
