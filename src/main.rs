@@ -61,6 +61,7 @@ enum Command {
     Modal {
         #[command(flatten)]
         common: Common,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8).
         #[arg(long, default_value_t = 113.0)]
         section_md: f64,
     },
@@ -68,6 +69,7 @@ enum Command {
     Campbell {
         #[command(flatten)]
         common: Common,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8).
         #[arg(long, default_value_t = 113.0)]
         section_md: f64,
         /// Tracks whose mode shapes and orbits to draw (comma separated ids).
