@@ -40,6 +40,8 @@ import sys
 import tomllib
 from collections import defaultdict
 
+from docblock import replace_block
+
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
 BIN = os.path.join(ROOT, "target", "release", "drillstring")
 OUT = os.path.join(ROOT, "out", "reproduction", "numbers")
@@ -559,16 +561,8 @@ def main():
     os.makedirs(os.path.dirname(OUT), exist_ok=True)
     with open(os.path.join(os.path.dirname(OUT), "numbers.md"), "w") as f:
         f.write(text + "\n")
-    if os.path.exists(DOC):
-        doc = open(DOC).read()
-        if BEGIN in doc and END in doc:
-            head, rest = doc.split(BEGIN, 1)
-            _, tail = rest.split(END, 1)
-            with open(DOC, "w") as f:
-                f.write(head + BEGIN + "\n" + text + "\n" + END + tail)
-            print(f"updated {os.path.relpath(DOC, ROOT)}", file=sys.stderr)
-            return
-    print(text)
+    if not replace_block(DOC, BEGIN, END, text, ROOT):
+        print(text)
 
 
 if __name__ == "__main__":

@@ -561,11 +561,8 @@ fn human_summary(run: &Run) -> String {
         );
     }
     if let Some(c) = &run.campbell {
-        let lowest: Vec<String> = c
-            .critical_speeds
-            .iter()
-            .take(5)
-            .map(|x| {
+        let lowest = first_of(
+            c.critical_speeds.iter().map(|x| {
                 format!(
                     "{:.1} rpm ({} track {}, order {})",
                     x.speed_rpm,
@@ -573,30 +570,24 @@ fn human_summary(run: &Run) -> String {
                     x.track,
                     x.order
                 )
-            })
-            .collect();
+            }),
+            5,
+            "in all",
+        );
         let _ = writeln!(
             s,
-            "critical speeds: {}{}",
+            "critical speeds: {}",
             if lowest.is_empty() {
                 "none in the range".into()
             } else {
-                lowest.join(", ")
-            },
-            if c.critical_speeds.len() > 5 {
-                format!(" ... ({} in all)", c.critical_speeds.len())
-            } else {
-                String::new()
+                lowest
             }
         );
         if c.instabilities.is_empty() {
             let _ = writeln!(s, "stability: stable over the whole speed range");
         } else {
-            let ranges: Vec<String> = c
-                .instabilities
-                .iter()
-                .take(6)
-                .map(|r| {
+            let ranges = first_of(
+                c.instabilities.iter().map(|r| {
                     format!(
                         "track {} ({}) {:.1}-{:.1} rpm",
                         r.track,
@@ -604,18 +595,14 @@ fn human_summary(run: &Run) -> String {
                         r.from_rpm,
                         r.to_rpm
                     )
-                })
-                .collect();
+                }),
+                6,
+                "ranges",
+            );
             let _ = writeln!(
                 s,
-                "UNSTABLE from {:.1} rpm: {}{}",
-                c.instability_onset_rpm().unwrap_or(f64::NAN),
-                ranges.join(", "),
-                if c.instabilities.len() > 6 {
-                    format!(" ... ({} ranges)", c.instabilities.len())
-                } else {
-                    String::new()
-                }
+                "UNSTABLE from {:.1} rpm: {ranges}",
+                c.instability_onset_rpm().unwrap_or(f64::NAN)
             );
         }
     }
@@ -625,4 +612,15 @@ fn human_summary(run: &Run) -> String {
     let total: f64 = run.timings.iter().map(|t| t.1).sum();
     let _ = writeln!(s, "time {:.3} s; files in {}", total, run.dir.display());
     s
+}
+
+/// The first `limit` items joined by commas, then " ... (N <what>)" when there are more.
+fn first_of(items: impl ExactSizeIterator<Item = String>, limit: usize, what: &str) -> String {
+    let total = items.len();
+    let head: Vec<String> = items.take(limit).collect();
+    if total > limit {
+        format!("{} ... ({total} {what})", head.join(", "))
+    } else {
+        head.join(", ")
+    }
 }

@@ -220,12 +220,7 @@ pub fn lowest_eigenpairs(
         });
     }
     let (shift, factor) = choose_shift(k, m)?;
-    let op = |x: &[f64]| -> Vec<f64> {
-        let mut y = m.mul_vec(x);
-        factor.solve_in_place(&mut y);
-        y
-    };
-    // The operator on a block of vectors at once.
+    // The operator `(K - shift M)^-1 M`, on a block of vectors at once.
     let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> {
         let mut ys = m.mul_vecs(xs);
         factor.solve_many(&mut ys);
@@ -238,10 +233,15 @@ pub fn lowest_eigenpairs(
     // of a symmetric pencil are accurate to the square of the residual (1e-12 here).
     let tolerance = 1e-6;
     let mut rng = Lcg(0x5eed_1234_abcd_0001);
+    // A block of the operator applied to pseudo-random vectors (start and restarts).
+    let random_block = |rng: &mut Lcg| -> Vec<Vec<f64>> {
+        let xs: Vec<Vec<f64>> = (0..block)
+            .map(|_| (0..n).map(|_| rng.next()).collect())
+            .collect();
+        op_many(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
+    };
     let mut space = Subspace::new(n, max_dim);
-    let mut next_block: Vec<Vec<f64>> = (0..block)
-        .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
-        .collect();
+    let mut next_block: Vec<Vec<f64>> = random_block(&mut rng);
     let max_cycles = 200;
     let mut extra_random = 0;
     for cycle in 1..=max_cycles {
@@ -253,9 +253,7 @@ pub fn lowest_eigenpairs(
                 if space.len() >= n {
                     break;
                 }
-                next_block = (0..block)
-                    .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
-                    .collect();
+                next_block = random_block(&mut rng);
                 continue;
             }
             let columns: Vec<Vec<f64>> = added.iter().map(|&j| space.column(j)).collect();
@@ -299,9 +297,7 @@ pub fn lowest_eigenpairs(
                     if extra_random < 3 {
                         // A copy was missed: widen the space with new random directions.
                         extra_random += 1;
-                        next_block = (0..block)
-                            .map(|_| op(&(0..n).map(|_| rng.next()).collect::<Vec<_>>()))
-                            .collect();
+                        next_block = random_block(&mut rng);
                         continue;
                     }
                     return Err(ModalError::SturmMismatch {

@@ -20,7 +20,7 @@ use crate::banded::BandMatrix;
 use crate::case::Case;
 use crate::contact::{ContactLaw, NodeContact};
 use crate::element;
-use crate::mesh::Mesh;
+use crate::mesh::{Element, Mesh};
 use crate::vec3;
 
 #[derive(Debug, thiserror::Error)]
@@ -97,17 +97,26 @@ pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
 
 /// Element axial forces and torques from a full displacement vector.
 pub fn element_forces(mesh: &Mesh, coupling: Coupling, full: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let mut axial = Vec::with_capacity(mesh.elements.len());
-    let mut torque = Vec::with_capacity(mesh.elements.len());
-    for (e, el) in mesh.elements.iter().enumerate() {
-        let q = assembly::element_dofs(mesh, e, coupling, full);
-        let s = &el.section;
-        axial.push(s.young_modulus * s.area * (q[6 + element::W] - q[element::W]) / el.length);
-        torque.push(
-            s.shear_modulus * s.polar_inertia * (q[6 + element::RZ] - q[element::RZ]) / el.length,
-        );
-    }
-    (axial, torque)
+    mesh.elements
+        .iter()
+        .enumerate()
+        .map(|(e, el)| {
+            let q = assembly::element_dofs(mesh, e, coupling, full);
+            (axial_force(el, &q), element_torque(el, &q))
+        })
+        .unzip()
+}
+
+/// `F0 = E S (w2 - w1) / l` from the element's dofs in its own frame.
+fn axial_force(el: &Element, q: &[f64; 12]) -> f64 {
+    let s = &el.section;
+    s.young_modulus * s.area * (q[6 + element::W] - q[element::W]) / el.length
+}
+
+/// `T0 = G Ip (rz2 - rz1) / l` from the element's dofs in its own frame.
+fn element_torque(el: &Element, q: &[f64; 12]) -> f64 {
+    let s = &el.section;
+    s.shear_modulus * s.polar_inertia * (q[6 + element::RZ] - q[element::RZ]) / el.length
 }
 
 /// `K_a` (+ `K_GF` of the given axial forces) in the given coupling.
@@ -117,19 +126,7 @@ pub fn stiffness(
     coupling: Coupling,
     axial_force: Option<&[f64]>,
 ) -> BandMatrix {
-    assembly::assemble(mesh, dofs, coupling, |e| {
-        let el = &mesh.elements[e];
-        let mut k = element::stiffness(&el.section, el.length);
-        if let Some(f0) = axial_force {
-            let kg = element::geometric_stiffness_axial(el.length, f0[e]);
-            for i in 0..12 {
-                for j in 0..12 {
-                    k[i][j] += kg[i][j];
-                }
-            }
-        }
-        Some(k)
-    })
+    StaticStiffness::new(mesh, coupling).assemble(mesh, dofs, axial_force)
 }
 
 /// The element stiffnesses of the static problem in nodal frames, computed once:
@@ -193,9 +190,9 @@ impl StaticStiffness {
             .zip(&self.transforms)
             .map(|(el, t)| {
                 let top = 6 * el.top;
-                let w = |row: usize| -> f64 { (0..12).map(|j| t[row][j] * full[top + j]).sum() };
-                el.section.young_modulus * el.section.area * (w(6 + element::W) - w(element::W))
-                    / el.length
+                let q: [f64; 12] =
+                    std::array::from_fn(|i| (0..12).map(|j| t[i][j] * full[top + j]).sum());
+                axial_force(el, &q)
             })
             .collect()
     }
