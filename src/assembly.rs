@@ -5,7 +5,7 @@
 //! from the numbering, so every global matrix is a band of half-width at most 11.
 
 use crate::banded::BandMatrix;
-use crate::case::{Case, ConstraintAt, DOF_NAMES};
+use crate::case::{Case, DOF_NAMES};
 use crate::element::{Mat12, ZERO12};
 use crate::mesh::Mesh;
 use crate::vec3::{self, Mat3};
@@ -50,17 +50,16 @@ impl DofMap {
             }
             Some(list) => {
                 for c in list {
-                    let node = match c.at {
-                        ConstraintAt::Top => 0,
-                        ConstraintAt::Bit => mesh.bit_node,
-                        ConstraintAt::Md(md) => mesh.node_nearest(md),
-                    };
-                    fix(node, &c.dofs);
+                    fix(crate::parts::node_of(c.at, mesh), &c.dofs);
                 }
             }
         }
-        for &g in &mesh.gauge_nodes {
-            fix(g, &[0, 1]);
+        // A stabilizer's gauge node is held on the axis unless its blades are given a
+        // finite stiffness (then it is a spring, see `parts`).
+        for (&g, &c) in mesh.gauge_nodes.iter().zip(&mesh.gauge_components) {
+            if case.components[c].gauge_stiffness.is_none() {
+                fix(g, &[0, 1]);
+            }
         }
         DofMap::from_fixed(&fixed)
     }

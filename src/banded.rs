@@ -216,6 +216,28 @@ impl BandMatrix {
         dot(x, &ay)
     }
 
+    /// `self += other` (same size; `other`'s band must fit in this one).
+    pub fn add_band(&mut self, other: &BandMatrix) {
+        let b = other.half_bandwidth;
+        for i in 0..other.n {
+            for j in i.saturating_sub(b)..(i + b + 1).min(other.n) {
+                let v = other.get(i, j);
+                if v != 0.0 {
+                    self.add(i, j, v);
+                }
+            }
+        }
+    }
+
+    /// The matrix of the absolute values of the entries.
+    pub fn abs(&self) -> BandMatrix {
+        BandMatrix {
+            n: self.n,
+            half_bandwidth: self.half_bandwidth,
+            data: self.data.iter().map(|v| v.abs()).collect(),
+        }
+    }
+
     /// Largest absolute entry.
     pub fn max_abs(&self) -> f64 {
         self.data.iter().fold(0.0f64, |a, &b| a.max(b.abs()))

@@ -9,7 +9,9 @@ use crate::assembly::{self, Coupling};
 use crate::banded::BandMatrix;
 use crate::element::{self, Mat12};
 use crate::kind::{EnergySplit, ModeKind};
-use crate::modal::{self, ModalError};
+use crate::modal::{self, Deflation, ModalError};
+use crate::parts::Parts;
+use crate::rigid;
 use crate::statics::StaticSolution;
 use crate::Model;
 
@@ -32,6 +34,11 @@ pub struct SystemMatrices {
     pub fluid_stiffness: BandMatrix,
     /// Viscous fluid damping at unit frequency: `c_eta(w) = sqrt(w) phi^T C1 phi`.
     pub viscous_unit: BandMatrix,
+    /// `C_s`: the dampers of the supports.
+    pub support_damping: BandMatrix,
+    /// What holds rigid motions besides constraints: `K1 - K_a` (prestress, contacts,
+    /// supports). Only assembled when the constraints leave a rigid motion admissible.
+    pub holding: Option<BandMatrix>,
 }
 
 fn add(a: &mut Mat12, b: &Mat12) {
@@ -80,7 +87,15 @@ impl SystemMatrices {
             );
             Some(k)
         });
-        let mut stiffness = structural_stiffness.clone();
+        let parts = &model.parts;
+        let mut mass = mass;
+        let mut structural_mass = structural_mass;
+        Parts::add_to(&parts.mass, &mut mass, dofs);
+        Parts::add_to(&parts.mass, &mut structural_mass, dofs);
+        let band = || BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+        // Contacts and supports: K_b and K_s.
+        let mut holding = band();
+        Parts::add_to(&parts.stiffness, &mut holding, dofs);
         for (node, c) in statics.contacts.iter().enumerate() {
             if !statics.contact_candidates[node] || c.gap <= 0.0 {
                 continue;
@@ -90,15 +105,34 @@ impl SystemMatrices {
                     if let (Some(i), Some(j)) =
                         (dofs.free_index[6 * node + a], dofs.free_index[6 * node + b])
                     {
-                        stiffness.add(i, j, c.normal_stiffness[a][b]);
+                        holding.add(i, j, c.normal_stiffness[a][b]);
                     }
                 }
             }
         }
-        let gyroscopic = assembly::assemble(mesh, dofs, full, |e| {
+        let mut stiffness = structural_stiffness.clone();
+        stiffness.add_band(&holding);
+        let holding = (!rigid::admissible_motions(mesh, dofs).is_empty()).then(|| {
+            // Add the prestress: K_GF + K_GT.
+            let mut prestress = assembly::assemble(mesh, dofs, full, |e| {
+                let el = &mesh.elements[e];
+                let mut k = element::geometric_stiffness_axial(el.length, statics.axial_force[e]);
+                add(
+                    &mut k,
+                    &element::geometric_stiffness_torque(el.length, statics.torque[e]),
+                );
+                Some(k)
+            });
+            prestress.add_band(&holding);
+            prestress
+        });
+        let mut gyroscopic = assembly::assemble(mesh, dofs, full, |e| {
             let el = &mesh.elements[e];
             Some(element::gyroscopic(&el.section, el.length))
         });
+        Parts::add_to(&parts.gyroscopic, &mut gyroscopic, dofs);
+        let mut support_damping = band();
+        Parts::add_to(&parts.damping, &mut support_damping, dofs);
         let outer = |e: usize| {
             let el = &mesh.elements[e];
             fluid.and_then(|f| element::outer_fluid(&el.section, el.length, el.hole_radius, &f))
@@ -127,13 +161,30 @@ impl SystemMatrices {
             fluid_damping,
             fluid_stiffness,
             viscous_unit,
+            support_damping,
+            holding,
         }
     }
+}
+
+/// A rigid-body mode that nothing couples to the rest of the system: frequency 0 at
+/// every speed, kept out of the Campbell diagram.
+#[derive(Debug, Clone)]
+pub struct RigidMode {
+    /// M-normalized, on the free dofs.
+    pub vector: Vec<f64>,
+    pub kind: ModeKind,
 }
 
 /// The pseudo-modal basis.
 #[derive(Debug, Clone)]
 pub struct ModalBasis {
+    /// Rigid-body modes decoupled from everything else (not coordinates of the reduced
+    /// system).
+    pub rigid_modes: Vec<RigidMode>,
+    /// Whether each basis mode is a rigid-body mode (eigenvalue 0) that the gyroscopic,
+    /// fluid or damping terms couple to the others: it stays a coordinate.
+    pub rigid: Vec<bool>,
     /// `w_m²` of `sym(K1) phi = w² M phi`, ascending.
     pub eigenvalues: Vec<f64>,
     /// `phi_m` on the free dofs, M-orthonormal.
@@ -158,9 +209,26 @@ impl ModalBasis {
     pub fn new(model: &Model, system: &SystemMatrices) -> Result<ModalBasis, ModalError> {
         let requested = model.case.campbell.modes;
         let k_sym = system.stiffness.symmetric_part();
-        let n = model.dofs.free_count();
-        let ask = (requested + 2).min(n);
-        let pairs = modal::lowest_eigenpairs(&k_sym, &system.mass, ask)?;
+        let free_motions = match &system.holding {
+            Some(h) => rigid::free_motions(&model.mesh, &model.dofs, h, &system.mass),
+            None => Vec::new(),
+        };
+        let deflation = Deflation {
+            mass_images: free_motions
+                .iter()
+                .map(|r| system.mass.mul_vec(r))
+                .collect(),
+            grounds: rigid::pin_dofs(&free_motions)
+                .into_iter()
+                .map(|i| (i, k_sym.get(i, i).abs().max(1.0)))
+                .collect(),
+            modes: free_motions,
+        };
+        let n = model.dofs.free_count() - deflation.modes.len();
+        // The solver returns two more than asked (loosely converged): enough to see
+        // whether the last asked mode has a twin.
+        let ask = requested.min(n);
+        let pairs = modal::lowest_eigenpairs_deflated(&k_sym, &system.mass, ask, &deflation)?;
         // Keep the requested modes, plus the twin of a double eigenvalue cut in half.
         let mut keep = requested.min(pairs.values.len());
         while keep < pairs.values.len() {
@@ -171,13 +239,46 @@ impl ModalBasis {
                 break;
             }
         }
-        let vectors: Vec<Vec<f64>> = pairs.vectors[..keep].to_vec();
+        // Rigid-body modes first (eigenvalue 0), then the elastic ones.
+        let (coupled, decoupled): (Vec<Vec<f64>>, Vec<Vec<f64>>) =
+            deflation.modes.iter().cloned().partition(|r| {
+                is_coupled(model, system, r, &deflation.modes, &pairs.vectors[..keep])
+            });
+        let rigid_count = coupled.len();
+        let mut vectors = coupled;
+        vectors.extend(pairs.vectors[..keep].iter().cloned());
+        let mut eigenvalues = vec![0.0; rigid_count];
+        eigenvalues.extend_from_slice(&pairs.values[..keep]);
+        let size = vectors.len();
         let energy = EnergySplit::new(model, &vectors);
-        let kinds = (0..keep)
-            .map(|m| energy.classify_basis_mode(m, keep))
+        let kinds = (0..size)
+            .map(|m| {
+                if m < rigid_count {
+                    energy.classify_rigid_mode(m)
+                } else {
+                    energy.classify_basis_mode(m, size)
+                }
+            })
             .collect();
+        let rigid_modes = if decoupled.is_empty() {
+            Vec::new()
+        } else {
+            let split = EnergySplit::new(model, &decoupled);
+            decoupled
+                .iter()
+                .enumerate()
+                .map(|(m, v)| RigidMode {
+                    vector: v.clone(),
+                    kind: split.classify_rigid_mode(m),
+                })
+                .collect()
+        };
+        let mut rigid = vec![true; rigid_count];
+        rigid.resize(size, false);
         Ok(ModalBasis {
-            eigenvalues: pairs.values[..keep].to_vec(),
+            rigid_modes,
+            rigid,
+            eigenvalues,
             vectors,
             requested,
             kinds,
@@ -188,6 +289,7 @@ impl ModalBasis {
         })
     }
 
+    /// Coordinates of the reduced system (the rigid modes decoupled from it excluded).
     pub fn len(&self) -> usize {
         self.vectors.len()
     }
@@ -203,4 +305,58 @@ impl ModalBasis {
             .map(|&l| l.signum() * l.abs().sqrt() / (2.0 * std::f64::consts::PI))
             .collect()
     }
+}
+
+/// Relative size under which a coupling term of a rigid-body mode is rounding.
+const COUPLING_TOLERANCE: f64 = 1e-9;
+
+/// Whether the gyroscopic, fluid, damping or stiffness terms couple rigid mode `r` to
+/// any other mode of the basis (or give it stiffness): then it must stay a coordinate
+/// of the reduced system. A reduced entry counts as zero when it is below 1e-9 of the
+/// largest entry of the same reduced matrix among the elastic modes (the rigid modes'
+/// components on the dofs a term acts on can be pure rounding).
+fn is_coupled(
+    model: &Model,
+    system: &SystemMatrices,
+    r: &[f64],
+    rigid: &[Vec<f64>],
+    elastic: &[Vec<f64>],
+) -> bool {
+    use crate::banded::dot;
+    let damping = &model.case.damping;
+    let mut terms: Vec<&BandMatrix> = vec![
+        &system.gyroscopic,
+        &system.fluid_damping,
+        &system.fluid_stiffness,
+        &system.support_damping,
+        &system.stiffness,
+    ];
+    if damping.mass != 0.0 {
+        terms.push(&system.structural_mass);
+    }
+    if damping.stiffness != 0.0 {
+        terms.push(&system.structural_stiffness);
+    }
+    for x in terms {
+        let images: Vec<Vec<f64>> = elastic.iter().map(|p| x.mul_vec(p)).collect();
+        let scale = elastic
+            .iter()
+            .flat_map(|p| images.iter().map(move |xp| dot(p, xp).abs()))
+            .fold(0.0, f64::max);
+        let (xr, xtr) = (x.mul_vec(r), x.mul_transpose_vec(r));
+        let limit = COUPLING_TOLERANCE * scale;
+        if dot(r, &xr).abs() > limit && !std::ptr::eq(x, &system.gyroscopic) {
+            // Stiffness (or damping) on the rigid mode itself: damping alone keeps it a
+            // zero-frequency mode, stiffness does not.
+            if std::ptr::eq(x, &system.stiffness) || std::ptr::eq(x, &system.fluid_stiffness) {
+                return true;
+            }
+        }
+        for p in rigid.iter().chain(elastic).filter(|p| p.as_slice() != r) {
+            if dot(p, &xr).abs() > limit || dot(p, &xtr).abs() > limit {
+                return true;
+            }
+        }
+    }
+    false
 }

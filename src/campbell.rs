@@ -23,8 +23,14 @@ pub struct ReducedSystem {
     pub gyroscopic: Mat<f64>,
     pub fluid_damping: Mat<f64>,
     pub fluid_stiffness: Mat<f64>,
+    /// `C_s` of the support dampers.
+    pub support_damping: Mat<f64>,
     /// Diagonal `c_eta` (Sect. 3.2): each mode's viscous damping at its own frequency.
     pub viscous: Vec<f64>,
+    /// Coordinates that are (coupled) rigid-body modes, and the root size under which a
+    /// root mostly in them is a rigid-body root (1e-6 of the lowest elastic frequency).
+    pub rigid: Vec<bool>,
+    pub rigid_root_floor: f64,
     pub rayleigh_mass: f64,
     pub rayleigh_stiffness: f64,
 }
@@ -45,7 +51,18 @@ impl ReducedSystem {
             gyroscopic: project(&system.gyroscopic, phi),
             fluid_damping: project(&system.fluid_damping, phi),
             fluid_stiffness: project(&system.fluid_stiffness, phi),
+            support_damping: project(&system.support_damping, phi),
             viscous,
+            rigid: basis.rigid.clone(),
+            rigid_root_floor: 1e-6
+                * basis
+                    .eigenvalues
+                    .iter()
+                    .zip(&basis.rigid)
+                    .filter(|(&l, &r)| !r && l > 0.0)
+                    .map(|(&l, _)| l.sqrt())
+                    .fold(f64::INFINITY, f64::min)
+                    .min(1e6),
             rayleigh_mass: model.case.damping.mass,
             rayleigh_stiffness: model.case.damping.stiffness,
         }
@@ -61,6 +78,7 @@ impl ReducedSystem {
         let c = Mat::from_fn(n, n, |i, j| {
             self.rayleigh_mass * self.structural_mass[(i, j)]
                 + self.rayleigh_stiffness * self.structural_stiffness[(i, j)]
+                + self.support_damping[(i, j)]
                 + omega * (self.gyroscopic[(i, j)] + self.fluid_damping[(i, j)])
                 + if i == j { self.viscous[i] } else { 0.0 }
         });
@@ -85,6 +103,9 @@ pub struct Mode {
     /// `-Re r / |r|`.
     pub damping_ratio: f64,
     pub kind: ModeKind,
+    /// A rigid-body root (zero frequency, mostly in rigid-body coordinates): kept out of
+    /// the critical speeds and instability ranges.
+    pub rigid: bool,
     /// Right eigenvector of the companion form (`[q; r q]`).
     right: Vec<c64>,
     /// Left eigenvector of the companion form.
@@ -105,9 +126,27 @@ impl Mode {
                 0.0
             },
             kind,
+            rigid: false,
             right,
             left,
         }
+    }
+
+    /// Marks a root as rigid-body when it is below `floor` (rad/s) in frequency and more
+    /// than half of its coordinates' weight is on rigid-body coordinates.
+    fn mark_rigid(&mut self, rigid: &[bool], floor: f64) {
+        if !rigid.iter().any(|&r| r) || self.root.im.abs() > floor {
+            return;
+        }
+        let q = self.coordinates();
+        let total: f64 = q.iter().map(|z| z.norm_sqr()).sum();
+        let on_rigid: f64 = q
+            .iter()
+            .zip(rigid)
+            .filter(|(_, &r)| r)
+            .map(|(z, _)| z.norm_sqr())
+            .sum();
+        self.rigid = total > 0.0 && on_rigid > 0.5 * total;
     }
 
     /// Stable when alpha <= 0, up to rounding: a conservative system's roots sit on the
@@ -231,7 +270,9 @@ pub fn solve_speed(
             let r = q.roots[i];
             let right: Vec<c64> = (0..2 * n).map(|p| q.right[(p, i)]).collect();
             let left: Vec<c64> = (0..2 * n).map(|p| q.left[(p, i)]).collect();
-            Mode::new(r, kind, right, left)
+            let mut mode = Mode::new(r, kind, right, left);
+            mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
+            mode
         })
         .collect();
     Ok(SpeedSolution { speed_rpm, modes })
@@ -378,9 +419,15 @@ pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
         .map(|r| r.norm())
         .fold(0.0, f64::max)
         .max(1e-30);
+    // Rigid-body roots (r = 0) are not buckling.
+    let rigid_floor = if reduced.rigid.iter().any(|&r| r) {
+        reduced.rigid_root_floor
+    } else {
+        0.0
+    };
     Ok(q.roots
         .iter()
-        .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale))
+        .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale && r.norm() > rigid_floor))
 }
 
 /// The sweep over the case's speeds, in parallel over `threads` workers.
@@ -532,7 +579,9 @@ fn follow_by_inverse_iteration(
         )
     };
     let kind = energy.classify(&right[..n]);
-    Some(Mode::new(root, kind, right, left))
+    let mut mode = Mode::new(root, kind, right, left);
+    mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
+    Some(mode)
 }
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
@@ -673,6 +722,10 @@ pub fn analyse(
         for w in speeds.windows(2) {
             let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
             let (sa, sb) = (w[0].speed_rpm, w[1].speed_rpm);
+            // Rigid-body roots have no critical speed and no stability to lose.
+            if ma.rigid || mb.rigid {
+                continue;
+            }
             for &order in orders {
                 let crossing = Crossing::Excitation(order);
                 let (ha, hb) = (
@@ -843,7 +896,7 @@ pub fn analyse(
         .map(|t| {
             speeds
                 .first()
-                .filter(|s| !s.modes[t].stable())
+                .filter(|s| !s.modes[t].stable() && !s.modes[t].rigid)
                 .map(|s| (s.speed_rpm, false))
         })
         .collect();

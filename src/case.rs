@@ -50,6 +50,8 @@ struct CaseFile {
     loads: Option<LoadsFile>,
     string: Vec<ComponentFile>,
     constraints: Option<Vec<ConstraintFile>>,
+    disks: Option<Vec<DiskFile>>,
+    supports: Option<Vec<SupportFile>>,
     #[serde(rename = "static")]
     statics: Option<StaticFile>,
     campbell: Option<CampbellFile>,
@@ -125,6 +127,7 @@ struct ComponentFile {
     elements: Option<i64>,
     material: Option<String>,
     tool_joint: Option<ToolJointFile>,
+    stiffness: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -147,6 +150,39 @@ enum AtFile {
 struct ConstraintFile {
     at: AtFile,
     dofs: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DiskFile {
+    name: Option<String>,
+    at: AtFile,
+    mass: Option<f64>,
+    polar_inertia: Option<f64>,
+    diametral_inertia: Option<f64>,
+    outer_diameter: Option<f64>,
+    bore: Option<f64>,
+    width: Option<f64>,
+    material: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SupportFile {
+    name: Option<String>,
+    at: AtFile,
+    kxx: Option<f64>,
+    kxy: Option<f64>,
+    kyx: Option<f64>,
+    kyy: Option<f64>,
+    kzz: Option<f64>,
+    ktorsion: Option<f64>,
+    cxx: Option<f64>,
+    cxy: Option<f64>,
+    cyx: Option<f64>,
+    cyy: Option<f64>,
+    czz: Option<f64>,
+    ctorsion: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -324,6 +360,9 @@ pub struct Component {
     pub elements: usize,
     pub material: Material,
     pub tool_joint: Option<ToolJoint>,
+    /// Stabilizer only: lateral stiffness of the blades against the wall (N/m). `None` =
+    /// rigid (u = v = 0 at the gauge node).
+    pub gauge_stiffness: Option<f64>,
 }
 
 /// Where a constraint applies.
@@ -337,6 +376,34 @@ pub enum ConstraintAt {
 
 /// Local dof of a node, in nodal frame: `u, v, w, rx, ry, rz`.
 pub const DOF_NAMES: [&str; 6] = ["u", "v", "w", "rx", "ry", "rz"];
+
+/// A rigid disk or point mass at a node (MODEL.md §2 extended; docs/case-format.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Disk {
+    pub name: String,
+    pub at: ConstraintAt,
+    /// kg, on u, v, w.
+    pub mass: f64,
+    /// `Ip` (kg m²), on rz; gyroscopic `Ip Omega` on (rx, ry).
+    pub polar_inertia: f64,
+    /// `Id` (kg m²), on rx and ry.
+    pub diametral_inertia: f64,
+}
+
+/// A spring–damper to ground at a node, in the nodal frame: lateral 2×2 blocks on
+/// `(u, v)` (`[[kxx, kxy], [kyx, kyy]]`, force = −k · displacement), axial on `w`,
+/// torsional on `rz`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    pub name: String,
+    pub at: ConstraintAt,
+    pub lateral_stiffness: [[f64; 2]; 2],
+    pub axial_stiffness: f64,
+    pub torsional_stiffness: f64,
+    pub lateral_damping: [[f64; 2]; 2],
+    pub axial_damping: f64,
+    pub torsional_damping: f64,
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
@@ -373,8 +440,10 @@ pub struct Case {
     pub damping: Damping,
     pub loads: Loads,
     pub components: Vec<Component>,
-    /// `None` = the paper's defaults (top clamped, bit u = v = 0).
+    /// `None` = the paper's defaults (top clamped, bit u = v = 0); `Some(empty)` = none.
     pub constraints: Option<Vec<Constraint>>,
+    pub disks: Vec<Disk>,
+    pub supports: Vec<Support>,
     pub statics: StaticSettings,
     pub campbell: CampbellSettings,
 }
@@ -587,20 +656,7 @@ fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
             let mut out = Vec::new();
             for (i, c) in list.iter().enumerate() {
                 let key = format!("constraints[{}]", i + 1);
-                let at = match &c.at {
-                    AtFile::Name(s) if s == "top" => ConstraintAt::Top,
-                    AtFile::Name(s) if s == "bit" => ConstraintAt::Bit,
-                    AtFile::Name(s) => {
-                        return Err(invalid(
-                            file,
-                            format!("{key}.at"),
-                            format!("must be \"top\", \"bit\" or an MD in metres, got \"{s}\""),
-                        ))
-                    }
-                    AtFile::Md(md) => {
-                        ConstraintAt::Md(non_negative(file, &format!("{key}.at"), *md)?)
-                    }
-                };
+                let at = node_at(file, &key, &c.at)?;
                 let mut dofs = Vec::new();
                 for d in &c.dofs {
                     match DOF_NAMES.iter().position(|n| n == d) {
@@ -713,6 +769,9 @@ fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
         }
     };
 
+    let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
+    let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
+
     Ok(Case {
         name: raw.name,
         file: file.to_path_buf(),
@@ -724,9 +783,221 @@ fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
         loads,
         components,
         constraints,
+        disks,
+        supports,
         statics,
         campbell,
     })
+}
+
+/// `at = "top" | "bit" | MD` of a constraint, disk or support.
+fn node_at(file: &Path, key: &str, at: &AtFile) -> Result<ConstraintAt, CaseError> {
+    match at {
+        AtFile::Name(s) if s == "top" => Ok(ConstraintAt::Top),
+        AtFile::Name(s) if s == "bit" => Ok(ConstraintAt::Bit),
+        AtFile::Name(s) => Err(invalid(
+            file,
+            format!("{key}.at"),
+            format!("must be \"top\", \"bit\" or an MD in metres, got \"{s}\""),
+        )),
+        AtFile::Md(md) => Ok(ConstraintAt::Md(non_negative(
+            file,
+            &format!("{key}.at"),
+            *md,
+        )?)),
+    }
+}
+
+/// A finite number of either sign (cross-coupled support coefficients).
+fn finite(file: &Path, key: &str, value: f64) -> Result<f64, CaseError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(invalid(
+            file,
+            key,
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+/// The material a part names, or the only one defined.
+fn material_named(
+    name: Option<&str>,
+    materials: &BTreeMap<String, Material>,
+    file: &Path,
+    key: &str,
+) -> Result<Material, CaseError> {
+    match name {
+        Some(name) => materials.get(name).cloned().ok_or_else(|| {
+            invalid(
+                file,
+                format!("{key}.material"),
+                format!(
+                    "no material named \"{name}\" (defined: {})",
+                    materials.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        }),
+        None if materials.len() == 1 => materials
+            .values()
+            .next()
+            .cloned()
+            .ok_or_else(|| invalid(file, "materials", "no material is defined")),
+        None => Err(invalid(
+            file,
+            format!("{key}.material"),
+            "several materials are defined: name one",
+        )),
+    }
+}
+
+fn validate_disks(
+    list: &[DiskFile],
+    materials: &BTreeMap<String, Material>,
+    file: &Path,
+) -> Result<Vec<Disk>, CaseError> {
+    let mut out = Vec::new();
+    for (i, d) in list.iter().enumerate() {
+        let name = d.name.clone().unwrap_or_else(|| format!("disk {}", i + 1));
+        let key = format!("disks[{}] '{}'", i + 1, name);
+        let at = node_at(file, &key, &d.at)?;
+        let direct = d.mass.is_some() || d.polar_inertia.is_some() || d.diametral_inertia.is_some();
+        let geometric = d.outer_diameter.is_some()
+            || d.bore.is_some()
+            || d.width.is_some()
+            || d.material.is_some();
+        let (mass, polar_inertia, diametral_inertia) = match (direct, geometric) {
+            (true, true) => {
+                return Err(invalid(
+                    file,
+                    key,
+                    "give either mass, polar_inertia and diametral_inertia, or \
+                     outer_diameter, bore, width and material, not both",
+                ))
+            }
+            (false, false) => {
+                return Err(invalid(
+                    file,
+                    key,
+                    "needs a mass (with polar_inertia and diametral_inertia) or an \
+                     outer_diameter and width",
+                ))
+            }
+            (true, false) => {
+                let mass = positive(file, &format!("{key}.mass"), d.mass.unwrap_or(0.0))?;
+                let ip = non_negative(
+                    file,
+                    &format!("{key}.polar_inertia"),
+                    d.polar_inertia.unwrap_or(0.0),
+                )?;
+                let id = non_negative(
+                    file,
+                    &format!("{key}.diametral_inertia"),
+                    d.diametral_inertia.unwrap_or(0.0),
+                )?;
+                (mass, ip, id)
+            }
+            (false, true) => {
+                let Some(od) = d.outer_diameter else {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.outer_diameter"),
+                        "is required with bore, width or material",
+                    ));
+                };
+                let Some(width) = d.width else {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.width"),
+                        "is required with outer_diameter",
+                    ));
+                };
+                let od = positive(file, &format!("{key}.outer_diameter"), od)?;
+                let width = positive(file, &format!("{key}.width"), width)?;
+                let bore = non_negative(file, &format!("{key}.bore"), d.bore.unwrap_or(0.0))?;
+                if bore >= od {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.bore"),
+                        format!("bore {bore} m is not smaller than outer diameter {od} m"),
+                    ));
+                }
+                let material = material_named(d.material.as_deref(), materials, file, &key)?;
+                disk_inertias(material.density, od, bore, width)
+            }
+        };
+        out.push(Disk {
+            name,
+            at,
+            mass,
+            polar_inertia,
+            diametral_inertia,
+        });
+    }
+    Ok(out)
+}
+
+/// Mass and inertias of a rigid disk of density `rho`, outer diameter `od`, bore `bore`
+/// and width `w`: `m = rho pi w (D² - d²) / 4`, `Ip = m (D² + d²) / 8`,
+/// `Id = Ip / 2 + m w² / 12`.
+pub fn disk_inertias(rho: f64, od: f64, bore: f64, w: f64) -> (f64, f64, f64) {
+    let m = rho * std::f64::consts::PI * w * (od * od - bore * bore) / 4.0;
+    let ip = m * (od * od + bore * bore) / 8.0;
+    (m, ip, ip / 2.0 + m * w * w / 12.0)
+}
+
+fn validate_supports(list: &[SupportFile], file: &Path) -> Result<Vec<Support>, CaseError> {
+    let mut out = Vec::new();
+    for (i, s) in list.iter().enumerate() {
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("support {}", i + 1));
+        let key = format!("supports[{}] '{}'", i + 1, name);
+        let at = node_at(file, &key, &s.at)?;
+        let direct = |field: &str, v: Option<f64>| {
+            non_negative(file, &format!("{key}.{field}"), v.unwrap_or(0.0))
+        };
+        let cross =
+            |field: &str, v: Option<f64>| finite(file, &format!("{key}.{field}"), v.unwrap_or(0.0));
+        let support = Support {
+            name,
+            at,
+            lateral_stiffness: [
+                [direct("kxx", s.kxx)?, cross("kxy", s.kxy)?],
+                [cross("kyx", s.kyx)?, direct("kyy", s.kyy)?],
+            ],
+            axial_stiffness: direct("kzz", s.kzz)?,
+            torsional_stiffness: direct("ktorsion", s.ktorsion)?,
+            lateral_damping: [
+                [direct("cxx", s.cxx)?, cross("cxy", s.cxy)?],
+                [cross("cyx", s.cyx)?, direct("cyy", s.cyy)?],
+            ],
+            axial_damping: direct("czz", s.czz)?,
+            torsional_damping: direct("ctorsion", s.ctorsion)?,
+        };
+        let all = support
+            .lateral_stiffness
+            .iter()
+            .chain(&support.lateral_damping)
+            .flatten()
+            .chain([
+                &support.axial_stiffness,
+                &support.torsional_stiffness,
+                &support.axial_damping,
+                &support.torsional_damping,
+            ]);
+        if all.into_iter().all(|&v| v == 0.0) {
+            return Err(invalid(
+                file,
+                key,
+                "has no stiffness and no damping (give kxx, kyy, kzz, ktorsion, cxx, ...)",
+            ));
+        }
+        out.push(support);
+    }
+    Ok(out)
 }
 
 fn read_stations(well: &WellFile, file: &Path, dir: &Path) -> Result<Vec<Station>, CaseError> {
@@ -962,32 +1233,19 @@ fn validate_components(
         }
         let elements = count(file, &format!("{key}.elements"), c.elements.unwrap_or(1))?;
         let count_ = count(file, &format!("{key}.count"), c.count.unwrap_or(1))?;
-        let material = match &c.material {
-            Some(name) => materials.get(name).cloned().ok_or_else(|| {
-                invalid(
-                    file,
-                    format!("{key}.material"),
-                    format!(
-                        "no material named \"{name}\" (defined: {})",
-                        materials.keys().cloned().collect::<Vec<_>>().join(", ")
-                    ),
-                )
-            })?,
-            None => {
-                if materials.len() == 1 {
-                    materials
-                        .values()
-                        .next()
-                        .cloned()
-                        .ok_or_else(|| invalid(file, "materials", "no material is defined"))?
-                } else {
-                    return Err(invalid(
-                        file,
-                        format!("{key}.material"),
-                        "several materials are defined: name one",
-                    ));
-                }
+        let material = material_named(c.material.as_deref(), materials, file, &key)?;
+        let gauge_stiffness = match (c.stiffness, kind) {
+            (Some(k), ComponentKind::Stabilizer) => {
+                Some(positive(file, &format!("{key}.stiffness"), k)?)
             }
+            (Some(_), _) => {
+                return Err(invalid(
+                    file,
+                    format!("{key}.stiffness"),
+                    "only a stabilizer takes a stiffness (other parts: [[supports]])",
+                ))
+            }
+            (None, _) => None,
         };
         let tool_joint = match (&c.tool_joint, kind) {
             (Some(tj), ComponentKind::DrillPipe) => {
@@ -1055,6 +1313,7 @@ fn validate_components(
             elements,
             material,
             tool_joint,
+            gauge_stiffness,
         });
     }
     Ok(out)

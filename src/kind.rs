@@ -11,6 +11,7 @@
 use crate::assembly::{self, Coupling};
 use crate::banded::BandMatrix;
 use crate::element;
+use crate::parts::Parts;
 use crate::Model;
 use faer::{c64, Mat};
 
@@ -124,6 +125,19 @@ impl EnergySplit {
                 assembly::add_element(&mut stiffness[i], dofs, el.top, &kp);
             }
         }
+        // Disks (kinetic) and supports (strain), split by dof the same way.
+        let parts = &model.parts;
+        for (i, kind) in [Kind::Flexural, Kind::Torsional, Kind::Longitudinal]
+            .into_iter()
+            .enumerate()
+        {
+            Parts::add_to(&Parts::of_kind(&parts.mass, kind), &mut mass[i], dofs);
+            Parts::add_to(
+                &Parts::of_kind(&parts.stiffness, kind),
+                &mut stiffness[i],
+                dofs,
+            );
+        }
         EnergySplit {
             mass: [0, 1, 2].map(|i| project(&mass[i], phi)),
             stiffness: [0, 1, 2].map(|i| project(&stiffness[i], phi)),
@@ -189,6 +203,14 @@ impl EnergySplit {
                 )
             })
             .collect()
+    }
+
+    /// The kind of a rigid-body basis mode `m` (`q = e_m`): from its kinetic energy
+    /// alone, as it has no strain energy (only rounding), each ratio counted twice so
+    /// that they still sum to 2.
+    pub fn classify_rigid_mode(&self, m: usize) -> ModeKind {
+        let kinetic = [0, 1, 2].map(|i| self.mass[i][(m, m)].abs());
+        ratios(kinetic, kinetic)
     }
 
     /// The kind of basis mode `m` at rest (`q = e_m`).

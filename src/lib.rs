@@ -21,7 +21,9 @@ pub mod kind;
 pub mod mesh;
 pub mod modal;
 pub mod output;
+pub mod parts;
 pub mod plot;
+pub mod rigid;
 pub mod statics;
 pub mod vec3;
 pub mod well;
@@ -53,6 +55,8 @@ pub struct Model {
     pub well: Well,
     pub mesh: Mesh,
     pub dofs: DofMap,
+    /// Disks, supports and stabilizer springs as nodal matrices.
+    pub parts: parts::Parts,
 }
 
 impl Model {
@@ -60,11 +64,13 @@ impl Model {
         let well = Well::new(&case.stations, &case.sections);
         let mesh = Mesh::new(&case, &well)?;
         let dofs = DofMap::new(&case, &mesh);
+        let parts = parts::Parts::new(&case, &mesh);
         Ok(Model {
             case,
             well,
             mesh,
             dofs,
+            parts,
         })
     }
 

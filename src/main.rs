@@ -276,11 +276,11 @@ impl Run {
         let basis = ModalBasis::new(&self.model, &system)?;
         let reduced = ReducedSystem::new(&self.model, &system, &basis);
         self.lap("modal_basis");
-        if basis.len() > basis.requested {
+        let elastic = basis.rigid.iter().filter(|&&r| !r).count();
+        if elastic > basis.requested {
             self.warnings.push(format!(
                 "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
-                basis.requested,
-                basis.len()
+                basis.requested, elastic
             ));
         }
         if basis.eigenvalues.iter().any(|&l| l < 0.0) {
@@ -559,6 +559,26 @@ fn human_summary(run: &Run) -> String {
             b.sturm.1,
             b.sturm.0
         );
+        let rigid: Vec<&str> = b
+            .rigid_modes
+            .iter()
+            .map(|r| r.kind.kind.letter())
+            .chain(
+                b.kinds
+                    .iter()
+                    .zip(&b.rigid)
+                    .filter(|(_, &r)| r)
+                    .map(|(k, _)| k.kind.letter()),
+            )
+            .collect();
+        if !rigid.is_empty() {
+            let _ = writeln!(
+                s,
+                "rigid-body modes: {} at 0 Hz ({}), nothing holds them; kept out of the critical speeds and instability ranges",
+                rigid.len(),
+                rigid.join(", ")
+            );
+        }
     }
     if let Some(c) = &run.campbell {
         let lowest = first_of(

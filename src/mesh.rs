@@ -61,6 +61,8 @@ pub struct Mesh {
     pub node_frames: Vec<Mat3>,
     /// Gauge nodes of the stabilizers (u = v = 0 there).
     pub gauge_nodes: Vec<usize>,
+    /// The component (index into the case's string) of each gauge node.
+    pub gauge_components: Vec<usize>,
     /// The bit node (the lowest node).
     pub bit_node: usize,
 }
@@ -94,7 +96,7 @@ impl Mesh {
         points[0].0 = well.position_at(0.0);
 
         let mut elements: Vec<Element> = Vec::with_capacity(n_el);
-        let mut gauge_nodes = Vec::new();
+        let mut gauges: Vec<(usize, usize)> = Vec::new();
         let mut frame: Mat3 = vec3::IDENTITY;
         let mut previous_axis: Vec3 = [0.0, 0.0, 1.0];
         for (k, p) in pieces.iter().rev().enumerate() {
@@ -134,10 +136,12 @@ impl Mesh {
                         best = node;
                     }
                 }
-                gauge_nodes.push(best);
+                gauges.push((best, p.component));
             }
         }
-        gauge_nodes.sort_unstable();
+        gauges.sort_unstable();
+        let gauge_nodes: Vec<usize> = gauges.iter().map(|g| g.0).collect();
+        let gauge_components: Vec<usize> = gauges.iter().map(|g| g.1).collect();
 
         let mut nodes = Vec::with_capacity(n_el + 1);
         for (k, &m) in md.iter().enumerate() {
@@ -188,6 +192,7 @@ impl Mesh {
             elements,
             node_frames,
             gauge_nodes,
+            gauge_components,
             bit_node: n_el,
         })
     }

@@ -35,7 +35,8 @@ pub enum ModalError {
     Dense,
 }
 
-/// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs.
+/// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`
+/// asked for, converged to the solver's tolerance, then up to two more (loosely).
 #[derive(Debug, Clone)]
 pub struct Eigenpairs {
     /// `w^2` (rad²/s²); may be negative for a prestressed, indefinite `K`.
@@ -185,13 +186,56 @@ impl Subspace {
     }
 }
 
-/// Factorizes `K - s M` for the operator shift: 0 when `K` is positive definite,
-/// otherwise the first of -1, -10, -100, ... below every eigenvalue.
-fn choose_shift(k: &BandMatrix, m: &BandMatrix) -> Result<(f64, BandLdlt), ModalError> {
+/// Rigid-body modes to keep out of the eigensolver (see `rigid`): the operator works in
+/// their M-orthogonal complement, where the stiffness is regular.
+#[derive(Debug, Clone, Default)]
+pub struct Deflation {
+    /// M-orthonormal rigid-body modes (free dofs).
+    pub modes: Vec<Vec<f64>>,
+    /// Their images `M r`.
+    pub mass_images: Vec<Vec<f64>>,
+    /// Grounding springs `(free dof, stiffness)` that make `K` regular at shift 0
+    /// without changing `K^-1 f` for an `f` orthogonal to the modes (up to a rigid motion,
+    /// which the projection removes).
+    pub grounds: Vec<(usize, f64)>,
+}
+
+impl Deflation {
+    /// `P x = x - sum_j r_j (M r_j . x)`: the M-orthogonal projection off the rigid modes.
+    fn project(&self, x: &mut [f64]) {
+        for (r, mr) in self.modes.iter().zip(&self.mass_images) {
+            let c = dot(mr, x);
+            axpy(x, -c, r);
+        }
+    }
+
+    /// `P^T f = f - sum_j M r_j (r_j . f)`: a load with no work on the rigid modes
+    /// (`P^T M x = M P x`).
+    fn project_load(&self, f: &mut [f64]) {
+        for (r, mr) in self.modes.iter().zip(&self.mass_images) {
+            let c = dot(r, f);
+            axpy(f, -c, mr);
+        }
+    }
+}
+
+/// Factorizes `K - s M` for the operator shift: 0 when `K` (grounded where rigid modes
+/// are deflated) is positive definite, otherwise the first of -1, -10, -100, ... below
+/// every eigenvalue.
+fn choose_shift(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    deflation: &Deflation,
+) -> Result<(f64, BandLdlt), ModalError> {
     let mut last_error = None;
     let mut shift = 0.0;
     for attempt in 0..16 {
-        let a = k.plus_scaled(m, -shift);
+        let mut a = k.plus_scaled(m, -shift);
+        if shift == 0.0 {
+            for &(i, g) in &deflation.grounds {
+                a.add(i, i, g);
+            }
+        }
         match a.ldlt() {
             Ok(f) if f.negative_count() == 0 => return Ok((shift, f)),
             Ok(_) => {}
@@ -210,7 +254,20 @@ pub fn lowest_eigenpairs(
     m: &BandMatrix,
     count: usize,
 ) -> Result<Eigenpairs, ModalError> {
-    let n = k.size();
+    lowest_eigenpairs_deflated(k, m, count, &Deflation::default())
+}
+
+/// The `count` lowest eigenpairs of `(k, m)` in the M-orthogonal complement of the
+/// deflated rigid-body modes (whose eigenvalue is 0); the Sturm check counts them too.
+pub fn lowest_eigenpairs_deflated(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    count: usize,
+    deflation: &Deflation,
+) -> Result<Eigenpairs, ModalError> {
+    // The dimension of the complement of the deflated modes.
+    let size = k.size();
+    let n = size.saturating_sub(deflation.modes.len());
     // Two extra pairs beyond the wanted ones give the Sturm check a gap to sit in.
     let wanted = (count + 2).min(n);
     if count > n {
@@ -219,11 +276,18 @@ pub fn lowest_eigenpairs(
             wanted: count,
         });
     }
-    let (shift, factor) = choose_shift(k, m)?;
-    // The operator `(K - shift M)^-1 M`, on a block of vectors at once.
+    let (shift, factor) = choose_shift(k, m, deflation)?;
+    // The operator `P (K - shift M)^-1 M`, on a block of vectors at once (`P` projects
+    // off the deflated rigid modes).
     let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> {
         let mut ys = m.mul_vecs(xs);
+        for y in ys.iter_mut() {
+            deflation.project_load(y);
+        }
         factor.solve_many(&mut ys);
+        for y in ys.iter_mut() {
+            deflation.project(y);
+        }
         ys
     };
     let block = 4.min(n);
@@ -236,21 +300,24 @@ pub fn lowest_eigenpairs(
     // A block of the operator applied to pseudo-random vectors (start and restarts).
     let random_block = |rng: &mut Lcg| -> Vec<Vec<f64>> {
         let xs: Vec<Vec<f64>> = (0..block)
-            .map(|_| (0..n).map(|_| rng.next()).collect())
+            .map(|_| (0..size).map(|_| rng.next()).collect())
             .collect();
         op_many(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
     };
-    let mut space = Subspace::new(n, max_dim);
+    let mut space = Subspace::new(size, max_dim);
     let mut next_block: Vec<Vec<f64>> = random_block(&mut rng);
     let max_cycles = 200;
     let mut extra_random = 0;
     for cycle in 1..=max_cycles {
         // Expand the subspace block by block.
+        let mut empty_blocks = 0;
         while space.len() < max_dim {
             let added = space.push_block(std::mem::take(&mut next_block), k, m);
             if added.is_empty() {
-                // Invariant subspace reached: continue from fresh random vectors.
-                if space.len() >= n {
+                // Invariant subspace reached: continue from fresh random vectors, unless
+                // they are rejected too (the numerical rank of M is exhausted).
+                empty_blocks += 1;
+                if space.len() >= n || empty_blocks > 4 {
                     break;
                 }
                 next_block = random_block(&mut rng);
@@ -287,12 +354,19 @@ pub fn lowest_eigenpairs(
                 dot(&images[j], &m_images[j]).max(0.0).sqrt() / nu.abs()
             })
             .collect();
-        let unconverged: Vec<usize> = (0..wanted).filter(|&j| residuals[j] > tolerance).collect();
+        // The two modes beyond the `count` asked for only place the Sturm check's shift
+        // and tell whether the last asked one has a twin: they need no more than a loose
+        // residual (after a wide gap, a stiff mode's residual can sit at the rounding of a
+        // factorization that spans 10 decades).
+        let unconverged: Vec<usize> = (0..wanted)
+            .filter(|&j| residuals[j] > if j < count { tolerance } else { 1e-4 })
+            .collect();
         if unconverged.is_empty() {
             // Sturm check between the wanted eigenvalues and the next distinct one.
             let check = sturm_check(k, m, &theta[..wanted], count)?;
             if let Some((s, below)) = check {
-                let found = theta[..wanted].iter().filter(|&&t| t < s).count();
+                let rigid = if s > 0.0 { deflation.modes.len() } else { 0 };
+                let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
                 if below != found {
                     if extra_random < 3 {
                         // A copy was missed: widen the space with new random directions.
@@ -310,8 +384,8 @@ pub fn lowest_eigenpairs(
             let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
             let sturm = check.unwrap_or((f64::NAN, count));
             return Ok(Eigenpairs {
-                values: theta[..count].to_vec(),
-                vectors: x.into_iter().take(count).collect(),
+                values: theta[..wanted].to_vec(),
+                vectors: x.into_iter().take(wanted).collect(),
                 shift,
                 sturm,
                 cycles: cycle,
@@ -386,7 +460,7 @@ mod tests {
         let n = 400;
         let (k, m) = doubled_chain(n);
         let pairs = lowest_eigenpairs(&k, &m, 10).expect("converges");
-        for (j, &lambda) in pairs.values.iter().enumerate() {
+        for (j, &lambda) in pairs.values.iter().take(10).enumerate() {
             let mode = j / 2 + 1;
             let exact = 4.0
                 * ((2 * mode - 1) as f64 * std::f64::consts::PI / (2.0 * (2 * n + 1) as f64))
@@ -448,13 +522,32 @@ pub fn quadratic_eigen(
 ) -> Result<QuadraticEigen, ModalError> {
     use faer::linalg::solvers::DenseSolveCore;
     let n = m.nrows();
+    // Balance the companion matrix by the similarity `S = diag(W, I)`, `W = diag(w_i)`,
+    // `w_i = sqrt(|k_ii / m_ii|)` (each coordinate's own frequency): the displacement part
+    // of the state is measured in velocity units, so that a basis spanning many decades of
+    // frequency does not leave the eigensolver's rounding at the level of the largest
+    // `k_ii` (it made conservative systems look unstable by a damping ratio of 1e-8).
+    let scale: Vec<f64> = (0..n)
+        .map(|i| {
+            let w = (k[(i, i)] / m[(i, i)]).abs().sqrt();
+            if w.is_finite() && w > 0.0 {
+                w
+            } else {
+                1.0
+            }
+        })
+        .collect();
     let a = companion(m, c, k);
-    let eig = a.eigen().map_err(|_| ModalError::Dense)?;
     let dim = 2 * n;
-    let right = eig.U().to_owned();
+    let s = |p: usize| if p < n { scale[p] } else { 1.0 };
+    let balanced = Mat::<f64>::from_fn(dim, dim, |i, j| a[(i, j)] * s(i) / s(j));
+    let eig = balanced.eigen().map_err(|_| ModalError::Dense)?;
     let roots: Vec<faer::c64> = (0..dim).map(|i| eig.S()[i]).collect();
-    let inverse = right.partial_piv_lu().inverse();
-    let left = Mat::<faer::c64>::from_fn(dim, dim, |p, i| inverse[(i, p)].conj());
+    let scaled_right = eig.U().to_owned();
+    let inverse = scaled_right.partial_piv_lu().inverse();
+    // Back to `z = [q; r q]`: right vectors `S^-1 z'`, left vectors `S^H w'`.
+    let right = Mat::<faer::c64>::from_fn(dim, dim, |p, i| scaled_right[(p, i)] / s(p));
+    let left = Mat::<faer::c64>::from_fn(dim, dim, |p, i| inverse[(i, p)].conj() * s(p));
     if left
         .as_ref()
         .col_iter()

@@ -124,39 +124,42 @@ pub fn static_elements_csv(model: &Model, st: &StaticSolution) -> String {
     )
 }
 
-/// `modes.csv`: the basis modes at rest.
+/// `modes.csv`: the basis modes at rest, the rigid-body modes first.
 pub fn modes_csv(basis: &ModalBasis) -> String {
+    let rigid = basis.rigid_modes.iter().map(|r| (0.0, &r.kind, true));
+    let frequencies = basis.frequencies_hz();
+    let others = frequencies
+        .iter()
+        .zip(&basis.kinds)
+        .zip(&basis.rigid)
+        .map(|((&f, k), &r)| (f, k, r));
     table(
-        "mode,frequency_hz,kind,n_f,n_t,n_l",
-        basis
-            .frequencies_hz()
-            .iter()
-            .zip(&basis.kinds)
-            .enumerate()
-            .map(|(m, (f, k))| {
-                format!(
-                    "{},{},{},{},{},{}",
-                    m + 1,
-                    f,
-                    k.kind.letter(),
-                    k.n_f,
-                    k.n_t,
-                    k.n_l
-                )
-            }),
+        "mode,frequency_hz,kind,n_f,n_t,n_l,rigid",
+        rigid.chain(others).enumerate().map(|(m, (f, k, r))| {
+            format!(
+                "{},{},{},{},{},{},{}",
+                m + 1,
+                f,
+                k.kind.letter(),
+                k.n_f,
+                k.n_t,
+                k.n_l,
+                u8::from(r)
+            )
+        }),
     )
 }
 
 /// `campbell.csv`: every track at every speed.
 pub fn campbell_csv(c: &Campbell) -> String {
     let mut s = String::from(
-        "speed_rpm,track,frequency_hz,growth_rate,damping_ratio,kind,stable,n_f,n_t,n_l\n",
+        "speed_rpm,track,frequency_hz,growth_rate,damping_ratio,kind,stable,n_f,n_t,n_l,rigid\n",
     );
     for sp in &c.speeds {
         for (t, m) in sp.modes.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 sp.speed_rpm,
                 t,
                 m.frequency_hz,
@@ -166,7 +169,8 @@ pub fn campbell_csv(c: &Campbell) -> String {
                 u8::from(m.stable()),
                 m.kind.n_f,
                 m.kind.n_t,
-                m.kind.n_l
+                m.kind.n_l,
+                u8::from(m.rigid)
             );
         }
     }

@@ -32,6 +32,8 @@ pub enum StaticError {
         residual: f64,
         worst: String,
     },
+    #[error("static equilibrium: the loads push the string along a rigid-body motion that no constraint or support holds ({motion}; unbalanced force {force:.3e} N): add [[constraints]] or [[supports]], or remove the load")]
+    Unheld { motion: String, force: f64 },
     #[error("static equilibrium: the stiffness matrix is singular at free dof {dof} (node {node}, MD {md:.2} m): is the string held (constraints)?")]
     Singular { dof: usize, node: usize, md: f64 },
 }
@@ -88,6 +90,16 @@ pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
         let local = vec3::mul_vec(&el.frame, [0.0, 0.0, q]);
         let load = element::uniform_load(el.length, local);
         assembly::add_element_load(mesh, e, coupling, &load, &mut f);
+    }
+    // Disks and point masses: their weight (not buoyed) at their node.
+    for (node, mass) in crate::parts::Parts::new(case, mesh).point_masses {
+        let local = vec3::mul_vec(
+            &mesh.node_frames[node],
+            [0.0, 0.0, mass * case.loads.gravity],
+        );
+        for (d, value) in local.iter().enumerate() {
+            f[6 * node + d] += value;
+        }
     }
     let bit = mesh.bit_node;
     f[6 * bit + 2] -= case.loads.wob;
@@ -331,7 +343,36 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         load_norm,
     };
     let static_stiffness = StaticStiffness::new(mesh, coupling);
-    let k_a = static_stiffness.assemble(mesh, dofs, None);
+    // Supports and stabilizer springs, and grounding springs on a few dofs when rigid
+    // motions are free (see `rigid`): a load with no component along those motions gives
+    // the same solution with those dofs at zero, whatever the grounding stiffness; a load
+    // that has one shows up as a force in the grounding springs, checked below.
+    let parts = crate::parts::Parts::new(case, mesh);
+    let mut supports = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+    crate::parts::Parts::add_to(&parts.stiffness, &mut supports, dofs);
+    let mut k_a = static_stiffness.assemble(mesh, dofs, None);
+    let unit_mass = {
+        let mut m = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+        for i in 0..dofs.free_count() {
+            m.add(i, i, 1.0);
+        }
+        m
+    };
+    let free_motions = crate::rigid::free_motions(mesh, dofs, &supports, &unit_mass);
+    let grounds: Vec<(usize, f64)> = crate::rigid::pin_dofs(&free_motions)
+        .into_iter()
+        .map(|i| (i, k_a.get(i, i).abs().max(1.0)))
+        .collect();
+    let with_parts = |mut k: BandMatrix| -> BandMatrix {
+        if !parts.stiffness.is_empty() {
+            k.add_band(&supports);
+        }
+        for &(i, g) in &grounds {
+            k.add(i, i, g);
+        }
+        k
+    };
+    k_a = with_parts(k_a);
     let singular = |e: crate::banded::FactorError| {
         let crate::banded::FactorError::Singular { row, .. } = e;
         let full = dofs.full_index.get(row).copied().unwrap_or(0);
@@ -358,7 +399,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let stiffness_at = |d: &[f64]| -> BandMatrix {
         if tension {
             let axial = static_stiffness.axial_forces(mesh, &dofs.expand(d));
-            static_stiffness.assemble(mesh, dofs, Some(&axial))
+            with_parts(static_stiffness.assemble(mesh, dofs, Some(&axial)))
         } else {
             k_a.clone()
         }
@@ -469,6 +510,27 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
     };
 
+    // The grounding springs must carry nothing: otherwise the loads have no equilibrium.
+    if let Some(&(i, g)) = grounds.iter().max_by(|a, b| {
+        (a.1 * d_final[a.0])
+            .abs()
+            .total_cmp(&(b.1 * d_final[b.0]).abs())
+    }) {
+        let force = (g * d_final[i]).abs();
+        if force > 1e-6 * load_norm {
+            let full = dofs.full_index[i];
+            return Err(StaticError::Unheld {
+                motion: format!(
+                    "{} free rigid-body motion(s), e.g. along dof {} of node {} at MD {:.2} m",
+                    free_motions.len(),
+                    crate::case::DOF_NAMES[full % 6],
+                    full / 6,
+                    mesh.nodes[full / 6].md
+                ),
+                force,
+            });
+        }
+    }
     let full = dofs.expand(&d_final);
     let state = problem.contacts(&final_law, &full);
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
