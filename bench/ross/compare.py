@@ -504,21 +504,23 @@ def markdown(results, meta, sweeps, axial_torsion):
         f"- shear factor: drillstring default beta = {BETA_DEFAULT}; ROSS (Cowper) kappa = "
         f"{meta['kappa']:.6f}; the like-for-like runs give drillstring beta = kappa"
     )
-    w(f"- ROSS pinned ends: bearings kxx = kyy = {K_BEARING:.0e} N/m (sweep below)")
+    w(f"- ROSS pinned ends: bearings kxx = kyy = {K_BEARING:.0e} N/m"
+      + (" (sweep below)" if sweeps else ""))
     w(
         f"- drillstring times: the smallest of {meta['repeat']} runs; ROSS: one run. "
-        "The machine is shared with other jobs: take the times to about 20 %."
+        "The machine is shared with other jobs: repeated runs of this script differ by up "
+        "to 50 % in ROSS's times and by a factor 3 in drillstring's milliseconds."
     )
     w("")
     w("## Times")
     w("")
     w(
         "| N | dofs ours (free) | dofs ROSS | ours `modal` wall s | ours `campbell` wall s "
-        "| ours campbell stage s | ROSS build s | ROSS run_modal s "
+        "| ours campbell stage s | ROSS build s | ROSS run_modal s | ROSS one speed s "
         "| ROSS run_campbell s | ROSS run_campbell / ours `campbell` wall "
         "| ROSS run_campbell / ours campbell stage |"
     )
-    w("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    w("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in results:
         o, s = r["ours_k"], r["ross"]
         stage = o["stages"]["campbell"]
@@ -526,7 +528,7 @@ def markdown(results, meta, sweeps, axial_torsion):
         mark = " (extrapolated from one speed)" if s["extrapolated"] else ""
         w(
             f"| {r['N']} | {o['dofs']} | {s['ndof']} | {o['modal_wall']:.3f} | {o['campbell_wall']:.3f} "
-            f"| {stage:.4f} | {s['build']:.3f} | {s['modal_time']:.2f} "
+            f"| {stage:.4f} | {s['build']:.3f} | {s['modal_time']:.2f} | {s['one_speed']:.2f} "
             f"| {ct:.2f}{mark} | {ct / o['campbell_wall']:.0f} | {ct / stage:.0f} |"
         )
     w("")
@@ -535,7 +537,8 @@ def markdown(results, meta, sweeps, axial_torsion):
         f"{meta['import_time']:.1f} s) and its first run_modal, which compiles the numba "
         f"kernels of the mode shapes ({meta['warm_up']:.1f} s, done once on a 4-element rotor "
         "before anything is timed), are in no column. ROSS run_modal = "
-        "`run_modal(speed=0)` of the N-element rotor. Stages of the drillstring `campbell` "
+        "`run_modal(speed=0)` of the N-element rotor; ROSS one speed = one `run_modal` as "
+        "run_campbell calls it, at a speed between grid speeds. Stages of the drillstring `campbell` "
         "run (summary.json `timings_s`, the smallest of the runs, seconds):"
     )
     w("")
@@ -601,22 +604,23 @@ def markdown(results, meta, sweeps, axial_torsion):
             w(f"| {r['N']} | {i + 1} | {fmt_f(f)} | {fmt_f(g) if g else absent} | "
               f"{fmt_rel(rel(f, g) if g else None)} |")
     w("")
-    w("## ROSS bearing stiffness sweep (run_modal at rest, Hz)")
-    w("")
-    w("The lowest frequency of each of the three lowest pairs ROSS returns, and its relative "
-      "difference from the stiffest bearing.")
-    w("")
-    w("| N | k (N/m) | pair a | pair b | pair c | max rel. diff. from k = "
-      f"{K_SWEEP[-1]:.0e} |")
-    w("|---:|---:|---:|---:|---:|---:|")
-    for n, rows in sweeps:
-        ref = rows[-1][1]
-        for k, f in rows:
-            picks = [f[0], f[2], f[4]]
-            refs = [ref[0], ref[2], ref[4]]
-            d = max(abs(rel(a, b)) for a, b in zip(picks, refs))
-            w(f"| {n} | {k:.0e} | {picks[0]:.9f} | {picks[1]:.9f} | {picks[2]:.9f} | {d:.1e} |")
-    w("")
+    if sweeps:
+        w("## ROSS bearing stiffness sweep (run_modal at rest, Hz)")
+        w("")
+        w("The lowest frequency of each of the three lowest pairs ROSS returns, and its relative "
+          "difference from the stiffest bearing.")
+        w("")
+        w("| N | k (N/m) | pair a | pair b | pair c | max rel. diff. from k = "
+          f"{K_SWEEP[-1]:.0e} |")
+        w("|---:|---:|---:|---:|---:|---:|")
+        for n, rows in sweeps:
+            ref = rows[-1][1]
+            for k, f in rows:
+                picks = [f[0], f[2], f[4]]
+                refs = [ref[0], ref[2], ref[4]]
+                d = max(abs(rel(a, b)) for a, b in zip(picks, refs))
+                w(f"| {n} | {k:.0e} | {picks[0]:.9f} | {picks[1]:.9f} | {picks[2]:.9f} | {d:.1e} |")
+        w("")
     w("## Axial and torsional modes (N = %d)" % axial_torsion["N"])
     w("")
     w("| | closed form | drillstring | ROSS M,K |")
@@ -797,7 +801,10 @@ def main():
     print("\n" + text)
     print(f"written {args.results}")
     failed = [r["N"] for r in results
-              if any(x["d_ours_ross"] is not None and abs(x["d_ours_ross"]) >= TOLERANCE for x in r["rest_rows"])]
+              if any(d is not None and abs(d) >= TOLERANCE
+                     for x in r["rest_rows"] for d in (x["d_ours_ross"], x["d_ours09_ross"]))]
+    if failed:
+        print(f"compare.py: frequencies differ by 0.5 % or more for N = {failed}", file=sys.stderr)
     return 1 if failed else 0
 
 
