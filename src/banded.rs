@@ -67,6 +67,18 @@ impl BandMatrix {
         Some(i * (2 * b + 1) + (j + b - i))
     }
 
+    /// Sets every entry to zero (the storage is kept).
+    pub fn clear(&mut self) {
+        self.data.fill(0.0);
+    }
+
+    /// Overwrites `self` with `other`, reusing the storage when the shapes agree.
+    pub fn copy_from(&mut self, other: &BandMatrix) {
+        self.n = other.n;
+        self.half_bandwidth = other.half_bandwidth;
+        self.data.clone_from(&other.data);
+    }
+
     /// Entry `(i, j)`; zero outside the band.
     pub fn get(&self, i: usize, j: usize) -> f64 {
         self.index(i, j).map(|k| self.data[k]).unwrap_or(0.0)
@@ -259,22 +271,61 @@ impl BandMatrix {
 
     /// LU with partial pivoting (rows), for non-symmetric band matrices.
     pub fn lu(&self) -> Result<BandLu, FactorError> {
+        self.lu_plus(&[], None)
+    }
+
+    /// LU of `A + E`, where `E` has the entries `additions` (row, column, value; each
+    /// position at most once, inside the band), in the storage of a previous
+    /// factorization `spare` of the same shape if given. A Newton loop factorizes
+    /// `K - dF/dd` at every iteration this way with no allocation and no copy of `K`.
+    pub fn lu_plus(
+        &self,
+        additions: &[(usize, usize, f64)],
+        spare: Option<BandLu>,
+    ) -> Result<BandLu, FactorError> {
         let n = self.n;
         let kl = self.half_bandwidth;
         let ku = self.half_bandwidth;
         // Row i holds columns i - kl ..= i + kl + ku (room for the fill of pivoting).
         let w = 2 * kl + ku + 1;
-        let mut a = vec![0.0; n * w];
+        let (mut a, mut pivots, mut multipliers, mut row_end) = match spare {
+            Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
+                (lu.a, lu.pivots, lu.multipliers, lu.row_end)
+            }
+            _ => (
+                vec![0.0; n * w],
+                vec![0usize; n],
+                vec![0.0; n * kl],
+                vec![0usize; n],
+            ),
+        };
         // Row i of the band holds columns i - b ..= i + b at offsets 0 ..= 2b (zeros
         // outside the matrix), which is where the working row starts too.
         let bw = 2 * kl + 1;
         for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
             row[..bw].copy_from_slice(band);
+            row[bw..].fill(0.0);
         }
         let at = |i: usize, j: usize| i * w + (j + kl - i);
-        let mut pivots = vec![0usize; n];
-        let mut multipliers = vec![0.0; n * kl];
-        let scale = self.max_abs().max(f64::MIN_POSITIVE);
+        for &(i, j, value) in additions {
+            assert!(
+                i < n && j < n && j + kl >= i && j <= i + kl,
+                "entry ({i}, {j}) outside the band"
+            );
+            a[at(i, j)] += value;
+        }
+        // The last column of each row that may be non-zero: the band's edge, pushed out
+        // only by row exchanges. The eliminations skip the zeros beyond it (exact: they
+        // would subtract zeros), a third of the work of the full fill width.
+        for (i, end) in row_end.iter_mut().enumerate() {
+            *end = (i + kl).min(n - 1);
+        }
+        multipliers.fill(0.0);
+        // The largest entry of A + E (the fill columns are zeros).
+        let scale = a
+            .iter()
+            .fold(0.0f64, |m, &x| m.max(x.abs()))
+            .max(f64::MIN_POSITIVE);
         for k in 0..n {
             let last_row = (k + kl).min(n - 1);
             let mut p = k;
@@ -301,14 +352,18 @@ impl BandMatrix {
                 let off = k + kl - p;
                 let row_p = &mut tail[off..off + len];
                 row_k.swap_with_slice(row_p);
+                row_end.swap(k, p);
             }
+            let end_k = row_end[k].max(k);
+            // Row k, columns k ..= end_k: what can be non-zero.
+            let used = end_k - k + 1;
             let (head, tail) = a.split_at_mut((k + 1) * w);
-            let row_k = &head[k * w + kl..k * w + kl + len];
+            let row_k = &head[k * w + kl..k * w + kl + used];
             let pivot = row_k[0];
             for i in k + 1..=last_row {
-                // Row i, columns k ..= last_col, as a contiguous slice.
+                // Row i, columns k ..= end_k, as a contiguous slice.
                 let off = (i - k - 1) * w + (k + kl - i);
-                let row_i = &mut tail[off..off + len];
+                let row_i = &mut tail[off..off + used];
                 let m = row_i[0] / pivot;
                 multipliers[k * kl + (i - k - 1)] = m;
                 row_i[0] = 0.0;
@@ -316,6 +371,7 @@ impl BandMatrix {
                     for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
                         *x -= m * y;
                     }
+                    row_end[i] = row_end[i].max(end_k);
                 }
             }
         }
@@ -326,6 +382,7 @@ impl BandMatrix {
             a,
             pivots,
             multipliers,
+            row_end,
         })
     }
 }
@@ -418,6 +475,8 @@ pub struct BandLu {
     a: Vec<f64>,
     pivots: Vec<usize>,
     multipliers: Vec<f64>,
+    /// Last column of each row of `U` that may be non-zero.
+    row_end: Vec<usize>,
 }
 
 impl BandLu {
@@ -439,7 +498,8 @@ impl BandLu {
         }
         for k in (0..n).rev() {
             let mut s = x[k];
-            for j in k + 1..=(k + kl + ku).min(n - 1) {
+            debug_assert!(self.row_end[k] <= (k + kl + ku).min(n - 1));
+            for j in k + 1..=self.row_end[k] {
                 s -= self.a[k * w + (j + kl - k)] * x[j];
             }
             x[k] = s / self.a[k * w + kl];

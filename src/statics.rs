@@ -168,6 +168,19 @@ impl StaticStiffness {
 
     fn assemble(&self, mesh: &Mesh, dofs: &DofMap, axial_force: Option<&[f64]>) -> BandMatrix {
         let mut k = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+        self.assemble_into(mesh, dofs, axial_force, &mut k);
+        k
+    }
+
+    /// [`StaticStiffness::assemble`] into `k` (same shape), overwriting it.
+    fn assemble_into(
+        &self,
+        mesh: &Mesh,
+        dofs: &DofMap,
+        axial_force: Option<&[f64]>,
+        k: &mut BandMatrix,
+    ) {
+        k.clear();
         for (e, el) in mesh.elements.iter().enumerate() {
             let mut m = self.elastic[e];
             if let Some(f0) = axial_force {
@@ -178,9 +191,8 @@ impl StaticStiffness {
                     }
                 }
             }
-            assembly::add_element(&mut k, dofs, el.top, &m);
+            assembly::add_element(k, dofs, el.top, &m);
         }
-        k
     }
 
     /// Element axial forces (`E S (w2 - w1) / l`) of a full displacement vector.
@@ -214,12 +226,17 @@ struct Problem<'a> {
 
 impl Problem<'_> {
     fn contacts(&self, law: &ContactLaw, full: &[f64]) -> ContactState {
-        let nodes = self
-            .mesh
+        let mut state = ContactState { nodes: Vec::new() };
+        self.contacts_into(law, full, &mut state);
+        state
+    }
+
+    /// [`Problem::contacts`] into `state`, reusing its storage.
+    fn contacts_into(&self, law: &ContactLaw, full: &[f64], state: &mut ContactState) {
+        state.nodes.clear();
+        state
             .nodes
-            .iter()
-            .enumerate()
-            .map(|(k, node)| {
+            .extend(self.mesh.nodes.iter().enumerate().map(|(k, node)| {
                 if !self.candidates[k] {
                     return NodeContact::default();
                 }
@@ -230,14 +247,19 @@ impl Problem<'_> {
                     self.friction[k],
                     node.outer_radius,
                 )
-            })
-            .collect();
-        ContactState { nodes }
+            }));
     }
 
     /// Residual `K d - F_s - F_c(d)` on the free dofs.
     fn residual(&self, k: &BandMatrix, d: &[f64], state: &ContactState) -> Vec<f64> {
-        let mut r = k.mul_vec(d);
+        let mut r = vec![0.0; d.len()];
+        self.residual_into(k, d, state, &mut r);
+        r
+    }
+
+    /// [`Problem::residual`] into `r` (the length of `d`).
+    fn residual_into(&self, k: &BandMatrix, d: &[f64], state: &ContactState, r: &mut [f64]) {
+        k.mul_vec_into(d, r);
         for (ri, &full) in r.iter_mut().zip(&self.dofs.full_index) {
             *ri -= self.loads[full];
         }
@@ -255,12 +277,13 @@ impl Problem<'_> {
                 }
             }
         }
-        r
     }
 
-    /// Jacobian `K - dF_c/dd`.
-    fn jacobian(&self, k: &BandMatrix, state: &ContactState) -> BandMatrix {
-        let mut j = k.clone();
+    /// The contact part of the Jacobian `K - dF_c/dd`: the entries `-dF_c/dd` to add to
+    /// `K`, each `(row, column)` at most once (the factorization adds them to its copy of
+    /// `K`, which saves a copy of the whole matrix).
+    fn jacobian_contact_terms(&self, state: &ContactState, terms: &mut Vec<(usize, usize, f64)>) {
+        terms.clear();
         for (node, c) in state.nodes.iter().enumerate() {
             if !self.candidates[node] {
                 continue;
@@ -269,15 +292,14 @@ impl Problem<'_> {
             for a in 0..2 {
                 for b in 0..2 {
                     if let (Some(ia), Some(ib)) = (idx(a), idx(b)) {
-                        j.add(ia, ib, -c.force_jacobian[a][b]);
+                        terms.push((ia, ib, -c.force_jacobian[a][b]));
                     }
                 }
                 if let (Some(it), Some(ib)) = (idx(5), idx(a)) {
-                    j.add(it, ib, -c.torque_gradient[a]);
+                    terms.push((it, ib, -c.torque_gradient[a]));
                 }
             }
         }
-        j
     }
 
     fn norm(v: &[f64]) -> f64 {
@@ -355,12 +377,12 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let mut d = rhs;
 
     let tension = case.statics.tension_stiffening;
-    let stiffness_at = |d: &[f64]| -> BandMatrix {
+    let stiffness_at = |d: &[f64], k: &mut BandMatrix| {
         if tension {
             let axial = static_stiffness.axial_forces(mesh, &dofs.expand(d));
-            static_stiffness.assemble(mesh, dofs, Some(&axial))
+            static_stiffness.assemble_into(mesh, dofs, Some(&axial), k);
         } else {
-            k_a.clone()
+            k.copy_from(&k_a);
         }
     };
 
@@ -541,7 +563,7 @@ const RESIDUAL_TOLERANCE: f64 = 1e-7;
 fn newton(
     problem: &Problem,
     law: &ContactLaw,
-    stiffness_at: &dyn Fn(&[f64]) -> BandMatrix,
+    stiffness_at: &dyn Fn(&[f64], &mut BandMatrix),
     mut d: Vec<f64>,
     settings: &NewtonSettings,
     iterations: &mut usize,
@@ -559,20 +581,36 @@ fn newton(
     let mut last_step = f64::INFINITY;
     let mut relative = f64::INFINITY;
     let mut history: Vec<f64> = Vec::new();
+    // Work storage reused by every iteration and line-search trial (the matrices are
+    // megabytes on a long string: allocating them anew each time cost page faults).
+    let (n, b) = (dofs.free_count(), dofs.half_bandwidth);
+    let mut k = BandMatrix::zeros(n, b);
+    let mut contact_terms = Vec::new();
+    let mut lu_storage = None;
+    let mut full = vec![0.0; mesh.dof_count()];
+    let mut state = ContactState { nodes: Vec::new() };
+    let mut trial_state = ContactState { nodes: Vec::new() };
+    let mut r = vec![0.0; n];
+    let mut trial_r_vec = vec![0.0; n];
+    let mut trial = vec![0.0; n];
     for _ in 0..settings.max_iterations {
-        let k = stiffness_at(&d);
-        let state = problem.contacts(law, &dofs.expand(&d));
-        let r = problem.residual(&k, &d, &state);
+        stiffness_at(&d, &mut k);
+        expand_into(dofs, &d, &mut full);
+        problem.contacts_into(law, &full, &mut state);
+        problem.residual_into(&k, &d, &state, &mut r);
         let r_norm = Problem::norm(&r);
         relative = r_norm / problem.load_norm;
         if last_step < settings.tolerance && relative < RESIDUAL_TOLERANCE {
             return Ok((d, relative));
         }
         *iterations += 1;
-        let j = problem.jacobian(&k, &state);
-        let lu = j.lu().map_err(NewtonFailure::Singular)?;
+        problem.jacobian_contact_terms(&state, &mut contact_terms);
+        let lu = k
+            .lu_plus(&contact_terms, lu_storage.take())
+            .map_err(NewtonFailure::Singular)?;
         let mut step: Vec<f64> = r.iter().map(|x| -x).collect();
         lu.solve_in_place(&mut step);
+        lu_storage = Some(lu);
         // Bound the lateral step.
         let mut alpha: f64 = 1.0;
         for &(iu, iv, bound) in &lateral {
@@ -589,20 +627,20 @@ fn newton(
             history.remove(0);
         }
         let reference = history.iter().cloned().fold(0.0, f64::max);
-        let mut accepted = None;
+        let mut accepted = false;
         let mut trial_alpha = alpha;
         for _ in 0..12 {
-            let trial: Vec<f64> = d
-                .iter()
-                .zip(&step)
-                .map(|(a, b)| a + trial_alpha * b)
-                .collect();
-            let trial_state = problem.contacts(law, &dofs.expand(&trial));
-            let trial_r = Problem::norm(&problem.residual(&k, &trial, &trial_state));
+            for ((t, a), b) in trial.iter_mut().zip(&d).zip(&step) {
+                *t = a + trial_alpha * b;
+            }
+            expand_into(dofs, &trial, &mut full);
+            problem.contacts_into(law, &full, &mut trial_state);
+            problem.residual_into(&k, &trial, &trial_state, &mut trial_r_vec);
+            let trial_r = Problem::norm(&trial_r_vec);
             if trial_r <= (1.0 - 1e-4 * trial_alpha) * reference
                 || trial_r < 1e-3 * RESIDUAL_TOLERANCE * problem.load_norm
             {
-                accepted = Some(trial);
+                accepted = true;
                 break;
             }
             trial_alpha *= 0.5;
@@ -615,25 +653,22 @@ fn newton(
                 relative,
                 alpha,
                 trial_alpha,
-                accepted.is_some(),
+                accepted,
                 state.nodes.iter().filter(|c| c.gap > 0.0).count()
             );
         }
-        match accepted {
-            Some(next) => {
-                last_step = trial_alpha * Problem::norm(&step) / d_norm;
-                d = next;
+        if accepted {
+            last_step = trial_alpha * Problem::norm(&step) / d_norm;
+            std::mem::swap(&mut d, &mut trial);
+        } else {
+            // No decrease: take the smallest step to get out of the kink.
+            for (a, b) in d.iter_mut().zip(&step) {
+                *a += trial_alpha * b;
             }
-            None => {
-                // No decrease: take the smallest step to get out of the kink.
-                for (a, b) in d.iter_mut().zip(&step) {
-                    *a += trial_alpha * b;
-                }
-                last_step = trial_alpha * Problem::norm(&step) / d_norm;
-            }
+            last_step = trial_alpha * Problem::norm(&step) / d_norm;
         }
     }
-    let k = stiffness_at(&d);
+    stiffness_at(&d, &mut k);
     let state = problem.contacts(law, &dofs.expand(&d));
     let r = problem.residual(&k, &d, &state);
     Err(NewtonFailure::Stalled {
@@ -644,6 +679,13 @@ fn newton(
         residual: relative,
         worst: problem.worst_nodes(&r),
     })
+}
+
+/// `full` (zeros on the constrained dofs, which are never written) from free-dof values.
+fn expand_into(dofs: &DofMap, free: &[f64], full: &mut [f64]) {
+    for (&f, &x) in dofs.full_index.iter().zip(free) {
+        full[f] = x;
+    }
 }
 
 /// Hook load and surface torque: the reaction at the top node, `K d - F_s` there.
