@@ -405,7 +405,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     };
     let smooth = NewtonSettings {
         tolerance: 1e-4,
-        max_iterations: settings.max_iterations.min(50),
+        max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
     };
     let mut stages = vec![final_law.regularization];
     if case.contact.enabled {
@@ -552,6 +552,12 @@ impl NewtonFailure {
 
 /// The regularization of the smooth start, as a fraction of the case's lambda.
 const SMOOTH_START: f64 = 1e-4;
+
+/// Newton iterations the smooth start may take. Extended-reach strings need about 90
+/// (the lateral step bound makes the first ones creep where the string hangs free in a
+/// long hold); a smooth start stopped at 50 was thrown away and the solve began again
+/// from the axis (10 km string: 144 iterations in all instead of 93).
+const SMOOTH_START_ITERATIONS: usize = 100;
 
 /// Largest lateral step of a node in one iteration, as a fraction of its clearance.
 const STEP_BOUND: f64 = 0.5;
