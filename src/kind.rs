@@ -56,19 +56,14 @@ fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
     out
 }
 
-/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`: `n` band products, then one
-/// dense `Phi^T (A Phi)` product.
+/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`: the band products of all
+/// vectors at once (each band row is read once, not once per vector: on a long string
+/// the band is megabytes), then one dense `Phi^T (A Phi)` product.
 pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
     let rows = phi.first().map(|p| p.len()).unwrap_or(0);
     let basis = Mat::<f64>::from_fn(rows, phi.len(), |i, j| phi[j][i]);
-    let mut image = Mat::<f64>::zeros(rows, phi.len());
-    let mut buffer = vec![0.0; rows];
-    for (j, p) in phi.iter().enumerate() {
-        a.mul_vec_into(p, &mut buffer);
-        for (i, &v) in buffer.iter().enumerate() {
-            image[(i, j)] = v;
-        }
-    }
+    let images = a.mul_vecs(&phi.iter().map(|p| &p[..]).collect::<Vec<_>>());
+    let image = Mat::<f64>::from_fn(rows, phi.len(), |i, j| images[j][i]);
     basis.transpose() * &image
 }
 
