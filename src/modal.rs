@@ -276,12 +276,15 @@ pub fn lowest_eigenpairs(
         // Residual of the operator's eigenproblem (as ARPACK measures it):
         // |Op x - nu x|_M / |nu| with nu = 1 / (theta - shift). A residual of K x - theta
         // M x itself cannot go below the rounding of K x (K spans ten decades here).
-        let mut images = op_many(&x.iter().map(|v| &v[..]).collect::<Vec<_>>());
+        // Only the wanted pairs are judged: the `block` Ritz vectors kept beyond them need
+        // no residual (each costs an operator application).
+        let judged = wanted.min(keep);
+        let mut images = op_many(&x[..judged].iter().map(|v| &v[..]).collect::<Vec<_>>());
         for (j, y) in images.iter_mut().enumerate() {
             axpy(y, -1.0 / (theta[j] - shift), &x[j]);
         }
         let m_images = m.mul_vecs(&images.iter().map(|v| &v[..]).collect::<Vec<_>>());
-        let residuals: Vec<f64> = (0..keep)
+        let residuals: Vec<f64> = (0..judged)
             .map(|j| {
                 let nu = 1.0 / (theta[j] - shift);
                 dot(&images[j], &m_images[j]).max(0.0).sqrt() / nu.abs()
