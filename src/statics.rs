@@ -415,6 +415,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     }
     k_axis.lu().map_err(singular)?.solve_in_place(&mut rhs);
     let mut d = rhs;
+    low_side_start(case, mesh, dofs, &problem.candidates, &mut d);
 
     let tension = case.statics.tension_stiffening;
     let stiffness_at = |d: &[f64], k: &mut BandMatrix| {
@@ -433,6 +434,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     };
     let settings = NewtonSettings {
         tolerance: case.statics.tolerance,
+        residual: RESIDUAL_TOLERANCE,
         max_iterations: case.statics.max_iterations,
     };
     let mut iterations = 0;
@@ -446,6 +448,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     };
     let smooth = NewtonSettings {
         tolerance: 1e-4,
+        residual: SMOOTH_START_RESIDUAL,
         max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
     };
     let mut stages = vec![final_law.regularization];
@@ -587,6 +590,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
 
 struct NewtonSettings {
     tolerance: f64,
+    /// Relative residual `|R| / |F_s|` under which (with a small step) it has converged.
+    residual: f64,
     max_iterations: usize,
 }
 
@@ -612,6 +617,70 @@ impl NewtonFailure {
     }
 }
 
+/// Inclination above which a node starts on the low side of the hole (see
+/// [`low_side_start`]).
+const LOW_SIDE_INCLINATION_DEG: f64 = 60.0;
+
+/// The neighbourhood whose widest part sets a node's low-side start (m, and nodes).
+const LOW_SIDE_REACH_M: f64 = 10.0;
+const LOW_SIDE_WINDOW: usize = 40;
+
+/// Moves the start of the nodes of a strongly inclined hole onto the low side of the hole
+/// (in contact, by the penetration that carries the node's lateral weight), as a soft
+/// string lies there. From the well axis, the Newton step of a long, nearly horizontal
+/// string with no contact yet is a sag of kilometres; the lateral step bound then cuts
+/// it to 1e-7 of itself and the contacts are found a few nodes an iteration (about 50
+/// creeping iterations on a 10 km extended-reach string). Only the start changes: the
+/// equilibrium is the same.
+fn low_side_start(case: &Case, mesh: &Mesh, dofs: &DofMap, candidates: &[bool], d: &mut [f64]) {
+    if case.loads.gravity <= 0.0 || !case.contact.enabled {
+        return;
+    }
+    let threshold = LOW_SIDE_INCLINATION_DEG.to_radians().sin();
+    for (k, node) in mesh.nodes.iter().enumerate() {
+        if !candidates[k] {
+            continue;
+        }
+        let (Some(iu), Some(iv)) = (dofs.free_index[6 * k], dofs.free_index[6 * k + 1]) else {
+            continue;
+        };
+        // Downward vertical in the nodal frame; its lateral part points to the low side.
+        let g = vec3::mul_vec(&mesh.node_frames[k], [0.0, 0.0, 1.0]);
+        let lateral = (g[0] * g[0] + g[1] * g[1]).sqrt();
+        if lateral < threshold {
+            continue;
+        }
+        // Lateral weight of the half elements around the node, carried by the wall.
+        let weight: f64 = mesh
+            .elements
+            .iter()
+            .skip(k.saturating_sub(1))
+            .take(2)
+            .filter(|el| el.top == k || el.bottom == k)
+            .map(|el| 0.5 * el.length * buoyed_weight(case, &el.section).abs())
+            .sum::<f64>()
+            * lateral;
+        // On the line of the widest parts nearby (tool joints, stabilizer-free collars):
+        // the smallest clearance within a pipe joint's length either side.
+        let clearance = mesh
+            .nodes
+            .iter()
+            .skip(k.saturating_sub(LOW_SIDE_WINDOW))
+            .take(2 * LOW_SIDE_WINDOW + 1)
+            .filter(|n| (n.md - node.md).abs() <= LOW_SIDE_REACH_M)
+            .map(|n| n.clearance)
+            .fold(node.clearance, f64::min);
+        let penetration = if clearance < node.clearance {
+            0.0
+        } else {
+            weight / case.contact.stiffness
+        };
+        let offset = clearance + penetration;
+        d[iu] = offset * g[0] / lateral;
+        d[iv] = offset * g[1] / lateral;
+    }
+}
+
 /// The regularization of the smooth start, as a fraction of the case's lambda.
 const SMOOTH_START: f64 = 1e-4;
 
@@ -626,6 +695,9 @@ const STEP_BOUND: f64 = 0.5;
 
 /// Relative residual below which (with a small step) the equilibrium is accepted.
 const RESIDUAL_TOLERANCE: f64 = 1e-7;
+
+/// The smooth start only has to find the contact set: a loose residual ends it.
+const SMOOTH_START_RESIDUAL: f64 = 1e-4;
 
 /// Damped Newton–Raphson with a lateral step bound and a backtracking line search.
 fn newton(
@@ -668,7 +740,7 @@ fn newton(
         problem.residual_into(&k, &d, &state, &mut r);
         let r_norm = Problem::norm(&r);
         relative = r_norm / problem.load_norm;
-        if last_step < settings.tolerance && relative < RESIDUAL_TOLERANCE {
+        if last_step < settings.tolerance && relative < settings.residual {
             return Ok((d, relative));
         }
         *iterations += 1;
