@@ -43,15 +43,29 @@ impl ReducedSystem {
             .zip(&basis.eigenvalues)
             .map(|(p, &l)| l.abs().sqrt().sqrt() * system.viscous_unit.bilinear(p, p))
             .collect();
+        let damping = &model.case.damping;
+        // A matrix that is zero (no fluid, no dampers) or multiplied by a zero Rayleigh
+        // coefficient is not projected: each projection streams the band once per mode.
+        let size = phi.len();
+        let project_unless_zero = |a: &crate::banded::BandMatrix, used: bool| {
+            if used && a.max_abs() > 0.0 {
+                project(a, phi)
+            } else {
+                Mat::zeros(size, size)
+            }
+        };
         ReducedSystem {
             mass: project(&system.mass, phi),
-            structural_mass: project(&system.structural_mass, phi),
-            structural_stiffness: project(&system.structural_stiffness, phi),
+            structural_mass: project_unless_zero(&system.structural_mass, damping.mass != 0.0),
+            structural_stiffness: project_unless_zero(
+                &system.structural_stiffness,
+                damping.stiffness != 0.0,
+            ),
             stiffness: project(&system.stiffness, phi),
-            gyroscopic: project(&system.gyroscopic, phi),
-            fluid_damping: project(&system.fluid_damping, phi),
-            fluid_stiffness: project(&system.fluid_stiffness, phi),
-            support_damping: project(&system.support_damping, phi),
+            gyroscopic: project_unless_zero(&system.gyroscopic, true),
+            fluid_damping: project_unless_zero(&system.fluid_damping, true),
+            fluid_stiffness: project_unless_zero(&system.fluid_stiffness, true),
+            support_damping: project_unless_zero(&system.support_damping, true),
             viscous,
             rigid: basis.rigid.clone(),
             rigid_root_floor: 1e-6

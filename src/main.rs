@@ -538,12 +538,19 @@ fn human_summary(run: &Run) -> String {
     if let Some(st) = &run.statics {
         let _ = writeln!(
             s,
-            "static ({} friction): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
-            if st.friction { "with" } else { "no" },
+            "static ({}): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
+            if !run.model.case.contact.enabled {
+                "no contact"
+            } else if st.friction {
+                "with friction"
+            } else {
+                "no friction"
+            },
             st.iterations,
             st.residual,
-            st.hook_load / 1e3,
-            st.surface_torque / 1e3,
+            // + 0.0 turns a -0.0 of a weightless case into 0.0.
+            st.hook_load / 1e3 + 0.0,
+            st.surface_torque / 1e3 + 0.0,
             st.contact_count(),
             st.max_penetration
         );

@@ -80,10 +80,11 @@
 //!   (−4.2 %) and the end spans (−1.5 %); once the factor is taken into account, 2 %.
 //!
 //! **Measured** (`cargo test --release --test inclined_hole_soft_string -- --nocapture`).
-//! 501 nodes, 491 in contact. Without friction: 74–81 Newton iterations, relative
+//! 501 nodes, 491 in contact. Without friction: 12 Newton iterations (the nodes start on
+//! the low side of the hole, then the smooth start), relative
 //! residual ~1e-11; contact direction = down-dip to 9e-16 rad; interior nodal balance 1.0e-11;
 //! sum of normal forces 189764.1 N = 0.98505 `W_lat` (`W_lat` = 192644.6 N; supports
-//! 2880.5 N; global imbalance 1.6e-10 N). With friction: 82–106 iterations, residual
+//! 2880.5 N; global imbalance 1.6e-10 N). With friction: 14 iterations, residual
 //! 1e-11 to 2e-10; contact direction `-atan(mu)` from down-dip to 6e-13 rad; sum of normal forces
 //! 181769.5 N = 0.98509 `W_lat / sqrt(1 + mu²)`; surface torque 4462.710 N.m,
 //! `surface torque - TOB` = sum of friction torques = 3462.710 N.m (3e-12 relative) =
