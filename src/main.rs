@@ -519,7 +519,35 @@ fn check_summary(model: &Model) -> String {
             (!names.is_empty()).then(|| format!("node {k}: {}", names.join(" ")))
         })
         .collect();
-    let _ = writeln!(s, "constraints {}", fixed.join("; "));
+    let _ = writeln!(
+        s,
+        "constraints {}",
+        if fixed.is_empty() {
+            "none (held by supports only, or free)".to_string()
+        } else {
+            fixed.join("; ")
+        }
+    );
+    for d in &model.case.disks {
+        let node = drillstring::parts::node_of(d.at, mesh);
+        let _ = writeln!(
+            s,
+            "disk       '{}' at node {node} (MD {:.3} m): m {:.4} kg, Ip {:.4e} kg m2, Id {:.4e} kg m2",
+            d.name, mesh.nodes[node].md, d.mass, d.polar_inertia, d.diametral_inertia
+        );
+    }
+    for p in &model.case.supports {
+        let node = drillstring::parts::node_of(p.at, mesh);
+        let k = p.lateral_stiffness;
+        let c = p.lateral_damping;
+        let _ = writeln!(
+            s,
+            "support    '{}' at node {node} (MD {:.3} m): k [{:e} {:e}; {:e} {:e}] N/m, kzz {:e} N/m, ktorsion {:e} N.m/rad, c [{:e} {:e}; {:e} {:e}] N.s/m, czz {:e}, ctorsion {:e}",
+            p.name, mesh.nodes[node].md, k[0][0], k[0][1], k[1][0], k[1][1], p.axial_stiffness,
+            p.torsional_stiffness, c[0][0], c[0][1], c[1][0], c[1][1], p.axial_damping,
+            p.torsional_damping
+        );
+    }
     s
 }
 
