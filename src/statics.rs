@@ -441,7 +441,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
     // instead of nanometres) finds the contact set in fewer iterations; its solution,
     // converged loosely, starts the solve with the case's lambda. Measured on the paper
-    // wells: 35 -> 21 and 46 -> 36 iterations in all.
+    // wells: 35 -> 21 and 46 -> 36 iterations in all (20 and 20 with the low-side start).
     let smooth_law = ContactLaw {
         regularization: final_law.regularization * SMOOTH_START,
         ..final_law
