@@ -167,7 +167,8 @@ impl Mode {
     /// imaginary axis and the dense eigensolver puts them at |alpha| ~ 1e-10 |r|, so a
     /// mode counts as unstable only when its damping ratio is below -1e-8.
     pub fn stable(&self) -> bool {
-        self.instability_margin() <= 0.0
+        // A rigid-body root (r = 0 up to rounding) has no stability to lose.
+        self.rigid || self.instability_margin() <= 0.0
     }
 
     /// `alpha - 1e-8 |r| / 2 pi`: positive when the mode is unstable.

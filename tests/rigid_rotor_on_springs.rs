@@ -275,3 +275,70 @@ modes = 4
         );
     }
 }
+
+/// The same free–free tube spinning, with mass damping (c_M = 0.03 1/s): its two tilts and
+/// two lateral translations are coupled by the gyroscopic terms, so they stay coordinates
+/// of the reduced system; their roots at zero are flagged rigid at every speed, count as
+/// stable, and give no critical speed and no instability. The elastic whirl pairs start
+/// at the free–free bending frequency.
+#[test]
+fn a_spinning_free_free_tube_keeps_its_coupled_rigid_modes_out_of_the_results() {
+    let text = r#"
+name = "free_free_spinning"
+constraints = []
+[well]
+stations = [[0.0, 0.0, 0.0], [20.0, 0.0, 0.0]]
+[[well.sections]]
+bottom_md = 20.0
+diameter = 1.0
+friction = 0.0
+[materials.steel]
+density = 7860.0
+young_modulus = 2.1e11
+poisson_ratio = 0.3
+[contact]
+enabled = false
+[loads]
+gravity = 0.0
+[damping]
+mass = 0.03
+[[string]]
+type = "pipe"
+length = 10.0
+od = 0.1
+id = 0.08
+elements = 50
+[campbell]
+modes = 6
+speeds_rpm = { from = 0.0, to = 3000.0, step = 100.0 }
+"#;
+    let a = common::analysis("free_free_spinning.toml", text);
+    assert_eq!(a.basis.rigid.iter().filter(|&&r| r).count(), 4);
+    assert_eq!(a.basis.rigid_modes.len(), 2);
+    let c = common::campbell(&a);
+    for s in &c.speeds {
+        let rigid = s.modes.iter().filter(|m| m.rigid).count();
+        // Four zero roots at rest; spinning, two stay (the free translations, and one
+        // tilt direction per pair whose other root becomes the slow precession).
+        assert!((2..=4).contains(&rigid), "{} rpm: {rigid}", s.speed_rpm);
+        assert!(s.modes.iter().filter(|m| m.rigid).all(|m| m.stable()));
+    }
+    assert!(c.instabilities.is_empty(), "{:?}", c.instabilities);
+    assert!(c.critical_speeds.iter().all(|x| x.frequency_hz > 1.0));
+    let (area, inertia) = (
+        common::tube_area(0.1, 0.08),
+        common::tube_inertia(0.1, 0.08),
+    );
+    let exact =
+        4.73004f64.powi(2) / (2.0 * PI * 100.0) * (2.1e11 * inertia / (7860.0 * area)).sqrt();
+    let at_rest: Vec<f64> = c.speeds[0]
+        .modes
+        .iter()
+        .filter(|m| !m.rigid)
+        .map(|m| m.frequency_hz)
+        .collect();
+    assert!(
+        at_rest.iter().any(|f| (f - exact).abs() <= 1.5e-3 * exact),
+        "{at_rest:?} vs {exact}"
+    );
+}
