@@ -143,6 +143,37 @@ impl BandMatrix {
         }
     }
 
+    /// `Y = A X` for a dense `n × m` block `X` stored row by row (row-major, `x[i m + j]`),
+    /// returned the same way. Each output row is a combination of 2b + 1 consecutive
+    /// rows of `X`, one contiguous block: the products stream through memory once, and
+    /// vectorize along the rows of `X` (the modes), however many columns there are. This
+    /// is the kernel of the projections `Phi^T A Phi` on a modal basis.
+    pub fn mul_rows(&self, x: &[f64], m: usize) -> Vec<f64> {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        let n = self.n;
+        let mut y = vec![0.0; n * m];
+        for (i, (row, yi)) in self
+            .data
+            .chunks_exact(w)
+            .zip(y.chunks_exact_mut(m))
+            .enumerate()
+        {
+            let j0 = i.saturating_sub(b);
+            let j1 = (i + b).min(n - 1);
+            for j in j0..=j1 {
+                let a = row[j + b - i];
+                if a == 0.0 {
+                    continue;
+                }
+                for (yk, xk) in yi.iter_mut().zip(&x[j * m..(j + 1) * m]) {
+                    *yk += a * xk;
+                }
+            }
+        }
+        y
+    }
+
     /// `A x` for several vectors at once: each band row is read once for all of them.
     pub fn mul_vecs(&self, xs: &[&[f64]]) -> Vec<Vec<f64>> {
         let b = self.half_bandwidth;

@@ -8,7 +8,7 @@
 //! speeds and instability onsets are refined between grid speeds.
 
 use crate::basis::{ModalBasis, SystemMatrices};
-use crate::kind::{project, EnergySplit, Kind, ModeKind};
+use crate::kind::{EnergySplit, Kind, ModeKind, RowBasis};
 use crate::modal::{self, ModalError};
 use crate::Model;
 use faer::{c64, Mat};
@@ -47,21 +47,23 @@ impl ReducedSystem {
         // A matrix that is zero (no fluid, no dampers) or multiplied by a zero Rayleigh
         // coefficient is not projected: each projection streams the band once per mode.
         let size = phi.len();
+        let basis_rows = RowBasis::new(phi);
+        let project = |a: &crate::banded::BandMatrix| basis_rows.project(a);
         let project_unless_zero = |a: &crate::banded::BandMatrix, used: bool| {
             if used && a.max_abs() > 0.0 {
-                project(a, phi)
+                project(a)
             } else {
                 Mat::zeros(size, size)
             }
         };
         ReducedSystem {
-            mass: project(&system.mass, phi),
+            mass: project(&system.mass),
             structural_mass: project_unless_zero(&system.structural_mass, damping.mass != 0.0),
             structural_stiffness: project_unless_zero(
                 &system.structural_stiffness,
                 damping.stiffness != 0.0,
             ),
-            stiffness: project(&system.stiffness, phi),
+            stiffness: project(&system.stiffness),
             gyroscopic: project_unless_zero(&system.gyroscopic, true),
             fluid_damping: project_unless_zero(&system.fluid_damping, true),
             fluid_stiffness: project_unless_zero(&system.fluid_stiffness, true),

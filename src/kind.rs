@@ -13,7 +13,7 @@ use crate::banded::BandMatrix;
 use crate::element;
 use crate::parts::Parts;
 use crate::Model;
-use faer::{c64, Mat};
+use faer::{c64, Mat, MatRef};
 
 /// F, T or L.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -57,15 +57,44 @@ fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
     out
 }
 
-/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi`: the band products of all
-/// vectors at once (each band row is read once, not once per vector: on a long string
-/// the band is megabytes), then one dense `Phi^T (A Phi)` product.
+/// A modal basis stored row by row (`n × m`, a dof of every mode side by side), the
+/// layout in which the band products of the projections stream through contiguous memory
+/// (`BandMatrix::mul_rows`). Built once for all the projections on the same basis.
+pub struct RowBasis {
+    rows: usize,
+    modes: usize,
+    data: Vec<f64>,
+}
+
+impl RowBasis {
+    pub fn new(phi: &[Vec<f64>]) -> RowBasis {
+        let rows = phi.first().map(|p| p.len()).unwrap_or(0);
+        let modes = phi.len();
+        let mut data = vec![0.0; rows * modes];
+        for (row, chunk) in data.chunks_exact_mut(modes.max(1)).enumerate().take(rows) {
+            for (x, p) in chunk.iter_mut().zip(phi) {
+                *x = p[row];
+            }
+        }
+        RowBasis { rows, modes, data }
+    }
+
+    /// `P[i][j] = phi_i^T A phi_j`: one band product of the whole basis, then one dense
+    /// `Phi^T (A Phi)` product.
+    pub fn project(&self, a: &BandMatrix) -> Mat<f64> {
+        if self.modes == 0 {
+            return Mat::zeros(0, 0);
+        }
+        let image = a.mul_rows(&self.data, self.modes);
+        let basis = MatRef::from_row_major_slice(&self.data, self.rows, self.modes);
+        let image = MatRef::from_row_major_slice(&image, self.rows, self.modes);
+        basis.transpose() * image
+    }
+}
+
+/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi` (see [`RowBasis`]).
 pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
-    let rows = phi.first().map(|p| p.len()).unwrap_or(0);
-    let basis = Mat::<f64>::from_fn(rows, phi.len(), |i, j| phi[j][i]);
-    let images = a.mul_vecs(&phi.iter().map(|p| &p[..]).collect::<Vec<_>>());
-    let image = Mat::<f64>::from_fn(rows, phi.len(), |i, j| images[j][i]);
-    basis.transpose() * &image
+    RowBasis::new(phi).project(a)
 }
 
 /// `N_i` of Eq. 20 from the kinetic and strain energies of the three parts.
@@ -133,9 +162,10 @@ impl EnergySplit {
                 dofs,
             );
         }
+        let basis = RowBasis::new(phi);
         EnergySplit {
-            mass: [0, 1, 2].map(|i| project(&mass[i], phi)),
-            stiffness: [0, 1, 2].map(|i| project(&stiffness[i], phi)),
+            mass: [0, 1, 2].map(|i| basis.project(&mass[i])),
+            stiffness: [0, 1, 2].map(|i| basis.project(&stiffness[i])),
         }
     }
 
