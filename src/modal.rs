@@ -279,8 +279,8 @@ pub fn lowest_eigenpairs_deflated(
     let (shift, factor) = choose_shift(k, m, deflation)?;
     // The operator `P (K - shift M)^-1 M`, on a block of vectors at once (`P` projects
     // off the deflated rigid modes).
-    let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> {
-        let mut ys = m.mul_vecs(xs);
+    // The operator from the images `M x` (the subspace keeps them: no second band product).
+    let op_from_images = |mut ys: Vec<Vec<f64>>| -> Vec<Vec<f64>> {
         for y in ys.iter_mut() {
             deflation.project_load(y);
         }
@@ -290,6 +290,7 @@ pub fn lowest_eigenpairs_deflated(
         }
         ys
     };
+    let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> { op_from_images(m.mul_vecs(xs)) };
     let block = 4.min(n);
     let max_dim = (2 * wanted + 2 * block).max(wanted + 6 * block).min(n);
     // The operator is applied through a factorization of a matrix whose condition number
@@ -323,8 +324,11 @@ pub fn lowest_eigenpairs_deflated(
                 next_block = random_block(&mut rng);
                 continue;
             }
-            let columns: Vec<Vec<f64>> = added.iter().map(|&j| space.column(j)).collect();
-            next_block = op_many(&columns.iter().map(|c| &c[..]).collect::<Vec<_>>());
+            let images: Vec<Vec<f64>> = added
+                .iter()
+                .map(|&j| space.mv.col_as_slice(j).to_vec())
+                .collect();
+            next_block = op_from_images(images);
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
@@ -346,7 +350,12 @@ pub fn lowest_eigenpairs_deflated(
         // Only the wanted pairs are judged: the `block` Ritz vectors kept beyond them need
         // no residual (each costs an operator application).
         let judged = wanted.min(keep);
-        let mut images = op_many(&x[..judged].iter().map(|v| &v[..]).collect::<Vec<_>>());
+        // The restart carried the images `M x` along (`space.mv`).
+        let mut images = op_from_images(
+            (0..judged)
+                .map(|j| space.mv.col_as_slice(j).to_vec())
+                .collect(),
+        );
         for (j, y) in images.iter_mut().enumerate() {
             axpy(y, -1.0 / (theta[j] - shift), &x[j]);
         }
@@ -407,9 +416,12 @@ pub fn lowest_eigenpairs_deflated(
             });
         }
         // Thick restart: keep the Ritz vectors, continue from the unconverged ones.
-        let restart_from: Vec<&[f64]> =
-            unconverged.iter().take(block).map(|&j| &x[j][..]).collect();
-        next_block = op_many(&restart_from);
+        let restart_from: Vec<Vec<f64>> = unconverged
+            .iter()
+            .take(block)
+            .map(|&j| space.mv.col_as_slice(j).to_vec())
+            .collect();
+        next_block = op_from_images(restart_from);
     }
     unreachable!("the loop returns")
 }
