@@ -169,6 +169,33 @@ pub fn assemble(
     global
 }
 
+/// [`assemble`] for `K` matrices at once: each element's change of frame is computed
+/// once, and `element_matrices(e)` may share work between the matrices of one element
+/// (its mass enters two of them, its outer-fluid terms three).
+pub fn assemble_many<const K: usize>(
+    mesh: &Mesh,
+    dofs: &DofMap,
+    coupling: Coupling,
+    mut element_matrices: impl FnMut(usize) -> [Option<Mat12>; K],
+) -> [BandMatrix; K] {
+    let mut globals: [BandMatrix; K] =
+        std::array::from_fn(|_| BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth));
+    for e in 0..mesh.elements.len() {
+        let matrices = element_matrices(e);
+        if matrices.iter().all(|m| m.is_none()) {
+            continue;
+        }
+        let t = element_transform(mesh, e, coupling);
+        for (global, a) in globals.iter_mut().zip(&matrices) {
+            if let Some(a) = a {
+                let nodal = crate::element::congruence_blocks(a, &t);
+                add_element(global, dofs, mesh.elements[e].top, &nodal);
+            }
+        }
+    }
+    globals
+}
+
 /// Adds a 12×12 nodal-frame matrix of the element whose top node is `top`.
 pub fn add_element(global: &mut BandMatrix, dofs: &DofMap, top: usize, nodal: &Mat12) {
     let idx: [Option<usize>; 12] = std::array::from_fn(|i| dofs.free_index[6 * top + i]);

@@ -55,38 +55,50 @@ impl SystemMatrices {
         let dofs = &model.dofs;
         let fluid = model.case.fluid;
         let full = Coupling::Full;
-        let structural_mass = assembly::assemble(mesh, dofs, full, |e| {
-            let el = &mesh.elements[e];
-            Some(element::mass(&el.section, el.length))
-        });
-        let mass = assembly::assemble(mesh, dofs, full, |e| {
-            let el = &mesh.elements[e];
-            let mut m = element::mass(&el.section, el.length);
-            if let Some(f) = &fluid {
-                add(
-                    &mut m,
-                    &element::inner_fluid_mass(&el.section, el.length, f.density),
-                );
-                if let Some(outer) = element::outer_fluid(&el.section, el.length, el.hole_radius, f)
-                {
-                    add(&mut m, &outer.mass);
+        // One pass over the elements for the seven element-level matrices: each element's
+        // change of frame once, its mass once (it enters M_a and M), its outer-fluid
+        // terms once (they enter M, C_fe and K_fe).
+        let [structural_mass, mass, structural_stiffness, gyroscopic, fluid_damping, fluid_stiffness, viscous_unit] =
+            assembly::assemble_many(mesh, dofs, full, |e| {
+                let el = &mesh.elements[e];
+                let (s, l) = (&el.section, el.length);
+                let m_a = element::mass(s, l);
+                let mut m = m_a;
+                let mut outer_damping = None;
+                let mut outer_stiffness = None;
+                let mut viscous = None;
+                if let Some(f) = &fluid {
+                    add(&mut m, &element::inner_fluid_mass(s, l, f.density));
+                    if let Some(outer) = element::outer_fluid(s, l, el.hole_radius, f) {
+                        add(&mut m, &outer.mass);
+                        outer_damping = Some(outer.damping);
+                        outer_stiffness = Some(outer.stiffness);
+                    }
+                    let c =
+                        element::viscous_damping_per_length(f, s.outer_radius, el.hole_radius, 1.0);
+                    if c > 0.0 {
+                        viscous = Some(element::scaled(&element::lateral_mass_shape(s, l), c));
+                    }
                 }
-            }
-            Some(m)
-        });
-        let structural_stiffness = assembly::assemble(mesh, dofs, full, |e| {
-            let el = &mesh.elements[e];
-            let mut k = element::stiffness(&el.section, el.length);
-            add(
-                &mut k,
-                &element::geometric_stiffness_axial(el.length, statics.axial_force[e]),
-            );
-            add(
-                &mut k,
-                &element::geometric_stiffness_torque(el.length, statics.torque[e]),
-            );
-            Some(k)
-        });
+                let mut k = element::stiffness(s, l);
+                add(
+                    &mut k,
+                    &element::geometric_stiffness_axial(l, statics.axial_force[e]),
+                );
+                add(
+                    &mut k,
+                    &element::geometric_stiffness_torque(l, statics.torque[e]),
+                );
+                [
+                    Some(m_a),
+                    Some(m),
+                    Some(k),
+                    Some(element::gyroscopic(s, l)),
+                    outer_damping,
+                    outer_stiffness,
+                    viscous,
+                ]
+            });
         let parts = &model.parts;
         let mut mass = mass;
         let mut structural_mass = structural_mass;
@@ -126,32 +138,10 @@ impl SystemMatrices {
             prestress.add_band(&holding);
             prestress
         });
-        let mut gyroscopic = assembly::assemble(mesh, dofs, full, |e| {
-            let el = &mesh.elements[e];
-            Some(element::gyroscopic(&el.section, el.length))
-        });
+        let mut gyroscopic = gyroscopic;
         Parts::add_to(&parts.gyroscopic, &mut gyroscopic, dofs);
         let mut support_damping = band();
         Parts::add_to(&parts.damping, &mut support_damping, dofs);
-        let outer = |e: usize| {
-            let el = &mesh.elements[e];
-            fluid.and_then(|f| element::outer_fluid(&el.section, el.length, el.hole_radius, &f))
-        };
-        let fluid_damping = assembly::assemble(mesh, dofs, full, |e| outer(e).map(|o| o.damping));
-        let fluid_stiffness =
-            assembly::assemble(mesh, dofs, full, |e| outer(e).map(|o| o.stiffness));
-        let viscous_unit = assembly::assemble(mesh, dofs, full, |e| {
-            let el = &mesh.elements[e];
-            let f = fluid?;
-            let c = element::viscous_damping_per_length(
-                &f,
-                el.section.outer_radius,
-                el.hole_radius,
-                1.0,
-            );
-            (c > 0.0)
-                .then(|| element::scaled(&element::lateral_mass_shape(&el.section, el.length), c))
-        });
         SystemMatrices {
             mass,
             structural_mass,
