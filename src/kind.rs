@@ -47,16 +47,6 @@ const FLEXURAL: [usize; 8] = [0, 1, 3, 4, 6, 7, 9, 10];
 const TORSIONAL: [usize; 2] = [5, 11];
 const LONGITUDINAL: [usize; 2] = [2, 8];
 
-fn part(a: &element::Mat12, dofs: &[usize]) -> element::Mat12 {
-    let mut out = element::ZERO12;
-    for &i in dofs {
-        for &j in dofs {
-            out[i][j] = a[i][j];
-        }
-    }
-    out
-}
-
 /// A modal basis stored row by row (`n × m`, a dof of every mode side by side), the
 /// layout in which the band products of the projections stream through contiguous memory
 /// (`BandMatrix::mul_rows`). Built once for all the projections on the same basis.
@@ -77,6 +67,11 @@ impl RowBasis {
             }
         }
         RowBasis { rows, modes, data }
+    }
+
+    /// The modes' values at free dof `i`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.modes..(i + 1) * self.modes]
     }
 
     /// `P[i][j] = phi_i^T A phi_j`: one band product of the whole basis, then one dense
@@ -129,43 +124,94 @@ pub struct EnergySplit {
 }
 
 impl EnergySplit {
-    /// Projects the part matrices of `M_a` and `K_a` on the basis (free-dof vectors).
+    /// Projects the part matrices of `M_a` and `K_a` on the basis (free-dof vectors),
+    /// element by element: the element's 12 dofs of every mode in its own frame,
+    /// `Q_e = T_e Phi_e` (12 × m), then `Q_pᵀ (A_pp Q_p)` for each part `p` of the split,
+    /// accumulated. No band matrix of the parts is assembled: the work is `O(n m²)` in
+    /// small dense pieces, and the element matrices are split exactly (no rounding of a
+    /// sum of parts).
     pub fn new(model: &Model, phi: &[Vec<f64>]) -> EnergySplit {
         let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
         let mesh = &model.mesh;
         let dofs = &model.dofs;
-        // One pass over the elements: each element's M_a and K_a once, split six ways.
-        let zero = || BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
-        let mut mass = [zero(), zero(), zero()];
-        let mut stiffness = [zero(), zero(), zero()];
+        let m = phi.len();
+        let basis = RowBasis::new(phi);
+        let mut mass = vec![vec![0.0; m * m]; 3];
+        let mut stiffness = vec![vec![0.0; m * m]; 3];
+        let mut q = vec![0.0; 12 * m];
+        let mut aq = vec![0.0; 12 * m];
         for (e, el) in mesh.elements.iter().enumerate() {
             let t = assembly::element_transform(mesh, e, Coupling::Full);
-            let m = element::mass(&el.section, el.length);
-            let k = element::stiffness(&el.section, el.length);
-            for (i, p) in parts.iter().enumerate() {
-                let mp = element::congruence_blocks(&part(&m, p), &t);
-                let kp = element::congruence_blocks(&part(&k, p), &t);
-                assembly::add_element(&mut mass[i], dofs, el.top, &mp);
-                assembly::add_element(&mut stiffness[i], dofs, el.top, &kp);
+            let top = 6 * el.top;
+            // Q_e = T_e Phi_e: row r is sum_c t[r][c] Phi[dof c].
+            q.fill(0.0);
+            for r in 0..12 {
+                let row = &mut q[r * m..(r + 1) * m];
+                for c in 0..12 {
+                    let (coefficient, Some(i)) = (t[r][c], dofs.free_index[top + c]) else {
+                        continue;
+                    };
+                    if coefficient != 0.0 {
+                        for (x, y) in row.iter_mut().zip(basis.row(i)) {
+                            *x += coefficient * y;
+                        }
+                    }
+                }
+            }
+            let element_mass = element::mass(&el.section, el.length);
+            let element_stiffness = element::stiffness(&el.section, el.length);
+            for (target, a) in [
+                (&mut mass, &element_mass),
+                (&mut stiffness, &element_stiffness),
+            ] {
+                for (part, dofs_p) in parts.iter().enumerate() {
+                    // (A_pp Q_p) row by row, then Q_p^T (A_pp Q_p) by rank-one updates.
+                    for &r in dofs_p.iter() {
+                        let out = &mut aq[r * m..(r + 1) * m];
+                        out.fill(0.0);
+                        for &c in dofs_p.iter() {
+                            let v = a[r][c];
+                            if v != 0.0 {
+                                for (x, y) in out.iter_mut().zip(&q[c * m..(c + 1) * m]) {
+                                    *x += v * y;
+                                }
+                            }
+                        }
+                    }
+                    let acc = &mut target[part];
+                    for &r in dofs_p.iter() {
+                        let (qr, ar) = (&q[r * m..(r + 1) * m], &aq[r * m..(r + 1) * m]);
+                        for (i, &qi) in qr.iter().enumerate() {
+                            if qi == 0.0 {
+                                continue;
+                            }
+                            for (x, y) in acc[i * m..(i + 1) * m].iter_mut().zip(ar) {
+                                *x += qi * y;
+                            }
+                        }
+                    }
+                }
             }
         }
         // Disks (kinetic) and supports (strain), split by dof the same way.
-        let parts = &model.parts;
-        for (i, kind) in [Kind::Flexural, Kind::Torsional, Kind::Longitudinal]
-            .into_iter()
-            .enumerate()
-        {
-            Parts::add_to(&Parts::of_kind(&parts.mass, kind), &mut mass[i], dofs);
-            Parts::add_to(
-                &Parts::of_kind(&parts.stiffness, kind),
-                &mut stiffness[i],
-                dofs,
-            );
-        }
-        let basis = RowBasis::new(phi);
+        let lumped = &model.parts;
+        let to_mat = |v: &[f64]| Mat::<f64>::from_fn(m, m, |i, j| v[i * m + j]);
+        let kinds = [Kind::Flexural, Kind::Torsional, Kind::Longitudinal];
+        let split = |acc: &[Vec<f64>], list: &[(usize, crate::parts::Mat6)]| -> [Mat<f64>; 3] {
+            std::array::from_fn(|i| {
+                let mut total = to_mat(&acc[i]);
+                let of_kind = Parts::of_kind(list, kinds[i]);
+                if !of_kind.is_empty() {
+                    let mut band = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+                    Parts::add_to(&of_kind, &mut band, dofs);
+                    total += basis.project(&band);
+                }
+                total
+            })
+        };
         EnergySplit {
-            mass: [0, 1, 2].map(|i| basis.project(&mass[i])),
-            stiffness: [0, 1, 2].map(|i| basis.project(&stiffness[i])),
+            mass: split(&mass, &lumped.mass),
+            stiffness: split(&stiffness, &lumped.stiffness),
         }
     }
 
