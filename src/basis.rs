@@ -314,38 +314,39 @@ fn is_coupled(
 ) -> bool {
     use crate::banded::dot;
     let damping = &model.case.damping;
-    let mut terms: Vec<&BandMatrix> = vec![
-        &system.gyroscopic,
-        &system.fluid_damping,
-        &system.fluid_stiffness,
-        &system.support_damping,
-        &system.stiffness,
+    // (matrix, whether a term on the mode itself couples it: stiffness gives it a
+    // frequency; damping alone leaves it a zero-frequency mode).
+    let mut terms: Vec<(&BandMatrix, bool)> = vec![
+        (&system.gyroscopic, false),
+        (&system.fluid_damping, false),
+        (&system.support_damping, false),
+        (&system.fluid_stiffness, true),
+        (&system.stiffness, true),
     ];
     if damping.mass != 0.0 {
-        terms.push(&system.structural_mass);
+        terms.push((&system.structural_mass, false));
     }
     if damping.stiffness != 0.0 {
-        terms.push(&system.structural_stiffness);
+        terms.push((&system.structural_stiffness, false));
     }
-    for x in terms {
+    for (x, own_term_couples) in terms {
+        // The scale: the largest entry of the same reduced matrix among the elastic modes.
         let images: Vec<Vec<f64>> = elastic.iter().map(|p| x.mul_vec(p)).collect();
         let scale = elastic
             .iter()
             .flat_map(|p| images.iter().map(move |xp| dot(p, xp).abs()))
             .fold(0.0, f64::max);
-        let (xr, xtr) = (x.mul_vec(r), x.mul_transpose_vec(r));
         let limit = COUPLING_TOLERANCE * scale;
-        if dot(r, &xr).abs() > limit && !std::ptr::eq(x, &system.gyroscopic) {
-            // Stiffness (or damping) on the rigid mode itself: damping alone keeps it a
-            // zero-frequency mode, stiffness does not.
-            if std::ptr::eq(x, &system.stiffness) || std::ptr::eq(x, &system.fluid_stiffness) {
-                return true;
-            }
+        let (xr, xtr) = (x.mul_vec(r), x.mul_transpose_vec(r));
+        if own_term_couples && dot(r, &xr).abs() > limit {
+            return true;
         }
-        for p in rigid.iter().chain(elastic).filter(|p| p.as_slice() != r) {
-            if dot(p, &xr).abs() > limit || dot(p, &xtr).abs() > limit {
-                return true;
-            }
+        let others = rigid.iter().chain(elastic).filter(|p| p.as_slice() != r);
+        if others
+            .into_iter()
+            .any(|p| dot(p, &xr).abs() > limit || dot(p, &xtr).abs() > limit)
+        {
+            return true;
         }
     }
     false
