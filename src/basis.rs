@@ -230,10 +230,17 @@ impl ModalBasis {
             }
         }
         // Rigid-body modes first (eigenvalue 0), then the elastic ones.
-        let (coupled, decoupled): (Vec<Vec<f64>>, Vec<Vec<f64>>) =
-            deflation.modes.iter().cloned().partition(|r| {
-                is_coupled(model, system, r, &deflation.modes, &pairs.vectors[..keep])
-            });
+        let elastic = &pairs.vectors[..keep];
+        let terms = if deflation.modes.is_empty() {
+            Vec::new()
+        } else {
+            coupling_terms(model, system, elastic)
+        };
+        let (coupled, decoupled): (Vec<Vec<f64>>, Vec<Vec<f64>>) = deflation
+            .modes
+            .iter()
+            .cloned()
+            .partition(|r| is_coupled(&terms, r, &deflation.modes, elastic));
         let rigid_count = coupled.len();
         let mut vectors = coupled;
         vectors.extend(pairs.vectors[..keep].iter().cloned());
@@ -279,6 +286,27 @@ impl ModalBasis {
         })
     }
 
+    /// The kinds of all rigid-body modes: the decoupled ones, then those that stay
+    /// coordinates of the reduced system.
+    pub fn rigid_kinds(&self) -> Vec<crate::kind::Kind> {
+        self.rigid_modes
+            .iter()
+            .map(|r| r.kind.kind)
+            .chain(
+                self.kinds
+                    .iter()
+                    .zip(&self.rigid)
+                    .filter(|(_, &r)| r)
+                    .map(|(k, _)| k.kind),
+            )
+            .collect()
+    }
+
+    /// Basis modes that are not rigid-body modes.
+    pub fn elastic_count(&self) -> usize {
+        self.rigid.iter().filter(|&&r| !r).count()
+    }
+
     /// Coordinates of the reduced system (the rigid modes decoupled from it excluded).
     pub fn len(&self) -> usize {
         self.vectors.len()
@@ -300,22 +328,26 @@ impl ModalBasis {
 /// Relative size under which a coupling term of a rigid-body mode is rounding.
 const COUPLING_TOLERANCE: f64 = 1e-9;
 
-/// Whether the gyroscopic, fluid, damping or stiffness terms couple rigid mode `r` to
-/// any other mode of the basis (or give it stiffness): then it must stay a coordinate
-/// of the reduced system. A reduced entry counts as zero when it is below 1e-9 of the
-/// largest entry of the same reduced matrix among the elastic modes (the rigid modes'
-/// components on the dofs a term acts on can be pure rounding).
-fn is_coupled(
+/// A term of the reduced system that may couple a rigid-body mode: its band matrix,
+/// whether an entry on the mode itself couples it (stiffness gives it a frequency; damping
+/// alone leaves it a zero-frequency mode), and the size under which a reduced entry is
+/// rounding: 1e-9 of the largest entry of the same reduced matrix among the elastic
+/// modes (the rigid modes' components on the dofs a term acts on can be pure rounding).
+struct CouplingTerm<'a> {
+    matrix: &'a BandMatrix,
+    own_entry_couples: bool,
+    limit: f64,
+}
+
+/// The terms of the reduced system, with their rounding limits (computed once for all
+/// the rigid modes).
+fn coupling_terms<'a>(
     model: &Model,
-    system: &SystemMatrices,
-    r: &[f64],
-    rigid: &[Vec<f64>],
+    system: &'a SystemMatrices,
     elastic: &[Vec<f64>],
-) -> bool {
+) -> Vec<CouplingTerm<'a>> {
     use crate::banded::dot;
     let damping = &model.case.damping;
-    // (matrix, whether a term on the mode itself couples it: stiffness gives it a
-    // frequency; damping alone leaves it a zero-frequency mode).
     let mut terms: Vec<(&BandMatrix, bool)> = vec![
         (&system.gyroscopic, false),
         (&system.fluid_damping, false),
@@ -329,25 +361,35 @@ fn is_coupled(
     if damping.stiffness != 0.0 {
         terms.push((&system.structural_stiffness, false));
     }
-    for (x, own_term_couples) in terms {
-        // The scale: the largest entry of the same reduced matrix among the elastic modes.
-        let images: Vec<Vec<f64>> = elastic.iter().map(|p| x.mul_vec(p)).collect();
-        let scale = elastic
-            .iter()
-            .flat_map(|p| images.iter().map(move |xp| dot(p, xp).abs()))
-            .fold(0.0, f64::max);
-        let limit = COUPLING_TOLERANCE * scale;
-        let (xr, xtr) = (x.mul_vec(r), x.mul_transpose_vec(r));
-        if own_term_couples && dot(r, &xr).abs() > limit {
-            return true;
-        }
-        let others = rigid.iter().chain(elastic).filter(|p| p.as_slice() != r);
-        if others
-            .into_iter()
-            .any(|p| dot(p, &xr).abs() > limit || dot(p, &xtr).abs() > limit)
-        {
-            return true;
-        }
-    }
-    false
+    terms
+        .into_iter()
+        .map(|(matrix, own_entry_couples)| {
+            let images: Vec<Vec<f64>> = elastic.iter().map(|p| matrix.mul_vec(p)).collect();
+            let scale = elastic
+                .iter()
+                .flat_map(|p| images.iter().map(move |xp| dot(p, xp).abs()))
+                .fold(0.0, f64::max);
+            CouplingTerm {
+                matrix,
+                own_entry_couples,
+                limit: COUPLING_TOLERANCE * scale,
+            }
+        })
+        .collect()
+}
+
+/// Whether any term couples rigid mode `r` to another mode of the basis (or gives it
+/// stiffness): then it must stay a coordinate of the reduced system.
+fn is_coupled(terms: &[CouplingTerm], r: &[f64], rigid: &[Vec<f64>], elastic: &[Vec<f64>]) -> bool {
+    use crate::banded::dot;
+    terms.iter().any(|term| {
+        let (xr, xtr) = (term.matrix.mul_vec(r), term.matrix.mul_transpose_vec(r));
+        let limit = term.limit;
+        (term.own_entry_couples && dot(r, &xr).abs() > limit)
+            || rigid
+                .iter()
+                .chain(elastic)
+                .filter(|p| p.as_slice() != r)
+                .any(|p| dot(p, &xr).abs() > limit || dot(p, &xtr).abs() > limit)
+    })
 }

@@ -276,7 +276,7 @@ impl Run {
         let basis = ModalBasis::new(&self.model, &system)?;
         let reduced = ReducedSystem::new(&self.model, &system, &basis);
         self.lap("modal_basis");
-        let elastic = basis.rigid.iter().filter(|&&r| !r).count();
+        let elastic = basis.elastic_count();
         if elastic > basis.requested {
             self.warnings.push(format!(
                 "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
@@ -594,18 +594,7 @@ fn human_summary(run: &Run) -> String {
             b.sturm.1,
             b.sturm.0
         );
-        let rigid: Vec<&str> = b
-            .rigid_modes
-            .iter()
-            .map(|r| r.kind.kind.letter())
-            .chain(
-                b.kinds
-                    .iter()
-                    .zip(&b.rigid)
-                    .filter(|(_, &r)| r)
-                    .map(|(k, _)| k.kind.letter()),
-            )
-            .collect();
+        let rigid: Vec<&str> = b.rigid_kinds().iter().map(|k| k.letter()).collect();
         if !rigid.is_empty() {
             let _ = writeln!(
                 s,

@@ -139,8 +139,4 @@ impl Parts {
             })
             .collect()
     }
-
-    pub fn is_empty(&self) -> bool {
-        self.mass.is_empty() && self.stiffness.is_empty() && self.damping.is_empty()
-    }
 }

@@ -84,6 +84,16 @@ pub fn buoyed_weight(case: &Case, section: &element::BeamSection) -> f64 {
 /// Static loads `F_s` (full vector, nodal frames): buoyed weight as consistent nodal
 /// loads, and at the bit an axial force −WOB and a torque −TOB.
 pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
+    loads_with_parts(case, mesh, coupling, &crate::parts::Parts::new(case, mesh))
+}
+
+/// [`static_loads`] with the lumped parts already built.
+fn loads_with_parts(
+    case: &Case,
+    mesh: &Mesh,
+    coupling: Coupling,
+    parts: &crate::parts::Parts,
+) -> Vec<f64> {
     let mut f = vec![0.0; mesh.dof_count()];
     for (e, el) in mesh.elements.iter().enumerate() {
         let q = buoyed_weight(case, &el.section);
@@ -92,7 +102,7 @@ pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
         assembly::add_element_load(mesh, e, coupling, &load, &mut f);
     }
     // Disks and point masses: their weight (not buoyed) at their node.
-    for (node, mass) in crate::parts::Parts::new(case, mesh).point_masses {
+    for &(node, mass) in &parts.point_masses {
         let local = vec3::mul_vec(
             &mesh.node_frames[node],
             [0.0, 0.0, mass * case.loads.gravity],
@@ -354,7 +364,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         .iter()
         .map(|n| if friction_on { n.friction } else { 0.0 })
         .collect();
-    let loads = static_loads(case, mesh, coupling);
+    let parts = crate::parts::Parts::new(case, mesh);
+    let loads = loads_with_parts(case, mesh, coupling, &parts);
     let load_norm = Problem::norm(&dofs.restrict(&loads)).max(1e-30);
     let problem = Problem {
         mesh,
@@ -369,7 +380,6 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // motions are free (see `rigid`): a load with no component along those motions gives
     // the same solution with those dofs at zero, whatever the grounding stiffness; a load
     // that has one shows up as a force in the grounding springs, checked below.
-    let parts = crate::parts::Parts::new(case, mesh);
     let mut supports = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
     crate::parts::Parts::add_to(&parts.stiffness, &mut supports, dofs);
     let mut k_a = static_stiffness.assemble(mesh, dofs, None);

@@ -193,14 +193,12 @@ fn a_free_axial_motion_is_a_rigid_body_mode_and_gravity_along_it_is_an_error() {
     }
 }
 
-/// Free–free uniform tube, 10 m, OD 0.1 m, ID 0.08 m, 50 elements, no constraint, no
-/// support: six rigid-body modes (two translations and two tilts, F; the axial one, L;
-/// the spin, T) and the first bending pair at `f = (4.73004)² / (2 pi L²) sqrt(EI / rho
-/// A)`. Tolerance 1.5e-3: the Timoshenko shear and rotary inertia lower it by ~5e-4
-/// at this slenderness (L / r_g = 310).
-#[test]
-fn free_free_beam_has_six_rigid_body_modes_and_the_textbook_bending_frequency() {
-    let text = r#"
+/// The free–free uniform tube of the last two tests (10 m, OD 0.1 m, ID 0.08 m, 50
+/// elements, no constraint, no support, weightless, no contact), with extra tables
+/// (`damping`) and the `[campbell]` keys.
+fn free_free_tube(damping: &str, campbell: &str) -> String {
+    format!(
+        r#"
 name = "free_free"
 constraints = []
 [well]
@@ -217,6 +215,7 @@ poisson_ratio = 0.3
 enabled = false
 [loads]
 gravity = 0.0
+{damping}
 [[string]]
 type = "pipe"
 length = 10.0
@@ -224,24 +223,32 @@ od = 0.1
 id = 0.08
 elements = 50
 [campbell]
-modes = 4
-"#;
-    let (model, st) = common::statics_of("free_free.toml", text);
+{campbell}
+"#
+    )
+}
+
+/// `(4.73004)² / (2 pi L²) sqrt(EI / rho A)` for the free–free tube (Hz).
+fn free_free_bending_hz() -> f64 {
+    let (area, inertia) = (
+        common::tube_area(0.1, 0.08),
+        common::tube_inertia(0.1, 0.08),
+    );
+    4.73004f64.powi(2) / (2.0 * PI * 100.0) * (2.1e11 * inertia / (7860.0 * area)).sqrt()
+}
+
+/// Free–free uniform tube, 10 m, OD 0.1 m, ID 0.08 m, 50 elements, no constraint, no
+/// support: six rigid-body modes (two translations and two tilts, F; the axial one, L;
+/// the spin, T) and the first bending pair at `f = (4.73004)² / (2 pi L²) sqrt(EI / rho
+/// A)`. Tolerance 1.5e-3: the Timoshenko shear and rotary inertia lower it by ~5e-4
+/// at this slenderness (L / r_g = 310).
+#[test]
+fn free_free_beam_has_six_rigid_body_modes_and_the_textbook_bending_frequency() {
+    let text = free_free_tube("", "modes = 4");
+    let (model, st) = common::statics_of("free_free.toml", &text);
     let system = drillstring::basis::SystemMatrices::new(&model, &st);
     let basis = drillstring::basis::ModalBasis::new(&model, &system).expect("basis");
-    let mut kinds: Vec<Kind> = basis
-        .rigid_modes
-        .iter()
-        .map(|r| r.kind.kind)
-        .chain(
-            basis
-                .kinds
-                .iter()
-                .zip(&basis.rigid)
-                .filter(|(_, &r)| r)
-                .map(|(k, _)| k.kind),
-        )
-        .collect();
+    let mut kinds = basis.rigid_kinds();
     kinds.sort();
     use Kind::*;
     assert_eq!(
@@ -262,12 +269,7 @@ modes = 4
         .filter(|(_, &r)| !r)
         .map(|(&f, _)| f)
         .collect();
-    let (area, inertia) = (
-        common::tube_area(0.1, 0.08),
-        common::tube_inertia(0.1, 0.08),
-    );
-    let exact =
-        4.73004f64.powi(2) / (2.0 * PI * 100.0) * (2.1e11 * inertia / (7860.0 * area)).sqrt();
+    let exact = free_free_bending_hz();
     for f in &elastic[..2] {
         assert!(
             (f - exact).abs() <= 1.5e-3 * exact,
@@ -283,36 +285,11 @@ modes = 4
 /// at the free–free bending frequency.
 #[test]
 fn a_spinning_free_free_tube_keeps_its_coupled_rigid_modes_out_of_the_results() {
-    let text = r#"
-name = "free_free_spinning"
-constraints = []
-[well]
-stations = [[0.0, 0.0, 0.0], [20.0, 0.0, 0.0]]
-[[well.sections]]
-bottom_md = 20.0
-diameter = 1.0
-friction = 0.0
-[materials.steel]
-density = 7860.0
-young_modulus = 2.1e11
-poisson_ratio = 0.3
-[contact]
-enabled = false
-[loads]
-gravity = 0.0
-[damping]
-mass = 0.03
-[[string]]
-type = "pipe"
-length = 10.0
-od = 0.1
-id = 0.08
-elements = 50
-[campbell]
-modes = 6
-speeds_rpm = { from = 0.0, to = 3000.0, step = 100.0 }
-"#;
-    let a = common::analysis("free_free_spinning.toml", text);
+    let text = free_free_tube(
+        "[damping]\nmass = 0.03\n",
+        "modes = 6\nspeeds_rpm = { from = 0.0, to = 3000.0, step = 100.0 }",
+    );
+    let a = common::analysis("free_free_spinning.toml", &text);
     assert_eq!(a.basis.rigid.iter().filter(|&&r| r).count(), 4);
     assert_eq!(a.basis.rigid_modes.len(), 2);
     let c = common::campbell(&a);
@@ -325,12 +302,7 @@ speeds_rpm = { from = 0.0, to = 3000.0, step = 100.0 }
     }
     assert!(c.instabilities.is_empty(), "{:?}", c.instabilities);
     assert!(c.critical_speeds.iter().all(|x| x.frequency_hz > 1.0));
-    let (area, inertia) = (
-        common::tube_area(0.1, 0.08),
-        common::tube_inertia(0.1, 0.08),
-    );
-    let exact =
-        4.73004f64.powi(2) / (2.0 * PI * 100.0) * (2.1e11 * inertia / (7860.0 * area)).sqrt();
+    let exact = free_free_bending_hz();
     let at_rest: Vec<f64> = c.speeds[0]
         .modes
         .iter()
