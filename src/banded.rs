@@ -149,15 +149,22 @@ impl BandMatrix {
     /// vectorize along the rows of `X` (the modes), however many columns there are. This
     /// is the kernel of the projections `Phi^T A Phi` on a modal basis.
     pub fn mul_rows(&self, x: &[f64], m: usize) -> Vec<f64> {
+        self.mul_rows_of(x, m, 0..self.n)
+    }
+
+    /// The rows `rows` of [`BandMatrix::mul_rows`] (`rows.len() × m`, row-major).
+    pub fn mul_rows_of(&self, x: &[f64], m: usize, rows: std::ops::Range<usize>) -> Vec<f64> {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
         let n = self.n;
-        let mut y = vec![0.0; n * m];
-        for (i, (row, yi)) in self
+        let mut y = vec![0.0; rows.len() * m];
+        for ((i, row), yi) in self
             .data
             .chunks_exact(w)
-            .zip(y.chunks_exact_mut(m))
             .enumerate()
+            .skip(rows.start)
+            .take(rows.len())
+            .zip(y.chunks_exact_mut(m))
         {
             let j0 = i.saturating_sub(b);
             let j1 = (i + b).min(n - 1);

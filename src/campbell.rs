@@ -519,8 +519,16 @@ fn follow(
 
 /// The root near `reference.root` at `speed` by two-sided inverse iteration on the
 /// companion matrix, shifted at the reference root, from the reference's own left and
-/// right vectors: one complex LU instead of a full eigendecomposition. `None` when it has
-/// not converged (relative residual above 1e-9) after four steps.
+/// right vectors: a factorization instead of a full eigendecomposition. `None` when it has
+/// not converged (relative residual above 1e-9) after five factorizations.
+///
+/// The companion matrix `A = [0 I; -m^-1 k, -m^-1 c]` is never formed: a solve with
+/// `A - s I` is one with the pencil `Q(s) = s² m + s c + k` of the reduced size `n`
+/// (a factorization 8 times cheaper than one of size `2n`):
+///
+/// - `(A - s I) [a; b] = [x1; x2]`: `a = -Q(s)^-1 (m x2 + (c + s m) x1)`, `b = s a + x1`;
+/// - `(A - s I)^H [a; b] = [w1; w2]`: `beta = -Q(s)^-H (w1 + conj(s) w2)`, `b = m beta`,
+///   `a = w2 + (c^T + conj(s) m) beta`.
 fn follow_by_inverse_iteration(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -530,47 +538,99 @@ fn follow_by_inverse_iteration(
     use faer::linalg::solvers::Solve;
     let omega = speed * 2.0 * std::f64::consts::PI / 60.0;
     let (c, k) = reduced.at_speed(omega);
-    let a = modal::companion(&reduced.mass, &c, &k);
-    let dim = a.nrows();
-    let n = dim / 2;
-    let normalize = |v: &mut Mat<c64>| {
-        let norm = (0..dim).map(|i| v[(i, 0)].norm_sqr()).sum::<f64>().sqrt();
+    let m = &reduced.mass;
+    let n = m.nrows();
+    let dim = 2 * n;
+    let zero = c64::new(0.0, 0.0);
+    // `y = a x` for a real matrix `a` (`transpose`: `a^T x`) and a complex vector `x`.
+    let mul = |a: &Mat<f64>, x: &[c64], transpose: bool| -> Vec<c64> {
+        (0..n)
+            .map(|i| {
+                let mut sum = zero;
+                for (j, xj) in x.iter().enumerate() {
+                    let aij = if transpose { a[(j, i)] } else { a[(i, j)] };
+                    sum += xj * aij;
+                }
+                sum
+            })
+            .collect()
+    };
+    let column = |v: &[c64]| Mat::<c64>::from_fn(n, 1, |i, _| v[i]);
+    let normalize = |v: &mut [c64]| {
+        let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         if norm > 0.0 && norm.is_finite() {
-            for i in 0..dim {
-                v[(i, 0)] /= norm;
+            for z in v.iter_mut() {
+                *z /= norm;
             }
         }
     };
-    let mut z = Mat::<c64>::from_fn(dim, 1, |i, _| reference.right[i]);
-    let mut w = Mat::<c64>::from_fn(dim, 1, |i, _| reference.left[i]);
+    let mass_lu = m.partial_piv_lu();
+    // `A z` = [z2; -m^-1 (k z1 + c z2)].
+    let apply = |z: &[c64]| -> Vec<c64> {
+        let (z1, z2) = z.split_at(n);
+        let f: Vec<c64> = mul(&k, z1, false)
+            .iter()
+            .zip(mul(&c, z2, false))
+            .map(|(a, b)| -(a + b))
+            .collect();
+        let re = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i].re));
+        let im = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i].im));
+        z2.iter()
+            .copied()
+            .chain((0..n).map(|i| c64::new(re[(i, 0)], im[(i, 0)])))
+            .collect()
+    };
+    let mut z = reference.right.clone();
+    let mut w = reference.left.clone();
     normalize(&mut z);
     normalize(&mut w);
     // Two-sided Rayleigh quotient iteration: the shift is updated after each pair of
-    // solves (cubic convergence), three factorizations at most.
+    // solves (cubic convergence), five factorizations at most (near a double real root,
+    // where a backward whirl's frequency reaches zero, it converges only linearly; each
+    // factorization costs a fiftieth of the full eigensolve it then falls back on).
     let mut root = reference.root;
     let mut residual = f64::INFINITY;
-    for _ in 0..3 {
-        let shifted = Mat::<c64>::from_fn(dim, dim, |i, j| {
-            c64::new(a[(i, j)], 0.0) - if i == j { root } else { c64::new(0.0, 0.0) }
+    for _ in 0..5 {
+        let s = root;
+        let pencil = Mat::<c64>::from_fn(n, n, |i, j| {
+            (s * s) * m[(i, j)] + s * c[(i, j)] + c64::new(k[(i, j)], 0.0)
         });
-        let lu = shifted.partial_piv_lu();
+        let lu = pencil.partial_piv_lu();
         for _ in 0..2 {
-            z = lu.solve(&z);
+            let (x1, x2) = z.split_at(n);
+            let mx2 = mul(m, x2, false);
+            let cx1 = mul(&c, x1, false);
+            let mx1 = mul(m, x1, false);
+            let rhs: Vec<c64> = (0..n).map(|i| mx2[i] + cx1[i] + s * mx1[i]).collect();
+            let a = lu.solve(column(&rhs));
+            let a: Vec<c64> = (0..n).map(|i| -a[(i, 0)]).collect();
+            let b: Vec<c64> = (0..n).map(|i| s * a[i] + x1[i]).collect();
+            z = a.into_iter().chain(b).collect();
             normalize(&mut z);
-            w = lu.solve_adjoint(&w);
+
+            let (w1, w2) = w.split_at(n);
+            let rhs: Vec<c64> = (0..n).map(|i| w1[i] + s.conj() * w2[i]).collect();
+            let beta = lu.solve_adjoint(column(&rhs));
+            let beta: Vec<c64> = (0..n).map(|i| -beta[(i, 0)]).collect();
+            let b = mul(m, &beta, false);
+            let ct_beta = mul(&c, &beta, true);
+            let m_beta = &b;
+            let a: Vec<c64> = (0..n)
+                .map(|i| w2[i] + ct_beta[i] + s.conj() * m_beta[i])
+                .collect();
+            w = a.into_iter().chain(b).collect();
             normalize(&mut w);
         }
-        let az: Vec<c64> = (0..dim)
-            .map(|i| (0..dim).map(|j| z[(j, 0)] * a[(i, j)]).sum())
-            .collect();
-        let wz: c64 = (0..dim).map(|i| w[(i, 0)].conj() * z[(i, 0)]).sum();
+        let az = apply(&z);
+        let wz = dot_h(&w, &z);
         if wz.norm() < 1e-12 {
             return None;
         }
-        let waz: c64 = (0..dim).map(|i| w[(i, 0)].conj() * az[i]).sum();
-        root = waz / wz;
-        residual = (0..dim)
-            .map(|i| (az[i] - root * z[(i, 0)]).norm_sqr())
+        root = dot_h(&w, &az) / wz;
+        residual = az
+            .iter()
+            .zip(&z)
+            .map(|(a, b)| (a - root * b).norm_sqr())
             .sum::<f64>()
             .sqrt()
             / root.norm().max(1e-300);
@@ -582,21 +642,15 @@ fn follow_by_inverse_iteration(
         return None;
     }
     // Keep the member of the conjugate pair with f >= 0, as the sweep does.
-    let (root, right, left): (c64, Vec<c64>, Vec<c64>) = if root.im < 0.0 {
-        (
-            root.conj(),
-            (0..dim).map(|i| z[(i, 0)].conj()).collect(),
-            (0..dim).map(|i| w[(i, 0)].conj()).collect(),
-        )
-    } else {
-        (
-            root,
-            (0..dim).map(|i| z[(i, 0)]).collect(),
-            (0..dim).map(|i| w[(i, 0)]).collect(),
-        )
-    };
-    let kind = energy.classify(&right[..n]);
-    let mut mode = Mode::new(root, kind, right, left);
+    if root.im < 0.0 {
+        root = root.conj();
+        for v in z.iter_mut().chain(w.iter_mut()) {
+            *v = v.conj();
+        }
+    }
+    debug_assert_eq!(z.len(), dim);
+    let kind = energy.classify(&z[..n]);
+    let mut mode = Mode::new(root, kind, z, w);
     mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
     Some(mode)
 }
@@ -827,23 +881,36 @@ pub fn analyse(
                 let golden = 0.5 * (5f64.sqrt() - 1.0);
                 let (mut x0, mut x1) = (samples[lo].0, samples[hi].0);
                 let mut best = samples[k].clone();
+                // Golden section, one new speed an iteration (the inner point kept is
+                // the other one of the next interval).
+                let (mut c, mut d) = (x1 - golden * (x1 - x0), x0 + golden * (x1 - x0));
+                let mut mc = follow(reduced, energy, &best.1, c)?;
+                let mut md = follow(reduced, energy, &best.1, d)?;
+                for (x, mode) in [(c, &mc), (d, &md)] {
+                    if mode.frequency_hz < best.1.frequency_hz {
+                        best = (x, mode.clone());
+                    }
+                }
                 for _ in 0..16 {
-                    let (c, d) = (x1 - golden * (x1 - x0), x0 + golden * (x1 - x0));
-                    let mc = follow(reduced, energy, &best.1, c)?;
-                    let md = follow(reduced, energy, &best.1, d)?;
+                    if !best.1.stable() {
+                        break;
+                    }
                     if mc.frequency_hz < md.frequency_hz {
                         x1 = d;
+                        (d, md) = (c, mc);
+                        c = x1 - golden * (x1 - x0);
+                        mc = follow(reduced, energy, &best.1, c)?;
                         if mc.frequency_hz < best.1.frequency_hz {
-                            best = (c, mc);
+                            best = (c, mc.clone());
                         }
                     } else {
                         x0 = c;
+                        (c, mc) = (d, md);
+                        d = x0 + golden * (x1 - x0);
+                        md = follow(reduced, energy, &best.1, d)?;
                         if md.frequency_hz < best.1.frequency_hz {
-                            best = (d, md);
+                            best = (d, md.clone());
                         }
-                    }
-                    if !best.1.stable() {
-                        break;
                     }
                 }
                 if !best.1.stable() {

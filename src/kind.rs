@@ -75,15 +75,26 @@ impl RowBasis {
     }
 
     /// `P[i][j] = phi_i^T A phi_j`: one band product of the whole basis, then one dense
-    /// `Phi^T (A Phi)` product.
+    /// `Phi^T (A Phi)` product, each half of the rows on its own thread (see
+    /// [`crate::parallel`]), the two halves' products added.
     pub fn project(&self, a: &BandMatrix) -> Mat<f64> {
-        if self.modes == 0 {
+        let m = self.modes;
+        if m == 0 {
             return Mat::zeros(0, 0);
         }
-        let image = a.mul_rows(&self.data, self.modes);
-        let basis = MatRef::from_row_major_slice(&self.data, self.rows, self.modes);
-        let image = MatRef::from_row_major_slice(&image, self.rows, self.modes);
-        basis.transpose() * image
+        let part = |rows: std::ops::Range<usize>| {
+            let image = a.mul_rows_of(&self.data, m, rows.clone());
+            let basis = MatRef::from_row_major_slice(
+                &self.data[rows.start * m..rows.end * m],
+                rows.len(),
+                m,
+            );
+            let image = MatRef::from_row_major_slice(&image, rows.len(), m);
+            basis.transpose() * image
+        };
+        let half = self.rows / 2;
+        let (top, bottom) = crate::parallel::pair(|| part(0..half), || part(half..self.rows));
+        top + bottom
     }
 }
 
@@ -114,6 +125,97 @@ fn ratios(kinetic: [f64; 3], strain: [f64; 3]) -> ModeKind {
     }
 }
 
+/// Elements projected together by one matrix product in [`element_energies`].
+const ENERGY_CHUNK: usize = 256;
+
+/// `sum_e Q_pᵀ A_pp Q_p` over the elements of `range`, for `A = M_a^e` and `K_a^e` (in
+/// that order) and the three parts `p`, with `Q_e = T_e Phi_e` (12 × m) the element's
+/// dofs of every mode in its own frame. The rows `Q_p` and `A_pp Q_p` of a chunk of
+/// elements are stacked, and each chunk adds one matrix product per matrix and part:
+/// the same arithmetic as element by element, at the speed of a matrix product.
+fn element_energies(
+    model: &Model,
+    basis: &RowBasis,
+    range: std::ops::Range<usize>,
+) -> [[Mat<f64>; 3]; 2] {
+    use faer::linalg::matmul::matmul;
+    let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
+    let (mesh, dofs) = (&model.mesh, &model.dofs);
+    let m = basis.modes;
+    let mut sums: [[Mat<f64>; 3]; 2] =
+        std::array::from_fn(|_| std::array::from_fn(|_| Mat::zeros(m, m)));
+    // Row-major stacks: part p of element k of the chunk is rows k |p| ..; q_e is one
+    // element's 12 rows.
+    let mut q: [Vec<f64>; 3] =
+        std::array::from_fn(|p| vec![0.0; ENERGY_CHUNK * parts[p].len() * m]);
+    let mut aq: [[Vec<f64>; 3]; 2] = std::array::from_fn(|_| q.clone());
+    let mut q_e = vec![0.0; 12 * m];
+    let mut start = range.start;
+    while start < range.end {
+        let end = (start + ENERGY_CHUNK).min(range.end);
+        for (k, e) in (start..end).enumerate() {
+            let el = &mesh.elements[e];
+            let t = assembly::element_transform(mesh, e, Coupling::Full);
+            let top = 6 * el.top;
+            // Q_e = T_e Phi_e: row r is sum_c t[r][c] Phi[dof c].
+            q_e.fill(0.0);
+            for r in 0..12 {
+                let row = &mut q_e[r * m..(r + 1) * m];
+                for c in 0..12 {
+                    let (coefficient, Some(i)) = (t[r][c], dofs.free_index[top + c]) else {
+                        continue;
+                    };
+                    if coefficient != 0.0 {
+                        for (x, y) in row.iter_mut().zip(basis.row(i)) {
+                            *x += coefficient * y;
+                        }
+                    }
+                }
+            }
+            let matrices = [
+                element::mass(&el.section, el.length),
+                element::stiffness(&el.section, el.length),
+            ];
+            for (p, dofs_p) in parts.iter().enumerate() {
+                let width = dofs_p.len();
+                for (ri, &r) in dofs_p.iter().enumerate() {
+                    let row = (k * width + ri) * m;
+                    q[p][row..row + m].copy_from_slice(&q_e[r * m..(r + 1) * m]);
+                    for (a, out) in matrices.iter().zip(aq.iter_mut()) {
+                        let out = &mut out[p][row..row + m];
+                        out.fill(0.0);
+                        for &c in dofs_p.iter() {
+                            let v = a[r][c];
+                            if v != 0.0 {
+                                for (x, y) in out.iter_mut().zip(&q_e[c * m..(c + 1) * m]) {
+                                    *x += v * y;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for (p, dofs_p) in parts.iter().enumerate() {
+            let rows = (end - start) * dofs_p.len();
+            let qp = MatRef::from_row_major_slice(&q[p][..rows * m], rows, m);
+            for (sum, aq) in sums.iter_mut().zip(&aq) {
+                let aqp = MatRef::from_row_major_slice(&aq[p][..rows * m], rows, m);
+                matmul(
+                    sum[p].as_mut(),
+                    faer::Accum::Add,
+                    qp.transpose(),
+                    aqp,
+                    1.0,
+                    faer::Par::Seq,
+                );
+            }
+        }
+        start = end;
+    }
+    sums
+}
+
 /// The six reduced energy matrices of Eq. 20.
 #[derive(Debug, Clone)]
 pub struct EnergySplit {
@@ -131,75 +233,30 @@ impl EnergySplit {
     /// small dense pieces, and the element matrices are split exactly (no rounding of a
     /// sum of parts).
     pub fn new(model: &Model, phi: &[Vec<f64>]) -> EnergySplit {
-        let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
-        let mesh = &model.mesh;
         let dofs = &model.dofs;
-        let m = phi.len();
         let basis = RowBasis::new(phi);
-        let mut mass = vec![vec![0.0; m * m]; 3];
-        let mut stiffness = vec![vec![0.0; m * m]; 3];
-        let mut q = vec![0.0; 12 * m];
-        let mut aq = vec![0.0; 12 * m];
-        for (e, el) in mesh.elements.iter().enumerate() {
-            let t = assembly::element_transform(mesh, e, Coupling::Full);
-            let top = 6 * el.top;
-            // Q_e = T_e Phi_e: row r is sum_c t[r][c] Phi[dof c].
-            q.fill(0.0);
-            for r in 0..12 {
-                let row = &mut q[r * m..(r + 1) * m];
-                for c in 0..12 {
-                    let (coefficient, Some(i)) = (t[r][c], dofs.free_index[top + c]) else {
-                        continue;
-                    };
-                    if coefficient != 0.0 {
-                        for (x, y) in row.iter_mut().zip(basis.row(i)) {
-                            *x += coefficient * y;
-                        }
-                    }
-                }
-            }
-            let element_mass = element::mass(&el.section, el.length);
-            let element_stiffness = element::stiffness(&el.section, el.length);
-            for (target, a) in [
-                (&mut mass, &element_mass),
-                (&mut stiffness, &element_stiffness),
-            ] {
-                for (part, dofs_p) in parts.iter().enumerate() {
-                    // (A_pp Q_p) row by row, then Q_p^T (A_pp Q_p) by rank-one updates.
-                    for &r in dofs_p.iter() {
-                        let out = &mut aq[r * m..(r + 1) * m];
-                        out.fill(0.0);
-                        for &c in dofs_p.iter() {
-                            let v = a[r][c];
-                            if v != 0.0 {
-                                for (x, y) in out.iter_mut().zip(&q[c * m..(c + 1) * m]) {
-                                    *x += v * y;
-                                }
-                            }
-                        }
-                    }
-                    let acc = &mut target[part];
-                    for &r in dofs_p.iter() {
-                        let (qr, ar) = (&q[r * m..(r + 1) * m], &aq[r * m..(r + 1) * m]);
-                        for (i, &qi) in qr.iter().enumerate() {
-                            if qi == 0.0 {
-                                continue;
-                            }
-                            for (x, y) in acc[i * m..(i + 1) * m].iter_mut().zip(ar) {
-                                *x += qi * y;
-                            }
-                        }
-                    }
-                }
-            }
+        // The two halves of the string on two threads (fixed halves: the same sums on any
+        // machine), then added.
+        let elements = model.mesh.elements.len();
+        let half = elements / 2;
+        let (top, bottom) = crate::parallel::pair(
+            || element_energies(model, &basis, 0..half),
+            || element_energies(model, &basis, half..elements),
+        );
+        let [mut mass, mut stiffness] = top;
+        for (sum, part) in mass
+            .iter_mut()
+            .chain(stiffness.iter_mut())
+            .zip(bottom.iter().flatten())
+        {
+            *sum += part;
         }
         // Disks (kinetic) and supports (strain), split by dof the same way.
         let lumped = &model.parts;
-        let to_mat = |v: &[f64]| Mat::<f64>::from_fn(m, m, |i, j| v[i * m + j]);
         let kinds = [Kind::Flexural, Kind::Torsional, Kind::Longitudinal];
-        let split = |acc: &[Vec<f64>], list: &[(usize, crate::parts::Mat6)]| -> [Mat<f64>; 3] {
+        let split = |acc: &[Mat<f64>; 3], list: &[(usize, crate::parts::Mat6)]| -> [Mat<f64>; 3] {
             std::array::from_fn(|i| {
-                let mut total = to_mat(&acc[i]);
+                let mut total = acc[i].clone();
                 let of_kind = Parts::of_kind(list, kinds[i]);
                 if !of_kind.is_empty() {
                     let mut band = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);

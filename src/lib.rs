@@ -21,6 +21,7 @@ pub mod kind;
 pub mod mesh;
 pub mod modal;
 pub mod output;
+pub mod parallel;
 pub mod parts;
 pub mod plot;
 pub mod rigid;

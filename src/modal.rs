@@ -9,7 +9,9 @@
 //! between the last wanted eigenvalue and the next one.
 
 use crate::banded::{BandLdlt, BandMatrix, FactorError};
-use faer::{Mat, Side};
+use crate::parallel::pair;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ModalError {
@@ -73,6 +75,37 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
+/// `a^T b` of two tall matrices with the same rows: the products of the two fixed halves
+/// of the rows, in parallel (see [`crate::parallel`]), summed. These products read the whole subspace and are bound
+/// by memory traffic, which two cores share better than one streams it.
+fn tall_transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
+    let half = a.nrows() / 2;
+    let rest = a.nrows() - half;
+    let (top, bottom) = pair(
+        || a.subrows(0, half).transpose() * b.subrows(0, half),
+        || a.subrows(half, rest).transpose() * b.subrows(half, rest),
+    );
+    top + bottom
+}
+
+/// `dst = alpha a c` (`Accum::Replace`) or `dst += alpha a c` (`Accum::Add`) for a tall
+/// `a`, each half of the rows on its own thread.
+fn tall_product_into(
+    dst: MatMut<'_, f64>,
+    accum: Accum,
+    a: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    alpha: f64,
+) {
+    let half = a.nrows() / 2;
+    let rest = a.nrows() - half;
+    let (top, bottom) = dst.split_at_row_mut(half);
+    pair(
+        || matmul(top, accum, a.subrows(0, half), c, alpha, Par::Seq),
+        || matmul(bottom, accum, a.subrows(half, rest), c, alpha, Par::Seq),
+    );
+}
+
 /// The subspace: M-orthonormal vectors with their images by K and M, stored as the
 /// first `len` columns of dense `n × capacity` matrices so that the Gram–Schmidt and
 /// Rayleigh–Ritz products run as matrix products.
@@ -109,9 +142,14 @@ impl Subspace {
             .collect();
         if self.len > 0 {
             for _ in 0..2 {
-                let c = self.mv.as_ref().subcols(0, self.len).transpose() * &w;
-                let vc = self.v.as_ref().subcols(0, self.len) * &c;
-                w -= &vc;
+                let c = tall_transpose_product(self.mv.as_ref().subcols(0, self.len), w.as_ref());
+                tall_product_into(
+                    w.as_mut(),
+                    Accum::Add,
+                    self.v.as_ref().subcols(0, self.len),
+                    c.as_ref(),
+                    -1.0,
+                );
             }
         }
         // M W for the block, kept up to date through the in-block orthogonalization.
@@ -168,19 +206,16 @@ impl Subspace {
     fn restart(&mut self, y: &Mat<f64>, keep: usize) {
         let len = self.len;
         let ys = y.as_ref().subrows(0, len).subcols(0, keep);
-        let nv = self.v.as_ref().subcols(0, len) * ys;
-        let nk = self.kv.as_ref().subcols(0, len) * ys;
-        let nm = self.mv.as_ref().subcols(0, len) * ys;
-        for j in 0..keep {
-            self.v
-                .col_as_slice_mut(j)
-                .copy_from_slice(nv.col_as_slice(j));
-            self.kv
-                .col_as_slice_mut(j)
-                .copy_from_slice(nk.col_as_slice(j));
-            self.mv
-                .col_as_slice_mut(j)
-                .copy_from_slice(nm.col_as_slice(j));
+        let mut new = Mat::<f64>::zeros(self.v.nrows(), keep);
+        for x in [&mut self.v, &mut self.kv, &mut self.mv] {
+            tall_product_into(
+                new.as_mut(),
+                Accum::Replace,
+                x.as_ref().subcols(0, len),
+                ys,
+                1.0,
+            );
+            x.as_mut().subcols_mut(0, keep).copy_from(&new);
         }
         self.len = keep;
     }
@@ -332,8 +367,10 @@ pub fn lowest_eigenpairs_deflated(
         }
         // Rayleigh–Ritz on K (the basis is M-orthonormal).
         let dim = space.len();
-        let vt_kv =
-            space.v.as_ref().subcols(0, dim).transpose() * space.kv.as_ref().subcols(0, dim);
+        let vt_kv = tall_transpose_product(
+            space.v.as_ref().subcols(0, dim),
+            space.kv.as_ref().subcols(0, dim),
+        );
         let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (vt_kv[(i, j)] + vt_kv[(j, i)]));
         let eig = h
             .self_adjoint_eigen(Side::Lower)

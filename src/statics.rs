@@ -700,6 +700,9 @@ const SMOOTH_START: f64 = 1e-4;
 /// from the axis (10 km string: 144 iterations in all instead of 93).
 const SMOOTH_START_ITERATIONS: usize = 100;
 
+/// Residuals the non-monotone line search compares a trial step with.
+const NON_MONOTONE_MEMORY: usize = 8;
+
 /// Largest lateral step of a node in one iteration, as a fraction of its clearance.
 const STEP_BOUND: f64 = 0.5;
 
@@ -771,9 +774,12 @@ fn newton(
         }
         // Non-monotone backtracking line search on |R| (Grippo et al.): a step is
         // accepted against the largest of the last few residuals, so that nodes entering
-        // or leaving contact do not force tiny steps one at a time.
+        // or leaving contact do not force tiny steps one at a time. Eight residuals:
+        // 65 iterations instead of 75 with five on the 10 km string of
+        // docs/performance.md (the paper wells and the 2, 5 and 20 km strings the same; a
+        // monotone search, one residual, takes 429).
         history.push(r_norm);
-        if history.len() > 5 {
+        if history.len() > NON_MONOTONE_MEMORY {
             history.remove(0);
         }
         let reference = history.iter().cloned().fold(0.0, f64::max);
