@@ -35,6 +35,10 @@ pub struct BandMatrix {
     data: Vec<f64>,
 }
 
+/// Rows from which the band products and solves split their work in two threads (below,
+/// a thread costs more than it saves).
+const PARALLEL_ROWS: usize = 8192;
+
 /// Failure of a band factorization.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FactorError {
@@ -126,12 +130,28 @@ impl BandMatrix {
         y
     }
 
-    /// `y = A x` into a given buffer.
+    /// `y = A x` into a given buffer (each half of the rows on its own thread for a
+    /// large matrix: see [`crate::parallel`]; every entry is computed the same way).
     pub fn mul_vec_into(&self, x: &[f64], y: &mut [f64]) {
+        if self.n < PARALLEL_ROWS {
+            self.mul_rows_into(x, y, 0);
+            return;
+        }
+        let half = self.n / 2;
+        let (top, bottom) = y.split_at_mut(half);
+        crate::parallel::pair(
+            || self.mul_rows_into(x, top, 0),
+            || self.mul_rows_into(x, bottom, half),
+        );
+    }
+
+    /// Rows `first ..` of `A x` (as many as `y` holds).
+    fn mul_rows_into(&self, x: &[f64], y: &mut [f64], first: usize) {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
         let n = self.n;
-        for (i, (yi, row)) in y.iter_mut().zip(self.data.chunks_exact(w)).enumerate() {
+        let rows = self.data[first * w..].chunks_exact(w);
+        for (i, (yi, row)) in (first..).zip(y.iter_mut().zip(rows)) {
             if i >= b && i + b < n {
                 // Interior row: the whole band, no bounds to clip.
                 *yi = dot(row, &x[i - b..i + b + 1]);
@@ -181,26 +201,45 @@ impl BandMatrix {
         y
     }
 
-    /// `A x` for several vectors at once: each band row is read once for all of them.
+    /// `A x` for several vectors at once: each band row is read once for all of them
+    /// (each half of the rows on its own thread for a large matrix).
     pub fn mul_vecs(&self, xs: &[&[f64]]) -> Vec<Vec<f64>> {
+        let n = self.n;
+        let mut ys: Vec<Vec<f64>> = xs.iter().map(|_| vec![0.0; n]).collect();
+        let half = if n < PARALLEL_ROWS { n } else { n / 2 };
+        let (mut top, mut bottom): (Vec<&mut [f64]>, Vec<&mut [f64]>) =
+            ys.iter_mut().map(|y| y.split_at_mut(half)).unzip();
+        crate::parallel::pair(
+            || self.mul_vecs_rows(xs, &mut top, 0),
+            || self.mul_vecs_rows(xs, &mut bottom, half),
+        );
+        ys
+    }
+
+    /// Rows `first ..` of [`BandMatrix::mul_vecs`] (as many as each `y` holds).
+    fn mul_vecs_rows(&self, xs: &[&[f64]], ys: &mut [&mut [f64]], first: usize) {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
         let n = self.n;
-        let mut ys: Vec<Vec<f64>> = xs.iter().map(|_| vec![0.0; n]).collect();
-        for (i, row) in self.data.chunks_exact(w).enumerate() {
+        let count = ys.first().map_or(0, |y| y.len());
+        for (r, row) in self.data[first * w..]
+            .chunks_exact(w)
+            .take(count)
+            .enumerate()
+        {
+            let i = first + r;
             if i >= b && i + b < n {
                 for (y, x) in ys.iter_mut().zip(xs) {
-                    y[i] = dot(row, &x[i - b..i + b + 1]);
+                    y[r] = dot(row, &x[i - b..i + b + 1]);
                 }
             } else {
                 let j0 = i.saturating_sub(b);
                 let j1 = (i + b).min(n - 1);
                 for (y, x) in ys.iter_mut().zip(xs) {
-                    y[i] = (j0..=j1).map(|j| row[j + b - i] * x[j]).sum();
+                    y[r] = (j0..=j1).map(|j| row[j + b - i] * x[j]).sum();
                 }
             }
         }
-        ys
     }
 
     /// `y = A^T x`.
@@ -361,10 +400,13 @@ impl BandMatrix {
         };
         // Row i of the band holds columns i - b ..= i + b at offsets 0 ..= 2b (zeros
         // outside the matrix), which is where the working row starts too.
+        // The fill columns beyond are not cleared: a row's columns past `row_end` are
+        // zeroed when an exchange first pushes the edge there (rarely: only pivoting does).
         let bw = 2 * kl + 1;
+        let mut largest = 0.0f64;
         for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
             row[..bw].copy_from_slice(band);
-            row[bw..].fill(0.0);
+            largest = band.iter().fold(largest, |m, &x| m.max(x.abs()));
         }
         let at = |i: usize, j: usize| i * w + (j + kl - i);
         for &(i, j, value) in additions {
@@ -380,11 +422,11 @@ impl BandMatrix {
         for (i, end) in row_end.iter_mut().enumerate() {
             *end = (i + kl).min(n - 1);
         }
-        multipliers.fill(0.0);
-        // The largest entry of A + E (the fill columns are zeros).
-        let scale = a
+        // The largest entry of A + E (every multiplier read by a solve is written below).
+        let scale = additions
             .iter()
-            .fold(0.0f64, |m, &x| m.max(x.abs()))
+            .map(|&(i, j, _)| a[at(i, j)].abs())
+            .fold(largest, f64::max)
             .max(f64::MIN_POSITIVE);
         for k in 0..n {
             let last_row = (k + kl).min(n - 1);
@@ -424,6 +466,10 @@ impl BandMatrix {
                 // Row i, columns k ..= end_k, as a contiguous slice.
                 let off = (i - k - 1) * w + (k + kl - i);
                 let row_i = &mut tail[off..off + used];
+                if row_end[i] < end_k {
+                    // Columns past the row's edge: not yet written in this factorization.
+                    row_i[row_end[i] + 1 - k..].fill(0.0);
+                }
                 let m = row_i[0] / pivot;
                 multipliers[k * kl + (i - k - 1)] = m;
                 row_i[0] = 0.0;
@@ -444,6 +490,71 @@ impl BandMatrix {
             multipliers,
             row_end,
         })
+    }
+}
+
+/// `base + sum_e c_e G_e` for fixed sparse matrices `G_e` (an element's geometric
+/// stiffness per unit axial force) and coefficients `c_e` that change at every Newton
+/// iteration: the positions of the entries in the band are found once, and each sum is a
+/// copy of `base` and a stream of multiply-adds, each half of the rows on its own thread.
+#[derive(Debug, Clone)]
+pub struct ScaledSum {
+    n: usize,
+    half_bandwidth: usize,
+    /// For each half of the rows: (position in the half's data, coefficient, value), in
+    /// the order the entries were given.
+    halves: [Vec<(u32, u32, f64)>; 2],
+    /// The first row of the second half.
+    split: usize,
+}
+
+impl ScaledSum {
+    /// `entries`: (row, column, coefficient index, value), all inside the band of a
+    /// matrix shaped like `shape`.
+    pub fn new(
+        shape: &BandMatrix,
+        entries: impl Iterator<Item = (usize, usize, usize, f64)>,
+    ) -> ScaledSum {
+        let split = shape.n / 2;
+        let w = 2 * shape.half_bandwidth + 1;
+        let mut halves: [Vec<(u32, u32, f64)>; 2] = [Vec::new(), Vec::new()];
+        for (i, j, c, value) in entries {
+            let Some(at) = shape.index(i, j) else {
+                panic!(
+                    "entry ({i}, {j}) outside the band of half-width {}",
+                    shape.half_bandwidth
+                );
+            };
+            let (half, offset) = if i < split { (0, 0) } else { (1, split * w) };
+            halves[half].push(((at - offset) as u32, c as u32, value));
+        }
+        ScaledSum {
+            n: shape.n,
+            half_bandwidth: shape.half_bandwidth,
+            halves,
+            split,
+        }
+    }
+
+    /// `out = base + sum_e c_e G_e`.
+    pub fn evaluate(&self, base: &BandMatrix, coefficients: &[f64], out: &mut BandMatrix) {
+        assert!(base.n == self.n && base.half_bandwidth == self.half_bandwidth);
+        out.n = self.n;
+        out.half_bandwidth = self.half_bandwidth;
+        out.data.resize(base.data.len(), 0.0);
+        let at = self.split * (2 * self.half_bandwidth + 1);
+        let (top, bottom) = out.data.split_at_mut(at);
+        let (base_top, base_bottom) = base.data.split_at(at);
+        let fill = |data: &mut [f64], base: &[f64], entries: &[(u32, u32, f64)]| {
+            data.copy_from_slice(base);
+            for &(k, c, value) in entries {
+                data[k as usize] += coefficients[c as usize] * value;
+            }
+        };
+        crate::parallel::pair(
+            || fill(top, base_top, &self.halves[0]),
+            || fill(bottom, base_bottom, &self.halves[1]),
+        );
     }
 }
 
@@ -493,7 +604,18 @@ impl BandLdlt {
     /// Solves `A x = rhs` for several right-hand sides at once. The substitutions are
     /// sequential in the row index; interleaving the right-hand sides gives the processor
     /// independent chains to work on.
+    /// Two or more right-hand sides of a large matrix are split in two groups, one per
+    /// thread (each solved exactly as alone).
     pub fn solve_many(&self, xs: &mut [Vec<f64>]) {
+        if xs.len() >= 2 && self.n >= PARALLEL_ROWS {
+            let (first, second) = xs.split_at_mut(xs.len() / 2);
+            crate::parallel::pair(|| self.solve_group(first), || self.solve_group(second));
+        } else {
+            self.solve_group(xs);
+        }
+    }
+
+    fn solve_group(&self, xs: &mut [Vec<f64>]) {
         let (n, b) = (self.n, self.b);
         for i in 0..n {
             let k0 = i.saturating_sub(b);

@@ -16,7 +16,7 @@
 //! single `O(n b²)` sweep.
 
 use crate::assembly::{self, Coupling, DofMap};
-use crate::banded::BandMatrix;
+use crate::banded::{BandMatrix, ScaledSum};
 use crate::case::Case;
 use crate::contact::{ContactLaw, NodeContact};
 use crate::element;
@@ -153,7 +153,7 @@ pub fn stiffness(
 
 /// The element stiffnesses of the static problem in nodal frames, computed once:
 /// `K(F0) = sum_e (K_a^e + F0_e K_GF^e(1))` is then re-assembled at every Newton
-/// iteration by additions only.
+/// iteration by additions only (see [`StaticStiffness::geometric`]).
 struct StaticStiffness {
     transforms: Vec<element::Mat12>,
     elastic: Vec<element::Mat12>,
@@ -217,18 +217,41 @@ impl StaticStiffness {
         }
     }
 
-    /// Element axial forces (`E S (w2 - w1) / l`) of a full displacement vector.
-    fn axial_forces(&self, mesh: &Mesh, full: &[f64]) -> Vec<f64> {
-        mesh.elements
-            .iter()
-            .zip(&self.transforms)
-            .map(|(el, t)| {
-                let top = 6 * el.top;
-                let q: [f64; 12] =
-                    std::array::from_fn(|i| (0..12).map(|j| t[i][j] * full[top + j]).sum());
-                axial_force(el, &q)
+    /// `sum_e F0_e K_GF^e(1)` with its positions in the band found once: at each Newton
+    /// iteration `K(F0)` is `K_a` (with the supports) plus this sum for the new `F0`.
+    fn geometric(&self, mesh: &Mesh, dofs: &DofMap, shape: &BandMatrix) -> ScaledSum {
+        let entries = mesh.elements.iter().enumerate().flat_map(move |(e, el)| {
+            let g = &self.geometric_unit[e];
+            let idx: [Option<usize>; 12] = std::array::from_fn(|i| dofs.free_index[6 * el.top + i]);
+            (0..12).flat_map(move |i| {
+                (0..12).filter_map(move |j| match (idx[i], idx[j]) {
+                    (Some(gi), Some(gj)) if g[i][j] != 0.0 => Some((gi, gj, e, g[i][j])),
+                    _ => None,
+                })
             })
-            .collect()
+        });
+        ScaledSum::new(shape, entries)
+    }
+
+    /// Element axial forces (`E S (w2 - w1) / l`) of a full displacement vector (each
+    /// half of the string on its own thread).
+    fn axial_forces(&self, mesh: &Mesh, full: &[f64]) -> Vec<f64> {
+        let forces = |range: std::ops::Range<usize>| -> Vec<f64> {
+            mesh.elements[range.clone()]
+                .iter()
+                .zip(&self.transforms[range])
+                .map(|(el, t)| {
+                    let top = 6 * el.top;
+                    let q: [f64; 12] =
+                        std::array::from_fn(|i| (0..12).map(|j| t[i][j] * full[top + j]).sum());
+                    axial_force(el, &q)
+                })
+                .collect()
+        };
+        let (count, half) = (mesh.elements.len(), mesh.elements.len() / 2);
+        let (mut top, bottom) = crate::parallel::pair(|| forces(0..half), || forces(half..count));
+        top.extend(bottom);
+        top
     }
 }
 
@@ -255,21 +278,27 @@ impl Problem<'_> {
 
     /// [`Problem::contacts`] into `state`, reusing its storage.
     fn contacts_into(&self, law: &ContactLaw, full: &[f64], state: &mut ContactState) {
-        state.nodes.clear();
-        state
-            .nodes
-            .extend(self.mesh.nodes.iter().enumerate().map(|(k, node)| {
-                if !self.candidates[k] {
-                    return NodeContact::default();
-                }
-                law.evaluate(
-                    full[6 * k],
-                    full[6 * k + 1],
-                    node.clearance,
-                    self.friction[k],
-                    node.outer_radius,
-                )
-            }));
+        let count = self.mesh.nodes.len();
+        state.nodes.resize(count, NodeContact::default());
+        let evaluate = |first: usize, out: &mut [NodeContact]| {
+            for (k, c) in (first..).zip(out.iter_mut()) {
+                let node = &self.mesh.nodes[k];
+                *c = if self.candidates[k] {
+                    law.evaluate(
+                        full[6 * k],
+                        full[6 * k + 1],
+                        node.clearance,
+                        self.friction[k],
+                        node.outer_radius,
+                    )
+                } else {
+                    NodeContact::default()
+                };
+            }
+        };
+        let half = count / 2;
+        let (top, bottom) = state.nodes.split_at_mut(half);
+        crate::parallel::pair(|| evaluate(0, top), || evaluate(half, bottom));
     }
 
     /// Residual `K d - F_s - F_c(d)` on the free dofs.
@@ -427,16 +456,18 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let mut d = rhs;
     low_side_start(case, mesh, dofs, &problem.candidates, &mut d);
 
-    let tension = case.statics.tension_stiffening;
-    let stiffness_at = |d: &[f64], k: &mut BandMatrix| {
-        if tension {
+    let geometric = case
+        .statics
+        .tension_stiffening
+        .then(|| static_stiffness.geometric(mesh, dofs, &k_a));
+    let stiffness_at = |d: &[f64], k: &mut BandMatrix| match &geometric {
+        Some(g) => {
             let axial = static_stiffness.axial_forces(mesh, &dofs.expand(d));
-            static_stiffness.assemble_into(mesh, dofs, Some(&axial), k);
-            add_parts(k);
-        } else {
-            k.copy_from(&k_a);
+            g.evaluate(&k_a, &axial, k);
         }
+        None => k.copy_from(&k_a),
     };
+    let tension = geometric.is_some();
 
     let final_law = ContactLaw {
         stiffness: case.contact.stiffness,
