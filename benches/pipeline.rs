@@ -130,7 +130,7 @@ fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
         std::hint::black_box(energy.classify_many(&q));
     }
     lap(6);
-    campbell::track(&mut sweep);
+    campbell::track_on(&mut sweep, threads);
     let (critical_speeds, instabilities) = campbell::analyse(
         &reduced,
         energy,

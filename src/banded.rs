@@ -403,10 +403,8 @@ impl BandMatrix {
         // The fill columns beyond are not cleared: a row's columns past `row_end` are
         // zeroed when an exchange first pushes the edge there (rarely: only pivoting does).
         let bw = 2 * kl + 1;
-        let mut largest = 0.0f64;
         for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
             row[..bw].copy_from_slice(band);
-            largest = band.iter().fold(largest, |m, &x| m.max(x.abs()));
         }
         let at = |i: usize, j: usize| i * w + (j + kl - i);
         for &(i, j, value) in additions {
@@ -422,11 +420,11 @@ impl BandMatrix {
         for (i, end) in row_end.iter_mut().enumerate() {
             *end = (i + kl).min(n - 1);
         }
-        // The largest entry of A + E (every multiplier read by a solve is written below).
-        let scale = additions
-            .iter()
-            .map(|&(i, j, _)| a[at(i, j)].abs())
-            .fold(largest, f64::max)
+        // The scale of A + E for the singularity test: its largest diagonal entry (every
+        // multiplier read by a solve is written below).
+        let scale = (0..n)
+            .map(|i| a[at(i, i)].abs())
+            .fold(0.0, f64::max)
             .max(f64::MIN_POSITIVE);
         for k in 0..n {
             let last_row = (k + kl).min(n - 1);
@@ -672,19 +670,25 @@ impl BandLu {
                 x.swap(k, p);
             }
             let xk = x[k];
-            if xk != 0.0 {
-                for i in k + 1..=(k + kl).min(n - 1) {
-                    x[i] -= self.multipliers[k * kl + (i - k - 1)] * xk;
+            let end = (k + kl).min(n - 1);
+            if xk != 0.0 && end > k {
+                let multipliers = &self.multipliers[k * kl..k * kl + (end - k)];
+                for (xi, m) in x[k + 1..=end].iter_mut().zip(multipliers) {
+                    *xi -= m * xk;
                 }
             }
         }
         for k in (0..n).rev() {
-            let mut s = x[k];
-            debug_assert!(self.row_end[k] <= (k + kl + ku).min(n - 1));
-            for j in k + 1..=self.row_end[k] {
-                s -= self.a[k * w + (j + kl - k)] * x[j];
-            }
-            x[k] = s / self.a[k * w + kl];
+            let end = self.row_end[k];
+            debug_assert!(end <= (k + kl + ku).min(n - 1));
+            let row = &self.a[k * w + kl..k * w + kl + (end - k) + 1];
+            let s = x[k]
+                - if end > k {
+                    dot(&row[1..], &x[k + 1..=end])
+                } else {
+                    0.0
+                };
+            x[k] = s / row[0];
         }
     }
 }

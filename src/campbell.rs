@@ -366,17 +366,28 @@ pub fn assign(score: &[Vec<f64>]) -> Vec<usize> {
 
 /// The modes of consecutive speeds, re-ordered so that index `t` is track `t`.
 pub fn track(solutions: &mut [SpeedSolution]) {
-    for s in 1..solutions.len() {
-        let (before, after) = solutions.split_at_mut(s);
-        let prev = &before[s - 1];
-        let next = &mut after[0];
-        let score = nc2o_matrix(&prev.modes, &next.modes);
-        let assignment = assign(&score);
-        let mut reordered = Vec::with_capacity(next.modes.len());
-        for &j in &assignment {
-            reordered.push(next.modes[j].clone());
-        }
-        next.modes = reordered;
+    track_on(solutions, 1);
+}
+
+/// [`track`] with the NC2O matrices of consecutive speeds (independent of the tracks'
+/// order: it only permutes their rows) computed on `threads` workers first; the
+/// assignments, which chain from speed to speed, follow in order. The same result for any
+/// number of threads.
+pub fn track_on(solutions: &mut [SpeedSolution], threads: usize) {
+    let steps: Vec<usize> = (1..solutions.len()).collect();
+    let score_of = |&s: &usize| nc2o_matrix(&solutions[s - 1].modes, &solutions[s].modes);
+    let mut scores = parallel_map(&steps, threads, &score_of);
+    if scores.len() != steps.len() {
+        // A worker failed: the same matrices, one after the other.
+        scores = steps.iter().map(score_of).collect();
+    }
+    // order[t]: the solver's index, at the current speed, of track t's mode.
+    let mut order: Vec<usize> = (0..solutions.first().map_or(0, |s| s.modes.len())).collect();
+    for (&s, raw) in steps.iter().zip(&scores) {
+        let score: Vec<Vec<f64>> = order.iter().map(|&i| raw[i].clone()).collect();
+        order = assign(&score);
+        let modes = std::mem::take(&mut solutions[s].modes);
+        solutions[s].modes = order.iter().map(|&j| modes[j].clone()).collect();
     }
 }
 
@@ -1039,7 +1050,7 @@ pub fn campbell(
         threads,
         progress,
     )?;
-    track(&mut speeds);
+    track_on(&mut speeds, threads);
     let (critical_speeds, instabilities) = analyse(
         reduced,
         energy,

@@ -241,9 +241,12 @@ impl StaticStiffness {
                 .iter()
                 .zip(&self.transforms[range])
                 .map(|(el, t)| {
+                    // Only the two axial dofs of the element frame are needed.
                     let top = 6 * el.top;
-                    let q: [f64; 12] =
-                        std::array::from_fn(|i| (0..12).map(|j| t[i][j] * full[top + j]).sum());
+                    let mut q = [0.0; 12];
+                    for i in [element::W, 6 + element::W] {
+                        q[i] = (0..12).map(|j| t[i][j] * full[top + j]).sum();
+                    }
                     axial_force(el, &q)
                 })
                 .collect()
