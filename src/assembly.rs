@@ -172,34 +172,70 @@ pub fn assemble(
 /// [`assemble`] for `K` matrices at once: each element's change of frame is computed
 /// once, and `element_matrices(e)` may share work between the matrices of one element
 /// (its mass enters two of them, its outer-fluid terms three).
+///
+/// The two halves of the string are assembled on two threads (see [`crate::parallel`]):
+/// the elements above the middle node write only the rows of the nodes above it, those
+/// below only the rows below; the one element across it is added last.
 pub fn assemble_many<const K: usize>(
     mesh: &Mesh,
     dofs: &DofMap,
     coupling: Coupling,
-    mut element_matrices: impl FnMut(usize) -> [Option<Mat12>; K],
+    element_matrices: impl Fn(usize) -> [Option<Mat12>; K] + Sync,
 ) -> [BandMatrix; K] {
     let mut globals: [BandMatrix; K] =
         std::array::from_fn(|_| BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth));
-    for e in 0..mesh.elements.len() {
+    // The element's nodal-frame matrices, one per global matrix.
+    let nodal = |e: usize| -> [Option<Mat12>; K] {
         let matrices = element_matrices(e);
         if matrices.iter().all(|m| m.is_none()) {
-            continue;
+            return matrices;
         }
         let t = element_transform(mesh, e, coupling);
-        for (global, a) in globals.iter_mut().zip(&matrices) {
-            if let Some(a) = a {
-                let nodal = crate::element::congruence_blocks(a, &t);
-                add_element(global, dofs, mesh.elements[e].top, &nodal);
+        matrices.map(|a| a.map(|a| crate::element::congruence_blocks(&a, &t)))
+    };
+    let middle = mesh.nodes.len() / 2;
+    // Rows of the nodes above the middle node: its free dofs' count.
+    let split = dofs.free_index[..6 * middle].iter().flatten().count();
+    let elements = mesh.elements.len();
+    let above: Vec<usize> = (0..elements)
+        .filter(|&e| mesh.elements[e].top + 1 < middle)
+        .collect();
+    let below: Vec<usize> = (0..elements)
+        .filter(|&e| mesh.elements[e].top >= middle)
+        .collect();
+    {
+        let (mut tops, mut bottoms): (Vec<_>, Vec<_>) =
+            globals.iter_mut().map(|g| g.split_rows_mut(split)).unzip();
+        let add = |list: &[usize], parts: &mut [crate::banded::BandRows<'_>]| {
+            for &e in list {
+                let idx = element_indices(dofs, mesh.elements[e].top);
+                for (part, m) in parts.iter_mut().zip(nodal(e)) {
+                    if let Some(m) = m {
+                        part.add_block(&idx, &m);
+                    }
+                }
+            }
+        };
+        crate::parallel::pair(|| add(&above, &mut tops), || add(&below, &mut bottoms));
+    }
+    for e in (0..elements).filter(|&e| mesh.elements[e].top + 1 == middle) {
+        for (global, m) in globals.iter_mut().zip(nodal(e)) {
+            if let Some(m) = m {
+                add_element(global, dofs, mesh.elements[e].top, &m);
             }
         }
     }
     globals
 }
 
+/// The free indices of the 12 dofs of the element whose top node is `top`.
+fn element_indices(dofs: &DofMap, top: usize) -> [Option<usize>; 12] {
+    std::array::from_fn(|i| dofs.free_index[6 * top + i])
+}
+
 /// Adds a 12×12 nodal-frame matrix of the element whose top node is `top`.
 pub fn add_element(global: &mut BandMatrix, dofs: &DofMap, top: usize, nodal: &Mat12) {
-    let idx: [Option<usize>; 12] = std::array::from_fn(|i| dofs.free_index[6 * top + i]);
-    global.add_block(&idx, nodal);
+    global.add_block(&element_indices(dofs, top), nodal);
 }
 
 /// The element's 12 dofs in its own frame, from a full nodal-frame vector.

@@ -35,6 +35,48 @@ pub struct BandMatrix {
     data: Vec<f64>,
 }
 
+/// Some consecutive rows of a [`BandMatrix`] (see [`BandMatrix::split_rows_mut`]).
+pub struct BandRows<'a> {
+    data: &'a mut [f64],
+    first: usize,
+    half_bandwidth: usize,
+}
+
+impl BandRows<'_> {
+    /// [`BandMatrix::add_block`] for a block whose rows are all in these rows (panics
+    /// otherwise: the caller splits the elements by rows).
+    pub fn add_block<const N: usize>(&mut self, idx: &[Option<usize>; N], m: &[[f64; N]; N]) {
+        add_block_rows(self.data, self.half_bandwidth, self.first, idx, m);
+    }
+}
+
+/// Adds the block `m` at the global indices `idx` to the rows `first ..` stored in `data`.
+fn add_block_rows<const N: usize>(
+    data: &mut [f64],
+    b: usize,
+    first: usize,
+    idx: &[Option<usize>; N],
+    m: &[[f64; N]; N],
+) {
+    let w = 2 * b + 1;
+    for (i, gi) in idx.iter().enumerate() {
+        let Some(gi) = *gi else { continue };
+        // Column j of row gi is at (gi - first) * w + j + b - gi.
+        let base = (gi - first) * w + b;
+        for (j, gj) in idx.iter().enumerate() {
+            let Some(gj) = *gj else { continue };
+            let v = m[i][j];
+            if v != 0.0 {
+                assert!(
+                    gj + b >= gi && gj <= gi + b,
+                    "entry ({gi}, {gj}) outside the band"
+                );
+                data[base + gj - gi] += v;
+            }
+        }
+    }
+}
+
 /// Rows from which the band products and solves split their work in two threads (below,
 /// a thread costs more than it saves).
 const PARALLEL_ROWS: usize = 8192;
@@ -103,24 +145,26 @@ impl BandMatrix {
     /// (`None`: a dropped, constrained dof). Panics outside the band: assembly
     /// guarantees the band.
     pub fn add_block<const N: usize>(&mut self, idx: &[Option<usize>; N], m: &[[f64; N]; N]) {
+        add_block_rows(&mut self.data, self.half_bandwidth, 0, idx, m);
+    }
+
+    /// The rows `0 .. row` and `row ..` as two parts that can be assembled at the same
+    /// time (each keeps all the columns of its rows).
+    pub fn split_rows_mut(&mut self, row: usize) -> (BandRows<'_>, BandRows<'_>) {
         let b = self.half_bandwidth;
-        let w = 2 * b + 1;
-        for (i, gi) in idx.iter().enumerate() {
-            let Some(gi) = *gi else { continue };
-            // Column j of row gi is at gi * w + j + b - gi.
-            let base = gi * w + b;
-            for (j, gj) in idx.iter().enumerate() {
-                let Some(gj) = *gj else { continue };
-                let v = m[i][j];
-                if v != 0.0 {
-                    assert!(
-                        gj + b >= gi && gj <= gi + b,
-                        "entry ({gi}, {gj}) outside the band"
-                    );
-                    self.data[base + gj - gi] += v;
-                }
-            }
-        }
+        let (top, bottom) = self.data.split_at_mut(row * (2 * b + 1));
+        (
+            BandRows {
+                data: top,
+                first: 0,
+                half_bandwidth: b,
+            },
+            BandRows {
+                data: bottom,
+                first: row,
+                half_bandwidth: b,
+            },
+        )
     }
 
     /// `y = A x`.
