@@ -263,6 +263,7 @@ fn print_exponents(rows: &[Row]) {
 }
 
 fn main() {
+    drillstring::keep_freed_memory();
     let args: Vec<String> = std::env::args().collect();
     let value = |name: &str| {
         args.iter()

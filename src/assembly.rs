@@ -216,7 +216,11 @@ pub fn assemble_many<const K: usize>(
                 }
             }
         };
-        crate::parallel::pair(|| add(&above, &mut tops), || add(&below, &mut bottoms));
+        crate::parallel::pair(
+            dofs.free_count(),
+            || add(&above, &mut tops),
+            || add(&below, &mut bottoms),
+        );
     }
     for e in (0..elements).filter(|&e| mesh.elements[e].top + 1 == middle) {
         for (global, m) in globals.iter_mut().zip(nodal(e)) {

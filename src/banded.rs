@@ -26,6 +26,18 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
+/// `len` zeros, written. `vec![0.0; len]` asks the allocator for zeroed memory, which
+/// on fresh pages maps the shared zero page: the first `+=` then faults twice a page
+/// (read, then copy on write), and the second fault flushes the other core's TLB. A band
+/// matrix is always accumulated into, so writing the zeros at once (one fault a page,
+/// a new mapping, no flush) is cheaper: the benchmark's assembly stage of the dynamic
+/// model, 10 km string, 0.175 -> 0.036 s (docs/performance.md).
+pub fn written_zeros(len: usize) -> Vec<f64> {
+    let mut v = Vec::with_capacity(len);
+    v.resize(len, 0.0);
+    v
+}
+
 /// A square matrix with `half_bandwidth` diagonals on each side of the main one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMatrix {
@@ -77,10 +89,6 @@ fn add_block_rows<const N: usize>(
     }
 }
 
-/// Rows from which the band products and solves split their work in two threads (below,
-/// a thread costs more than it saves).
-const PARALLEL_ROWS: usize = 8192;
-
 /// Failure of a band factorization.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FactorError {
@@ -93,7 +101,7 @@ impl BandMatrix {
         BandMatrix {
             n,
             half_bandwidth,
-            data: vec![0.0; n * (2 * half_bandwidth + 1)],
+            data: written_zeros(n * (2 * half_bandwidth + 1)),
         }
     }
 
@@ -177,13 +185,10 @@ impl BandMatrix {
     /// `y = A x` into a given buffer (each half of the rows on its own thread for a
     /// large matrix: see [`crate::parallel`]; every entry is computed the same way).
     pub fn mul_vec_into(&self, x: &[f64], y: &mut [f64]) {
-        if self.n < PARALLEL_ROWS {
-            self.mul_rows_into(x, y, 0);
-            return;
-        }
         let half = self.n / 2;
         let (top, bottom) = y.split_at_mut(half);
         crate::parallel::pair(
+            self.n,
             || self.mul_rows_into(x, top, 0),
             || self.mul_rows_into(x, bottom, half),
         );
@@ -221,7 +226,7 @@ impl BandMatrix {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
         let n = self.n;
-        let mut y = vec![0.0; rows.len() * m];
+        let mut y = written_zeros(rows.len() * m);
         for ((i, row), yi) in self
             .data
             .chunks_exact(w)
@@ -250,10 +255,11 @@ impl BandMatrix {
     pub fn mul_vecs(&self, xs: &[&[f64]]) -> Vec<Vec<f64>> {
         let n = self.n;
         let mut ys: Vec<Vec<f64>> = xs.iter().map(|_| vec![0.0; n]).collect();
-        let half = if n < PARALLEL_ROWS { n } else { n / 2 };
+        let half = n / 2;
         let (mut top, mut bottom): (Vec<&mut [f64]>, Vec<&mut [f64]>) =
             ys.iter_mut().map(|y| y.split_at_mut(half)).unzip();
         crate::parallel::pair(
+            n,
             || self.mul_vecs_rows(xs, &mut top, 0),
             || self.mul_vecs_rows(xs, &mut bottom, half),
         );
@@ -594,6 +600,7 @@ impl ScaledSum {
             }
         };
         crate::parallel::pair(
+            self.n,
             || fill(top, base_top, &self.halves[0]),
             || fill(bottom, base_bottom, &self.halves[1]),
         );
@@ -649,9 +656,13 @@ impl BandLdlt {
     /// Two or more right-hand sides of a large matrix are split in two groups, one per
     /// thread (each solved exactly as alone).
     pub fn solve_many(&self, xs: &mut [Vec<f64>]) {
-        if xs.len() >= 2 && self.n >= PARALLEL_ROWS {
+        if xs.len() >= 2 {
             let (first, second) = xs.split_at_mut(xs.len() / 2);
-            crate::parallel::pair(|| self.solve_group(first), || self.solve_group(second));
+            crate::parallel::pair(
+                self.n,
+                || self.solve_group(first),
+                || self.solve_group(second),
+            );
         } else {
             self.solve_group(xs);
         }

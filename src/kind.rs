@@ -93,7 +93,8 @@ impl RowBasis {
             basis.transpose() * image
         };
         let half = self.rows / 2;
-        let (top, bottom) = crate::parallel::pair(|| part(0..half), || part(half..self.rows));
+        let (top, bottom) =
+            crate::parallel::pair(self.rows, || part(0..half), || part(half..self.rows));
         top + bottom
     }
 }
@@ -240,6 +241,7 @@ impl EnergySplit {
         let elements = model.mesh.elements.len();
         let half = elements / 2;
         let (top, bottom) = crate::parallel::pair(
+            model.dofs.free_count(),
             || element_energies(model, &basis, 0..half),
             || element_energies(model, &basis, half..elements),
         );

@@ -84,33 +84,8 @@ enum Command {
     },
 }
 
-/// glibc's malloc gives every freed block above 128 KB back to the system at once and
-/// maps a new one for the next allocation, so each Newton iteration, Krylov block and
-/// band assembly pays page faults on fresh memory (and, with two threads, the other
-/// core's TLB flushes, which are slow in a virtual machine): on the paper case the system
-/// time was 0.13 s of 0.22 s. Blocks up to 32 MB are now taken from the heap and reused,
-/// and the heap keeps up to 64 MB of free memory at its top (10 km string: system time
-/// 0.64 -> 0.29 s, peak memory 285 -> 294 MB; see docs/performance.md).
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn keep_freed_memory() {
-    extern "C" {
-        fn mallopt(param: i32, value: i32) -> i32;
-    }
-    const M_TRIM_THRESHOLD: i32 = -1;
-    const M_MMAP_THRESHOLD: i32 = -3;
-    // SAFETY: mallopt only sets two of the allocator's parameters (a rejected value
-    // leaves the default); it is called before any other thread exists.
-    unsafe {
-        mallopt(M_MMAP_THRESHOLD, 32 << 20);
-        mallopt(M_TRIM_THRESHOLD, 64 << 20);
-    }
-}
-
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-fn keep_freed_memory() {}
-
 fn main() -> ExitCode {
-    keep_freed_memory();
+    drillstring::keep_freed_memory();
     let cli = Cli::parse();
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,

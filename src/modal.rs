@@ -82,6 +82,7 @@ fn tall_transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let half = a.nrows() / 2;
     let rest = a.nrows() - half;
     let (top, bottom) = pair(
+        a.nrows(),
         || a.subrows(0, half).transpose() * b.subrows(0, half),
         || a.subrows(half, rest).transpose() * b.subrows(half, rest),
     );
@@ -101,6 +102,7 @@ fn tall_product_into(
     let rest = a.nrows() - half;
     let (top, bottom) = dst.split_at_row_mut(half);
     pair(
+        a.nrows(),
         || matmul(top, accum, a.subrows(0, half), c, alpha, Par::Seq),
         || matmul(bottom, accum, a.subrows(half, rest), c, alpha, Par::Seq),
     );

@@ -1,14 +1,24 @@
-//! Two-way parallelism for the stages that run once per case (basis, energy split,
-//! reduction). Work is always split in the same two fixed halves, whatever the number of
-//! cores, so that sums of partial results, and every output, are the same on any machine.
+//! Two-way parallelism for the stages that run once per case (statics, basis, energy
+//! split, reduction). Work is always split in the same two fixed halves, whatever the
+//! number of cores, so that sums of partial results, and every output, are the same on
+//! any machine.
 
-/// `(f(), g())`, on two threads when the machine has two cores or more.
+/// Work on fewer dofs than this runs both halves on the calling thread: a thread's start
+/// and its first touches of memory cost more than half the work saves. Measured on whole
+/// `campbell` runs: the paper S well (10 860 free dofs) is 6 % faster on one thread, the
+/// 5 km string (24 120) 5–11 % faster on two.
+pub const PARALLEL_DOFS: usize = 16384;
+
+/// `(f(), g())` for the two halves of a work on `dofs` degrees of freedom: on two
+/// threads when the machine has two cores or more and the work is large enough
+/// ([`PARALLEL_DOFS`]), else one after the other (the same arithmetic either way).
 pub fn pair<A: Send, B: Send>(
+    dofs: usize,
     f: impl FnOnce() -> A + Send,
     g: impl FnOnce() -> B + Send,
 ) -> (A, B) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if cores < 2 {
+    if cores < 2 || dofs < PARALLEL_DOFS {
         return (f(), g());
     }
     std::thread::scope(|scope| {
@@ -26,10 +36,13 @@ mod tests {
     #[test]
     fn pair_returns_both_results_in_order() {
         let data: Vec<u64> = (1..=1000).collect();
-        let (a, b) = super::pair(
-            || data[..500].iter().sum::<u64>(),
-            || data[500..].iter().sum::<u64>(),
-        );
-        assert_eq!((a, b), (125_250, 375_250));
+        for dofs in [10, super::PARALLEL_DOFS] {
+            let (a, b) = super::pair(
+                dofs,
+                || data[..500].iter().sum::<u64>(),
+                || data[500..].iter().sum::<u64>(),
+            );
+            assert_eq!((a, b), (125_250, 375_250));
+        }
     }
 }

@@ -252,7 +252,8 @@ impl StaticStiffness {
                 .collect()
         };
         let (count, half) = (mesh.elements.len(), mesh.elements.len() / 2);
-        let (mut top, bottom) = crate::parallel::pair(|| forces(0..half), || forces(half..count));
+        let (mut top, bottom) =
+            crate::parallel::pair(mesh.dof_count(), || forces(0..half), || forces(half..count));
         top.extend(bottom);
         top
     }
@@ -301,7 +302,11 @@ impl Problem<'_> {
         };
         let half = count / 2;
         let (top, bottom) = state.nodes.split_at_mut(half);
-        crate::parallel::pair(|| evaluate(0, top), || evaluate(half, bottom));
+        crate::parallel::pair(
+            self.mesh.dof_count(),
+            || evaluate(0, top),
+            || evaluate(half, bottom),
+        );
     }
 
     /// Residual `K d - F_s - F_c(d)` on the free dofs.
