@@ -552,19 +552,34 @@ fn follow_by_inverse_iteration(
     let m = &reduced.mass;
     let n = m.nrows();
     let dim = 2 * n;
-    let zero = c64::new(0.0, 0.0);
-    // `y = a x` for a real matrix `a` (`transpose`: `a^T x`) and a complex vector `x`.
+    // `y = a x` for a real matrix `a` (`transpose`: `a^T x`) and a complex vector `x`,
+    // column by column (faer stores columns contiguously).
     let mul = |a: &Mat<f64>, x: &[c64], transpose: bool| -> Vec<c64> {
-        (0..n)
-            .map(|i| {
-                let mut sum = zero;
-                for (j, xj) in x.iter().enumerate() {
-                    let aij = if transpose { a[(j, i)] } else { a[(i, j)] };
-                    sum += xj * aij;
+        if transpose {
+            (0..n)
+                .map(|i| {
+                    let column = a.col_as_slice(i);
+                    let (mut re, mut im) = (0.0, 0.0);
+                    for (aji, xj) in column.iter().zip(x) {
+                        re += aji * xj.re;
+                        im += aji * xj.im;
+                    }
+                    c64::new(re, im)
+                })
+                .collect()
+        } else {
+            let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+            for (j, xj) in x.iter().enumerate() {
+                for ((r, i), aij) in re.iter_mut().zip(im.iter_mut()).zip(a.col_as_slice(j)) {
+                    *r += aij * xj.re;
+                    *i += aij * xj.im;
                 }
-                sum
-            })
-            .collect()
+            }
+            re.into_iter()
+                .zip(im)
+                .map(|(r, i)| c64::new(r, i))
+                .collect()
+        }
     };
     let column = |v: &[c64]| Mat::<c64>::from_fn(n, 1, |i, _| v[i]);
     let normalize = |v: &mut [c64]| {
