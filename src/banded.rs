@@ -574,6 +574,9 @@ impl ScaledSum {
                 );
             };
             let (half, offset) = if i < split { (0, 0) } else { (1, split * w) };
+            // 32 bits hold a position in half a band of up to 370 million dofs (a string
+            // of 60 000 km at 1 m elements, terabytes of matrices): kept small, as these
+            // lists are streamed at every iteration.
             halves[half].push(((at - offset) as u32, c as u32, value));
         }
         ScaledSum {

@@ -76,8 +76,9 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
 }
 
 /// `a^T b` of two tall matrices with the same rows: the products of the two fixed halves
-/// of the rows, in parallel (see [`crate::parallel`]), summed. These products read the whole subspace and are bound
-/// by memory traffic, which two cores share better than one streams it.
+/// of the rows, in parallel for a large subspace (see [`crate::parallel`]), summed. These
+/// products read the whole subspace and are bound by memory traffic, which two cores
+/// share better than one streams it.
 fn tall_transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     let half = a.nrows() / 2;
     let rest = a.nrows() - half;
@@ -90,7 +91,7 @@ fn tall_transpose_product(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
 }
 
 /// `dst = alpha a c` (`Accum::Replace`) or `dst += alpha a c` (`Accum::Add`) for a tall
-/// `a`, each half of the rows on its own thread.
+/// `a`, by the two halves of its rows (in parallel for a large subspace).
 fn tall_product_into(
     dst: MatMut<'_, f64>,
     accum: Accum,
