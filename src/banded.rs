@@ -837,4 +837,70 @@ mod tests {
         f.solve_in_place(&mut x);
         assert!(residual(&a, &x, &rhs) < 1e-9, "{}", residual(&a, &x, &rhs));
     }
+
+    #[test]
+    fn lu_reused_storage_and_pivoting_fill_give_the_same_solution() {
+        // Every row pivots (a zero diagonal), so the fill columns are reached; the second
+        // factorization reuses the first one's storage, whose fill columns hold its values.
+        let mut a = sample(60, 3, false, 0.0);
+        for i in 0..60 {
+            let aii = a.get(i, i);
+            a.add(i, i, -aii);
+        }
+        let rhs: Vec<f64> = (0..60).map(|i| (i as f64 * 0.7).sin() + 0.5).collect();
+        let first = a.lu().expect("factor");
+        let mut x1 = rhs.clone();
+        first.solve_in_place(&mut x1);
+        let second = a.lu_plus(&[], Some(first)).expect("factor again");
+        let mut x2 = rhs.clone();
+        second.solve_in_place(&mut x2);
+        assert!(residual(&a, &x1, &rhs) < 1e-9);
+        assert_eq!(x1, x2);
+    }
+
+    #[test]
+    fn scaled_sum_and_split_rows_assemble_what_single_additions_do() {
+        let (n, b) = (40, 5);
+        let base = sample(n, b, false, 1.0);
+        // Entries of three "elements" spread over the whole matrix, across the split.
+        let entries: Vec<(usize, usize, usize, f64)> = (0..n)
+            .flat_map(|i| {
+                (i.saturating_sub(b)..=(i + b).min(n - 1))
+                    .filter(move |j| (i + j) % 3 != 0)
+                    .map(move |j| (i, j, (i + 2 * j) % 3, 0.1 * (i as f64) - 0.05 * j as f64))
+            })
+            .collect();
+        let coefficients = [2.0, -0.5, 3.25];
+        let mut expected = base.clone();
+        for &(i, j, c, v) in &entries {
+            expected.add(i, j, coefficients[c] * v);
+        }
+        let sum = ScaledSum::new(&base, entries.iter().copied());
+        let mut out = BandMatrix::zeros(1, 1);
+        sum.evaluate(&base, &coefficients, &mut out);
+        for i in 0..n {
+            for j in 0..n {
+                assert!(
+                    (out.get(i, j) - expected.get(i, j)).abs() < 1e-14,
+                    "({i}, {j})"
+                );
+            }
+        }
+        // Blocks added to the two halves of the rows, as the parallel assembly does.
+        let block = [[1.0, 2.0], [3.0, 4.0]];
+        let mut whole = BandMatrix::zeros(n, b);
+        let mut halves = BandMatrix::zeros(n, b);
+        let split = 20;
+        for top in [3, 30] {
+            let idx = [Some(top), Some(top + 1)];
+            whole.add_block(&idx, &block);
+            let (mut upper, mut lower) = halves.split_rows_mut(split);
+            if top + 1 < split {
+                upper.add_block(&idx, &block);
+            } else {
+                lower.add_block(&idx, &block);
+            }
+        }
+        assert_eq!(whole, halves);
+    }
 }
