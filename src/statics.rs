@@ -489,29 +489,32 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let mut iterations = 0;
     // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
     // instead of nanometres) finds the contact set in fewer iterations; its solution,
-    // converged loosely, starts the solve with the case's lambda. Measured on the paper
-    // wells: 35 -> 21 and 46 -> 36 iterations in all (20 and 20 with the low-side start).
-    let smooth_law = ContactLaw {
-        regularization: final_law.regularization * SMOOTH_START,
-        ..final_law
-    };
-    let smooth = NewtonSettings {
-        tolerance: 1e-4,
-        residual: SMOOTH_START_RESIDUAL,
-        max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
-    };
+    // converged loosely, starts a stage at lambda / 100, whose solution starts the solve
+    // with the case's lambda (see SMOOTH_STAGES). A stage that does not converge is
+    // skipped (the next starts from the last converged one).
     let mut stages = vec![final_law.regularization];
     if case.contact.enabled {
-        if let Ok((next, _)) = newton(
-            &problem,
-            &smooth_law,
-            &stiffness_at,
-            d.clone(),
-            &smooth,
-            &mut iterations,
-        ) {
-            d = next;
-            stages.insert(0, smooth_law.regularization);
+        for (s, &(fraction, residual)) in SMOOTH_STAGES.iter().enumerate() {
+            let law = ContactLaw {
+                regularization: final_law.regularization * fraction,
+                ..final_law
+            };
+            let stage = NewtonSettings {
+                tolerance: 1e-4,
+                residual,
+                max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
+            };
+            if let Ok((next, _)) = newton(
+                &problem,
+                &law,
+                &stiffness_at,
+                d.clone(),
+                &stage,
+                &mut iterations,
+            ) {
+                d = next;
+                stages.insert(s.min(stages.len() - 1), law.regularization);
+            }
         }
     }
     let direct = newton(
@@ -730,8 +733,14 @@ fn low_side_start(case: &Case, mesh: &Mesh, dofs: &DofMap, candidates: &[bool], 
     }
 }
 
-/// The regularization of the smooth start, as a fraction of the case's lambda.
-const SMOOTH_START: f64 = 1e-4;
+/// The smooth start: (regularization as a fraction of the case's lambda, relative
+/// residual that ends the stage). The first stage only has to find the contact set; the
+/// second, at a transition a hundred times sharper, converges what the first left near
+/// its smooth transition. Newton iterations in all, with one stage (1e-4, to 1e-4)
+/// against these two, on the paper S / 3D wells and the ER strings of 2, 5, 10 and 20 km
+/// of docs/performance.md (10 km also without friction): 20 / 20 / 52 / 24 / 65 / 29 (39)
+/// -> 20 / 18 / 51 / 22 / 60 / 28 (31).
+const SMOOTH_STAGES: [(f64, f64); 2] = [(1e-4, 1e-2), (1e-2, 1e-4)];
 
 /// Newton iterations the smooth start may take. Extended-reach strings need about 90
 /// (the lateral step bound makes the first ones creep where the string hangs free in a
@@ -747,9 +756,6 @@ const STEP_BOUND: f64 = 0.5;
 
 /// Relative residual below which (with a small step) the equilibrium is accepted.
 const RESIDUAL_TOLERANCE: f64 = 1e-7;
-
-/// The smooth start only has to find the contact set: a loose residual ends it.
-const SMOOTH_START_RESIDUAL: f64 = 1e-4;
 
 /// Damped Newton–Raphson with a lateral step bound and a backtracking line search.
 fn newton(
