@@ -121,11 +121,6 @@ impl BandMatrix {
         Some(i * (2 * b + 1) + (j + b - i))
     }
 
-    /// Sets every entry to zero (the storage is kept).
-    pub fn clear(&mut self) {
-        self.data.fill(0.0);
-    }
-
     /// Overwrites `self` with `other`, reusing the storage when the shapes agree.
     pub fn copy_from(&mut self, other: &BandMatrix) {
         self.n = other.n;
@@ -189,13 +184,13 @@ impl BandMatrix {
         let (top, bottom) = y.split_at_mut(half);
         crate::parallel::pair(
             self.n,
-            || self.mul_rows_into(x, top, 0),
-            || self.mul_rows_into(x, bottom, half),
+            || self.mul_vec_rows(x, top, 0),
+            || self.mul_vec_rows(x, bottom, half),
         );
     }
 
     /// Rows `first ..` of `A x` (as many as `y` holds).
-    fn mul_rows_into(&self, x: &[f64], y: &mut [f64], first: usize) {
+    fn mul_vec_rows(&self, x: &[f64], y: &mut [f64], first: usize) {
         let b = self.half_bandwidth;
         let w = 2 * b + 1;
         let n = self.n;

@@ -364,15 +364,10 @@ pub fn assign(score: &[Vec<f64>]) -> Vec<usize> {
     out
 }
 
-/// The modes of consecutive speeds, re-ordered so that index `t` is track `t`.
-pub fn track(solutions: &mut [SpeedSolution]) {
-    track_on(solutions, 1);
-}
-
-/// [`track`] with the NC2O matrices of consecutive speeds (independent of the tracks'
-/// order: it only permutes their rows) computed on `threads` workers first; the
-/// assignments, which chain from speed to speed, follow in order. The same result for any
-/// number of threads.
+/// The modes of consecutive speeds, re-ordered so that index `t` is track `t`. The NC2O
+/// matrices of consecutive speeds (independent of the tracks' order: it only permutes
+/// their rows) are computed on `threads` workers first; the assignments, which chain from
+/// speed to speed, follow in order. The same result for any number of threads.
 pub fn track_on(solutions: &mut [SpeedSolution], threads: usize) {
     let steps: Vec<usize> = (1..solutions.len()).collect();
     let score_of = |&s: &usize| nc2o_matrix(&solutions[s - 1].modes, &solutions[s].modes);

@@ -141,19 +141,14 @@ fn element_torque(el: &Element, q: &[f64; 12]) -> f64 {
     s.shear_modulus * s.polar_inertia * (q[6 + element::RZ] - q[element::RZ]) / el.length
 }
 
-/// `K_a` (+ `K_GF` of the given axial forces) in the given coupling.
-pub fn stiffness(
-    mesh: &Mesh,
-    dofs: &DofMap,
-    coupling: Coupling,
-    axial_force: Option<&[f64]>,
-) -> BandMatrix {
-    StaticStiffness::new(mesh, coupling).assemble(mesh, dofs, axial_force)
+/// `K_a` in the given coupling.
+pub fn stiffness(mesh: &Mesh, dofs: &DofMap, coupling: Coupling) -> BandMatrix {
+    StaticStiffness::new(mesh, coupling).assemble(mesh, dofs)
 }
 
 /// The element stiffnesses of the static problem in nodal frames, computed once:
-/// `K(F0) = sum_e (K_a^e + F0_e K_GF^e(1))` is then re-assembled at every Newton
-/// iteration by additions only (see [`StaticStiffness::geometric`]).
+/// `K(F0) = K_a + sum_e F0_e K_GF^e(1)` is then formed at every Newton iteration by
+/// additions only (see [`StaticStiffness::geometric`]).
 struct StaticStiffness {
     transforms: Vec<element::Mat12>,
     elastic: Vec<element::Mat12>,
@@ -188,33 +183,13 @@ impl StaticStiffness {
         }
     }
 
-    fn assemble(&self, mesh: &Mesh, dofs: &DofMap, axial_force: Option<&[f64]>) -> BandMatrix {
+    /// `K_a` (the tension stiffening is added by [`StaticStiffness::geometric`]).
+    fn assemble(&self, mesh: &Mesh, dofs: &DofMap) -> BandMatrix {
         let mut k = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
-        self.assemble_into(mesh, dofs, axial_force, &mut k);
-        k
-    }
-
-    /// [`StaticStiffness::assemble`] into `k` (same shape), overwriting it.
-    fn assemble_into(
-        &self,
-        mesh: &Mesh,
-        dofs: &DofMap,
-        axial_force: Option<&[f64]>,
-        k: &mut BandMatrix,
-    ) {
-        k.clear();
-        for (e, el) in mesh.elements.iter().enumerate() {
-            let mut m = self.elastic[e];
-            if let Some(f0) = axial_force {
-                let g = &self.geometric_unit[e];
-                for i in 0..12 {
-                    for j in 0..12 {
-                        m[i][j] += f0[e] * g[i][j];
-                    }
-                }
-            }
-            assembly::add_element(k, dofs, el.top, &m);
+        for (el, m) in mesh.elements.iter().zip(&self.elastic) {
+            assembly::add_element(&mut k, dofs, el.top, m);
         }
+        k
     }
 
     /// `sum_e F0_e K_GF^e(1)` with its positions in the band found once: at each Newton
@@ -419,7 +394,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // that has one shows up as a force in the grounding springs, checked below.
     let mut supports = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
     crate::parts::Parts::add_to(&parts.stiffness, &mut supports, dofs);
-    let mut k_a = static_stiffness.assemble(mesh, dofs, None);
+    let mut k_a = static_stiffness.assemble(mesh, dofs);
     let unit_mass = {
         let mut m = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
         for i in 0..dofs.free_count() {
@@ -492,9 +467,10 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // converged loosely, starts a stage at lambda / 100, whose solution starts the solve
     // with the case's lambda (see SMOOTH_STAGES). A stage that does not converge is
     // skipped (the next starts from the last converged one).
-    let mut stages = vec![final_law.regularization];
+    // The lambdas of the stages that converged, the case's own last.
+    let mut stages = Vec::new();
     if case.contact.enabled {
-        for (s, &(fraction, residual)) in SMOOTH_STAGES.iter().enumerate() {
+        for &(fraction, residual) in &SMOOTH_STAGES {
             let law = ContactLaw {
                 regularization: final_law.regularization * fraction,
                 ..final_law
@@ -513,10 +489,11 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 &mut iterations,
             ) {
                 d = next;
-                stages.insert(s.min(stages.len() - 1), law.regularization);
+                stages.push(law.regularization);
             }
         }
     }
+    stages.push(final_law.regularization);
     let direct = newton(
         &problem,
         &final_law,

@@ -134,7 +134,7 @@ fn dense(a: &BandMatrix) -> Mat<f64> {
 /// `K_a + K_GT(-tob)`, assembled on the free dofs (the element torque is -TOB).
 fn stiffness_under_torque(model: &Model, tob: f64) -> Mat<f64> {
     let (mesh, dofs) = (&model.mesh, &model.dofs);
-    let ka = statics::stiffness(mesh, dofs, Coupling::Full, None);
+    let ka = statics::stiffness(mesh, dofs, Coupling::Full);
     let kgt = assembly::assemble(mesh, dofs, Coupling::Full, |e| {
         Some(element::geometric_stiffness_torque(
             mesh.elements[e].length,

@@ -11,7 +11,7 @@
 //! diagram is flat, and where the first forward whirl rises through it the two curves
 //! truly cross (no veering: the modes are exactly orthogonal).
 //!
-//! **Goal.** Check the tracking of campbell::track (NC2O of Mogenier et al. with the
+//! **Goal.** Check the tracking of campbell::track_on (NC2O of Mogenier et al. with the
 //! one-to-one assignment campbell::assign, MODEL.md §10): every track keeps its kind
 //! over the whole range (the torsional track stays T, each flexural track stays F), the
 //! torsional track stays at its frequency at rest, every flexural track is monotone

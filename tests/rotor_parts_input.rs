@@ -26,12 +26,16 @@ od = 0.1
 id = 0.0
 "#;
 
-fn error_of(extra: &str) -> String {
-    let text = format!("{BASE}{extra}");
-    match Case::from_str_in(&text, Path::new("parts.toml"), Path::new(".")) {
-        Ok(_) => panic!("accepted:\n{extra}"),
+/// The message of the case `text`, which must be rejected.
+fn rejected(text: &str) -> String {
+    match Case::from_str_in(text, Path::new("parts.toml"), Path::new(".")) {
+        Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => e.to_string(),
     }
+}
+
+fn error_of(extra: &str) -> String {
+    rejected(&format!("{BASE}{extra}"))
 }
 
 #[test]
@@ -78,11 +82,7 @@ fn unknown_support_key() {
 
 #[test]
 fn stiffness_on_a_collar() {
-    let text = BASE.replace("id = 0.0\n", "id = 0.0\nstiffness = 1e6\n");
-    let e = match Case::from_str_in(&text, Path::new("parts.toml"), Path::new(".")) {
-        Ok(_) => panic!("accepted"),
-        Err(e) => e.to_string(),
-    };
+    let e = rejected(&BASE.replace("id = 0.0\n", "id = 0.0\nstiffness = 1e6\n"));
     assert!(e.contains("string[1] 'shaft'.stiffness"), "{e}");
 }
 
