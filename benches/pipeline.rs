@@ -21,10 +21,10 @@
 //! S well and ER strings in km), `--modes 10` or `--modes 50` (one table only: 10 modes
 //! and 61 speeds, or 50 modes and 301 speeds), `--quick` (10 modes, up to 10 km).
 
-use drillstring::basis::{ModalBasis, SystemMatrices};
 use drillstring::campbell::{self, Campbell, ReducedSystem};
 use drillstring::case::{Case, Section, Station};
-use drillstring::output::{self, Summary};
+use drillstring::modal::{basis::ModalBasis, system::SystemMatrices};
+use drillstring::report::{self, Summary};
 use drillstring::{statics, Model};
 use std::path::Path;
 use std::time::Instant;
@@ -147,19 +147,19 @@ fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
     };
     lap(7);
     let files = [
-        ("mesh_nodes.csv", output::mesh_nodes_csv(&model)),
-        ("static_nodes.csv", output::static_nodes_csv(&model, &st)),
+        ("mesh_nodes.csv", report::mesh_nodes_csv(&model)),
+        ("static_nodes.csv", report::static_nodes_csv(&model, &st)),
         (
             "static_elements.csv",
-            output::static_elements_csv(&model, &st),
+            report::static_elements_csv(&model, &st),
         ),
-        ("modes.csv", output::modes_csv(&basis)),
-        ("campbell.csv", output::campbell_csv(&c)),
-        ("critical_speeds.csv", output::critical_speeds_csv(&c)),
-        ("instability.csv", output::instability_csv(&c)),
+        ("modes.csv", report::modes_csv(&basis)),
+        ("campbell.csv", report::campbell_csv(&c)),
+        ("critical_speeds.csv", report::critical_speeds_csv(&c)),
+        ("instability.csv", report::instability_csv(&c)),
     ];
     for (name, text) in &files {
-        output::write_file(dir, name, text).expect("write");
+        report::write_file(dir, name, text).expect("write");
     }
     let summary = Summary {
         model: Some(&model),
@@ -169,7 +169,7 @@ fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
         timings: Vec::new(),
         warnings: Vec::new(),
     };
-    output::write_file(dir, "summary.json", &output::summary_json(&summary)).expect("write");
+    report::write_file(dir, "summary.json", &report::summary_json(&summary)).expect("write");
     lap(8);
     Run {
         times,
@@ -203,7 +203,7 @@ struct Row {
 
 fn measure(label: &str, case: &Case, runs: usize, threads: usize) -> Row {
     let dir = std::env::temp_dir().join("drillstring-bench");
-    output::create_dir(&dir).expect("temporary directory");
+    report::create_dir(&dir).expect("temporary directory");
     let all: Vec<Run> = (0..runs).map(|_| run_once(case, threads, &dir)).collect();
     let medians: [f64; 9] =
         std::array::from_fn(|i| median(all.iter().map(|r| r.times[i]).collect()));

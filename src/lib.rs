@@ -10,24 +10,16 @@
 //! let campbell = campbell::sweep(&model, &statics, &basis)?;   // Eq. 18–20
 //! ```
 
-pub mod assembly;
-pub mod banded;
-pub mod basis;
 pub mod campbell;
 pub mod case;
-pub mod contact;
-pub mod element;
-pub mod kind;
-pub mod mesh;
+pub mod fe;
+pub mod linalg;
 pub mod modal;
-pub mod output;
+pub mod model;
 pub mod parallel;
-pub mod parts;
-pub mod plot;
-pub mod rigid;
+pub mod pipeline;
+pub mod report;
 pub mod statics;
-pub mod vec3;
-pub mod well;
 
 /// glibc's malloc gives every freed block above 128 KB back to the system at once and
 /// maps a new one for the next allocation, so each Newton iteration, Krylov block and
@@ -55,10 +47,8 @@ pub fn keep_freed_memory() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub fn keep_freed_memory() {}
 
-use assembly::DofMap;
-use case::Case;
-use mesh::Mesh;
-use well::Well;
+pub use model::Model;
+pub use pipeline::Analysis;
 
 /// Any failure of the pipeline, with its context.
 #[derive(Debug, thiserror::Error)]
@@ -66,82 +56,11 @@ pub enum Error {
     #[error(transparent)]
     Case(#[from] case::CaseError),
     #[error(transparent)]
-    Mesh(#[from] mesh::MeshError),
+    Mesh(#[from] model::mesh::MeshError),
     #[error(transparent)]
     Static(#[from] statics::StaticError),
     #[error(transparent)]
-    Modal(#[from] modal::ModalError),
+    Modal(#[from] linalg::sym_eigen::ModalError),
     #[error("{0}")]
     Output(String),
-}
-
-/// The discretized problem: case, well, mesh and free dofs.
-#[derive(Debug, Clone)]
-pub struct Model {
-    pub case: Case,
-    pub well: Well,
-    pub mesh: Mesh,
-    pub dofs: DofMap,
-    /// Disks, supports and stabilizer springs as nodal matrices.
-    pub parts: parts::Parts,
-}
-
-impl Model {
-    pub fn new(case: Case) -> Result<Model, Error> {
-        let well = Well::new(&case.stations, &case.sections);
-        let mesh = Mesh::new(&case, &well)?;
-        let dofs = DofMap::new(&case, &mesh);
-        let parts = parts::Parts::new(&case, &mesh);
-        Ok(Model {
-            case,
-            well,
-            mesh,
-            dofs,
-            parts,
-        })
-    }
-
-    pub fn from_file(path: &std::path::Path) -> Result<Model, Error> {
-        Model::new(Case::from_file(path)?)
-    }
-}
-
-/// The whole pipeline up to the reduced system, for callers that want every stage:
-/// statics, prestressed system matrices, modal basis and its projection.
-#[derive(Debug, Clone)]
-pub struct Analysis {
-    pub model: Model,
-    pub statics: statics::StaticSolution,
-    pub system: basis::SystemMatrices,
-    pub basis: basis::ModalBasis,
-    pub reduced: campbell::ReducedSystem,
-}
-
-impl Analysis {
-    /// Runs statics, assembly, the modal basis and the reduction for a case.
-    pub fn new(case: Case) -> Result<Analysis, Error> {
-        let model = Model::new(case)?;
-        let statics = statics::solve(&model.case, &model.mesh, &model.dofs)?;
-        let system = basis::SystemMatrices::new(&model, &statics);
-        let basis = basis::ModalBasis::new(&model, &system)?;
-        let reduced = campbell::ReducedSystem::new(&model, &system, &basis);
-        Ok(Analysis {
-            model,
-            statics,
-            system,
-            basis,
-            reduced,
-        })
-    }
-
-    /// The Campbell diagram over the case's speeds on `threads` workers.
-    pub fn campbell(&self, threads: usize) -> Result<campbell::Campbell, Error> {
-        Ok(campbell::campbell(
-            &self.model,
-            &self.reduced,
-            &self.basis,
-            threads,
-            &|_, _| {},
-        )?)
-    }
 }

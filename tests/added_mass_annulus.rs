@@ -77,8 +77,8 @@
 mod common;
 
 use common::{StraightPipe, PINNED_ENDS};
-use drillstring::basis::ModalBasis;
-use drillstring::kind::Kind;
+use drillstring::modal::basis::ModalBasis;
+use drillstring::model::dofs::Kind;
 use std::f64::consts::PI;
 
 const LENGTH: f64 = 20.0;

@@ -57,7 +57,7 @@
 mod common;
 
 use common::{StraightPipe, CLAMPED_TOP};
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 
 const LENGTH: f64 = 5.0;
 const DIAMETER: f64 = 0.2;

@@ -56,7 +56,7 @@
 mod common;
 
 use common::{StraightPipe, CLAMPED_TOP};
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 use std::f64::consts::PI;
 
 const LENGTH: f64 = 40.0;

@@ -11,7 +11,7 @@
 //! change of the initial forces: zero for a translation, the rotated forces for a
 //! rotation). MODEL.md §3 defines the matrices.
 //!
-//! **Goal.** Check `drillstring::element::{mass, stiffness, gyroscopic,
+//! **Goal.** Check `drillstring::fe::element::{mass, stiffness, gyroscopic,
 //! geometric_stiffness_axial, congruence}` on two sections that bracket the string's: a
 //! slender drill-pipe element (shear negligible) and a short thick collar element (shear
 //! coefficient a = 12 EI / (G beta S l²) = 0.73, where the Timoshenko terms matter).
@@ -63,9 +63,10 @@
 //! (an orthogonal congruence only rounds; measured: 4e-14).
 
 use drillstring::case::Material;
-use drillstring::element::{
-    self, congruence, geometric_stiffness_axial, gyroscopic, mass, stiffness, BeamSection, Mat12,
+use drillstring::fe::element::{
+    self, congruence, geometric_stiffness_axial, gyroscopic, mass, stiffness, Mat12,
 };
+use drillstring::model::section::BeamSection;
 use faer::{Mat, Side};
 
 fn steel() -> Material {

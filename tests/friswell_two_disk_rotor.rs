@@ -29,7 +29,7 @@
 
 mod common;
 
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 
 const CASE: &str = include_str!("../cases/friswell_5_9_1.toml");
 

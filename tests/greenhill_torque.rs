@@ -73,10 +73,11 @@
 mod common;
 
 use common::{StraightPipe, PINNED_ENDS};
-use drillstring::assembly::{self, Coupling};
-use drillstring::banded::BandMatrix;
-use drillstring::basis::SystemMatrices;
-use drillstring::{element, statics, Model};
+use drillstring::fe::assembly::{self, Coupling};
+use drillstring::fe::element;
+use drillstring::linalg::band::BandMatrix;
+use drillstring::modal::system::SystemMatrices;
+use drillstring::{statics, Model};
 use faer::{c64, Mat, Side};
 use std::f64::consts::PI;
 

@@ -92,8 +92,9 @@
 
 mod common;
 
-use drillstring::assembly::{self, Coupling};
-use drillstring::{element, statics, Model};
+use drillstring::fe::assembly::{self, Coupling};
+use drillstring::fe::element;
+use drillstring::{statics, Model};
 
 const INCLINATION_DEG: f64 = 60.0;
 const LENGTH: f64 = 1000.0;

@@ -7,7 +7,7 @@
 //! shared/MODEL.md §1. Between two survey stations the well is the circular arc that is
 //! tangent to both station directions.
 //!
-//! **Goal.** Check `drillstring::well::Well` against hand computations: one 2D build
+//! **Goal.** Check `drillstring::model::well::Well` against hand computations: one 2D build
 //! step, one 3D step with a turn, a point in the middle of an arc (it must lie on the
 //! circle, not where interpolated angles or positions would put it), and the two paper
 //! wells of MODEL.md §11 as the case files `cases/paper_s_well.toml` and
@@ -66,7 +66,7 @@
 //!    (136.819241, 1268.587007, 1296.259647) m.
 
 use drillstring::case::{Case, Section, Station};
-use drillstring::well::Well;
+use drillstring::model::well::Well;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 

@@ -60,7 +60,7 @@
 mod common;
 
 use drillstring::campbell;
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 
 const CASE: &str = r#"
 name = "mode_tracking_crossing"

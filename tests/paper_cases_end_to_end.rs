@@ -28,7 +28,7 @@
 mod common;
 
 use drillstring::case::Case;
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 use drillstring::{statics, Analysis};
 use std::path::Path;
 

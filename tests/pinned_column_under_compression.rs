@@ -61,7 +61,7 @@
 mod common;
 
 use common::{StraightPipe, PINNED_ENDS};
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 use std::f64::consts::PI;
 
 const LENGTH: f64 = 20.0;

@@ -29,7 +29,7 @@
 
 mod common;
 
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 use drillstring::statics::{self, StaticError};
 use std::f64::consts::PI;
 
@@ -246,8 +246,8 @@ fn free_free_bending_hz() -> f64 {
 fn free_free_beam_has_six_rigid_body_modes_and_the_textbook_bending_frequency() {
     let text = free_free_tube("", "modes = 4");
     let (model, st) = common::statics_of("free_free.toml", &text);
-    let system = drillstring::basis::SystemMatrices::new(&model, &st);
-    let basis = drillstring::basis::ModalBasis::new(&model, &system).expect("basis");
+    let system = drillstring::modal::system::SystemMatrices::new(&model, &st);
+    let basis = drillstring::modal::basis::ModalBasis::new(&model, &system).expect("basis");
     let mut kinds = basis.rigid_kinds();
     kinds.sort();
     use Kind::*;

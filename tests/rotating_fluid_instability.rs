@@ -93,9 +93,9 @@
 mod common;
 
 use common::{StraightPipe, PINNED_ENDS};
-use drillstring::basis::ModalBasis;
 use drillstring::campbell::{self, Campbell, ReducedSystem};
-use drillstring::kind::Kind;
+use drillstring::modal::basis::ModalBasis;
+use drillstring::model::dofs::Kind;
 use drillstring::Analysis;
 use faer::c64;
 use std::f64::consts::PI;

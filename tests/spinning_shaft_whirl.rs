@@ -94,7 +94,7 @@ mod common;
 
 use common::{StraightPipe, PINNED_ENDS};
 use drillstring::campbell::{self, Campbell};
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 use drillstring::Analysis;
 use faer::c64;
 use std::f64::consts::PI;

@@ -13,7 +13,7 @@
 
 mod common;
 
-use drillstring::kind::Kind;
+use drillstring::model::dofs::Kind;
 
 const CASE: &str = include_str!("../cases/vertical_pipe_in_mud.toml");
 

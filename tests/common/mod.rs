@@ -4,10 +4,11 @@
 //! binary in a temporary directory. Each test file uses a subset (hence `dead_code`).
 #![allow(dead_code)]
 
-use drillstring::basis::ModalBasis;
 use drillstring::campbell::Campbell;
 use drillstring::case::Case;
-use drillstring::kind::{Kind, ModeKind};
+use drillstring::modal::basis::ModalBasis;
+use drillstring::modal::kind::ModeKind;
+use drillstring::model::dofs::Kind;
 use drillstring::statics::{self, StaticSolution};
 use drillstring::{Analysis, Model};
 use std::f64::consts::PI;

@@ -4,7 +4,7 @@
 //! stations the well is a circular arc; any MD is placed exactly on that arc.
 
 use crate::case::{Section, Station};
-use crate::vec3::{self, Vec3};
+use crate::linalg::vec3::{self, Vec3};
 
 /// A survey station with its position on the trajectory.
 #[derive(Debug, Clone, Copy)]

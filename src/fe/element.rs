@@ -11,7 +11,8 @@
 //! The integrals are evaluated by 5-point Gauss–Legendre quadrature, exact for the
 //! polynomial degrees involved (at most 6).
 
-use crate::case::{Fluid, Material};
+use crate::case::Fluid;
+use crate::model::section::BeamSection;
 
 /// A 12×12 element matrix.
 pub type Mat12 = [[f64; 12]; 12];
@@ -25,54 +26,6 @@ pub const W: usize = 2;
 pub const RX: usize = 3;
 pub const RY: usize = 4;
 pub const RZ: usize = 5;
-
-/// Cross-section and material of a uniform tube element.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BeamSection {
-    pub outer_radius: f64,
-    pub inner_radius: f64,
-    /// `S = pi (Re^2 - Ri^2)`.
-    pub area: f64,
-    /// Diametral second moment `I = pi (Re^4 - Ri^4) / 4`.
-    pub inertia: f64,
-    /// Polar moment `Ip = 2 I`.
-    pub polar_inertia: f64,
-    pub density: f64,
-    pub young_modulus: f64,
-    pub shear_modulus: f64,
-    /// beta of the reduced shear section.
-    pub shear_factor: f64,
-}
-
-impl BeamSection {
-    pub fn new(od: f64, id: f64, material: &Material) -> BeamSection {
-        let (re, ri) = (0.5 * od, 0.5 * id);
-        let area = std::f64::consts::PI * (re * re - ri * ri);
-        let inertia = std::f64::consts::PI * (re.powi(4) - ri.powi(4)) / 4.0;
-        BeamSection {
-            outer_radius: re,
-            inner_radius: ri,
-            area,
-            inertia,
-            polar_inertia: 2.0 * inertia,
-            density: material.density,
-            young_modulus: material.young_modulus,
-            shear_modulus: material.shear_modulus(),
-            shear_factor: material.shear_factor,
-        }
-    }
-
-    /// Shear coefficient `a = 12 E I / (G beta S l^2)` of an element of length `l`.
-    pub fn shear_coefficient(&self, l: f64) -> f64 {
-        12.0 * self.young_modulus * self.inertia
-            / (self.shear_modulus * self.shear_factor * self.area * l * l)
-    }
-
-    /// Mass per unit length `rho S`.
-    pub fn mass_per_length(&self) -> f64 {
-        self.density * self.area
-    }
-}
 
 const GAUSS5: [(f64, f64); 5] = [
     (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
@@ -485,6 +438,7 @@ pub fn congruence(a: &Mat12, t: &Mat12) -> Mat12 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::Material;
 
     fn steel() -> Material {
         Material {
@@ -579,9 +533,9 @@ mod tests {
     fn block_congruence_equals_the_full_product() {
         let s = section();
         let k = stiffness(&s, 1.3);
-        let r = crate::vec3::minimal_rotation(
+        let r = crate::linalg::vec3::minimal_rotation(
             [0.0, 0.0, 1.0],
-            crate::vec3::normalized([0.2, -0.1, 0.9]),
+            crate::linalg::vec3::normalized([0.2, -0.1, 0.9]),
         );
         let mut t = ZERO12;
         for b in 0..2 {

@@ -8,30 +8,14 @@
 //! `N_i = q^H M_i q / sum_j q^H M_j q + q^H K_i q / sum_j q^H K_j q` (the `|r|²` cancels).
 //! Done in element frames: nodal frames mix axial and lateral dofs where the well curves.
 
-use crate::assembly::{self, Coupling};
-use crate::banded::BandMatrix;
-use crate::element;
-use crate::parts::Parts;
+use crate::fe::assembly::{self, Coupling};
+use crate::fe::element;
+use crate::linalg::band::BandMatrix;
+use crate::linalg::projection::RowBasis;
+use crate::model::dofs::Kind;
+use crate::model::parts::Parts;
 use crate::Model;
 use faer::{c64, Mat, MatRef};
-
-/// F, T or L.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Kind {
-    Flexural,
-    Torsional,
-    Longitudinal,
-}
-
-impl Kind {
-    pub fn letter(self) -> &'static str {
-        match self {
-            Kind::Flexural => "F",
-            Kind::Torsional => "T",
-            Kind::Longitudinal => "L",
-        }
-    }
-}
 
 /// The kind of one mode and its three energy ratios (each in [0, 2], summing to 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,63 +30,6 @@ pub struct ModeKind {
 const FLEXURAL: [usize; 8] = [0, 1, 3, 4, 6, 7, 9, 10];
 const TORSIONAL: [usize; 2] = [5, 11];
 const LONGITUDINAL: [usize; 2] = [2, 8];
-
-/// A modal basis stored row by row (`n × m`, a dof of every mode side by side), the
-/// layout in which the band products of the projections stream through contiguous memory
-/// (`BandMatrix::mul_rows`). Built once for all the projections on the same basis.
-pub struct RowBasis {
-    rows: usize,
-    modes: usize,
-    data: Vec<f64>,
-}
-
-impl RowBasis {
-    pub fn new(phi: &[Vec<f64>]) -> RowBasis {
-        let rows = phi.first().map(|p| p.len()).unwrap_or(0);
-        let modes = phi.len();
-        let mut data = vec![0.0; rows * modes];
-        for (row, chunk) in data.chunks_exact_mut(modes.max(1)).enumerate().take(rows) {
-            for (x, p) in chunk.iter_mut().zip(phi) {
-                *x = p[row];
-            }
-        }
-        RowBasis { rows, modes, data }
-    }
-
-    /// The modes' values at free dof `i`.
-    pub fn row(&self, i: usize) -> &[f64] {
-        &self.data[i * self.modes..(i + 1) * self.modes]
-    }
-
-    /// `P[i][j] = phi_i^T A phi_j`: one band product of the whole basis, then one dense
-    /// `Phi^T (A Phi)` product, each half of the rows on its own thread (see
-    /// [`crate::parallel`]), the two halves' products added.
-    pub fn project(&self, a: &BandMatrix) -> Mat<f64> {
-        let m = self.modes;
-        if m == 0 {
-            return Mat::zeros(0, 0);
-        }
-        let part = |rows: std::ops::Range<usize>| {
-            let image = a.mul_rows_of(&self.data, m, rows.clone());
-            let basis = MatRef::from_row_major_slice(
-                &self.data[rows.start * m..rows.end * m],
-                rows.len(),
-                m,
-            );
-            let image = MatRef::from_row_major_slice(&image, rows.len(), m);
-            basis.transpose() * image
-        };
-        let half = self.rows / 2;
-        let (top, bottom) =
-            crate::parallel::pair(self.rows, || part(0..half), || part(half..self.rows));
-        top + bottom
-    }
-}
-
-/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi` (see [`RowBasis`]).
-pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
-    RowBasis::new(phi).project(a)
-}
 
 /// `N_i` of Eq. 20 from the kinetic and strain energies of the three parts.
 fn ratios(kinetic: [f64; 3], strain: [f64; 3]) -> ModeKind {
@@ -142,7 +69,7 @@ fn element_energies(
     use faer::linalg::matmul::matmul;
     let parts: [&[usize]; 3] = [&FLEXURAL, &TORSIONAL, &LONGITUDINAL];
     let (mesh, dofs) = (&model.mesh, &model.dofs);
-    let m = basis.modes;
+    let m = basis.modes();
     let mut sums: [[Mat<f64>; 3]; 2] =
         std::array::from_fn(|_| std::array::from_fn(|_| Mat::zeros(m, m)));
     // Row-major stacks: part p of element k of the chunk is rows k |p| ..; q_e is one
@@ -256,18 +183,19 @@ impl EnergySplit {
         // Disks (kinetic) and supports (strain), split by dof the same way.
         let lumped = &model.parts;
         let kinds = [Kind::Flexural, Kind::Torsional, Kind::Longitudinal];
-        let split = |acc: &[Mat<f64>; 3], list: &[(usize, crate::parts::Mat6)]| -> [Mat<f64>; 3] {
-            std::array::from_fn(|i| {
-                let mut total = acc[i].clone();
-                let of_kind = Parts::of_kind(list, kinds[i]);
-                if !of_kind.is_empty() {
-                    let mut band = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
-                    Parts::add_to(&of_kind, &mut band, dofs);
-                    total += basis.project(&band);
-                }
-                total
-            })
-        };
+        let split =
+            |acc: &[Mat<f64>; 3], list: &[(usize, crate::model::parts::Mat6)]| -> [Mat<f64>; 3] {
+                std::array::from_fn(|i| {
+                    let mut total = acc[i].clone();
+                    let of_kind = Parts::of_kind(list, kinds[i]);
+                    if !of_kind.is_empty() {
+                        let mut band = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
+                        Parts::add_to(&of_kind, &mut band, dofs);
+                        total += basis.project(&band);
+                    }
+                    total
+                })
+            };
         EnergySplit {
             mass: split(&mass, &lumped.mass),
             stiffness: split(&stiffness, &lumped.stiffness),

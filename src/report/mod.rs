@@ -3,8 +3,10 @@
 //! Numbers are written with Rust's shortest round-trip formatting, so the same case gives
 //! the same bytes on every run.
 
-use crate::basis::ModalBasis;
+pub mod plot;
+
 use crate::campbell::Campbell;
+use crate::modal::basis::ModalBasis;
 use crate::statics::StaticSolution;
 use crate::Model;
 use std::fmt::Write as _;

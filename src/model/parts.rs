@@ -10,22 +10,13 @@
 //! - support: `[[kxx, kxy], [kyx, kyy]]` on (u, v), `kzz` on w, `ktorsion` on rz, and the
 //!   same for the damping.
 
-use crate::assembly::DofMap;
-use crate::banded::BandMatrix;
-use crate::case::{Case, ConstraintAt};
-use crate::kind::Kind;
-use crate::mesh::Mesh;
+use crate::case::Case;
+use crate::linalg::band::BandMatrix;
+use crate::model::dofs::DofMap;
+use crate::model::dofs::Kind;
+use crate::model::mesh::Mesh;
 
 pub type Mat6 = [[f64; 6]; 6];
-
-/// The node a part or constraint at `at` sits on.
-pub fn node_of(at: ConstraintAt, mesh: &Mesh) -> usize {
-    match at {
-        ConstraintAt::Top => 0,
-        ConstraintAt::Bit => mesh.bit_node,
-        ConstraintAt::Md(md) => mesh.node_nearest(md),
-    }
-}
 
 /// Every lumped part of a case, as nodal matrices.
 #[derive(Debug, Clone, Default)]
@@ -58,7 +49,7 @@ impl Parts {
     pub fn new(case: &Case, mesh: &Mesh) -> Parts {
         let mut parts = Parts::default();
         for d in &case.disks {
-            let node = node_of(d.at, mesh);
+            let node = mesh.node_at(d.at);
             let mut m = [[0.0; 6]; 6];
             for k in 0..3 {
                 m[k][k] = d.mass;
@@ -74,7 +65,7 @@ impl Parts {
             parts.point_masses.push((node, d.mass));
         }
         for s in &case.supports {
-            let node = node_of(s.at, mesh);
+            let node = mesh.node_at(s.at);
             parts.stiffness.push((
                 node,
                 lateral_axial_torsional(

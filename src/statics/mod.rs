@@ -15,13 +15,17 @@
 //! The band LU of the Jacobian has no symbolic phase to reuse: each factorization is a
 //! single `O(n b²)` sweep.
 
-use crate::assembly::{self, Coupling, DofMap};
-use crate::banded::{BandMatrix, ScaledSum};
+pub mod rigid;
+
 use crate::case::Case;
-use crate::contact::{ContactLaw, NodeContact};
-use crate::element;
-use crate::mesh::{Element, Mesh};
-use crate::vec3;
+use crate::fe::assembly::{self, Coupling};
+use crate::fe::contact::{ContactLaw, NodeContact};
+use crate::fe::element;
+use crate::linalg::band::{BandMatrix, ScaledSum};
+use crate::linalg::vec3;
+use crate::model::dofs::DofMap;
+use crate::model::mesh::{Element, Mesh};
+use crate::model::section::BeamSection;
 
 #[derive(Debug, thiserror::Error)]
 pub enum StaticError {
@@ -73,7 +77,7 @@ impl StaticSolution {
 }
 
 /// Buoyed weight per unit length `q = g (rho S + rho_f pi Ri² - rho_f pi Re²)` (N/m).
-pub fn buoyed_weight(case: &Case, section: &element::BeamSection) -> f64 {
+pub fn buoyed_weight(case: &Case, section: &BeamSection) -> f64 {
     let rho_f = case.fluid.map(|f| f.density).unwrap_or(0.0);
     let pi = std::f64::consts::PI;
     case.loads.gravity
@@ -84,7 +88,12 @@ pub fn buoyed_weight(case: &Case, section: &element::BeamSection) -> f64 {
 /// Static loads `F_s` (full vector, nodal frames): buoyed weight as consistent nodal
 /// loads, and at the bit an axial force −WOB and a torque −TOB.
 pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
-    loads_with_parts(case, mesh, coupling, &crate::parts::Parts::new(case, mesh))
+    loads_with_parts(
+        case,
+        mesh,
+        coupling,
+        &crate::model::parts::Parts::new(case, mesh),
+    )
 }
 
 /// [`static_loads`] with the lumped parts already built.
@@ -92,7 +101,7 @@ fn loads_with_parts(
     case: &Case,
     mesh: &Mesh,
     coupling: Coupling,
-    parts: &crate::parts::Parts,
+    parts: &crate::model::parts::Parts,
 ) -> Vec<f64> {
     let mut f = vec![0.0; mesh.dof_count()];
     for (e, el) in mesh.elements.iter().enumerate() {
@@ -337,7 +346,7 @@ impl Problem<'_> {
     }
 
     fn norm(v: &[f64]) -> f64 {
-        crate::banded::dot(v, v).sqrt()
+        crate::linalg::band::dot(v, v).sqrt()
     }
 
     /// The nodes with the largest residual, for messages.
@@ -376,7 +385,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         .iter()
         .map(|n| if friction_on { n.friction } else { 0.0 })
         .collect();
-    let parts = crate::parts::Parts::new(case, mesh);
+    let parts = crate::model::parts::Parts::new(case, mesh);
     let loads = loads_with_parts(case, mesh, coupling, &parts);
     let load_norm = Problem::norm(&dofs.restrict(&loads)).max(1e-30);
     let problem = Problem {
@@ -393,7 +402,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // the same solution with those dofs at zero, whatever the grounding stiffness; a load
     // that has one shows up as a force in the grounding springs, checked below.
     let mut supports = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
-    crate::parts::Parts::add_to(&parts.stiffness, &mut supports, dofs);
+    crate::model::parts::Parts::add_to(&parts.stiffness, &mut supports, dofs);
     let mut k_a = static_stiffness.assemble(mesh, dofs);
     let unit_mass = {
         let mut m = BandMatrix::zeros(dofs.free_count(), dofs.half_bandwidth);
@@ -402,8 +411,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
         m
     };
-    let free_motions = crate::rigid::free_motions(mesh, dofs, &supports, &unit_mass);
-    let grounds: Vec<(usize, f64)> = crate::rigid::pin_dofs(&free_motions)
+    let free_motions = crate::statics::rigid::free_motions(mesh, dofs, &supports, &unit_mass);
+    let grounds: Vec<(usize, f64)> = crate::statics::rigid::pin_dofs(&free_motions)
         .into_iter()
         .map(|i| (i, k_a.get(i, i).abs().max(1.0)))
         .collect();
@@ -416,8 +425,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
     };
     add_parts(&mut k_a);
-    let singular = |e: crate::banded::FactorError| {
-        let crate::banded::FactorError::Singular { row, .. } = e;
+    let singular = |e: crate::linalg::band::FactorError| {
+        let crate::linalg::band::FactorError::Singular { row, .. } = e;
         let full = dofs.full_index.get(row).copied().unwrap_or(0);
         StaticError::Singular {
             dof: row,
@@ -625,7 +634,7 @@ struct NewtonSettings {
 }
 
 enum NewtonFailure {
-    Singular(crate::banded::FactorError),
+    Singular(crate::linalg::band::FactorError),
     Stalled {
         reason: String,
         residual: f64,

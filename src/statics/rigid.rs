@@ -9,10 +9,10 @@
 //! the geometry, not from a threshold on small eigenvalues: a 2000 m string has real
 //! modes well below 0.01 Hz, and those must never be mistaken for rigid-body modes.
 
-use crate::assembly::DofMap;
-use crate::banded::{dot, BandMatrix};
-use crate::mesh::Mesh;
-use crate::vec3;
+use crate::linalg::band::{dot, BandMatrix};
+use crate::linalg::vec3;
+use crate::model::dofs::DofMap;
+use crate::model::mesh::Mesh;
 use faer::{Mat, Side};
 
 /// Relative energy under which a rigid motion counts as unheld: the energy of the

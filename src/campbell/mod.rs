@@ -7,9 +7,13 @@
 //! across speeds by the NC2O criterion with a one-to-one assignment, and the critical
 //! speeds and instability onsets are refined between grid speeds.
 
-use crate::basis::{ModalBasis, SystemMatrices};
-use crate::kind::{EnergySplit, Kind, ModeKind, RowBasis};
-use crate::modal::{self, ModalError};
+use crate::linalg::projection::RowBasis;
+use crate::linalg::quadratic;
+use crate::linalg::sym_eigen::ModalError;
+use crate::modal::basis::ModalBasis;
+use crate::modal::kind::{EnergySplit, ModeKind};
+use crate::modal::system::SystemMatrices;
+use crate::model::dofs::Kind;
 use crate::Model;
 use faer::{c64, Mat};
 
@@ -48,8 +52,8 @@ impl ReducedSystem {
         // coefficient is not projected: each projection streams the band once per mode.
         let size = phi.len();
         let basis_rows = RowBasis::new(phi);
-        let project = |a: &crate::banded::BandMatrix| basis_rows.project(a);
-        let project_unless_zero = |a: &crate::banded::BandMatrix, used: bool| {
+        let project = |a: &crate::linalg::band::BandMatrix| basis_rows.project(a);
+        let project_unless_zero = |a: &crate::linalg::band::BandMatrix, used: bool| {
             if used && a.max_abs() > 0.0 {
                 project(a)
             } else {
@@ -259,7 +263,7 @@ pub fn solve_speed(
 ) -> Result<SpeedSolution, ModalError> {
     let omega = speed_rpm * 2.0 * std::f64::consts::PI / 60.0;
     let (c, k) = reduced.at_speed(omega);
-    let q = modal::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)?;
     let n = reduced.size();
     // The n roots with the largest imaginary part: one of each conjugate pair (real roots,
     // if any, fill the rest, the larger real part first).
@@ -435,7 +439,7 @@ impl Campbell {
 /// Whether the reduced system at rest has a real non-negative root (buckled).
 pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
     let (c, k) = reduced.at_speed(0.0);
-    let q = modal::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)?;
     let scale = q
         .roots
         .iter()

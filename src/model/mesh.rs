@@ -5,10 +5,10 @@
 //! the surface), elements are the straight chords between them. Element frames follow the
 //! string by parallel transport; a node's frame is the frame of its upper element.
 
-use crate::case::{Case, ComponentKind, Material};
-use crate::element::BeamSection;
-use crate::vec3::{self, Mat3, Vec3};
-use crate::well::Well;
+use crate::case::{Case, ComponentKind, ConstraintAt, Material};
+use crate::linalg::vec3::{self, Mat3, Vec3};
+use crate::model::section::BeamSection;
+use crate::model::well::Well;
 
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
@@ -199,6 +199,15 @@ impl Mesh {
 
     pub fn dof_count(&self) -> usize {
         6 * self.nodes.len()
+    }
+
+    /// The node a part or constraint at `at` sits on.
+    pub fn node_at(&self, at: ConstraintAt) -> usize {
+        match at {
+            ConstraintAt::Top => 0,
+            ConstraintAt::Bit => self.bit_node,
+            ConstraintAt::Md(md) => self.node_nearest(md),
+        }
     }
 
     /// Index of the node nearest `md`.

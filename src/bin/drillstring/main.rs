@@ -1,11 +1,12 @@
 //! The `drillstring` command line.
 
 use clap::{Parser, Subcommand};
-use drillstring::basis::{ModalBasis, SystemMatrices};
 use drillstring::campbell::{self, Campbell, ReducedSystem};
-use drillstring::output::{self, Summary};
+use drillstring::modal::{basis::ModalBasis, system::SystemMatrices};
+use drillstring::report::plot;
+use drillstring::report::{self, Summary};
 use drillstring::statics::{self, StaticSolution};
-use drillstring::{plot, Error, Model};
+use drillstring::{Error, Model};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -103,7 +104,7 @@ fn output_dir(common: &Common, model: &Model) -> PathBuf {
         .unwrap_or_else(|| Path::new("out").join(&model.case.name))
 }
 
-fn io(e: output::OutputError) -> Error {
+fn io(e: report::OutputError) -> Error {
     Error::Output(e.to_string())
 }
 
@@ -121,8 +122,8 @@ fn run(command: Command) -> Result<(), Error> {
         Command::Well { common } => {
             let model = Model::from_file(&common.case)?;
             let dir = output_dir(&common, &model);
-            output::create_dir(&dir).map_err(io)?;
-            output::write_file(&dir, "mesh_nodes.csv", &output::mesh_nodes_csv(&model))
+            report::create_dir(&dir).map_err(io)?;
+            report::write_file(&dir, "mesh_nodes.csv", &report::mesh_nodes_csv(&model))
                 .map_err(io)?;
             plot::well_trajectory(&model, &dir.join("well_trajectory.svg")).map_err(plot_err)?;
             println!("well drawn: {}", dir.join("well_trajectory.svg").display());
@@ -208,7 +209,7 @@ impl Run {
     }
 
     fn write(&mut self, name: &str, text: &str) -> Result<(), Error> {
-        let p = output::write_file(&self.dir, name, text).map_err(io)?;
+        let p = report::write_file(&self.dir, name, text).map_err(io)?;
         self.written.push(p);
         Ok(())
     }
@@ -216,15 +217,15 @@ impl Run {
     fn statics(&mut self, section_md: f64) -> Result<(), Error> {
         let st = statics::solve(&self.model.case, &self.model.mesh, &self.model.dofs)?;
         self.lap("static");
-        output::create_dir(&self.dir).map_err(io)?;
-        self.write("mesh_nodes.csv", &output::mesh_nodes_csv(&self.model))?;
+        report::create_dir(&self.dir).map_err(io)?;
+        self.write("mesh_nodes.csv", &report::mesh_nodes_csv(&self.model))?;
         self.write(
             "static_nodes.csv",
-            &output::static_nodes_csv(&self.model, &st),
+            &report::static_nodes_csv(&self.model, &st),
         )?;
         self.write(
             "static_elements.csv",
-            &output::static_elements_csv(&self.model, &st),
+            &report::static_elements_csv(&self.model, &st),
         )?;
         if self.plots {
             // The comparison run with friction switched the other way (Fig. 8 and 9).
@@ -296,7 +297,7 @@ impl Run {
                 "BUCKLED: the prestressed string has a real non-negative root at rest".into(),
             );
         }
-        self.write("modes.csv", &output::modes_csv(&basis))?;
+        self.write("modes.csv", &report::modes_csv(&basis))?;
         self.system = Some(system);
         self.basis = Some(basis);
         self.reduced = Some(reduced);
@@ -346,10 +347,10 @@ impl Run {
         };
         let c = campbell::campbell(&self.model, reduced, basis, threads, &progress)?;
         self.lap("campbell");
-        let csv = output::campbell_csv(&c);
+        let csv = report::campbell_csv(&c);
         self.write("campbell.csv", &csv)?;
-        self.write("critical_speeds.csv", &output::critical_speeds_csv(&c))?;
-        self.write("instability.csv", &output::instability_csv(&c))?;
+        self.write("critical_speeds.csv", &report::critical_speeds_csv(&c))?;
+        self.write("instability.csv", &report::instability_csv(&c))?;
         if c.buckled_at_rest {
             self.warnings
                 .push("BUCKLED: a real non-negative root at rest (Omega = 0)".into());
@@ -402,8 +403,8 @@ impl Run {
             timings: self.timings.clone(),
             warnings: self.warnings.clone(),
         };
-        let json = output::summary_json(&summary);
-        let p = output::write_file(&self.dir, "summary.json", &json).map_err(io)?;
+        let json = report::summary_json(&summary);
+        let p = report::write_file(&self.dir, "summary.json", &json).map_err(io)?;
         self.written.push(p);
         print!("{}", human_summary(&self));
         Ok(())
@@ -530,7 +531,7 @@ fn check_summary(model: &Model) -> String {
         }
     );
     for d in &model.case.disks {
-        let node = drillstring::parts::node_of(d.at, mesh);
+        let node = mesh.node_at(d.at);
         let _ = writeln!(
             s,
             "disk       '{}' at node {node} (MD {:.3} m): m {:.4} kg, Ip {:.4e} kg m2, Id {:.4e} kg m2",
@@ -538,7 +539,7 @@ fn check_summary(model: &Model) -> String {
         );
     }
     for p in &model.case.supports {
-        let node = drillstring::parts::node_of(p.at, mesh);
+        let node = mesh.node_at(p.at);
         let k = p.lateral_stiffness;
         let c = p.lateral_damping;
         let _ = writeln!(

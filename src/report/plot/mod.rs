@@ -7,7 +7,7 @@
 //! label widths are estimates.
 
 use crate::campbell::Campbell;
-use crate::kind::Kind;
+use crate::model::dofs::Kind;
 use crate::statics::StaticSolution;
 use crate::Model;
 use faer::c64;
@@ -958,7 +958,7 @@ pub fn static_displacements(
 /// Fig. 7: normal contact force, friction force and friction torque at the nodes.
 pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
     let nodes = &model.mesh.nodes;
-    let series = |f: &dyn Fn(&crate::contact::NodeContact) -> f64| -> Vec<(f64, f64)> {
+    let series = |f: &dyn Fn(&crate::fe::contact::NodeContact) -> f64| -> Vec<(f64, f64)> {
         nodes
             .iter()
             .zip(&st.contacts)
@@ -1160,7 +1160,7 @@ pub fn axial_force_and_torque(
     without_friction: Option<&StaticSolution>,
     path: &Path,
 ) -> Result<(), PlotError> {
-    let mid = |e: &crate::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
+    let mid = |e: &crate::model::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
     let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
         model
             .mesh
@@ -1603,9 +1603,9 @@ pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), Pl
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::basis::{ModalBasis, SystemMatrices};
     use crate::campbell::{self, ReducedSystem};
     use crate::case::Case;
+    use crate::modal::{basis::ModalBasis, system::SystemMatrices};
     use crate::statics;
 
     const CASE: &str = r#"

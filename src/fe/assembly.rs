@@ -4,11 +4,11 @@
 //! Dofs are numbered node by node (`u, v, w, rx, ry, rz`), constrained dofs are removed
 //! from the numbering, so every global matrix is a band of half-width at most 11.
 
-use crate::banded::BandMatrix;
-use crate::case::{Case, DOF_NAMES};
-use crate::element::{Mat12, ZERO12};
-use crate::mesh::Mesh;
-use crate::vec3::{self, Mat3};
+use crate::fe::element::{Mat12, ZERO12};
+use crate::linalg::band::BandMatrix;
+use crate::linalg::vec3::{self, Mat3};
+use crate::model::dofs::DofMap;
+use crate::model::mesh::Mesh;
 
 /// How element rotations are related to nodal rotations at a kink of the chords.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,107 +20,6 @@ pub enum Coupling {
     /// meet there, and bending rotations put no twist into the neighbour element, so the
     /// torque follows the string's axis through the bends (MODEL.md §6).
     AxisFollowingTorsion,
-}
-
-/// The free (unconstrained) dofs and their numbering.
-#[derive(Debug, Clone)]
-pub struct DofMap {
-    /// For each full dof `6 node + local`: its index among the free dofs.
-    pub free_index: Vec<Option<usize>>,
-    /// For each free dof: its full dof.
-    pub full_index: Vec<usize>,
-    /// Half bandwidth of the assembled matrices.
-    pub half_bandwidth: usize,
-}
-
-impl DofMap {
-    /// The constraints of the case (or the paper's defaults), plus the stabilizer gauges.
-    pub fn new(case: &Case, mesh: &Mesh) -> DofMap {
-        let n_nodes = mesh.nodes.len();
-        let mut fixed = vec![false; 6 * n_nodes];
-        let mut fix = |node: usize, dofs: &[usize]| {
-            for &d in dofs {
-                fixed[6 * node + d] = true;
-            }
-        };
-        match &case.constraints {
-            None => {
-                fix(0, &[0, 1, 2, 3, 4, 5]);
-                fix(mesh.bit_node, &[0, 1]);
-            }
-            Some(list) => {
-                for c in list {
-                    fix(crate::parts::node_of(c.at, mesh), &c.dofs);
-                }
-            }
-        }
-        // A stabilizer's gauge node is held on the axis unless its blades are given a
-        // finite stiffness (then it is a spring, see `parts`).
-        for (&g, &c) in mesh.gauge_nodes.iter().zip(&mesh.gauge_components) {
-            if case.components[c].gauge_stiffness.is_none() {
-                fix(g, &[0, 1]);
-            }
-        }
-        DofMap::from_fixed(&fixed)
-    }
-
-    /// From a flag per full dof.
-    pub fn from_fixed(fixed: &[bool]) -> DofMap {
-        let mut free_index = vec![None; fixed.len()];
-        let mut full_index = Vec::new();
-        for (k, &f) in fixed.iter().enumerate() {
-            if !f {
-                free_index[k] = Some(full_index.len());
-                full_index.push(k);
-            }
-        }
-        // Element matrices couple the 12 consecutive full dofs of two nodes.
-        let n_nodes = fixed.len() / 6;
-        let mut half_bandwidth = 0;
-        for node in 0..n_nodes.saturating_sub(1) {
-            let ids: Vec<usize> = (6 * node..6 * node + 12)
-                .filter_map(|k| free_index[k])
-                .collect();
-            if let (Some(a), Some(b)) = (ids.first(), ids.last()) {
-                half_bandwidth = half_bandwidth.max(b - a);
-            }
-        }
-        DofMap {
-            free_index,
-            full_index,
-            half_bandwidth,
-        }
-    }
-
-    pub fn free_count(&self) -> usize {
-        self.full_index.len()
-    }
-
-    pub fn is_free(&self, node: usize, local: usize) -> bool {
-        self.free_index[6 * node + local].is_some()
-    }
-
-    /// Full vector (zeros on constrained dofs) of a free-dof vector.
-    pub fn expand(&self, free: &[f64]) -> Vec<f64> {
-        let mut full = vec![0.0; self.free_index.len()];
-        for (k, &f) in self.full_index.iter().enumerate() {
-            full[f] = free[k];
-        }
-        full
-    }
-
-    /// Free-dof part of a full vector.
-    pub fn restrict(&self, full: &[f64]) -> Vec<f64> {
-        self.full_index.iter().map(|&f| full[f]).collect()
-    }
-
-    /// Names of the constrained dofs of a node, for summaries.
-    pub fn constrained_names(&self, node: usize) -> Vec<&'static str> {
-        (0..6)
-            .filter(|&d| self.free_index[6 * node + d].is_none())
-            .map(|d| DOF_NAMES[d])
-            .collect()
-    }
 }
 
 /// The 12×12 change of frame of element `e`: `q_element = T q_nodal`, with the top node
@@ -163,7 +62,7 @@ pub fn assemble(
     for e in 0..mesh.elements.len() {
         let Some(a) = element_matrix(e) else { continue };
         let t = element_transform(mesh, e, coupling);
-        let nodal = crate::element::congruence_blocks(&a, &t);
+        let nodal = crate::fe::element::congruence_blocks(&a, &t);
         add_element(&mut global, dofs, mesh.elements[e].top, &nodal);
     }
     global
@@ -191,7 +90,7 @@ pub fn assemble_many<const K: usize>(
             return matrices;
         }
         let t = element_transform(mesh, e, coupling);
-        matrices.map(|a| a.map(|a| crate::element::congruence_blocks(&a, &t)))
+        matrices.map(|a| a.map(|a| crate::fe::element::congruence_blocks(&a, &t)))
     };
     let middle = mesh.nodes.len() / 2;
     // Rows of the nodes above the middle node: its free dofs' count.
@@ -206,7 +105,7 @@ pub fn assemble_many<const K: usize>(
     {
         let (mut tops, mut bottoms): (Vec<_>, Vec<_>) =
             globals.iter_mut().map(|g| g.split_rows_mut(split)).unzip();
-        let add = |list: &[usize], parts: &mut [crate::banded::BandRows<'_>]| {
+        let add = |list: &[usize], parts: &mut [crate::linalg::band::BandRows<'_>]| {
             for &e in list {
                 let idx = element_indices(dofs, mesh.elements[e].top);
                 for (part, m) in parts.iter_mut().zip(nodal(e)) {

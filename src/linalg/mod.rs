@@ -1,0 +1,8 @@
+//! Linear algebra the stages share: band matrices and their factorizations, the
+//! symmetric banded eigensolver, the small quadratic eigenproblem, 3-vectors.
+
+pub mod band;
+pub mod projection;
+pub mod quadratic;
+pub mod sym_eigen;
+pub mod vec3;
