@@ -21,11 +21,13 @@
 //! S well and ER strings in km), `--modes 10` or `--modes 50` (one table only: 10 modes
 //! and 61 speeds, or 50 modes and 301 speeds), `--quick` (10 modes, up to 10 km).
 
-use drillstring::campbell::{self, Campbell, ReducedSystem};
+#[path = "../src/bin/drillstring/memory.rs"]
+mod memory;
+
+use drillstring::campbell::{self, Campbell};
 use drillstring::case::{Case, Section, Station};
-use drillstring::modal::{basis::ModalBasis, system::SystemMatrices};
-use drillstring::report::{self, Summary};
-use drillstring::{statics, Model};
+use drillstring::pipeline;
+use drillstring::report::{self, csv, Summary};
 use std::path::Path;
 use std::time::Instant;
 
@@ -100,24 +102,34 @@ struct Run {
 
 fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
     let mut times = [0.0; 9];
+    // Model, assembly, statics, basis and reduction: the pipeline's own stages and laps.
+    let mut run = pipeline::Run::new(case.clone()).expect("model");
+    run.modal().expect("statics and modal basis");
+    for (i, stage) in ["model", "assembly", "static", "modal_basis", "reduction"]
+        .iter()
+        .enumerate()
+    {
+        times[i] = run
+            .timings
+            .iter()
+            .find(|t| t.0 == *stage)
+            .map_or(0.0, |t| t.1);
+    }
+    let (model, st) = (&run.model, run.statics.as_ref().expect("statics"));
+    let (basis, reduced) = (
+        run.basis.as_ref().expect("basis"),
+        run.reduced.as_ref().expect("reduction"),
+    );
+    // The Campbell stage (`campbell::campbell`) timed in its parts: the sweep, the kinds
+    // alone (measured again apart; part of the sweep), then tracking and refinements.
     let mut clock = Instant::now();
     let mut lap = |i: usize| {
         times[i] = clock.elapsed().as_secs_f64();
         clock = Instant::now();
     };
-    let model = Model::new(case.clone()).expect("model");
-    lap(0);
-    let st = statics::solve(&model.case, &model.mesh, &model.dofs).expect("static");
-    lap(2);
-    let system = SystemMatrices::new(&model, &st);
-    lap(1);
-    let basis = ModalBasis::new(&model, &system).expect("basis");
-    lap(3);
-    let reduced = ReducedSystem::new(&model, &system, &basis);
-    lap(4);
     let energy = &basis.energy;
     let mut sweep = campbell::sweep(
-        &reduced,
+        reduced,
         energy,
         &model.case.campbell.speeds_rpm,
         threads,
@@ -132,7 +144,7 @@ fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
     lap(6);
     campbell::track_on(&mut sweep, threads);
     let (critical_speeds, instabilities) = campbell::analyse(
-        &reduced,
+        reduced,
         energy,
         &sweep,
         &model.case.campbell.excitation_orders,
@@ -143,33 +155,25 @@ fn run_once(case: &Case, threads: usize, dir: &Path) -> Run {
         speeds: sweep,
         critical_speeds,
         instabilities,
-        buckled_at_rest: campbell::buckled_at_rest(&reduced).expect("buckling"),
+        buckled_at_rest: campbell::buckled_at_rest(reduced).expect("buckling"),
     };
     lap(7);
     let files = [
-        ("mesh_nodes.csv", report::mesh_nodes_csv(&model)),
-        ("static_nodes.csv", report::static_nodes_csv(&model, &st)),
+        ("mesh_nodes.csv", csv::mesh_nodes(model)),
+        ("static_nodes.csv", csv::static_nodes(model, st)),
+        ("static_elements.csv", csv::static_elements(model, st)),
+        ("modes.csv", csv::modes(basis)),
+        ("campbell.csv", csv::campbell(&c)),
+        ("critical_speeds.csv", csv::critical_speeds(&c)),
+        ("instability.csv", csv::instability(&c)),
         (
-            "static_elements.csv",
-            report::static_elements_csv(&model, &st),
+            "summary.json",
+            Summary::new(model, Some(st), Some(basis), Some(&c)).to_json(),
         ),
-        ("modes.csv", report::modes_csv(&basis)),
-        ("campbell.csv", report::campbell_csv(&c)),
-        ("critical_speeds.csv", report::critical_speeds_csv(&c)),
-        ("instability.csv", report::instability_csv(&c)),
     ];
     for (name, text) in &files {
         report::write_file(dir, name, text).expect("write");
     }
-    let summary = Summary {
-        model: Some(&model),
-        statics: Some(&st),
-        basis: Some(&basis),
-        campbell: Some(&c),
-        timings: Vec::new(),
-        warnings: Vec::new(),
-    };
-    report::write_file(dir, "summary.json", &report::summary_json(&summary)).expect("write");
     lap(8);
     Run {
         times,
@@ -263,7 +267,7 @@ fn print_exponents(rows: &[Row]) {
 }
 
 fn main() {
-    drillstring::keep_freed_memory();
+    memory::keep_freed_memory();
     let args: Vec<String> = std::env::args().collect();
     let value = |name: &str| {
         args.iter()

@@ -1,13 +1,23 @@
 //! drillstring: static equilibrium and Campbell diagram of a drill string in a 3D well.
 //!
-//! The data flow one way, in the order of the paper's Fig. 3:
-//! case → well → mesh → assembly → statics → modal basis → Campbell → outputs.
+//! The data flow one way, in the order of the paper's Fig. 3, one folder a stage
+//! (`docs/architecture.md`):
+//! case → model (well, mesh, dofs) → fe (elements, assembly, contacts) → statics →
+//! modal (system matrices, basis) → campbell → report (CSV, JSON, figures).
+//! [`pipeline::Run`] wires the stages once:
 //!
-//! ```text
-//! let model = Model::new(Case::from_file(path)?)?;   // well, mesh, constraints
-//! let statics = statics::solve(&model.case, &model.mesh, &model.dofs)?;
-//! let basis = basis::ModalBasis::new(&model, &statics)?;       // Eq. 17
-//! let campbell = campbell::sweep(&model, &statics, &basis)?;   // Eq. 18–20
+//! ```
+//! use drillstring::{case::Case, pipeline::Run};
+//! use std::path::Path;
+//!
+//! let case = Case::from_file(Path::new("cases/friswell_5_9_1.toml"))?;
+//! let mut run = Run::new(case)?; // well, mesh, constraints, lumped parts
+//! run.statics()?; // static equilibrium with contacts (MODEL.md §5–§6)
+//! let basis = run.modal()?; // prestressed modal basis, Eq. 17
+//! assert!(basis.len() >= 8);
+//! let campbell = run.campbell(Some(1), &|_, _| {})?; // Eq. 18–20 at every speed
+//! assert!(!campbell.critical_speeds.is_empty());
+//! # Ok::<(), drillstring::Error>(())
 //! ```
 
 pub mod campbell;
@@ -21,34 +31,8 @@ pub mod pipeline;
 pub mod report;
 pub mod statics;
 
-/// glibc's malloc gives every freed block above 128 KB back to the system at once and
-/// maps a new one for the next allocation, so each Newton iteration, Krylov block and
-/// band assembly pays page faults on fresh memory (and, with two threads, the other
-/// core's TLB flushes, which are slow in a virtual machine): on the paper case the system
-/// time was 0.13 s of 0.22 s. Blocks up to 32 MB are now taken from the heap and reused,
-/// and the heap keeps up to 64 MB of free memory at its top (10 km string: system time
-/// 0.61 -> 0.27 s, peak memory 285 -> 291 MB; see docs/performance.md). Called once at
-/// the start of a program (the CLI, the benchmark).
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-pub fn keep_freed_memory() {
-    extern "C" {
-        fn mallopt(param: i32, value: i32) -> i32;
-    }
-    const M_TRIM_THRESHOLD: i32 = -1;
-    const M_MMAP_THRESHOLD: i32 = -3;
-    // SAFETY: mallopt only sets two of the allocator's parameters, under the allocator's
-    // own lock (a rejected value leaves the default).
-    unsafe {
-        mallopt(M_MMAP_THRESHOLD, 32 << 20);
-        mallopt(M_TRIM_THRESHOLD, 64 << 20);
-    }
-}
-
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-pub fn keep_freed_memory() {}
-
 pub use model::Model;
-pub use pipeline::Analysis;
+pub use pipeline::{Analysis, Run};
 
 /// Any failure of the pipeline, with its context.
 #[derive(Debug, thiserror::Error)]
@@ -63,4 +47,10 @@ pub enum Error {
     Modal(#[from] linalg::sym_eigen::ModalError),
     #[error("{0}")]
     Output(String),
+    /// A command-line option that does not fit the case.
+    #[error("{0}")]
+    Input(String),
+    /// A stage asked for the result of one that has not run (a bug of the caller).
+    #[error("internal: the {0} stage has not run")]
+    Stage(&'static str),
 }

@@ -30,8 +30,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// on fresh pages maps the shared zero page: the first `+=` then faults twice a page
 /// (read, then copy on write), and the second fault flushes the other core's TLB. A band
 /// matrix is always accumulated into, so writing the zeros at once (one fault a page,
-/// a new mapping, no flush) is cheaper: the benchmark's assembly stage of the dynamic
-/// model, 10 km string, 0.175 -> 0.036 s (docs/performance.md).
+/// a new mapping, no flush) is cheaper (figures in docs/performance.md).
 pub fn written_zeros(len: usize) -> Vec<f64> {
     let mut v = Vec::with_capacity(len);
     v.resize(len, 0.0);

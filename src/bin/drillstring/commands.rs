@@ -1,0 +1,211 @@
+//! What each command runs and writes: the stages of the pipeline, then their files
+//! (CSV, JSON, figures) in the output directory.
+
+use crate::summary;
+use crate::Common;
+use drillstring::case::Case;
+use drillstring::report::{self, plot, Summary};
+use drillstring::{Error, Model, Run};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+fn io(e: report::OutputError) -> Error {
+    Error::Output(e.to_string())
+}
+
+fn plot_err(e: plot::PlotError) -> Error {
+    Error::Output(e.to_string())
+}
+
+/// The result of a stage that has run.
+fn done<'a, T>(result: &'a Option<T>, stage: &'static str) -> Result<&'a T, Error> {
+    result.as_ref().ok_or(Error::Stage(stage))
+}
+
+fn output_dir(common: &Common, model: &Model) -> PathBuf {
+    common
+        .output
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&model.case.name))
+}
+
+/// `check`: the case validated, its mesh and well summarized.
+pub fn check(case: &Path) -> Result<(), Error> {
+    let model = Model::from_file(case)?;
+    print!("{}", summary::check(&model));
+    Ok(())
+}
+
+/// `well`: the trajectory figure and the mesh table.
+pub fn well(common: &Common) -> Result<(), Error> {
+    let model = Model::from_file(&common.case)?;
+    let dir = output_dir(common, &model);
+    report::create_dir(&dir).map_err(io)?;
+    report::write_file(&dir, "mesh_nodes.csv", &report::csv::mesh_nodes(&model)).map_err(io)?;
+    let path = dir.join("well_trajectory.svg");
+    plot::well_trajectory(&model, &path).map_err(plot_err)?;
+    println!("well drawn: {}", path.display());
+    Ok(())
+}
+
+/// `static`: the static equilibrium and its files.
+pub fn static_equilibrium(common: &Common, section_md: f64) -> Result<(), Error> {
+    let mut out = Outputs::start(common)?;
+    out.statics(section_md)?;
+    out.finish()
+}
+
+/// `modal`: statics, then the prestressed modal basis.
+pub fn modal(common: &Common, section_md: f64) -> Result<(), Error> {
+    let mut out = Outputs::start(common)?;
+    out.statics(section_md)?;
+    out.modal()?;
+    out.finish()
+}
+
+/// `campbell`: everything, with the Campbell diagram and the mode shapes asked for.
+pub fn campbell(
+    common: &Common,
+    section_md: f64,
+    threads: Option<usize>,
+    mode_shapes: &[usize],
+    speed: f64,
+) -> Result<(), Error> {
+    let mut out = Outputs::start(common)?;
+    out.statics(section_md)?;
+    out.modal()?;
+    out.campbell(threads, mode_shapes, speed)?;
+    out.finish()
+}
+
+/// A run of the pipeline and the files written from it.
+struct Outputs {
+    run: Run,
+    dir: PathBuf,
+    plots: bool,
+}
+
+impl Outputs {
+    fn start(common: &Common) -> Result<Outputs, Error> {
+        let mut case = Case::from_file(&common.case)?;
+        if let Some(modes) = common.modes {
+            if modes == 0 {
+                return Err(Error::Input("--modes must be at least 1".into()));
+            }
+            case.campbell.modes = modes;
+        }
+        let run = Run::new(case)?;
+        let dir = output_dir(common, &run.model);
+        Ok(Outputs {
+            run,
+            dir,
+            plots: !common.no_plots,
+        })
+    }
+
+    fn write(&self, name: &str, text: &str) -> Result<(), Error> {
+        report::write_file(&self.dir, name, text).map_err(io)?;
+        Ok(())
+    }
+
+    fn statics(&mut self, section_md: f64) -> Result<(), Error> {
+        self.run.statics()?;
+        report::create_dir(&self.dir).map_err(io)?;
+        let (m, st) = (&self.run.model, done(&self.run.statics, "statics")?);
+        self.write("mesh_nodes.csv", &report::csv::mesh_nodes(m))?;
+        self.write("static_nodes.csv", &report::csv::static_nodes(m, st))?;
+        self.write("static_elements.csv", &report::csv::static_elements(m, st))?;
+        if self.plots {
+            self.run.friction_comparison()?;
+            let (m, d) = (&self.run.model, &self.dir);
+            let (Some(st), Some((with, without))) =
+                (&self.run.statics, self.run.with_and_without_friction())
+            else {
+                return Err(Error::Stage("statics"));
+            };
+            plot::well_trajectory(m, &d.join("well_trajectory.svg")).map_err(plot_err)?;
+            plot::static_displacements(m, st, &d.join("static_displacements.svg"))
+                .map_err(plot_err)?;
+            plot::contact_forces(m, st, &d.join("contact_forces.svg")).map_err(plot_err)?;
+            plot::cross_section(m, with, without, section_md, &d.join("cross_section.svg"))
+                .map_err(plot_err)?;
+            plot::axial_force_and_torque(m, with, without, &d.join("axial_force_torque.svg"))
+                .map_err(plot_err)?;
+            self.run.lap("static_plots");
+        }
+        Ok(())
+    }
+
+    fn modal(&mut self) -> Result<(), Error> {
+        self.run.modal()?;
+        let basis = done(&self.run.basis, "modal basis")?;
+        self.write("modes.csv", &report::csv::modes(basis))
+    }
+
+    fn campbell(
+        &mut self,
+        threads: Option<usize>,
+        mode_shapes: &[usize],
+        speed: f64,
+    ) -> Result<(), Error> {
+        let show =
+            std::io::stderr().is_terminal() && self.run.model.case.campbell.speeds_rpm.len() > 20;
+        let progress = move |done: usize, total: usize| {
+            if show && (done.is_multiple_of(5) || done == total) {
+                let width = 40;
+                let filled = width * done / total.max(1);
+                eprint!(
+                    "\rCampbell [{}{}] {done}/{total} speeds",
+                    "#".repeat(filled),
+                    " ".repeat(width - filled)
+                );
+                if done == total {
+                    eprintln!();
+                }
+            }
+        };
+        self.run.campbell(threads, &progress)?;
+        let c = done(&self.run.campbell, "Campbell diagram")?;
+        self.write("campbell.csv", &report::csv::campbell(c))?;
+        self.write("critical_speeds.csv", &report::csv::critical_speeds(c))?;
+        self.write("instability.csv", &report::csv::instability(c))?;
+        if self.plots {
+            let (m, d) = (&self.run.model, &self.dir);
+            plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
+            plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
+            if !mode_shapes.is_empty() {
+                let mut shapes = Vec::new();
+                for &track in mode_shapes {
+                    let (mode, shape) = self.run.mode_shape(track, speed)?;
+                    shapes.push(plot::ModeShape {
+                        track,
+                        speed_rpm: speed,
+                        frequency_hz: mode.frequency_hz,
+                        kind: mode.kind.kind,
+                        shape,
+                    });
+                }
+                plot::mode_shapes(m, &shapes, &d.join("mode_shapes.svg")).map_err(plot_err)?;
+                plot::orbits(m, &shapes, &d.join("orbits.svg")).map_err(plot_err)?;
+            }
+            self.run.lap("campbell_plots");
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<(), Error> {
+        self.run.lap("outputs");
+        let r = &self.run;
+        let mut s = Summary::new(
+            &r.model,
+            r.statics.as_ref(),
+            r.basis.as_ref(),
+            r.campbell.as_ref(),
+        );
+        s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
+        s.warnings = r.warnings.clone();
+        self.write("summary.json", &s.to_json())?;
+        print!("{}", summary::run(&self.run, &self.dir));
+        Ok(())
+    }
+}

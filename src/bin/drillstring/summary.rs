@@ -1,0 +1,266 @@
+//! The terminal text of each command: the case check and the run summary.
+
+use drillstring::{Model, Run};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// What `check` prints: mesh, string, components, sections, clearances, constraints,
+/// disks and supports.
+pub fn check(model: &Model) -> String {
+    let mesh = &model.mesh;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "case       {}  ({})",
+        model.case.name,
+        model.case.file.display()
+    );
+    let _ = writeln!(
+        s,
+        "mesh       {} nodes, {} elements, {} dofs ({} free), half bandwidth {}",
+        mesh.nodes.len(),
+        mesh.elements.len(),
+        mesh.dof_count(),
+        model.dofs.free_count(),
+        model.dofs.half_bandwidth
+    );
+    let _ = writeln!(
+        s,
+        "string     {:.3} m, BHA {:.3} m, bit at MD {:.3} m, TVD {:.3} m",
+        mesh.string_length(),
+        model.case.bha_length(),
+        mesh.nodes[mesh.bit_node].md,
+        mesh.nodes[mesh.bit_node].position[2]
+    );
+    let _ = writeln!(s, "components (from the bit upward):");
+    for c in &model.case.components {
+        let count = mesh
+            .elements
+            .iter()
+            .filter(|e| std::ptr::eq(&model.case.components[e.component], c))
+            .count();
+        let _ = writeln!(
+            s,
+            "  {:<11} {:<20} {} x {:.3} m, OD {:.4} m, ID {:.4} m, {} elements",
+            c.kind.label(),
+            c.name,
+            c.count,
+            c.length,
+            c.od,
+            c.id,
+            count
+        );
+    }
+    let _ = writeln!(s, "well sections (top down):");
+    for (i, sec) in model.well.sections.iter().enumerate() {
+        let clear: Vec<f64> = mesh
+            .nodes
+            .iter()
+            .filter(|n| n.section == i)
+            .map(|n| n.clearance)
+            .collect();
+        let (lo, hi) = clear
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| {
+                (a.min(c), b.max(c))
+            });
+        let _ = writeln!(
+            s,
+            "  {:<12} to MD {:>8.1} m, diameter {:.4} m, friction {:.2}, clearance {}",
+            sec.name,
+            sec.bottom_md,
+            sec.diameter,
+            sec.friction,
+            if clear.is_empty() {
+                "(no node)".to_string()
+            } else {
+                format!("{lo:.4} .. {hi:.4} m")
+            }
+        );
+    }
+    let (lo, hi) = mesh
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+            (a.min(n.clearance), b.max(n.clearance))
+        });
+    let _ = writeln!(s, "clearance  min {lo:.4} m, max {hi:.4} m");
+    let max_dls = mesh
+        .nodes
+        .iter()
+        .map(|n| model.well.dogleg_severity_at(n.md))
+        .fold(0.0, f64::max);
+    let _ = writeln!(
+        s,
+        "well       max dogleg severity {max_dls:.2} deg/30 m, survey to MD {:.1} m",
+        model.well.survey_end_md()
+    );
+    let gauges: Vec<String> = mesh
+        .gauge_nodes
+        .iter()
+        .map(|&g| format!("node {g} (MD {:.2} m)", mesh.nodes[g].md))
+        .collect();
+    let _ = writeln!(
+        s,
+        "gauges     {}",
+        if gauges.is_empty() {
+            "none".to_string()
+        } else {
+            gauges.join(", ")
+        }
+    );
+    let fixed: Vec<String> = (0..mesh.nodes.len())
+        .filter_map(|k| {
+            let names = model.dofs.constrained_names(k);
+            (!names.is_empty()).then(|| format!("node {k}: {}", names.join(" ")))
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "constraints {}",
+        if fixed.is_empty() {
+            "none (held by supports only, or free)".to_string()
+        } else {
+            fixed.join("; ")
+        }
+    );
+    for d in &model.case.disks {
+        let node = mesh.node_at(d.at);
+        let _ = writeln!(
+            s,
+            "disk       '{}' at node {node} (MD {:.3} m): m {:.4} kg, Ip {:.4e} kg m2, Id {:.4e} kg m2",
+            d.name, mesh.nodes[node].md, d.mass, d.polar_inertia, d.diametral_inertia
+        );
+    }
+    for p in &model.case.supports {
+        let node = mesh.node_at(p.at);
+        let k = p.lateral_stiffness;
+        let c = p.lateral_damping;
+        let _ = writeln!(
+            s,
+            "support    '{}' at node {node} (MD {:.3} m): k [{:e} {:e}; {:e} {:e}] N/m, kzz {:e} N/m, ktorsion {:e} N.m/rad, c [{:e} {:e}; {:e} {:e}] N.s/m, czz {:e}, ctorsion {:e}",
+            p.name, mesh.nodes[node].md, k[0][0], k[0][1], k[1][0], k[1][1], p.axial_stiffness,
+            p.torsional_stiffness, c[0][0], c[0][1], c[1][0], c[1][1], p.axial_damping,
+            p.torsional_damping
+        );
+    }
+    s
+}
+
+/// What `static`, `modal` and `campbell` print: one line a stage, the warnings, the
+/// time and where the files are.
+pub fn run(run: &Run, dir: &Path) -> String {
+    let mut s = String::new();
+    let m = &run.model;
+    let _ = writeln!(
+        s,
+        "{}: {} nodes, {} elements, {} free dofs",
+        m.case.name,
+        m.mesh.nodes.len(),
+        m.mesh.elements.len(),
+        m.dofs.free_count()
+    );
+    if let Some(st) = &run.statics {
+        let _ = writeln!(
+            s,
+            "static ({}): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
+            if !run.model.case.contact.enabled {
+                "no contact"
+            } else if st.friction {
+                "with friction"
+            } else {
+                "no friction"
+            },
+            st.iterations,
+            st.residual,
+            // + 0.0 turns a -0.0 of a weightless case into 0.0.
+            st.hook_load / 1e3 + 0.0,
+            st.surface_torque / 1e3 + 0.0,
+            st.contact_count(),
+            st.max_penetration
+        );
+    }
+    if let Some(b) = &run.basis {
+        let f = b.frequencies_hz();
+        let _ = writeln!(
+            s,
+            "modal basis: {} modes, {:.4} .. {:.4} Hz at rest (Sturm check: {} eigenvalues below {:.4e})",
+            b.len(),
+            f.first().copied().unwrap_or(0.0),
+            f.last().copied().unwrap_or(0.0),
+            b.sturm.1,
+            b.sturm.0
+        );
+        let rigid: Vec<&str> = b.rigid_kinds().iter().map(|k| k.letter()).collect();
+        if !rigid.is_empty() {
+            let _ = writeln!(
+                s,
+                "rigid-body modes: {} at 0 Hz ({}), nothing holds them; kept out of the critical speeds and instability ranges",
+                rigid.len(),
+                rigid.join(", ")
+            );
+        }
+    }
+    if let Some(c) = &run.campbell {
+        let lowest = first_of(
+            c.critical_speeds.iter().map(|x| {
+                format!(
+                    "{:.1} rpm ({} track {}, order {})",
+                    x.speed_rpm,
+                    x.kind.letter(),
+                    x.track,
+                    x.order
+                )
+            }),
+            5,
+            "in all",
+        );
+        let _ = writeln!(
+            s,
+            "critical speeds: {}",
+            if lowest.is_empty() {
+                "none in the range".into()
+            } else {
+                lowest
+            }
+        );
+        if c.instabilities.is_empty() {
+            let _ = writeln!(s, "stability: stable over the whole speed range");
+        } else {
+            let ranges = first_of(
+                c.instabilities.iter().map(|r| {
+                    format!(
+                        "track {} ({}) {:.1}-{:.1} rpm",
+                        r.track,
+                        r.kind.letter(),
+                        r.from_rpm,
+                        r.to_rpm
+                    )
+                }),
+                6,
+                "ranges",
+            );
+            let _ = writeln!(
+                s,
+                "UNSTABLE from {:.1} rpm: {ranges}",
+                c.instability_onset_rpm().unwrap_or(f64::NAN)
+            );
+        }
+    }
+    for w in &run.warnings {
+        let _ = writeln!(s, "warning: {w}");
+    }
+    let _ = writeln!(s, "time {:.3} s; files in {}", run.elapsed(), dir.display());
+    s
+}
+
+/// The first `limit` items joined by commas, then " ... (N <what>)" when there are more.
+fn first_of(items: impl ExactSizeIterator<Item = String>, limit: usize, what: &str) -> String {
+    let total = items.len();
+    let head: Vec<String> = items.take(limit).collect();
+    if total > limit {
+        format!("{} ... ({total} {what})", head.join(", "))
+    } else {
+        head.join(", ")
+    }
+}

@@ -1,0 +1,250 @@
+//! The CSV tables of a run (the contract of `CASE_FORMAT.md`), written with the `csv`
+//! crate's writer: a text field holding a comma, quote or newline is quoted.
+//!
+//! Numbers are written with Rust's shortest round-trip formatting (`Display`, never an
+//! exponent), so the same case gives the same bytes on every run.
+
+use crate::campbell::Campbell;
+use crate::modal::basis::ModalBasis;
+use crate::statics::StaticSolution;
+use crate::Model;
+use std::fmt::{Display, Write as _};
+
+/// A table being written: a header, then rows of displayed values.
+struct Table {
+    writer: csv::Writer<Vec<u8>>,
+    field: String,
+}
+
+impl Table {
+    fn new(header: &[&str]) -> Table {
+        let mut table = Table {
+            writer: csv::Writer::from_writer(Vec::with_capacity(1 << 16)),
+            field: String::new(),
+        };
+        table.row(header);
+        table
+    }
+
+    fn row<T: Display + ?Sized>(&mut self, fields: &[&T]) {
+        for value in fields {
+            self.field.clear();
+            let _ = write!(self.field, "{value}");
+            // Writing to a Vec cannot fail.
+            let _ = self.writer.write_field(&self.field);
+        }
+        let _ = self.writer.write_record(None::<&[u8]>);
+    }
+
+    fn finish(self) -> String {
+        let bytes = self.writer.into_inner().unwrap_or_default();
+        String::from_utf8(bytes).unwrap_or_default()
+    }
+}
+
+/// `mesh_nodes.csv`: node positions and clearances (plus inclination, azimuth, DLS).
+pub fn mesh_nodes(model: &Model) -> String {
+    let mut t = Table::new(&[
+        "node",
+        "md",
+        "north",
+        "east",
+        "tvd",
+        "outer_diameter",
+        "hole_diameter",
+        "clearance",
+        "inclination_deg",
+        "azimuth_deg",
+        "dls_deg_per_30m",
+        "section",
+    ]);
+    for (k, n) in model.mesh.nodes.iter().enumerate() {
+        let (inc, azi) = model.well.angles_at(n.md);
+        t.row::<dyn Display>(&[
+            &k,
+            &n.md,
+            &n.position[0],
+            &n.position[1],
+            &n.position[2],
+            &(2.0 * n.outer_radius),
+            &(2.0 * n.hole_radius),
+            &n.clearance,
+            &inc,
+            &azi,
+            &model.well.dogleg_severity_at(n.md),
+            &model.well.sections[n.section].name,
+        ]);
+    }
+    t.finish()
+}
+
+/// `static_nodes.csv`: nodal displacements (nodal frame), gap and contact forces.
+pub fn static_nodes(model: &Model, st: &StaticSolution) -> String {
+    let mut t = Table::new(&[
+        "node",
+        "md",
+        "u",
+        "v",
+        "w",
+        "rx",
+        "ry",
+        "rz",
+        "gap",
+        "normal_force",
+        "friction_force",
+        "friction_torque",
+        "in_contact",
+    ]);
+    for (k, n) in model.mesh.nodes.iter().enumerate() {
+        let d = &st.displacements[6 * k..6 * k + 6];
+        let c = &st.contacts[k];
+        let gap = if st.contact_candidates[k] {
+            c.gap
+        } else {
+            (d[0] * d[0] + d[1] * d[1]).sqrt() - n.clearance
+        };
+        t.row::<dyn Display>(&[
+            &k,
+            &n.md,
+            &d[0],
+            &d[1],
+            &d[2],
+            &d[3],
+            &d[4],
+            &d[5],
+            &gap,
+            &c.normal_force,
+            &c.friction_force,
+            &c.friction_torque,
+            &u8::from(st.contact_candidates[k] && c.gap > 0.0),
+        ]);
+    }
+    t.finish()
+}
+
+/// `static_elements.csv`: axial force (tension +) and torque of every element.
+pub fn static_elements(model: &Model, st: &StaticSolution) -> String {
+    let mut t = Table::new(&["element", "md_top", "md_bottom", "axial_force", "torque"]);
+    for (e, el) in model.mesh.elements.iter().enumerate() {
+        t.row::<dyn Display>(&[
+            &e,
+            &el.md_top,
+            &el.md_bottom,
+            &st.axial_force[e],
+            &st.torque[e],
+        ]);
+    }
+    t.finish()
+}
+
+/// `modes.csv`: the basis modes at rest, the rigid-body modes first.
+pub fn modes(basis: &ModalBasis) -> String {
+    let rigid = basis.rigid_modes.iter().map(|r| (0.0, &r.kind, true));
+    let frequencies = basis.frequencies_hz();
+    let others = frequencies
+        .iter()
+        .zip(&basis.kinds)
+        .zip(&basis.rigid)
+        .map(|((&f, k), &r)| (f, k, r));
+    let mut t = Table::new(&["mode", "frequency_hz", "kind", "n_f", "n_t", "n_l", "rigid"]);
+    for (m, (f, k, r)) in rigid.chain(others).enumerate() {
+        t.row::<dyn Display>(&[
+            &(m + 1),
+            &f,
+            &k.kind.letter(),
+            &k.n_f,
+            &k.n_t,
+            &k.n_l,
+            &u8::from(r),
+        ]);
+    }
+    t.finish()
+}
+
+/// `campbell.csv`: every track at every speed.
+pub fn campbell(c: &Campbell) -> String {
+    let mut t = Table::new(&[
+        "speed_rpm",
+        "track",
+        "frequency_hz",
+        "growth_rate",
+        "damping_ratio",
+        "kind",
+        "stable",
+        "n_f",
+        "n_t",
+        "n_l",
+        "rigid",
+    ]);
+    for sp in &c.speeds {
+        for (track, m) in sp.modes.iter().enumerate() {
+            t.row::<dyn Display>(&[
+                &sp.speed_rpm,
+                &track,
+                &m.frequency_hz,
+                &m.growth_rate,
+                &m.damping_ratio,
+                &m.kind.kind.letter(),
+                &u8::from(m.stable()),
+                &m.kind.n_f,
+                &m.kind.n_t,
+                &m.kind.n_l,
+                &u8::from(m.rigid),
+            ]);
+        }
+    }
+    t.finish()
+}
+
+/// `critical_speeds.csv`: where a track meets an excitation line.
+pub fn critical_speeds(c: &Campbell) -> String {
+    let mut t = Table::new(&["track", "order", "speed_rpm", "frequency_hz", "kind"]);
+    for x in &c.critical_speeds {
+        t.row::<dyn Display>(&[
+            &x.track,
+            &x.order,
+            &x.speed_rpm,
+            &x.frequency_hz,
+            &x.kind.letter(),
+        ]);
+    }
+    t.finish()
+}
+
+/// `instability.csv`: the speed ranges where a track's growth rate is positive.
+pub fn instability(c: &Campbell) -> String {
+    let mut t = Table::new(&["track", "kind", "from_rpm", "to_rpm"]);
+    for x in &c.instabilities {
+        t.row::<dyn Display>(&[&x.track, &x.kind.letter(), &x.from_rpm, &x.to_rpm]);
+    }
+    t.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Table;
+
+    #[test]
+    fn text_with_separators_is_quoted_and_numbers_are_plain() {
+        let mut t = Table::new(&["name", "value"]);
+        t.row::<dyn std::fmt::Display>(&[&"open hole, 8 1/2\"", &1e-10]);
+        t.row::<dyn std::fmt::Display>(&[&"two\nlines", &2.5]);
+        t.row::<dyn std::fmt::Display>(&[&"casing", &3]);
+        assert_eq!(
+            t.finish(),
+            "name,value\n\"open hole, 8 1/2\"\"\",0.0000000001\n\"two\nlines\",2.5\ncasing,3\n"
+        );
+    }
+
+    #[test]
+    fn reading_back_gives_the_fields() {
+        let mut t = Table::new(&["name", "value"]);
+        t.row::<dyn std::fmt::Display>(&[&"a \"quoted\", name\nwith a newline", &-0.5]);
+        let text = t.finish();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("row")).collect();
+        assert_eq!(rows.len(), 1);
+        assert_eq!(&rows[0][0], "a \"quoted\", name\nwith a newline");
+        assert_eq!(&rows[0][1], "-0.5");
+    }
+}

@@ -1,0 +1,154 @@
+//! `summary.json`: the headline numbers of a run, one typed record (the contract of
+//! `CASE_FORMAT.md`). Stages not run leave their keys out; keys are written in
+//! alphabetical order.
+
+use crate::campbell::Campbell;
+use crate::modal::basis::ModalBasis;
+use crate::statics::StaticSolution;
+use crate::Model;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Every key `summary.json` may hold. Units are SI unless the name says otherwise.
+#[derive(Debug, Default, Serialize)]
+pub struct Summary {
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub statics: Option<StaticSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub basis: Option<BasisSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub campbell: Option<CampbellSummary>,
+    /// First speed (rpm) of an unstable range; `null` when the run is stable or has not
+    /// reached the Campbell stage (written as soon as a basis exists).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub instability_onset_rpm: Option<Option<f64>>,
+    /// Wall-clock seconds of each stage.
+    pub timings_s: BTreeMap<String, f64>,
+    pub warnings: Vec<String>,
+}
+
+/// The mesh.
+#[derive(Debug, Serialize)]
+pub struct ModelSummary {
+    /// Case name.
+    pub case: String,
+    pub nodes: usize,
+    pub elements: usize,
+    /// Free dofs.
+    pub dofs: usize,
+    pub string_length_m: f64,
+    pub bha_length_m: f64,
+}
+
+/// The static equilibrium.
+#[derive(Debug, Serialize)]
+pub struct StaticSummary {
+    /// N.
+    pub hook_load: f64,
+    /// N·m.
+    pub surface_torque: f64,
+    pub static_iterations: usize,
+    /// Relative residual at convergence.
+    pub static_residual: f64,
+    pub contact_nodes: usize,
+    pub max_penetration_m: f64,
+    /// Whether the solution includes friction.
+    pub static_friction: bool,
+    /// Contact-law stiffness of each continuation stage (N/m).
+    pub lambda_stages: Vec<f64>,
+}
+
+/// The modal basis.
+#[derive(Debug, Serialize)]
+pub struct BasisSummary {
+    pub basis_modes: usize,
+    pub basis_modes_requested: usize,
+    pub basis_frequencies_hz: Vec<f64>,
+    pub basis_sturm_check: SturmCheck,
+    pub basis_max_residual: f64,
+}
+
+/// The Sturm count that confirms no basis mode was missed.
+#[derive(Debug, Serialize)]
+pub struct SturmCheck {
+    /// `w²` (rad²/s²) of the shift.
+    pub shift: f64,
+    pub eigenvalues_below: usize,
+}
+
+/// The Campbell diagram.
+#[derive(Debug, Serialize)]
+pub struct CampbellSummary {
+    pub tracks: usize,
+    pub speeds: usize,
+    pub critical_speeds: usize,
+    pub unstable_ranges: usize,
+    pub buckled_at_rest: bool,
+}
+
+impl Summary {
+    /// The summary of the stages given (`None` for a stage not run).
+    pub fn new(
+        model: &Model,
+        statics: Option<&StaticSolution>,
+        basis: Option<&ModalBasis>,
+        campbell: Option<&Campbell>,
+    ) -> Summary {
+        Summary {
+            model: Some(ModelSummary {
+                case: model.case.name.clone(),
+                nodes: model.mesh.nodes.len(),
+                elements: model.mesh.elements.len(),
+                dofs: model.dofs.free_count(),
+                string_length_m: model.mesh.string_length(),
+                bha_length_m: model.case.bha_length(),
+            }),
+            statics: statics.map(|st| StaticSummary {
+                hook_load: st.hook_load,
+                surface_torque: st.surface_torque,
+                static_iterations: st.iterations,
+                static_residual: st.residual,
+                contact_nodes: st.contact_count(),
+                max_penetration_m: st.max_penetration,
+                static_friction: st.friction,
+                lambda_stages: st.lambda_stages.clone(),
+            }),
+            basis: basis.map(|b| BasisSummary {
+                basis_modes: b.len(),
+                basis_modes_requested: b.requested,
+                basis_frequencies_hz: b.frequencies_hz(),
+                basis_sturm_check: SturmCheck {
+                    shift: b.sturm.0,
+                    eigenvalues_below: b.sturm.1,
+                },
+                basis_max_residual: b.max_residual,
+            }),
+            campbell: campbell.map(|c| CampbellSummary {
+                tracks: c.track_count(),
+                speeds: c.speeds.len(),
+                critical_speeds: c.critical_speeds.len(),
+                unstable_ranges: c.instabilities.len(),
+                buckled_at_rest: c.buckled_at_rest,
+            }),
+            instability_onset_rpm: match (campbell, basis) {
+                (Some(c), _) => Some(c.instability_onset_rpm()),
+                (None, Some(_)) => Some(None),
+                (None, None) => None,
+            },
+            timings_s: BTreeMap::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// The JSON text: pretty-printed, keys in alphabetical order, a final newline.
+    pub fn to_json(&self) -> String {
+        // Through a `Value`, whose maps are sorted, so the keys of the flattened records
+        // come out in one alphabetical order.
+        let value = serde_json::to_value(self).unwrap_or_default();
+        let mut text = serde_json::to_string_pretty(&value).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+}
