@@ -1,0 +1,396 @@
+//! The static equilibrium (Figs. 6–9): displacements and contact forces along the
+//! string, the cross-section at a node, and the element axial force and torque.
+
+use super::chart::{
+    chart, draw_curves, md_panels, render, side_legend, Axes, Curve, Sample, C_BLACK, C_BLUE,
+    C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
+};
+use super::PlotError;
+use crate::statics::StaticSolution;
+use crate::Model;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Nodal displacement `dof` (0..6) of every node against its MD.
+fn nodal(model: &Model, st: &StaticSolution, dof: usize) -> Vec<(f64, f64)> {
+    model
+        .mesh
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(k, n)| {
+            (
+                n.md,
+                st.displacements
+                    .get(6 * k + dof)
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            )
+        })
+        .collect()
+}
+
+/// The smallest clearance within `window` m of MD of each node: the wall the string
+/// meets (at its tool joints when the window is longer than a joint).
+fn clearance_envelope(model: &Model, window: f64) -> Vec<(f64, f64)> {
+    let nodes = &model.mesh.nodes;
+    let mut first = 0;
+    nodes
+        .iter()
+        .map(|n| {
+            while nodes[first].md < n.md - window {
+                first += 1;
+            }
+            let j = nodes[first..]
+                .iter()
+                .take_while(|m| m.md <= n.md + window)
+                .map(|m| m.clearance)
+                .fold(f64::INFINITY, f64::min);
+            (n.md, j)
+        })
+        .collect()
+}
+
+/// Fig. 6: lateral displacements u, v (with the clearance), radial displacement
+/// against the clearance, and the axial displacement w, against MD.
+pub fn static_displacements(
+    model: &Model,
+    st: &StaticSolution,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let u = nodal(model, st, 0);
+    let v = nodal(model, st, 1);
+    let w = nodal(model, st, 2);
+    let radial: Vec<(f64, f64)> = u
+        .iter()
+        .zip(&v)
+        .map(|(a, b)| (a.0, a.1.hypot(b.1)))
+        .collect();
+    // A window longer than half of the longest component (a drill-pipe joint) always
+    // holds a tool joint.
+    let window = 0.6
+        * model
+            .case
+            .components
+            .iter()
+            .map(|c| c.length)
+            .fold(1.0, f64::max);
+    let envelope = clearance_envelope(model, window);
+    let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
+    let title = format!(
+        "Static displacements ({}, {} friction), nodal frames",
+        model.case.name,
+        if st.friction { "with" } else { "no" }
+    );
+    render(path, TALL, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Lateral displacements u, v".into(),
+                    "u, v (m)".into(),
+                    vec![
+                        Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone())
+                            .width(1)
+                            .dashed(),
+                        Curve::new("", C_GREY, minus).width(1).dashed(),
+                        Curve::new("u", C_BLUE, u.clone()),
+                        Curve::new("v", C_RED, v.clone()),
+                    ],
+                ),
+                (
+                    "(b) Radial displacement against the clearance".into(),
+                    "r = sqrt(u² + v²) (m)".into(),
+                    vec![
+                        Curve::new("j0 (smallest nearby)", C_GREY, envelope.clone()).width(1),
+                        Curve::new("r", C_BLUE, radial),
+                    ],
+                ),
+                (
+                    "(c) Axial displacement w".into(),
+                    "w (m)".into(),
+                    vec![Curve::new("w", C_GREEN, w.clone())],
+                ),
+            ],
+        )
+    })
+}
+
+/// Fig. 7: normal contact force, friction force and friction torque at the nodes.
+pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result<(), PlotError> {
+    let nodes = &model.mesh.nodes;
+    let series = |f: &dyn Fn(&_) -> f64| -> Vec<(f64, f64)> {
+        nodes
+            .iter()
+            .zip(&st.contacts)
+            .map(|(n, c)| (n.md, f(c)))
+            .collect()
+    };
+    let normal = series(&|c| c.normal_force);
+    let friction = series(&|c| c.friction_force);
+    let torque = series(&|c| c.friction_torque);
+    let title = format!(
+        "Contact forces ({}, {} friction, {} nodes in contact)",
+        model.case.name,
+        if st.friction { "with" } else { "no" },
+        st.contact_count()
+    );
+    render(path, SIZE, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Normal contact force and friction force".into(),
+                    "force (N)".into(),
+                    vec![
+                        Curve::new("normal force", C_RED, normal.clone()).width(1),
+                        Curve::new("friction force", C_BLUE, friction.clone()).width(1),
+                    ],
+                ),
+                (
+                    "(b) Friction torque about the nodal axis".into(),
+                    "torque (N.m)".into(),
+                    vec![Curve::new("friction torque", C_GREEN, torque.clone()).width(1)],
+                ),
+            ],
+        )
+    })
+}
+
+/// Fig. 8: the cross-section at the node nearest `md` in its nodal frame: the hole,
+/// the pipe at its static offset with (blue) and without (black) friction, and the
+/// directions of the offsets (the contact directions when the pipe touches).
+pub fn cross_section(
+    model: &Model,
+    with_friction: &StaticSolution,
+    without_friction: Option<&StaticSolution>,
+    md: f64,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let k = model.mesh.node_nearest(md);
+    let node = &model.mesh.nodes[k];
+    let hole = 1e3 * node.hole_radius;
+    let pipe = 1e3 * node.outer_radius;
+    let section = model
+        .well
+        .sections
+        .get(node.section)
+        .map(|s| s.name.as_str())
+        .unwrap_or("");
+    let mut states = vec![("with friction", C_BLUE, with_friction)];
+    if let Some(st) = without_friction {
+        states.push(("no friction", C_BLACK, st));
+    }
+    let offset = |st: &StaticSolution| {
+        let d = |i: usize| 1e3 * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
+        (d(0), d(1))
+    };
+    let title = format!(
+        "Cross-section at MD {:.1} m ({}, node {k}, {section})",
+        node.md, model.case.name
+    );
+    let frame = model.mesh.node_frames[k];
+    let wall_color = RGBColor(90, 70, 40);
+    render(path, SIZE, &title, |area| {
+        let (left, right) = area.split_horizontally(680);
+        let lim = 1.08 * hole;
+        let mut axes = Axes::new(
+            "",
+            "x, nodal frame (mm)",
+            "y, nodal frame (mm)",
+            (-lim, lim),
+            (-lim, lim),
+        );
+        axes.equal_aspect = true;
+        let mut c = chart(&left, &axes)?;
+        // Circles as SVG circles (true scale: the chart has equal axes).
+        let px_per_mm =
+            (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
+        let radius = |mm: f64| (mm * px_per_mm).round().max(1.0) as u32;
+        c.draw_series([
+            Circle::new((0.0, 0.0), radius(hole), RGBColor(245, 240, 228).filled()),
+            Circle::new((0.0, 0.0), radius(hole), wall_color.stroke_width(3)),
+        ])?;
+        let mut entries = vec![(
+            "hole wall".to_string(),
+            Sample::Line(wall_color.stroke_width(3), false),
+        )];
+        // (indent, text) lines of the notes under the legend.
+        let mut text = vec![
+            (0, format!("node {k}, MD {:.2} m, {section}", node.md)),
+            (
+                0,
+                format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
+            ),
+            (0, format!("clearance j0 = {:.1} mm", 1e3 * node.clearance)),
+            (0, "nodal axes in (North, East, TVD):".to_string()),
+            (
+                1,
+                format!(
+                    "x = ({:.3}, {:.3}, {:.3})",
+                    frame[0][0], frame[0][1], frame[0][2]
+                ),
+            ),
+            (
+                1,
+                format!(
+                    "y = ({:.3}, {:.3}, {:.3})",
+                    frame[1][0], frame[1][1], frame[1][2]
+                ),
+            ),
+            (
+                1,
+                format!(
+                    "z = ({:.3}, {:.3}, {:.3})",
+                    frame[2][0], frame[2][1], frame[2][2]
+                ),
+            ),
+        ];
+        let mut directions = Vec::new();
+        for (name, color, st) in &states {
+            let (u, v) = offset(st);
+            let r = u.hypot(v);
+            let angle = v.atan2(u).to_degrees();
+            let contact = st.contacts.get(k).copied().unwrap_or_default();
+            c.draw_series([
+                Circle::new((u, v), radius(pipe), color.mix(0.12).filled()),
+                Circle::new((u, v), radius(pipe), color.stroke_width(2)),
+            ])?;
+            entries.push((
+                format!("pipe, {name}"),
+                Sample::Line(color.stroke_width(2), false),
+            ));
+            if r > 1e-9 {
+                directions.push(
+                    Curve::new("", *color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)])
+                        .width(1)
+                        .dashed(),
+                );
+                let what = if contact.gap > 0.0 {
+                    "contact"
+                } else {
+                    "offset"
+                };
+                entries.push((
+                    format!("{what} direction, {name}"),
+                    Sample::Line(color.stroke_width(1), true),
+                ));
+            }
+            text.push((0, format!("{name}:")));
+            text.push((1, format!("u = {u:.2} mm, v = {v:.2} mm")));
+            text.push((1, format!("r = {r:.2} mm at {angle:.1} deg from x")));
+            text.push((1, format!("gap G = r - j0 = {:.3} mm", 1e3 * contact.gap)));
+            text.push((
+                1,
+                format!(
+                    "normal {:.1} N, friction {:.1} N",
+                    contact.normal_force, contact.friction_force
+                ),
+            ));
+        }
+        draw_curves(&mut c, &directions)?;
+        let mut centres = vec![((0.0, 0.0), C_ORANGE)];
+        centres.extend(states.iter().map(|(_, color, st)| (offset(st), *color)));
+        c.draw_series(
+            centres
+                .iter()
+                .map(|(p, col)| Circle::new(*p, 4, col.filled())),
+        )?;
+        c.draw_series(std::iter::once(Cross::new(
+            (0.0, 0.0),
+            9,
+            C_ORANGE.stroke_width(2),
+        )))?;
+        entries.push(("well axis".into(), Sample::Dot(C_ORANGE, 5)));
+        side_legend(&right, &entries)?;
+        let style = TextStyle::from((FONT, NOTE_FONT).into_font()).color(&BLACK);
+        let top = MARGIN as i32 + 28 * entries.len() as i32 + 20;
+        for (i, (indent, line)) in text.iter().enumerate() {
+            right.draw_text(line, &style, (8 + 16 * indent, top + 21 * i as i32))?;
+        }
+        Ok(())
+    })
+}
+
+/// Fig. 9: element axial force and torque against the elements' mid-MD, with friction
+/// (solid) and without (dashed).
+pub fn axial_force_and_torque(
+    model: &Model,
+    with_friction: &StaticSolution,
+    without_friction: Option<&StaticSolution>,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let mid = |e: &crate::model::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
+    let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
+        model
+            .mesh
+            .elements
+            .iter()
+            .zip(v)
+            .map(|(e, x)| (mid(e), x * scale))
+            .collect()
+    };
+    let mut force = vec![Curve::new(
+        "with friction",
+        C_BLUE,
+        series(&with_friction.axial_force, 1e-3),
+    )];
+    let mut torque = vec![Curve::new(
+        "with friction",
+        C_BLUE,
+        series(&with_friction.torque, 1e-3),
+    )];
+    if let Some(st) = without_friction {
+        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
+        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
+    }
+    let title = format!("Element axial force and torque ({})", model.case.name);
+    render(path, SIZE, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Axial force (tension positive)".into(),
+                    "axial force (kN)".into(),
+                    force,
+                ),
+                (
+                    "(b) Torque about the downhole axis".into(),
+                    "torque (kN.m)".into(),
+                    torque,
+                ),
+            ],
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_case::{check, done, model, out_dir, statics};
+    use super::*;
+
+    #[test]
+    fn every_static_figure_draws_an_svg_with_its_title() {
+        let model = model();
+        let (st, no_friction) = statics(&model);
+        let dir = out_dir("statics");
+        let p = |name: &str| dir.join(name);
+        static_displacements(&model, &st, &p("disp.svg")).unwrap();
+        contact_forces(&model, &st, &p("contact.svg")).unwrap();
+        cross_section(&model, &st, Some(&no_friction), 25.0, &p("section.svg")).unwrap();
+        cross_section(&model, &st, None, 60.0, &p("section_alone.svg")).unwrap();
+        axial_force_and_torque(&model, &st, Some(&no_friction), &p("force.svg")).unwrap();
+        check(&p("disp.svg"), "Static displacements (plot_test");
+        check(&p("contact.svg"), "Contact forces (plot_test");
+        check(&p("section.svg"), "Cross-section at MD");
+        check(&p("section_alone.svg"), "Cross-section at MD");
+        check(
+            &p("force.svg"),
+            "Element axial force and torque (plot_test)",
+        );
+        done(&dir);
+    }
+}
