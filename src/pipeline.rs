@@ -109,6 +109,12 @@ impl Run {
     /// (MODEL.md §7–§8, Eq. 17–18).
     pub fn modal(&mut self) -> Result<&ModalBasis, Error> {
         if self.basis.is_none() {
+            if self.model.case.campbell.modes == 0 {
+                return Err(Error::Input(format!(
+                    "{}: campbell.modes: must be at least 1",
+                    self.model.case.file.display()
+                )));
+            }
             self.statics()?;
             let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
             let system = SystemMatrices::new(&self.model, st);
@@ -156,6 +162,9 @@ impl Run {
             let (Some(basis), Some(reduced)) = (&self.basis, &self.reduced) else {
                 return Err(Error::Stage("modal basis"));
             };
+            if threads == Some(0) {
+                return Err(Error::Input("Campbell: at least 1 thread is needed".into()));
+            }
             let threads = threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             let c = campbell::campbell(&self.model, reduced, basis, threads, progress)?;
@@ -185,8 +194,13 @@ impl Run {
         let tracks = c.track_count();
         if track >= tracks {
             return Err(Error::Input(format!(
-                "--mode-shapes: track {track} does not exist (tracks 0..{})",
+                "mode shape: track {track} does not exist (tracks 0..{})",
                 tracks.saturating_sub(1)
+            )));
+        }
+        if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {
+            return Err(Error::Input(format!(
+                "mode shape: the speed must be a finite number of rpm >= 0, got {speed_rpm}"
             )));
         }
         let mode = campbell::mode_at(reduced, &basis.energy, c, track, speed_rpm)?;

@@ -14,6 +14,12 @@ use crate::model::well::Well;
 pub enum MeshError {
     #[error("{file}: string: {message}")]
     Layout { file: String, message: String },
+    #[error("{file}: {key}: {message}")]
+    Position {
+        file: String,
+        key: String,
+        message: String,
+    },
 }
 
 /// One node of the mesh.
@@ -187,14 +193,47 @@ impl Mesh {
         let node_frames = (0..=n_el)
             .map(|k| elements[k.saturating_sub(1).min(n_el - 1)].frame)
             .collect();
-        Ok(Mesh {
+        let mesh = Mesh {
             nodes,
             elements,
             node_frames,
             gauge_nodes,
             gauge_components,
             bit_node: n_el,
-        })
+        };
+        mesh.check_positions(case)?;
+        Ok(mesh)
+    }
+
+    /// Every constraint, disk and support given at an MD sits on the string: a position
+    /// beyond the bit is an error, not snapped to the bit node.
+    fn check_positions(&self, case: &Case) -> Result<(), MeshError> {
+        let constraints = case.constraints.iter().flatten().enumerate();
+        let at = constraints
+            .map(|(i, c)| (format!("constraints[{}].at", i + 1), c.at))
+            .chain(case.disks.iter().enumerate().map(|(i, d)| {
+                (format!("disks[{}] '{}'.at", i + 1, d.name), d.at)
+            }))
+            .chain(case.supports.iter().enumerate().map(|(i, p)| {
+                (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)
+            }));
+        let length = self.string_length();
+        // The bit's MD is a sum of element lengths: allow its rounding.
+        let tolerance = 1e-9 * length.max(1.0);
+        for (key, at) in at {
+            if let ConstraintAt::Md(md) = at {
+                if !(md <= length + tolerance) {
+                    return Err(MeshError::Position {
+                        file: case.file.display().to_string(),
+                        key,
+                        message: format!(
+                            "MD {md} m is beyond the string (MD 0 to {length:.3} m at the bit)"
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     pub fn dof_count(&self) -> usize {

@@ -17,6 +17,9 @@ fn plot_err(e: plot::PlotError) -> Error {
     Error::Output(e.to_string())
 }
 
+/// MD (m) of the paper's cross-section figure (Fig. 8), the default of `--section-md`.
+const PAPER_SECTION_MD: f64 = 113.0;
+
 /// The result of a stage that has run.
 fn done<'a, T>(result: &'a Option<T>, stage: &'static str) -> Result<&'a T, Error> {
     result.as_ref().ok_or(Error::Stage(stage))
@@ -49,14 +52,14 @@ pub fn well(common: &Common) -> Result<(), Error> {
 }
 
 /// `static`: the static equilibrium and its files.
-pub fn static_equilibrium(common: &Common, section_md: f64) -> Result<(), Error> {
+pub fn static_equilibrium(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
     let mut out = Outputs::start(common)?;
     out.statics(section_md)?;
     out.finish()
 }
 
 /// `modal`: statics, then the prestressed modal basis.
-pub fn modal(common: &Common, section_md: f64) -> Result<(), Error> {
+pub fn modal(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
     let mut out = Outputs::start(common)?;
     out.statics(section_md)?;
     out.modal()?;
@@ -66,7 +69,7 @@ pub fn modal(common: &Common, section_md: f64) -> Result<(), Error> {
 /// `campbell`: everything, with the Campbell diagram and the mode shapes asked for.
 pub fn campbell(
     common: &Common,
-    section_md: f64,
+    section_md: Option<f64>,
     threads: Option<usize>,
     mode_shapes: &[usize],
     speed: f64,
@@ -108,7 +111,17 @@ impl Outputs {
         Ok(())
     }
 
-    fn statics(&mut self, section_md: f64) -> Result<(), Error> {
+    fn statics(&mut self, section_md: Option<f64>) -> Result<(), Error> {
+        let length = self.run.model.mesh.string_length();
+        let section_md = match section_md {
+            Some(md) if md >= 0.0 && md <= length => md,
+            Some(md) => {
+                return Err(Error::Input(format!(
+                    "--section-md: MD {md} m is not on the string (MD 0 to {length:.3} m)"
+                )))
+            }
+            None => PAPER_SECTION_MD.min(length),
+        };
         self.run.statics()?;
         report::create_dir(&self.dir).map_err(io)?;
         let (m, st) = (&self.run.model, done(&self.run.statics, "statics")?);
@@ -176,7 +189,9 @@ impl Outputs {
             if !mode_shapes.is_empty() {
                 let mut shapes = Vec::new();
                 for &track in mode_shapes {
-                    let (mode, shape) = self.run.mode_shape(track, speed)?;
+                    let (mode, shape) = self.run.mode_shape(track, speed).map_err(|e| {
+                        Error::Input(format!("--mode-shapes {track} --speed {speed}: {e}"))
+                    })?;
                     shapes.push(plot::ModeShape {
                         track,
                         speed_rpm: speed,

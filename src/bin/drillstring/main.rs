@@ -50,25 +50,28 @@ enum Command {
     Static {
         #[command(flatten)]
         common: Common,
-        /// MD (m) of the cross-section drawn with and without friction (Fig. 8).
-        #[arg(long, default_value_t = 113.0)]
-        section_md: f64,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8;
+        /// default: 113 m as in the paper, or the bit on a shorter string).
+        #[arg(long)]
+        section_md: Option<f64>,
     },
     /// Static equilibrium, then the prestressed modal basis.
     Modal {
         #[command(flatten)]
         common: Common,
-        /// MD (m) of the cross-section drawn with and without friction (Fig. 8).
-        #[arg(long, default_value_t = 113.0)]
-        section_md: f64,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8;
+        /// default: 113 m as in the paper, or the bit on a shorter string).
+        #[arg(long)]
+        section_md: Option<f64>,
     },
     /// Static, modal basis, Campbell diagram, critical speeds, instability.
     Campbell {
         #[command(flatten)]
         common: Common,
-        /// MD (m) of the cross-section drawn with and without friction (Fig. 8).
-        #[arg(long, default_value_t = 113.0)]
-        section_md: f64,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8;
+        /// default: 113 m as in the paper, or the bit on a shorter string).
+        #[arg(long)]
+        section_md: Option<f64>,
         /// Tracks whose mode shapes and orbits to draw (comma separated ids).
         #[arg(long, value_delimiter = ',')]
         mode_shapes: Vec<usize>,
