@@ -351,7 +351,12 @@ fn paper_s_well_reaches_the_documented_positions() {
     let (case, well) = paper_well("paper_s_well.toml");
     assert_eq!(case.stations.first().map(|s| s.md), Some(0.0));
     assert_eq!(case.stations.last().map(|s| s.md), Some(2000.0));
-    assert_close("well bottom", case.well_bottom_md(), 2000.0, 0.0);
+    assert_close(
+        "well bottom",
+        case.sections.last().map_or(0.0, |s| s.bottom_md),
+        2000.0,
+        0.0,
+    );
     let bottoms: Vec<f64> = case.sections.iter().map(|s| s.bottom_md).collect();
     assert_eq!(bottoms, vec![300.0, 1200.0, 2000.0]);
 
@@ -484,7 +489,12 @@ fn paper_3d_well_reaches_the_documented_positions() {
 #[test]
 fn demo_case_parses() {
     let (case, well) = paper_well("vertical_pipe_in_mud.toml");
-    assert_close("well bottom", case.well_bottom_md(), 500.0, 0.0);
+    assert_close(
+        "well bottom",
+        case.sections.last().map_or(0.0, |s| s.bottom_md),
+        500.0,
+        0.0,
+    );
     let p = well.position_at(500.0);
     assert_close("TVD at 500 m", p[2], 500.0, 1e-12);
     assert_close("N at 500 m", p[0], 0.0, 1e-12);

@@ -1,0 +1,210 @@
+//! The case file as written: serde structs mirroring the TOML of `docs/case-format.md`,
+//! with unknown keys rejected. `validate` turns them into the structs of [`super`].
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CaseFile {
+    pub(super) name: String,
+    pub(super) well: WellFile,
+    pub(super) materials: BTreeMap<String, MaterialFile>,
+    pub(super) fluid: Option<FluidFile>,
+    pub(super) contact: Option<ContactFile>,
+    pub(super) damping: Option<DampingFile>,
+    pub(super) loads: Option<LoadsFile>,
+    pub(super) string: Vec<ComponentFile>,
+    pub(super) constraints: Option<Vec<ConstraintFile>>,
+    pub(super) disks: Option<Vec<DiskFile>>,
+    pub(super) supports: Option<Vec<SupportFile>>,
+    #[serde(rename = "static")]
+    pub(super) statics: Option<StaticFile>,
+    pub(super) campbell: Option<CampbellFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct WellFile {
+    pub(super) survey: Option<String>,
+    pub(super) stations: Option<Vec<[f64; 3]>>,
+    pub(super) sections: Vec<SectionFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SectionFile {
+    pub(super) name: Option<String>,
+    pub(super) bottom_md: f64,
+    pub(super) diameter: f64,
+    pub(super) friction: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MaterialFile {
+    pub(super) density: f64,
+    pub(super) young_modulus: f64,
+    pub(super) poisson_ratio: f64,
+    pub(super) shear_factor: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FluidFile {
+    pub(super) density: f64,
+    pub(super) friction_factor: Option<f64>,
+    pub(super) kinematic_viscosity: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ContactFile {
+    pub(super) stiffness: Option<f64>,
+    pub(super) regularization: Option<f64>,
+    pub(super) enabled: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DampingFile {
+    pub(super) mass: Option<f64>,
+    pub(super) stiffness: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LoadsFile {
+    pub(super) gravity: Option<f64>,
+    pub(super) wob: Option<f64>,
+    pub(super) tob: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ComponentFile {
+    #[serde(rename = "type")]
+    pub(super) kind: String,
+    pub(super) name: Option<String>,
+    pub(super) count: Option<i64>,
+    pub(super) length: f64,
+    pub(super) od: f64,
+    pub(super) id: f64,
+    pub(super) elements: Option<i64>,
+    pub(super) material: Option<String>,
+    pub(super) tool_joint: Option<ToolJointFile>,
+    pub(super) stiffness: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ToolJointFile {
+    pub(super) length: f64,
+    pub(super) od: f64,
+    pub(super) id: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum AtFile {
+    Name(String),
+    Md(f64),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ConstraintFile {
+    pub(super) at: AtFile,
+    pub(super) dofs: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DiskFile {
+    pub(super) name: Option<String>,
+    pub(super) at: AtFile,
+    pub(super) mass: Option<f64>,
+    pub(super) polar_inertia: Option<f64>,
+    pub(super) diametral_inertia: Option<f64>,
+    pub(super) outer_diameter: Option<f64>,
+    pub(super) bore: Option<f64>,
+    pub(super) width: Option<f64>,
+    pub(super) material: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SupportFile {
+    pub(super) name: Option<String>,
+    pub(super) at: AtFile,
+    pub(super) kxx: Option<f64>,
+    pub(super) kxy: Option<f64>,
+    pub(super) kyx: Option<f64>,
+    pub(super) kyy: Option<f64>,
+    pub(super) kzz: Option<f64>,
+    pub(super) ktorsion: Option<f64>,
+    pub(super) cxx: Option<f64>,
+    pub(super) cxy: Option<f64>,
+    pub(super) cyx: Option<f64>,
+    pub(super) cyy: Option<f64>,
+    pub(super) czz: Option<f64>,
+    pub(super) ctorsion: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct StaticFile {
+    pub(super) friction: Option<bool>,
+    pub(super) tension_stiffening: Option<bool>,
+    pub(super) tolerance: Option<f64>,
+    pub(super) max_iterations: Option<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SpeedRangeFile {
+    pub(super) from: f64,
+    pub(super) to: f64,
+    pub(super) step: f64,
+}
+
+/// `speeds_rpm`: a range table or a list (read by hand for clear messages).
+#[derive(Debug)]
+pub(super) enum SpeedsFile {
+    Range(SpeedRangeFile),
+    List(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for SpeedsFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let value = toml::Value::deserialize(d)?;
+        match value {
+            toml::Value::Array(items) => items
+                .into_iter()
+                .map(|v| match v {
+                    toml::Value::Float(x) => Ok(x),
+                    toml::Value::Integer(i) => Ok(i as f64),
+                    other => Err(D::Error::custom(format!(
+                        "speeds_rpm: {other} is not a number"
+                    ))),
+                })
+                .collect::<Result<Vec<f64>, _>>()
+                .map(SpeedsFile::List),
+            toml::Value::Table(t) => SpeedRangeFile::deserialize(toml::Value::Table(t))
+                .map(SpeedsFile::Range)
+                .map_err(|e| D::Error::custom(format!("speeds_rpm: {}", e.message()))),
+            other => Err(D::Error::custom(format!(
+                "speeds_rpm must be {{ from, to, step }} or a list of speeds, got {other}"
+            ))),
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CampbellFile {
+    pub(super) speeds_rpm: Option<SpeedsFile>,
+    pub(super) modes: Option<i64>,
+    pub(super) excitation_orders: Option<Vec<f64>>,
+}

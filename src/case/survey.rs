@@ -1,0 +1,129 @@
+//! The well trajectory: survey stations from the inline `well.stations` table or from a
+//! CSV file (`md,inc,azi`), checked (two or more, MD from 0 and increasing, inclination
+//! in 0..180).
+
+use super::file::WellFile;
+use super::{invalid, CaseError, Station};
+use std::path::Path;
+
+pub(super) fn read_stations(
+    well: &WellFile,
+    file: &Path,
+    dir: &Path,
+) -> Result<Vec<Station>, CaseError> {
+    let (stations, key): (Vec<Station>, String) = match (&well.survey, &well.stations) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                file,
+                "well",
+                "give either `survey` (a CSV file) or `stations`, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(invalid(
+                file,
+                "well",
+                "no trajectory: give `survey` (a CSV file) or `stations`",
+            ))
+        }
+        (None, Some(list)) => (
+            list.iter()
+                .map(|s| Station {
+                    md: s[0],
+                    inc_deg: s[1],
+                    azi_deg: s[2],
+                })
+                .collect(),
+            "well.stations".to_string(),
+        ),
+        (Some(path), None) => {
+            let csv_path = dir.join(path);
+            (
+                read_survey_csv(&csv_path, file)?,
+                format!("well.survey ({})", csv_path.display()),
+            )
+        }
+    };
+    if stations.len() < 2 {
+        return Err(invalid(file, key, "needs at least two stations"));
+    }
+    for (i, s) in stations.iter().enumerate() {
+        let at = format!("{key}: station {}", i + 1);
+        if !(s.md.is_finite() && s.inc_deg.is_finite() && s.azi_deg.is_finite()) {
+            return Err(invalid(file, at, "has a value that is not a number"));
+        }
+        if !(0.0..=180.0).contains(&s.inc_deg) {
+            return Err(invalid(
+                file,
+                at,
+                format!("inclination {} deg is outside 0..180", s.inc_deg),
+            ));
+        }
+        if i == 0 && s.md.abs() > 1e-9 {
+            return Err(invalid(
+                file,
+                at,
+                format!("the first station must be at MD 0, got {}", s.md),
+            ));
+        }
+        if i > 0 && s.md <= stations[i - 1].md {
+            return Err(invalid(
+                file,
+                at,
+                format!(
+                    "survey MD not increasing: {} m after {} m",
+                    s.md,
+                    stations[i - 1].md
+                ),
+            ));
+        }
+    }
+    Ok(stations)
+}
+
+fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseError> {
+    let key = format!("well.survey ({})", path.display());
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(|e| invalid(case_file, &key, format!("cannot read the survey: {e}")))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| invalid(case_file, &key, format!("cannot read the header: {e}")))?
+        .clone();
+    let column = |name: &str| -> Result<usize, CaseError> {
+        headers
+            .iter()
+            .position(|h| h.eq_ignore_ascii_case(name))
+            .ok_or_else(|| {
+                invalid(
+                    case_file,
+                    &key,
+                    format!("the header has no column `{name}` (expected md,inc,azi)"),
+                )
+            })
+    };
+    let (c_md, c_inc, c_azi) = (column("md")?, column("inc")?, column("azi")?);
+    let mut stations = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let row = i + 2;
+        let record = record.map_err(|e| invalid(case_file, &key, format!("line {row}: {e}")))?;
+        let field = |c: usize, name: &str| -> Result<f64, CaseError> {
+            let text = record.get(c).unwrap_or("");
+            text.parse::<f64>().map_err(|_| {
+                invalid(
+                    case_file,
+                    &key,
+                    format!("line {row}: {name} \"{text}\" is not a number"),
+                )
+            })
+        };
+        stations.push(Station {
+            md: field(c_md, "md")?,
+            inc_deg: field(c_inc, "inc")?,
+            azi_deg: field(c_azi, "azi")?,
+        });
+    }
+    Ok(stations)
+}

@@ -1,0 +1,713 @@
+//! Validation: the `file` structs turned into the validated ones of [`super`], every
+//! number checked and every default filled in; each message names the key.
+
+use super::file::{
+    AtFile, CampbellFile, CaseFile, ComponentFile, DiskFile, MaterialFile, SectionFile,
+    SpeedRangeFile, SpeedsFile, StaticFile, SupportFile,
+};
+use super::survey::read_stations;
+use super::{
+    disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
+    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Section,
+    StaticSettings, Support, ToolJoint, DOF_NAMES,
+};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn positive(file: &Path, key: &str, value: f64) -> Result<f64, CaseError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(
+            file,
+            key,
+            format!("must be a positive number, got {value}"),
+        ))
+    }
+}
+
+fn non_negative(file: &Path, key: &str, value: f64) -> Result<f64, CaseError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid(
+            file,
+            key,
+            format!("must be zero or positive, got {value}"),
+        ))
+    }
+}
+
+fn count(file: &Path, key: &str, value: i64) -> Result<usize, CaseError> {
+    if value >= 1 {
+        Ok(value as usize)
+    } else {
+        Err(invalid(
+            file,
+            key,
+            format!("must be a whole number >= 1, got {value}"),
+        ))
+    }
+}
+
+pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
+    if raw.name.trim().is_empty() {
+        return Err(invalid(file, "name", "must not be empty"));
+    }
+    let stations = read_stations(&raw.well, file, dir)?;
+    let sections = validate_sections(&raw.well.sections, file)?;
+    let last_station = stations.last().map(|s| s.md).unwrap_or(0.0);
+    let bottom = sections.last().map(|s| s.bottom_md).unwrap_or(0.0);
+    if last_station + 1e-9 < bottom {
+        return Err(invalid(
+            file,
+            "well.survey",
+            format!(
+                "the survey ends at MD {last_station} m, above the bottom of the last section \
+                 ({bottom} m): add a station at or below it"
+            ),
+        ));
+    }
+
+    let materials = validate_materials(&raw.materials, file)?;
+    let fluid = match raw.fluid {
+        None => None,
+        Some(f) => Some(Fluid {
+            density: non_negative(file, "fluid.density", f.density)?,
+            friction_factor: non_negative(
+                file,
+                "fluid.friction_factor",
+                f.friction_factor.unwrap_or(0.0),
+            )?,
+            kinematic_viscosity: non_negative(
+                file,
+                "fluid.kinematic_viscosity",
+                f.kinematic_viscosity.unwrap_or(0.0),
+            )?,
+        }),
+    };
+    let contact = match raw.contact {
+        None => ContactSettings {
+            stiffness: 1.0e7,
+            regularization: 7.0e7,
+            enabled: true,
+        },
+        Some(c) => ContactSettings {
+            stiffness: positive(file, "contact.stiffness", c.stiffness.unwrap_or(1.0e7))?,
+            regularization: positive(
+                file,
+                "contact.regularization",
+                c.regularization.unwrap_or(7.0e7),
+            )?,
+            enabled: c.enabled.unwrap_or(true),
+        },
+    };
+    let damping = match raw.damping {
+        None => Damping {
+            mass: 0.0,
+            stiffness: 0.0,
+        },
+        Some(d) => Damping {
+            mass: non_negative(file, "damping.mass", d.mass.unwrap_or(0.0))?,
+            stiffness: non_negative(file, "damping.stiffness", d.stiffness.unwrap_or(0.0))?,
+        },
+    };
+    let loads = match raw.loads {
+        None => Loads {
+            gravity: 9.81,
+            wob: 0.0,
+            tob: 0.0,
+        },
+        Some(l) => {
+            let gravity = l.gravity.unwrap_or(9.81);
+            if !gravity.is_finite() {
+                return Err(invalid(file, "loads.gravity", "must be a finite number"));
+            }
+            if gravity < 0.0 {
+                return Err(invalid(
+                    file,
+                    "loads.gravity",
+                    format!("must be zero or positive (it acts downhole), got {gravity}"),
+                ));
+            }
+            let wob = non_negative(file, "loads.wob", l.wob.unwrap_or(0.0))?;
+            let tob = non_negative(file, "loads.tob", l.tob.unwrap_or(0.0))?;
+            Loads { gravity, wob, tob }
+        }
+    };
+    let components = validate_components(&raw.string, &materials, file)?;
+    let has_drill_pipe = components
+        .iter()
+        .any(|c| c.kind == ComponentKind::DrillPipe);
+    let string_length: f64 = components
+        .iter()
+        .filter(|c| c.kind != ComponentKind::DrillPipe)
+        .map(|c| c.length * c.count as f64)
+        .sum();
+    if string_length > last_station + 1e-9 {
+        return Err(invalid(
+            file,
+            "string",
+            format!(
+                "the string ({string_length:.3} m{}) is longer than the well (the survey ends at \
+                 MD {last_station} m)",
+                if has_drill_pipe {
+                    " of BHA below the drill pipe"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    if string_length > bottom + 1e-9 {
+        return Err(invalid(
+            file,
+            "well.sections",
+            format!(
+                "missing section below MD {bottom} m: the string reaches MD {string_length:.3} m, \
+                 the hole is undefined there"
+            ),
+        ));
+    }
+
+    let constraints = match raw.constraints {
+        None => None,
+        Some(list) => {
+            let mut out = Vec::new();
+            for (i, c) in list.iter().enumerate() {
+                let key = format!("constraints[{}]", i + 1);
+                let at = node_at(file, &key, &c.at)?;
+                let mut dofs = Vec::new();
+                for d in &c.dofs {
+                    match DOF_NAMES.iter().position(|n| n == d) {
+                        Some(k) => {
+                            if !dofs.contains(&k) {
+                                dofs.push(k)
+                            }
+                        }
+                        None => {
+                            return Err(invalid(
+                                file,
+                                format!("{key}.dofs"),
+                                format!("unknown dof \"{d}\" (expected u, v, w, rx, ry, rz)"),
+                            ))
+                        }
+                    }
+                }
+                if dofs.is_empty() {
+                    return Err(invalid(file, format!("{key}.dofs"), "lists no dof"));
+                }
+                out.push(Constraint { at, dofs });
+            }
+            Some(out)
+        }
+    };
+
+    let statics = {
+        let s = raw.statics.unwrap_or(StaticFile {
+            friction: None,
+            tension_stiffening: None,
+            tolerance: None,
+            max_iterations: None,
+        });
+        StaticSettings {
+            friction: s.friction.unwrap_or(true),
+            tension_stiffening: s.tension_stiffening.unwrap_or(true),
+            tolerance: positive(file, "static.tolerance", s.tolerance.unwrap_or(1e-8))?,
+            max_iterations: count(
+                file,
+                "static.max_iterations",
+                s.max_iterations.unwrap_or(200),
+            )?,
+        }
+    };
+
+    let campbell = {
+        let c = raw.campbell.unwrap_or(CampbellFile {
+            speeds_rpm: None,
+            modes: None,
+            excitation_orders: None,
+        });
+        let speeds_rpm = match c.speeds_rpm {
+            None => (0..=60).map(|k| 10.0 * k as f64).collect(),
+            Some(SpeedsFile::Range(SpeedRangeFile { from, to, step })) => {
+                let key = "campbell.speeds_rpm";
+                non_negative(file, &format!("{key}.from"), from)?;
+                positive(file, &format!("{key}.step"), step)?;
+                if !(to.is_finite() && to >= from) {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.to"),
+                        format!("must be >= from ({from}), got {to}"),
+                    ));
+                }
+                let n = ((to - from) / step + 1e-9).floor() as usize;
+                if n > 100_000 {
+                    return Err(invalid(file, key, "more than 100000 speeds"));
+                }
+                let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
+                if let Some(&last) = v.last() {
+                    if to - last > 1e-9 * step.max(1.0) {
+                        v.push(to);
+                    }
+                }
+                v
+            }
+            Some(SpeedsFile::List(list)) => {
+                if list.is_empty() {
+                    return Err(invalid(file, "campbell.speeds_rpm", "is an empty list"));
+                }
+                for (i, s) in list.iter().enumerate() {
+                    non_negative(file, &format!("campbell.speeds_rpm[{}]", i + 1), *s)?;
+                    if i > 0 && *s <= list[i - 1] {
+                        return Err(invalid(
+                            file,
+                            "campbell.speeds_rpm",
+                            format!("speeds must increase: {} after {}", s, list[i - 1]),
+                        ));
+                    }
+                }
+                list
+            }
+        };
+        let modes = count(file, "campbell.modes", c.modes.unwrap_or(10))?;
+        if modes > 2000 {
+            return Err(invalid(
+                file,
+                "campbell.modes",
+                format!("{modes} modes is more than the 2000 this program reduces to"),
+            ));
+        }
+        let excitation_orders = c.excitation_orders.unwrap_or_else(|| vec![1.0]);
+        for (i, k) in excitation_orders.iter().enumerate() {
+            positive(file, &format!("campbell.excitation_orders[{}]", i + 1), *k)?;
+        }
+        CampbellSettings {
+            speeds_rpm,
+            modes,
+            excitation_orders,
+        }
+    };
+
+    let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
+    let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
+
+    Ok(Case {
+        name: raw.name,
+        file: file.to_path_buf(),
+        stations,
+        sections,
+        fluid,
+        contact,
+        damping,
+        loads,
+        components,
+        constraints,
+        disks,
+        supports,
+        statics,
+        campbell,
+    })
+}
+
+/// `at = "top" | "bit" | MD` of a constraint, disk or support.
+fn node_at(file: &Path, key: &str, at: &AtFile) -> Result<ConstraintAt, CaseError> {
+    match at {
+        AtFile::Name(s) if s == "top" => Ok(ConstraintAt::Top),
+        AtFile::Name(s) if s == "bit" => Ok(ConstraintAt::Bit),
+        AtFile::Name(s) => Err(invalid(
+            file,
+            format!("{key}.at"),
+            format!("must be \"top\", \"bit\" or an MD in metres, got \"{s}\""),
+        )),
+        AtFile::Md(md) => Ok(ConstraintAt::Md(non_negative(
+            file,
+            &format!("{key}.at"),
+            *md,
+        )?)),
+    }
+}
+
+/// A finite number of either sign (cross-coupled support coefficients).
+fn finite(file: &Path, key: &str, value: f64) -> Result<f64, CaseError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(invalid(
+            file,
+            key,
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+/// The material a part names, or the only one defined.
+fn material_named(
+    name: Option<&str>,
+    materials: &BTreeMap<String, Material>,
+    file: &Path,
+    key: &str,
+) -> Result<Material, CaseError> {
+    match name {
+        Some(name) => materials.get(name).cloned().ok_or_else(|| {
+            invalid(
+                file,
+                format!("{key}.material"),
+                format!(
+                    "no material named \"{name}\" (defined: {})",
+                    materials.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        }),
+        None if materials.len() == 1 => materials
+            .values()
+            .next()
+            .cloned()
+            .ok_or_else(|| invalid(file, "materials", "no material is defined")),
+        None => Err(invalid(
+            file,
+            format!("{key}.material"),
+            "several materials are defined: name one",
+        )),
+    }
+}
+
+fn validate_disks(
+    list: &[DiskFile],
+    materials: &BTreeMap<String, Material>,
+    file: &Path,
+) -> Result<Vec<Disk>, CaseError> {
+    let mut out = Vec::new();
+    for (i, d) in list.iter().enumerate() {
+        let name = d.name.clone().unwrap_or_else(|| format!("disk {}", i + 1));
+        let key = format!("disks[{}] '{}'", i + 1, name);
+        let at = node_at(file, &key, &d.at)?;
+        let direct = d.mass.is_some() || d.polar_inertia.is_some() || d.diametral_inertia.is_some();
+        let geometric = d.outer_diameter.is_some()
+            || d.bore.is_some()
+            || d.width.is_some()
+            || d.material.is_some();
+        let (mass, polar_inertia, diametral_inertia) = match (direct, geometric) {
+            (true, true) => {
+                return Err(invalid(
+                    file,
+                    key,
+                    "give either mass, polar_inertia and diametral_inertia, or \
+                     outer_diameter, bore, width and material, not both",
+                ))
+            }
+            (false, false) => {
+                return Err(invalid(
+                    file,
+                    key,
+                    "needs a mass (with polar_inertia and diametral_inertia) or an \
+                     outer_diameter and width",
+                ))
+            }
+            (true, false) => {
+                let mass = positive(file, &format!("{key}.mass"), d.mass.unwrap_or(0.0))?;
+                let ip = non_negative(
+                    file,
+                    &format!("{key}.polar_inertia"),
+                    d.polar_inertia.unwrap_or(0.0),
+                )?;
+                let id = non_negative(
+                    file,
+                    &format!("{key}.diametral_inertia"),
+                    d.diametral_inertia.unwrap_or(0.0),
+                )?;
+                (mass, ip, id)
+            }
+            (false, true) => {
+                let Some(od) = d.outer_diameter else {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.outer_diameter"),
+                        "is required with bore, width or material",
+                    ));
+                };
+                let Some(width) = d.width else {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.width"),
+                        "is required with outer_diameter",
+                    ));
+                };
+                let od = positive(file, &format!("{key}.outer_diameter"), od)?;
+                let width = positive(file, &format!("{key}.width"), width)?;
+                let bore = non_negative(file, &format!("{key}.bore"), d.bore.unwrap_or(0.0))?;
+                if bore >= od {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.bore"),
+                        format!("bore {bore} m is not smaller than outer diameter {od} m"),
+                    ));
+                }
+                let material = material_named(d.material.as_deref(), materials, file, &key)?;
+                disk_inertias(material.density, od, bore, width)
+            }
+        };
+        out.push(Disk {
+            name,
+            at,
+            mass,
+            polar_inertia,
+            diametral_inertia,
+        });
+    }
+    Ok(out)
+}
+
+fn validate_supports(list: &[SupportFile], file: &Path) -> Result<Vec<Support>, CaseError> {
+    let mut out = Vec::new();
+    for (i, s) in list.iter().enumerate() {
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("support {}", i + 1));
+        let key = format!("supports[{}] '{}'", i + 1, name);
+        let at = node_at(file, &key, &s.at)?;
+        let direct = |field: &str, v: Option<f64>| {
+            non_negative(file, &format!("{key}.{field}"), v.unwrap_or(0.0))
+        };
+        let cross =
+            |field: &str, v: Option<f64>| finite(file, &format!("{key}.{field}"), v.unwrap_or(0.0));
+        let support = Support {
+            name,
+            at,
+            lateral_stiffness: [
+                [direct("kxx", s.kxx)?, cross("kxy", s.kxy)?],
+                [cross("kyx", s.kyx)?, direct("kyy", s.kyy)?],
+            ],
+            axial_stiffness: direct("kzz", s.kzz)?,
+            torsional_stiffness: direct("ktorsion", s.ktorsion)?,
+            lateral_damping: [
+                [direct("cxx", s.cxx)?, cross("cxy", s.cxy)?],
+                [cross("cyx", s.cyx)?, direct("cyy", s.cyy)?],
+            ],
+            axial_damping: direct("czz", s.czz)?,
+            torsional_damping: direct("ctorsion", s.ctorsion)?,
+        };
+        let all = support
+            .lateral_stiffness
+            .iter()
+            .chain(&support.lateral_damping)
+            .flatten()
+            .chain([
+                &support.axial_stiffness,
+                &support.torsional_stiffness,
+                &support.axial_damping,
+                &support.torsional_damping,
+            ]);
+        if all.into_iter().all(|&v| v == 0.0) {
+            return Err(invalid(
+                file,
+                key,
+                "has no stiffness and no damping (give kxx, kyy, kzz, ktorsion, cxx, ...)",
+            ));
+        }
+        out.push(support);
+    }
+    Ok(out)
+}
+
+fn validate_sections(list: &[SectionFile], file: &Path) -> Result<Vec<Section>, CaseError> {
+    if list.is_empty() {
+        return Err(invalid(
+            file,
+            "well.sections",
+            "no section: the hole is undefined",
+        ));
+    }
+    let mut out: Vec<Section> = Vec::new();
+    for (i, s) in list.iter().enumerate() {
+        let key = format!("well.sections[{}]", i + 1);
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("section {}", i + 1));
+        positive(file, &format!("{key}.bottom_md"), s.bottom_md)?;
+        positive(file, &format!("{key}.diameter"), s.diameter)?;
+        non_negative(file, &format!("{key}.friction"), s.friction)?;
+        if let Some(prev) = out.last() {
+            if s.bottom_md <= prev.bottom_md {
+                return Err(invalid(
+                    file,
+                    format!("{key}.bottom_md"),
+                    format!(
+                        "section '{name}' ends at {} m, not below the section above it ({} m): \
+                         sections are listed top down",
+                        s.bottom_md, prev.bottom_md
+                    ),
+                ));
+            }
+        }
+        out.push(Section {
+            name,
+            bottom_md: s.bottom_md,
+            diameter: s.diameter,
+            friction: s.friction,
+        });
+    }
+    Ok(out)
+}
+
+fn validate_materials(
+    map: &BTreeMap<String, MaterialFile>,
+    file: &Path,
+) -> Result<BTreeMap<String, Material>, CaseError> {
+    if map.is_empty() {
+        return Err(invalid(file, "materials", "no material is defined"));
+    }
+    let mut out = BTreeMap::new();
+    for (name, m) in map {
+        let key = format!("materials.{name}");
+        let material = Material {
+            name: name.clone(),
+            density: positive(file, &format!("{key}.density"), m.density)?,
+            young_modulus: positive(file, &format!("{key}.young_modulus"), m.young_modulus)?,
+            poisson_ratio: m.poisson_ratio,
+            shear_factor: positive(
+                file,
+                &format!("{key}.shear_factor"),
+                m.shear_factor.unwrap_or(0.9),
+            )?,
+        };
+        if !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) {
+            return Err(invalid(
+                file,
+                format!("{key}.poisson_ratio"),
+                format!("must lie in (-1, 0.5), got {}", m.poisson_ratio),
+            ));
+        }
+        out.insert(name.clone(), material);
+    }
+    Ok(out)
+}
+
+fn validate_components(
+    list: &[ComponentFile],
+    materials: &BTreeMap<String, Material>,
+    file: &Path,
+) -> Result<Vec<Component>, CaseError> {
+    if list.is_empty() {
+        return Err(invalid(file, "string", "the string has no component"));
+    }
+    let mut out = Vec::new();
+    for (i, c) in list.iter().enumerate() {
+        let label = c.name.clone().unwrap_or_else(|| c.kind.clone());
+        let key = format!("string[{}] '{}'", i + 1, label);
+        let kind = match c.kind.as_str() {
+            "bit" => ComponentKind::Bit,
+            "stabilizer" => ComponentKind::Stabilizer,
+            "collar" => ComponentKind::Collar,
+            "pipe" => ComponentKind::Pipe,
+            "drill_pipe" => ComponentKind::DrillPipe,
+            other => {
+                return Err(invalid(
+                    file,
+                    format!("{key}.type"),
+                    format!(
+                        "unknown component type \"{other}\" (expected bit, stabilizer, collar, \
+                         pipe or drill_pipe)"
+                    ),
+                ))
+            }
+        };
+        let length = positive(file, &format!("{key}.length"), c.length)?;
+        let od = positive(file, &format!("{key}.od"), c.od)?;
+        let id = non_negative(file, &format!("{key}.id"), c.id)?;
+        if id >= od {
+            return Err(invalid(
+                file,
+                format!("{key}.id"),
+                format!("inner diameter {id} m is not smaller than outer diameter {od} m"),
+            ));
+        }
+        let elements = count(file, &format!("{key}.elements"), c.elements.unwrap_or(1))?;
+        let count_ = count(file, &format!("{key}.count"), c.count.unwrap_or(1))?;
+        let material = material_named(c.material.as_deref(), materials, file, &key)?;
+        let gauge_stiffness = match (c.stiffness, kind) {
+            (Some(k), ComponentKind::Stabilizer) => {
+                Some(positive(file, &format!("{key}.stiffness"), k)?)
+            }
+            (Some(_), _) => {
+                return Err(invalid(
+                    file,
+                    format!("{key}.stiffness"),
+                    "only a stabilizer takes a stiffness (other parts: [[supports]])",
+                ))
+            }
+            (None, _) => None,
+        };
+        let tool_joint = match (&c.tool_joint, kind) {
+            (Some(tj), ComponentKind::DrillPipe) => {
+                let tkey = format!("{key}.tool_joint");
+                let tj = ToolJoint {
+                    length: positive(file, &format!("{tkey}.length"), tj.length)?,
+                    od: positive(file, &format!("{tkey}.od"), tj.od)?,
+                    id: non_negative(file, &format!("{tkey}.id"), tj.id)?,
+                };
+                if tj.id >= tj.od {
+                    return Err(invalid(
+                        file,
+                        format!("{tkey}.id"),
+                        format!(
+                            "inner diameter {} m is not smaller than outer diameter {} m",
+                            tj.id, tj.od
+                        ),
+                    ));
+                }
+                if 2.0 * tj.length >= length {
+                    return Err(invalid(
+                        file,
+                        format!("{tkey}.length"),
+                        format!(
+                            "two tool joints of {} m do not fit in a joint of {} m",
+                            tj.length, length
+                        ),
+                    ));
+                }
+                Some(tj)
+            }
+            (Some(_), _) => {
+                return Err(invalid(
+                    file,
+                    format!("{key}.tool_joint"),
+                    "only a drill_pipe has tool joints",
+                ))
+            }
+            (None, _) => None,
+        };
+        if kind == ComponentKind::DrillPipe {
+            if i + 1 != list.len() {
+                return Err(invalid(
+                    file,
+                    format!("{key}.type"),
+                    "drill_pipe fills the string up to the surface: it must be the last \
+                     (uppermost) component",
+                ));
+            }
+            if c.count.is_some() {
+                return Err(invalid(
+                    file,
+                    format!("{key}.count"),
+                    "drill_pipe is repeated up to the surface: it takes no count",
+                ));
+            }
+        }
+        out.push(Component {
+            kind,
+            name: label,
+            count: count_,
+            length,
+            od,
+            id,
+            elements,
+            material,
+            tool_joint,
+            gauge_stiffness,
+        });
+    }
+    Ok(out)
+}
