@@ -211,12 +211,18 @@ impl Mesh {
         let constraints = case.constraints.iter().flatten().enumerate();
         let at = constraints
             .map(|(i, c)| (format!("constraints[{}].at", i + 1), c.at))
-            .chain(case.disks.iter().enumerate().map(|(i, d)| {
-                (format!("disks[{}] '{}'.at", i + 1, d.name), d.at)
-            }))
-            .chain(case.supports.iter().enumerate().map(|(i, p)| {
-                (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)
-            }));
+            .chain(
+                case.disks
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (format!("disks[{}] '{}'.at", i + 1, d.name), d.at)),
+            )
+            .chain(
+                case.supports
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)),
+            );
         let length = self.string_length();
         // The bit's MD is a sum of element lengths: allow its rounding.
         let tolerance = 1e-9 * length.max(1.0);
