@@ -228,7 +228,7 @@ impl Mesh {
         let tolerance = 1e-9 * length.max(1.0);
         for (key, at) in at {
             if let ConstraintAt::Md(md) = at {
-                if !(md <= length + tolerance) {
+                if md.is_nan() || md > length + tolerance {
                     return Err(MeshError::Position {
                         file: case.file.display().to_string(),
                         key,
