@@ -1,5 +1,6 @@
 //! The terminal text of each command: the case check and the run summary.
 
+use drillstring::case::ComponentKind;
 use drillstring::{Model, Run};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -33,22 +34,37 @@ pub fn check(model: &Model) -> String {
         mesh.nodes[mesh.bit_node].position[2]
     );
     let _ = writeln!(s, "components (from the bit upward):");
-    for c in &model.case.components {
-        let count = mesh
+    for (ci, c) in model.case.components.iter().enumerate() {
+        let (elements, length) = mesh
             .elements
             .iter()
-            .filter(|e| std::ptr::eq(&model.case.components[e.component], c))
-            .count();
+            .filter(|e| e.component == ci)
+            .fold((0, 0.0), |(n, l), e| (n + 1, l + (e.md_bottom - e.md_top)));
+        // Drill pipe is repeated up to the surface, the top joint cut to fit.
+        let joints = if c.kind == ComponentKind::DrillPipe {
+            let whole = (length / c.length + 1e-6).floor();
+            let top = length - whole * c.length;
+            if top > 1e-4 {
+                format!(
+                    "{} joints ({} x {:.3} m, the top one cut to {:.3} m)",
+                    whole + 1.0,
+                    whole,
+                    c.length,
+                    top
+                )
+            } else {
+                format!("{whole} joints x {:.3} m", c.length)
+            }
+        } else {
+            format!("{} x {:.3} m", c.count, c.length)
+        };
         let _ = writeln!(
             s,
-            "  {:<11} {:<20} {} x {:.3} m, OD {:.4} m, ID {:.4} m, {} elements",
+            "  {:<11} {:<20} {joints}, OD {:.4} m, ID {:.4} m, {elements} elements",
             c.kind.label(),
             c.name,
-            c.count,
-            c.length,
             c.od,
             c.id,
-            count
         );
     }
     let _ = writeln!(s, "well sections (top down):");
