@@ -351,3 +351,29 @@ fn with_friction_the_string_climbs_the_wall_and_picks_up_torque() {
     assert!((ratio - 1.0).abs() < 0.06);
     assert!((corrected - 1.0).abs() < 0.02);
 }
+
+/// Hook load (MODEL.md §12): the tension at the surface along the string's axis, the
+/// axial component of the top reaction. The bit node is held laterally only and the
+/// contact forces are normal and tangential to the string, so the top carries the whole
+/// axial weight: `w_b L cos I = 222.447 × 1000 × 0.5 = 111.22 kN` (the vertical component
+/// of the top reaction, reported before, was 57.3 kN; the top element's own axial force
+/// is lower by the axial weight of the half-element lumped at the top node). Tolerance
+/// 1e-6: the static residual is below 1e-9 of the load, and equilibrium along the axis
+/// of a straight hole involves no discretization error.
+#[test]
+fn hook_load_is_the_axial_tension_at_the_surface() {
+    for friction in [false, true] {
+        let s = solve(friction);
+        let expected = buoyed_weight(&s) * LENGTH * INCLINATION_DEG.to_radians().cos();
+        let hook = s.st.hook_load;
+        assert!(
+            (hook - expected).abs() < 1e-6 * expected,
+            "friction {friction}: hook load {hook} N, expected {expected} N"
+        );
+        let top_element = s.st.axial_force[0];
+        assert!(
+            top_element < hook && top_element > 0.99 * hook,
+            "{top_element}"
+        );
+    }
+}

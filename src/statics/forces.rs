@@ -4,7 +4,6 @@
 use super::stiffness::StaticStiffness;
 use crate::fe::assembly::{self, Coupling};
 use crate::fe::element;
-use crate::linalg::vec3;
 use crate::model::mesh::{Element, Mesh};
 
 /// Element axial forces and torques from a full displacement vector.
@@ -31,9 +30,9 @@ fn element_torque(el: &Element, q: &[f64; 12]) -> f64 {
     s.shear_modulus * s.polar_inertia * (q[6 + element::RZ] - q[element::RZ]) / el.length
 }
 
-/// Hook load and surface torque: the reaction at the top node, `K d - F_s` there.
+/// Hook load and surface torque (MODEL.md §12): the axial force and the moment about the
+/// string axis of the reaction at the top node, `K d - F_s` there, in its nodal frame.
 pub(super) fn top_reaction(
-    mesh: &Mesh,
     cache: &StaticStiffness,
     full: &[f64],
     top_axial_force: Option<f64>,
@@ -52,9 +51,7 @@ pub(super) fn top_reaction(
     for (i, r) in reaction.iter_mut().enumerate() {
         *r = (0..12).map(|j| nodal[i][j] * full[j]).sum::<f64>() - loads[i];
     }
-    let global = vec3::mul_transpose_vec(
-        &mesh.node_frames[0],
-        [reaction[0], reaction[1], reaction[2]],
-    );
-    (-global[2], reaction[5])
+    // The top node's frame has its z axis along the string there (downhole), so the
+    // axial reaction is the tension the hook carries, whatever the inclination.
+    (-reaction[2], reaction[5])
 }

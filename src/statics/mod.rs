@@ -74,7 +74,7 @@ pub struct StaticSolution {
     pub axial_force: Vec<f64>,
     /// Element torque `T0 = G Ip (rz2 - rz1) / l` (N.m, about the downhole axis).
     pub torque: Vec<f64>,
-    /// Tension at the hook (N).
+    /// Tension at the hook (N): the axial force of the top reaction, along the string.
     pub hook_load: f64,
     /// Torque the rotary table supplies (N.m, positive for a resisting TOB).
     pub surface_torque: f64,
@@ -323,7 +323,6 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let state = problem.contacts(&final_law, &full);
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
     let (hook_load, surface_torque) = top_reaction(
-        mesh,
         &static_stiffness,
         &full,
         tension.then_some(axial_force[0]),
