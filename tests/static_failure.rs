@@ -51,3 +51,34 @@ fn one_newton_iteration_is_not_enough_and_says_so() {
         assert!(!out_dir.join(name).exists(), "{name} was written");
     }
 }
+
+/// With contact disabled there is no contact law to continue on: a solve that does not
+/// converge says so, names the iterations run in all, and mentions no lambda stage
+/// (issue 13, item 3: the message spoke of a lambda continuation stage that does not
+/// apply). The paper's S well with `[contact] enabled = false` and a single Newton
+/// iteration (tension stiffening makes the problem nonlinear, so one is not enough).
+#[test]
+fn without_contact_the_message_has_no_lambda_stage() {
+    let text = std::fs::read_to_string("cases/paper_s_well.toml").expect("case");
+    let survey = std::fs::canonicalize("cases/paper_s_well_survey.csv").expect("survey");
+    let text = text
+        .replace("max_iterations = 200", "max_iterations = 1")
+        .replace("[contact]\n", "[contact]\nenabled = false\n")
+        .replace(
+            "survey = \"paper_s_well_survey.csv\"",
+            &format!("survey = \"{}\"", survey.display()),
+        );
+    assert!(text.contains("enabled = false") && text.contains("max_iterations = 1"));
+    let case = common::case_from_toml("no_contact.toml", &text);
+    let model = drillstring::Model::new(case).expect("model");
+    let e = drillstring::statics::solve(&model.case, &model.mesh, &model.dofs)
+        .expect_err("one iteration does not converge");
+    let message = e.to_string();
+    assert!(message.contains("did not converge"), "{message}");
+    assert!(message.contains("contact disabled"), "{message}");
+    assert!(
+        message.contains("after 1 Newton iterations in all"),
+        "{message}"
+    );
+    assert!(!message.contains("lambda"), "{message}");
+}

@@ -48,7 +48,7 @@ use stiffness::StaticStiffness;
 
 #[derive(Debug, thiserror::Error)]
 pub enum StaticError {
-    #[error("static equilibrium did not converge: {reason} after {iterations} iterations (relative residual {residual:.3e}); worst nodes: {worst}")]
+    #[error("static equilibrium did not converge: {reason} after {iterations} Newton iterations in all (relative residual {residual:.3e}); worst nodes: {worst}")]
     NotConverged {
         reason: String,
         iterations: usize,
@@ -238,6 +238,22 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     );
     let (d_final, residual) = match direct {
         Ok(result) => result,
+        // Without contact there is no contact law to smooth: the direct solve is all.
+        Err(failure) if !case.contact.enabled => {
+            return Err(match failure {
+                NewtonFailure::Singular(err) => singular(err),
+                NewtonFailure::Stalled {
+                    reason,
+                    residual,
+                    worst,
+                } => StaticError::NotConverged {
+                    reason: format!("{reason}, contact disabled"),
+                    iterations,
+                    residual,
+                    worst,
+                },
+            });
+        }
         Err(first_failure) => {
             // Continuation on lambda: a smooth law first, then sharper ones.
             stages = (0..=4)

@@ -161,7 +161,7 @@ pub(super) fn newton(
     let r = problem.residual(&k, &d, &state);
     Err(NewtonFailure::Stalled {
         reason: format!(
-            "no convergence within the limit of {} Newton iterations ([static] max_iterations)",
+            "no convergence within {} Newton iterations ([static] max_iterations) of this solve",
             settings.max_iterations
         ),
         residual: relative,
