@@ -75,7 +75,7 @@ fn steel() -> Material {
         density: 7860.0,
         young_modulus: 2.1e11,
         poisson_ratio: 0.3,
-        shear_factor: 0.9,
+        shear_factor: Some(0.9),
     }
 }
 

@@ -69,8 +69,10 @@ pub struct Material {
     pub density: f64,
     pub young_modulus: f64,
     pub poisson_ratio: f64,
-    /// beta of the reduced shear section `beta S`.
-    pub shear_factor: f64,
+    /// beta of the reduced shear section `beta S`, when the case gives it; otherwise each
+    /// section takes Cowper's value for its own hollow circle
+    /// ([`crate::model::section::cowper_shear_factor`]).
+    pub shear_factor: Option<f64>,
 }
 
 impl Material {
@@ -332,7 +334,7 @@ elements = 10
         assert_eq!(case.campbell.modes, 10);
         assert_eq!(case.campbell.speeds_rpm.len(), 61);
         assert!(case.statics.friction && case.statics.tension_stiffening);
-        assert_eq!(case.components[0].material.shear_factor, 0.9);
+        assert_eq!(case.components[0].material.shear_factor, None);
         assert!(case.constraints.is_none());
     }
 

@@ -567,11 +567,10 @@ fn validate_materials(
             density: positive(file, &format!("{key}.density"), m.density)?,
             young_modulus: positive(file, &format!("{key}.young_modulus"), m.young_modulus)?,
             poisson_ratio: m.poisson_ratio,
-            shear_factor: positive(
-                file,
-                &format!("{key}.shear_factor"),
-                m.shear_factor.unwrap_or(0.9),
-            )?,
+            shear_factor: m
+                .shear_factor
+                .map(|beta| positive(file, &format!("{key}.shear_factor"), beta))
+                .transpose()?,
         };
         if !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) {
             return Err(invalid(

@@ -446,7 +446,7 @@ mod tests {
             density: 7860.0,
             young_modulus: 2.1e11,
             poisson_ratio: 0.3,
-            shear_factor: 0.9,
+            shear_factor: Some(0.9),
         }
     }
 
@@ -498,7 +498,7 @@ mod tests {
         // Without shear the bending stiffness is EI/l^3 [12, 6l, -12, 6l; 6l, 4l^2, ...]
         // and the translational mass rho S l / 420 [156, 22 l, 54, -13 l; ...].
         let mut m = steel();
-        m.shear_factor = 1e12; // no shear deformation
+        m.shear_factor = Some(1e12); // no shear deformation
         let s = BeamSection::new(0.127, 0.1086, &m);
         let l = 2.0;
         let k = stiffness(&s, l);
