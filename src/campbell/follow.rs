@@ -1,0 +1,208 @@
+//! Mode following: the root that continues a given mode at another speed, by inverse
+//! iteration on the reduced pencil, or by a full solve and NC2O when that fails.
+
+use crate::linalg::sym_eigen::ModalError;
+use crate::modal::kind::EnergySplit;
+use faer::{c64, Mat};
+
+use super::sweep::dot_h;
+use super::{nc2o, solve_speed, Campbell, Mode, ReducedSystem};
+
+/// Solves at `speed` and returns the mode that continues `reference`.
+pub(super) fn follow(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    speed: f64,
+) -> Result<Mode, ModalError> {
+    if let Some(m) = follow_by_inverse_iteration(reduced, energy, reference, speed) {
+        if nc2o(reference, &m) > 0.5 {
+            return Ok(m);
+        }
+    }
+    let s = solve_speed(reduced, energy, speed)?;
+    let best = s
+        .modes
+        .into_iter()
+        .map(|m| (nc2o(reference, &m), m))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, m)| m);
+    best.ok_or(ModalError::Dense)
+}
+
+/// The root near `reference.root` at `speed` by two-sided inverse iteration on the
+/// companion matrix, shifted at the reference root, from the reference's own left and
+/// right vectors: a factorization instead of a full eigendecomposition. `None` when it has
+/// not converged (relative residual above 1e-9) after five factorizations.
+///
+/// The companion matrix `A = [0 I; -m^-1 k, -m^-1 c]` is never formed: a solve with
+/// `A - s I` is one with the pencil `Q(s) = s² m + s c + k` of the reduced size `n`
+/// (a factorization 8 times cheaper than one of size `2n`):
+///
+/// - `(A - s I) [a; b] = [x1; x2]`: `a = -Q(s)^-1 (m x2 + (c + s m) x1)`, `b = s a + x1`;
+/// - `(A - s I)^H [a; b] = [w1; w2]`: `beta = -Q(s)^-H (w1 + conj(s) w2)`, `b = m beta`,
+///   `a = w2 + (c^T + conj(s) m) beta`.
+fn follow_by_inverse_iteration(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    speed: f64,
+) -> Option<Mode> {
+    use faer::linalg::solvers::Solve;
+    let omega = speed * 2.0 * std::f64::consts::PI / 60.0;
+    let (c, k) = reduced.at_speed(omega);
+    let m = &reduced.mass;
+    let n = m.nrows();
+    let dim = 2 * n;
+    // `y = a x` for a real matrix `a` (`transpose`: `a^T x`) and a complex vector `x`,
+    // column by column (faer stores columns contiguously).
+    let mul = |a: &Mat<f64>, x: &[c64], transpose: bool| -> Vec<c64> {
+        if transpose {
+            (0..n)
+                .map(|i| {
+                    let column = a.col_as_slice(i);
+                    let (mut re, mut im) = (0.0, 0.0);
+                    for (aji, xj) in column.iter().zip(x) {
+                        re += aji * xj.re;
+                        im += aji * xj.im;
+                    }
+                    c64::new(re, im)
+                })
+                .collect()
+        } else {
+            let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+            for (j, xj) in x.iter().enumerate() {
+                for ((r, i), aij) in re.iter_mut().zip(im.iter_mut()).zip(a.col_as_slice(j)) {
+                    *r += aij * xj.re;
+                    *i += aij * xj.im;
+                }
+            }
+            re.into_iter()
+                .zip(im)
+                .map(|(r, i)| c64::new(r, i))
+                .collect()
+        }
+    };
+    let column = |v: &[c64]| Mat::<c64>::from_fn(n, 1, |i, _| v[i]);
+    let normalize = |v: &mut [c64]| {
+        let norm = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if norm > 0.0 && norm.is_finite() {
+            for z in v.iter_mut() {
+                *z /= norm;
+            }
+        }
+    };
+    let mass_lu = m.partial_piv_lu();
+    // `A z` = [z2; -m^-1 (k z1 + c z2)].
+    let apply = |z: &[c64]| -> Vec<c64> {
+        let (z1, z2) = z.split_at(n);
+        let f: Vec<c64> = mul(&k, z1, false)
+            .iter()
+            .zip(mul(&c, z2, false))
+            .map(|(a, b)| -(a + b))
+            .collect();
+        let re = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i].re));
+        let im = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i].im));
+        z2.iter()
+            .copied()
+            .chain((0..n).map(|i| c64::new(re[(i, 0)], im[(i, 0)])))
+            .collect()
+    };
+    let mut z = reference.right.clone();
+    let mut w = reference.left.clone();
+    normalize(&mut z);
+    normalize(&mut w);
+    // Two-sided Rayleigh quotient iteration: the shift is updated after each pair of
+    // solves (cubic convergence), five factorizations at most (near a double real root,
+    // where a backward whirl's frequency reaches zero, it converges only linearly; each
+    // factorization costs a fiftieth of the full eigensolve it then falls back on).
+    let mut root = reference.root;
+    let mut residual = f64::INFINITY;
+    for _ in 0..5 {
+        let s = root;
+        let pencil = Mat::<c64>::from_fn(n, n, |i, j| {
+            (s * s) * m[(i, j)] + s * c[(i, j)] + c64::new(k[(i, j)], 0.0)
+        });
+        let lu = pencil.partial_piv_lu();
+        for _ in 0..2 {
+            let (x1, x2) = z.split_at(n);
+            let mx2 = mul(m, x2, false);
+            let cx1 = mul(&c, x1, false);
+            let mx1 = mul(m, x1, false);
+            let rhs: Vec<c64> = (0..n).map(|i| mx2[i] + cx1[i] + s * mx1[i]).collect();
+            let a = lu.solve(column(&rhs));
+            let a: Vec<c64> = (0..n).map(|i| -a[(i, 0)]).collect();
+            let b: Vec<c64> = (0..n).map(|i| s * a[i] + x1[i]).collect();
+            z = a.into_iter().chain(b).collect();
+            normalize(&mut z);
+
+            let (w1, w2) = w.split_at(n);
+            let rhs: Vec<c64> = (0..n).map(|i| w1[i] + s.conj() * w2[i]).collect();
+            let beta = lu.solve_adjoint(column(&rhs));
+            let beta: Vec<c64> = (0..n).map(|i| -beta[(i, 0)]).collect();
+            let b = mul(m, &beta, false);
+            let ct_beta = mul(&c, &beta, true);
+            let m_beta = &b;
+            let a: Vec<c64> = (0..n)
+                .map(|i| w2[i] + ct_beta[i] + s.conj() * m_beta[i])
+                .collect();
+            w = a.into_iter().chain(b).collect();
+            normalize(&mut w);
+        }
+        let az = apply(&z);
+        let wz = dot_h(&w, &z);
+        if wz.norm() < 1e-12 {
+            return None;
+        }
+        root = dot_h(&w, &az) / wz;
+        residual = az
+            .iter()
+            .zip(&z)
+            .map(|(a, b)| (a - root * b).norm_sqr())
+            .sum::<f64>()
+            .sqrt()
+            / root.norm().max(1e-300);
+        if residual < 1e-10 {
+            break;
+        }
+    }
+    if residual.is_nan() || residual >= 1e-9 {
+        return None;
+    }
+    // Keep the member of the conjugate pair with f >= 0, as the sweep does.
+    if root.im < 0.0 {
+        root = root.conj();
+        for v in z.iter_mut().chain(w.iter_mut()) {
+            *v = v.conj();
+        }
+    }
+    debug_assert_eq!(z.len(), dim);
+    let kind = energy.classify(&z[..n]);
+    let mut mode = Mode::new(root, kind, z, w);
+    mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
+    Some(mode)
+}
+
+/// The mode of `track` at any `speed_rpm`, continued from the nearest grid speed.
+pub fn mode_at(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    campbell: &Campbell,
+    track: usize,
+    speed_rpm: f64,
+) -> Result<Mode, ModalError> {
+    let nearest = campbell
+        .speeds
+        .iter()
+        .min_by(|a, b| {
+            (a.speed_rpm - speed_rpm)
+                .abs()
+                .total_cmp(&(b.speed_rpm - speed_rpm).abs())
+        })
+        .ok_or(ModalError::Dense)?;
+    let reference = nearest.modes.get(track).ok_or(ModalError::Dense)?;
+    if nearest.speed_rpm == speed_rpm {
+        return Ok(reference.clone());
+    }
+    follow(reduced, energy, reference, speed_rpm)
+}

@@ -1,0 +1,144 @@
+//! The reduction of Eq. 19: every Omega-independent matrix projected once on the modal
+//! basis, the speed-dependent `c(Omega)` and `k(Omega)` formed from them, and the way
+//! back from reduced coordinates to a physical shape.
+
+use crate::linalg::band::BandMatrix;
+use crate::linalg::projection::RowBasis;
+use crate::linalg::quadratic;
+use crate::linalg::sym_eigen::ModalError;
+use crate::modal::basis::ModalBasis;
+use crate::modal::system::SystemMatrices;
+use crate::Model;
+use faer::{c64, Mat};
+
+use super::Mode;
+
+/// The reduced matrices of Eq. 19, projected once.
+#[derive(Debug, Clone)]
+pub struct ReducedSystem {
+    pub mass: Mat<f64>,
+    pub structural_mass: Mat<f64>,
+    pub structural_stiffness: Mat<f64>,
+    pub stiffness: Mat<f64>,
+    pub gyroscopic: Mat<f64>,
+    pub fluid_damping: Mat<f64>,
+    pub fluid_stiffness: Mat<f64>,
+    /// `C_s` of the support dampers.
+    pub support_damping: Mat<f64>,
+    /// Diagonal `c_eta` (Sect. 3.2): each mode's viscous damping at its own frequency.
+    pub viscous: Vec<f64>,
+    /// Coordinates that are (coupled) rigid-body modes, and the root size under which a
+    /// root mostly in them is a rigid-body root (1e-6 of the lowest elastic frequency).
+    pub rigid: Vec<bool>,
+    pub rigid_root_floor: f64,
+    pub rayleigh_mass: f64,
+    pub rayleigh_stiffness: f64,
+}
+
+impl ReducedSystem {
+    pub fn new(model: &Model, system: &SystemMatrices, basis: &ModalBasis) -> ReducedSystem {
+        let phi = &basis.vectors;
+        let viscous = phi
+            .iter()
+            .zip(&basis.eigenvalues)
+            .map(|(p, &l)| l.abs().sqrt().sqrt() * system.viscous_unit.bilinear(p, p))
+            .collect();
+        let damping = &model.case.damping;
+        // A matrix that is zero (no fluid, no dampers) or multiplied by a zero Rayleigh
+        // coefficient is not projected: each projection streams the band once per mode.
+        let size = phi.len();
+        let basis_rows = RowBasis::new(phi);
+        let project = |a: &BandMatrix| basis_rows.project(a);
+        let project_unless_zero = |a: &BandMatrix, used: bool| {
+            if used && a.max_abs() > 0.0 {
+                project(a)
+            } else {
+                Mat::zeros(size, size)
+            }
+        };
+        ReducedSystem {
+            mass: project(&system.mass),
+            structural_mass: project_unless_zero(&system.structural_mass, damping.mass != 0.0),
+            structural_stiffness: project_unless_zero(
+                &system.structural_stiffness,
+                damping.stiffness != 0.0,
+            ),
+            stiffness: project(&system.stiffness),
+            gyroscopic: project_unless_zero(&system.gyroscopic, true),
+            fluid_damping: project_unless_zero(&system.fluid_damping, true),
+            fluid_stiffness: project_unless_zero(&system.fluid_stiffness, true),
+            support_damping: project_unless_zero(&system.support_damping, true),
+            viscous,
+            rigid: basis.rigid.clone(),
+            rigid_root_floor: 1e-6
+                * basis
+                    .eigenvalues
+                    .iter()
+                    .zip(&basis.rigid)
+                    .filter(|(&l, &r)| !r && l > 0.0)
+                    .map(|(&l, _)| l.sqrt())
+                    .fold(f64::INFINITY, f64::min)
+                    .min(1e6),
+            rayleigh_mass: model.case.damping.mass,
+            rayleigh_stiffness: model.case.damping.stiffness,
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// `c(Omega)` and `k(Omega)` at `omega` rad/s.
+    pub fn at_speed(&self, omega: f64) -> (Mat<f64>, Mat<f64>) {
+        let n = self.size();
+        let c = Mat::from_fn(n, n, |i, j| {
+            self.rayleigh_mass * self.structural_mass[(i, j)]
+                + self.rayleigh_stiffness * self.structural_stiffness[(i, j)]
+                + self.support_damping[(i, j)]
+                + omega * (self.gyroscopic[(i, j)] + self.fluid_damping[(i, j)])
+                + if i == j { self.viscous[i] } else { 0.0 }
+        });
+        let k = Mat::from_fn(n, n, |i, j| {
+            self.stiffness[(i, j)] + omega * omega * self.fluid_stiffness[(i, j)]
+        });
+        (c, k)
+    }
+}
+
+/// Whether the reduced system at rest has a real non-negative root (buckled).
+pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
+    let (c, k) = reduced.at_speed(0.0);
+    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let scale = q
+        .roots
+        .iter()
+        .map(|r| r.norm())
+        .fold(0.0, f64::max)
+        .max(1e-30);
+    // Rigid-body roots (r = 0) are not buckling.
+    let rigid_floor = if reduced.rigid.iter().any(|&r| r) {
+        reduced.rigid_root_floor
+    } else {
+        0.0
+    };
+    Ok(q.roots
+        .iter()
+        .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale && r.norm() > rigid_floor))
+}
+
+/// The physical shape `X = Phi q` of a mode: 6 complex dofs per node, nodal frames,
+/// zeros on constrained dofs.
+pub fn physical_shape(model: &Model, basis: &ModalBasis, mode: &Mode) -> Vec<c64> {
+    let q = mode.coordinates();
+    let mut free = vec![c64::new(0.0, 0.0); model.dofs.free_count()];
+    for (qm, phi) in q.iter().zip(&basis.vectors) {
+        for (x, p) in free.iter_mut().zip(phi) {
+            *x += qm * p;
+        }
+    }
+    let mut full = vec![c64::new(0.0, 0.0); model.mesh.dof_count()];
+    for (k, &f) in model.dofs.full_index.iter().enumerate() {
+        full[f] = free[k];
+    }
+    full
+}
