@@ -3,15 +3,16 @@
 //! number of cores, so that sums of partial results, and every output, are the same on
 //! any machine.
 
-/// Work on fewer dofs than this runs both halves on the calling thread: a thread's start
-/// and its first touches of memory cost more than half the work saves. Measured on whole
-/// `campbell` runs: the paper S well (10 860 free dofs) is 6 % faster on one thread, the
-/// 5 km string (24 120) 5–11 % faster on two.
+/// Work on fewer dofs than this runs both halves on the calling thread: handing a half to
+/// another thread, and its first touches of memory there, cost more than half the work
+/// saves (see docs/performance.md).
 pub const PARALLEL_DOFS: usize = 16384;
 
-/// `(f(), g())` for the two halves of a work on `dofs` degrees of freedom: on two
-/// threads when the machine has two cores or more and the work is large enough
-/// ([`PARALLEL_DOFS`]), else one after the other (the same arithmetic either way).
+/// `(f(), g())` for the two halves of a work on `dofs` degrees of freedom: in parallel
+/// (`rayon::join`, on the current rayon pool or the global one) when the machine has two
+/// cores or more and the work is large enough ([`PARALLEL_DOFS`]), else one after the
+/// other on the calling thread (the same arithmetic either way). A panic of either half
+/// propagates to the caller.
 pub fn pair<A: Send, B: Send>(
     dofs: usize,
     f: impl FnOnce() -> A + Send,
@@ -21,14 +22,7 @@ pub fn pair<A: Send, B: Send>(
     if cores < 2 || dofs < PARALLEL_DOFS {
         return (f(), g());
     }
-    std::thread::scope(|scope| {
-        let other = scope.spawn(g);
-        let a = f();
-        match other.join() {
-            Ok(b) => (a, b),
-            Err(panic) => std::panic::resume_unwind(panic),
-        }
-    })
+    rayon::join(f, g)
 }
 
 #[cfg(test)]

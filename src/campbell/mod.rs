@@ -71,7 +71,8 @@ impl Campbell {
     }
 }
 
-/// The whole Campbell stage: reduce, sweep, track, analyse.
+/// The whole Campbell stage: sweep, track, analyse, on one pool of `threads` workers. A
+/// worker's panic is [`ModalError::WorkerPanicked`].
 pub fn campbell(
     model: &Model,
     reduced: &ReducedSystem,
@@ -80,25 +81,54 @@ pub fn campbell(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Campbell, ModalError> {
     let energy = &basis.energy;
-    let mut speeds = sweep(
-        reduced,
-        energy,
-        &model.case.campbell.speeds_rpm,
-        threads,
-        progress,
-    )?;
-    track_on(&mut speeds, threads);
-    let (critical_speeds, instabilities) = analyse(
-        reduced,
-        energy,
-        &speeds,
-        &model.case.campbell.excitation_orders,
-        threads,
-    )?;
-    Ok(Campbell {
-        speeds,
-        critical_speeds,
-        instabilities,
-        buckled_at_rest: buckled_at_rest(reduced)?,
+    let settings = &model.case.campbell;
+    workers::on_workers(threads, || {
+        let mut speeds = sweep(reduced, energy, &settings.speeds_rpm, threads, progress)?;
+        track_on(&mut speeds, threads);
+        let (critical_speeds, instabilities) = analyse(
+            reduced,
+            energy,
+            &speeds,
+            &settings.excitation_orders,
+            threads,
+        )?;
+        Ok(Campbell {
+            speeds,
+            critical_speeds,
+            instabilities,
+            buckled_at_rest: buckled_at_rest(reduced)?,
+        })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::case::Case;
+    use crate::linalg::sym_eigen::ModalError;
+    use crate::pipeline::Analysis;
+    use std::path::Path;
+
+    #[test]
+    fn a_worker_panicking_in_the_sweep_is_an_error_not_a_missing_speed() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/friswell_5_9_1.toml");
+        let a = Analysis::new(Case::from_file(&path).unwrap()).unwrap();
+        let progress = |done: usize, _: usize| {
+            if done == 7 {
+                panic!("progress callback failed at speed {done}");
+            }
+        };
+        let result = super::campbell(&a.model, &a.reduced, &a.basis, 2, &progress);
+        match result {
+            Err(e @ ModalError::WorkerPanicked(_)) => assert_eq!(
+                e.to_string(),
+                "campbell: a worker thread panicked: progress callback failed at speed 7"
+            ),
+            other => panic!("expected a worker panic, got {other:?}"),
+        }
+        // Without the panic the same call succeeds, on one worker or three alike.
+        let one = super::campbell(&a.model, &a.reduced, &a.basis, 1, &|_, _| {}).unwrap();
+        let three = super::campbell(&a.model, &a.reduced, &a.basis, 3, &|_, _| {}).unwrap();
+        assert_eq!(one.speeds.len(), a.model.case.campbell.speeds_rpm.len());
+        assert_eq!(one.critical_speeds, three.critical_speeds);
+    }
 }

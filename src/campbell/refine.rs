@@ -6,9 +6,10 @@
 use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use crate::model::dofs::Kind;
+use rayon::prelude::*;
 
 use super::follow::follow;
-use super::workers::parallel_map;
+use super::workers::on_workers;
 use super::{CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution};
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
@@ -94,7 +95,8 @@ fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
 const ZERO_FREQUENCY_SUBSTEPS: usize = 8;
 
 /// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
-/// (the refinements run in parallel on `threads` workers).
+/// (the searches and refinements run in parallel on `threads` workers; a worker's panic
+/// is [`ModalError::WorkerPanicked`]).
 ///
 /// A track whose frequency passes through zero between two grid speeds (a backward whirl
 /// pushed down by the fluid) can be unstable over a window narrower than the grid (a
@@ -160,36 +162,38 @@ pub fn analyse(
             }
         }
     }
-    // Search the intervals where a frequency may pass through zero.
-    let searched = parallel_map(&suspicious, threads, &|&(track, sa, ref ma, sb)| {
-        divergence_brackets(reduced, energy, track, (sa, ma), sb)
-    });
-    if searched.len() != suspicious.len() {
-        return Err(ModalError::Dense);
-    }
-    for r in searched {
-        brackets.extend(r?);
-    }
-    // Refine every bracket; each is independent.
-    let refined = parallel_map(&brackets, threads, &|b: &Bracket| {
-        let crossing = b.crossing;
-        let h = move |m: &Mode, rpm: f64| crossing_value(crossing, m, rpm);
-        let ((sa, ma), (sb, mb)) = (&b.a, &b.b);
-        // A thousandth of the bracket, at most 1e-4 rpm finer.
-        let tolerance = (1e-3 * (sb - sa)).max(1e-4);
-        refine(
-            reduced,
-            energy,
-            ma,
-            (*sa, h(ma, *sa)),
-            (*sb, h(mb, *sb)),
-            &h,
-            tolerance,
-        )
-    });
-    if refined.len() != brackets.len() {
-        return Err(ModalError::Dense);
-    }
+    let refined: Vec<Result<(f64, Mode), ModalError>> = on_workers(threads, || {
+        // Search the intervals where a frequency may pass through zero.
+        let searched: Vec<Result<Vec<Bracket>, ModalError>> = suspicious
+            .par_iter()
+            .map(|&(track, sa, ref ma, sb)| {
+                divergence_brackets(reduced, energy, track, (sa, ma), sb)
+            })
+            .collect();
+        for r in searched {
+            brackets.extend(r?);
+        }
+        // Refine every bracket; each is independent.
+        Ok(brackets
+            .par_iter()
+            .map(|b| {
+                let crossing = b.crossing;
+                let h = move |m: &Mode, rpm: f64| crossing_value(crossing, m, rpm);
+                let ((sa, ma), (sb, mb)) = (&b.a, &b.b);
+                // A thousandth of the bracket, at most 1e-4 rpm finer.
+                let tolerance = (1e-3 * (sb - sa)).max(1e-4);
+                refine(
+                    reduced,
+                    energy,
+                    ma,
+                    (*sa, h(ma, *sa)),
+                    (*sb, h(mb, *sb)),
+                    &h,
+                    tolerance,
+                )
+            })
+            .collect())
+    })?;
     // Stability events per track, in speed order, pair into ranges.
     let mut events: Vec<(usize, f64, bool, Kind)> = Vec::new();
     for (b, r) in brackets.iter().zip(refined) {

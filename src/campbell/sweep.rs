@@ -5,7 +5,10 @@ use crate::linalg::quadratic;
 use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::{EnergySplit, ModeKind};
 use faer::c64;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::workers::on_workers;
 use super::ReducedSystem;
 
 /// Damping ratio below which (negated) a root counts as unstable.
@@ -146,7 +149,9 @@ pub fn solve_speed(
     Ok(SpeedSolution { speed_rpm, modes })
 }
 
-/// The sweep over the case's speeds, in parallel over `threads` workers.
+/// The sweep over the case's speeds on `threads` workers, in the order of `speeds_rpm`;
+/// `progress(done, total)` after each solved speed. The first failed speed's error, in
+/// speed order, is returned; a worker's panic is [`ModalError::WorkerPanicked`].
 pub fn sweep(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -154,42 +159,17 @@ pub fn sweep(
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<SpeedSolution>, ModalError> {
-    let threads = threads.clamp(1, speeds_rpm.len().max(1));
-    let done = std::sync::atomic::AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
     let total = speeds_rpm.len();
-    let chunks: Vec<Result<Vec<SpeedSolution>, ModalError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|t| {
-                let done = &done;
-                scope.spawn(move || {
-                    // Interleaved speeds keep the workers equally loaded.
-                    let mut out = Vec::new();
-                    for (i, &s) in speeds_rpm.iter().enumerate() {
-                        if i % threads != t {
-                            continue;
-                        }
-                        out.push(solve_speed(reduced, energy, s)?);
-                        let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                        progress(d, total);
-                    }
-                    Ok(out)
-                })
+    let solutions: Vec<Result<SpeedSolution, ModalError>> = on_workers(threads, || {
+        Ok(speeds_rpm
+            .par_iter()
+            .map(|&s| {
+                let solution = solve_speed(reduced, energy, s)?;
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                Ok(solution)
             })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or(Err(ModalError::Dense)))
-            .collect()
-    });
-    let mut per_thread = Vec::new();
-    for c in chunks {
-        per_thread.push(c?.into_iter());
-    }
-    let mut all = Vec::with_capacity(total);
-    for i in 0..total {
-        if let Some(s) = per_thread[i % threads].next() {
-            all.push(s);
-        }
-    }
-    Ok(all)
+            .collect())
+    })?;
+    solutions.into_iter().collect()
 }

@@ -2,9 +2,10 @@
 //! two speeds and the one-to-one assignment that maximizes it.
 
 use faer::{c64, Mat};
+use rayon::prelude::*;
 
 use super::sweep::dot_h;
-use super::workers::parallel_map;
+use super::workers::install;
 use super::{Mode, SpeedSolution};
 
 /// NC2O (Mogenier et al.): normalized cross complex orthogonality of mode `a` and mode
@@ -130,16 +131,15 @@ pub fn assign(score: &[Vec<f64>]) -> Vec<usize> {
 
 /// The modes of consecutive speeds, re-ordered so that index `t` is track `t`. The NC2O
 /// matrices of consecutive speeds (independent of the tracks' order: it only permutes
-/// their rows) are computed on `threads` workers first; the assignments, which chain from
-/// speed to speed, follow in order. The same result for any number of threads.
+/// their rows) are computed on `threads` workers first (one after the other when no pool
+/// can be started); the assignments, which chain from speed to speed, follow in order.
+/// The same result for any number of threads. A worker's panic propagates to the caller
+/// ([`super::campbell`] turns it into an error).
 pub fn track_on(solutions: &mut [SpeedSolution], threads: usize) {
     let steps: Vec<usize> = (1..solutions.len()).collect();
     let score_of = |&s: &usize| nc2o_matrix(&solutions[s - 1].modes, &solutions[s].modes);
-    let mut scores = parallel_map(&steps, threads, &score_of);
-    if scores.len() != steps.len() {
-        // A worker failed: the same matrices, one after the other.
-        scores = steps.iter().map(score_of).collect();
-    }
+    let scores: Vec<Vec<Vec<f64>>> = install(threads, || steps.par_iter().map(score_of).collect())
+        .unwrap_or_else(|_| steps.iter().map(score_of).collect());
     // order[t]: the solver's index, at the current speed, of track t's mode.
     let mut order: Vec<usize> = (0..solutions.first().map_or(0, |s| s.modes.len())).collect();
     for (&s, raw) in steps.iter().zip(&scores) {

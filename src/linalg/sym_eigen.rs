@@ -35,6 +35,11 @@ pub enum ModalError {
     },
     #[error("modal basis: dense eigensolver failed on the Rayleigh–Ritz problem")]
     Dense,
+    /// A worker of the Campbell stage panicked (its message).
+    #[error("campbell: a worker thread panicked: {0}")]
+    WorkerPanicked(String),
+    #[error("campbell: could not start a pool of {threads} worker threads: {message}")]
+    WorkerPool { threads: usize, message: String },
 }
 
 /// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`
