@@ -59,8 +59,3 @@ impl RowBasis {
         top + bottom
     }
 }
-
-/// `P[i][j] = phi_i^T A phi_j` for the basis vectors `phi` (see [`RowBasis`]).
-pub fn project(a: &BandMatrix, phi: &[Vec<f64>]) -> Mat<f64> {
-    RowBasis::new(phi).project(a)
-}
