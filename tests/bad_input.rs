@@ -124,6 +124,24 @@ fn survey_md_not_increasing() {
     );
 }
 
+/// Issue 13, item 4: a survey turning from 0 to 180 deg between two stations 5 m apart
+/// was accepted and gave nodes 30 m apart for 5 m of MD.
+#[test]
+fn survey_turning_back_on_itself() {
+    let survey = "md,inc,azi\n0,0,0\n100,0,0\n105,180,0\n200,180,0\n";
+    expect_error(
+        "survey_reversal",
+        VALID,
+        survey,
+        &[
+            "well.survey",
+            "station 3",
+            "dogleg of 180.0 deg",
+            "add stations",
+        ],
+    );
+}
+
 #[test]
 fn survey_value_not_a_number() {
     let survey = "md,inc,azi\n0,0,0\n100,abc,0\n200,10,0\n";

@@ -77,8 +77,36 @@ pub(super) fn read_stations(
                 ),
             ));
         }
+        if i > 0 {
+            let beta = dogleg_deg(&stations[i - 1], s);
+            if beta > MAX_DOGLEG_DEG {
+                return Err(invalid(
+                    file,
+                    at,
+                    format!(
+                        "a dogleg of {beta:.1} deg from the station before (MD {} to {} m) turns \
+                         the well back on itself, where its arc is not defined: add stations \
+                         between (at most {MAX_DOGLEG_DEG} deg from one to the next)",
+                        stations[i - 1].md,
+                        s.md
+                    ),
+                ));
+            }
+        }
     }
     Ok(stations)
+}
+
+/// Largest dogleg between two consecutive stations: the minimum-curvature arc of a
+/// turn near 180 deg has no defined plane, and its points lose all their digits.
+const MAX_DOGLEG_DEG: f64 = 170.0;
+
+/// Dogleg angle (deg) between two stations' directions.
+fn dogleg_deg(a: &Station, b: &Station) -> f64 {
+    let (i1, i2) = (a.inc_deg.to_radians(), b.inc_deg.to_radians());
+    let azimuth = (b.azi_deg - a.azi_deg).to_radians();
+    let cos = i1.cos() * i2.cos() + i1.sin() * i2.sin() * azimuth.cos();
+    cos.clamp(-1.0, 1.0).acos().to_degrees()
 }
 
 fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseError> {
