@@ -24,8 +24,8 @@
 //!   to at most 2000 elements); constraints default, explicit (clamped, pinned, top only)
 //!   or none with the string on supports; static tolerance 1e-10 to 1e-6, iterations,
 //!   tension stiffening off; `campbell.modes` 2 to 100 (at most a third of the free dofs,
-//!   `modes × elements <= 60 000`); 3 to 61 speeds of a round step, as a range or a
-//!   list, `modes³ × speeds <= 3e6` (the cost of the dense eigenproblem at each speed).
+//!   `modes × elements <= 60 000`); 2 to 61 speeds of a round step, as a range or a
+//!   list, `modes³ × speeds <= 2e6` (the cost of the dense eigenproblem at each speed).
 //!
 //! **The checks** (`robustness/checks.rs`), each case run in a child process (this test
 //! binary, `robustness_child`) under `catch_unwind`, through `pipeline::Run` (statics,
@@ -59,7 +59,8 @@
 //! **The entry points.**
 //! - `robustness_sample` (CI): seeds 0..50, the checks that hold on every seed with
 //!   today's code ([`HOLDS_TODAY`]: no panic, no NaN/inf, one-line errors, penetration);
-//!   a hang is killed at 12 s, so a slow seed costs at most that.
+//!   a hang is killed at 11 s, so a slow seed costs at most that (about 2.5 min wall
+//!   time on this loaded 2-core machine, 65 s of CPU).
 //! - `robustness_sample_strict` (`#[ignore]`d): the same seeds with *all* checks. It fails
 //!   today on the checks in [`KNOWN_FAILING`], the target of the fixes (the list:
 //!   the instability onset depends on the speed grid; the eigensolver fails to converge,

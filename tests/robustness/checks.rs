@@ -22,7 +22,7 @@ pub const SLOW_LIMIT: f64 = 10.0;
 /// A case still running after this is a hang: its process is killed (the full suite;
 /// the CI sample kills at [`SAMPLE_HANG_LIMIT`] to keep its time).
 pub const HANG_LIMIT: Duration = Duration::from_secs(30);
-pub const SAMPLE_HANG_LIMIT: Duration = Duration::from_secs(12);
+pub const SAMPLE_HANG_LIMIT: Duration = Duration::from_secs(11);
 
 /// Onsets on the two grids agree within this (rpm): the refinement between grid speeds
 /// brackets a sign change of the growth rate to a thousandth of the step or better.

@@ -31,8 +31,9 @@ pub const MAX_ELEMENTS: usize = 2000;
 
 /// `modes³ × speeds` of a generated case at most (the halved-grid rerun doubles the
 /// speeds): the dense quadratic eigenproblem of `2 modes` at each speed costs about
-/// `modes³` (0.3 s a speed at 96 modes here), so this keeps a sweep near a second.
-pub const MAX_SWEEP_WORK: f64 = 3.0e6;
+/// `modes³` (0.3 to 1 s a speed at 65 to 96 modes here), so this keeps a sweep to a few
+/// seconds; 100 modes come with 2 speeds.
+pub const MAX_SWEEP_WORK: f64 = 2.0e6;
 
 /// `modes × elements` at most: the cost of the modal basis (about 1 s at 2000 elements
 /// and 30 modes).
@@ -948,7 +949,7 @@ fn drilling(seed: u64, rng: &mut Rng) -> Generated {
 }
 
 /// The `[campbell]` table: `modes` from 2 to 100 (at most a third of `free`, the free
-/// dofs or less), a speed grid of 2 to 60 steps of a round step (so that halving it is
+/// dofs or less), a speed grid of 1 to 60 steps of a round step (so that halving it is
 /// exact), as a range or as a list, and `modes³ × speeds` within [`MAX_SWEEP_WORK`].
 fn campbell_settings(rng: &mut Rng, free: usize, from_max: f64, to_max: f64) -> (String, String) {
     let cap = (free / 3).clamp(2, 100);
@@ -965,10 +966,10 @@ fn campbell_settings(rng: &mut Rng, free: usize, from_max: f64, to_max: f64) -> 
         ea.total_cmp(&eb)
     })
     .expect("steps");
-    let mut steps = ((span_target / step).round() as usize).clamp(2, 60);
+    let mut steps = ((span_target / step).round() as usize).clamp(1, 60);
     let from = step * (rng.range(0.0, from_max / step + 1.0).floor());
     while (modes * modes * modes) as f64 * (steps + 1) as f64 > MAX_SWEEP_WORK {
-        if steps > 2 {
+        if steps > 1 {
             steps -= 1;
         } else {
             modes -= 1;
