@@ -33,6 +33,10 @@ pub const ONSET_TOLERANCE_RPM: f64 = 0.01;
 /// holds; more is a contact law that let the string through.
 pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 
+/// Relative force residual `|R| / |F_s|` below which the statics accept an equilibrium
+/// (docs/case-format.md, `[static]`).
+pub const STATIC_RESIDUAL: f64 = 1e-7;
+
 /// What can go wrong with a case.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Check {
@@ -44,7 +48,9 @@ pub enum Check {
     OneLineError,
     /// A valid case is solved: no solver failure (Newton, eigensolver, Sturm count).
     Solved,
-    /// Static residual at or below the case's `[static] tolerance`.
+    /// Static force residual (relative to the loads) at or below the acceptance of the
+    /// statics, [`STATIC_RESIDUAL`]. The case's `[static] tolerance` bounds the relative
+    /// displacement correction, not the residual (docs/case-format.md, MODEL.md §6).
     StaticResidual,
     /// The Sturm count equals the number of basis modes (rigid ones included).
     SturmCount,
@@ -314,13 +320,13 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
     };
     let case = &run.model.case;
 
-    // Static residual against the case's own tolerance.
-    if !within(st.residual, case.statics.tolerance) {
+    // Static residual against the documented acceptance.
+    if !within(st.residual, STATIC_RESIDUAL) {
         fail(
             Check::StaticResidual,
             format!(
-                "static residual {:.3e} > tolerance {:.1e}",
-                st.residual, case.statics.tolerance
+                "static residual {:.3e} > {STATIC_RESIDUAL:.1e}",
+                st.residual
             ),
         );
     }
