@@ -620,6 +620,25 @@ impl BandLdlt {
         self.d.iter().filter(|&&x| x < 0.0).count()
     }
 
+    /// Pivot growth: `max_i sum_k L_ik² |d_k|` (`L_ii = 1`), the largest diagonal entry
+    /// of `|L| |D| |L|ᵀ`, which bounds all its entries. It equals the largest diagonal
+    /// entry of `A` for a positive definite `A`; a large value flags an unstable
+    /// factorization of an indefinite one.
+    pub fn pivot_growth(&self) -> f64 {
+        let b = self.b;
+        (0..self.n)
+            .map(|i| {
+                let k0 = i.saturating_sub(b);
+                let row = &self.l[i * b + k0 + b - i..i * b + b];
+                row.iter()
+                    .zip(&self.d[k0..i])
+                    .map(|(l, d)| l * l * d.abs())
+                    .sum::<f64>()
+                    + self.d[i].abs()
+            })
+            .fold(0.0, |a: f64, g| if g > a || g.is_nan() { g } else { a })
+    }
+
     /// Solves `A x = rhs` in place.
     pub fn solve_in_place(&self, x: &mut [f64]) {
         let (n, b) = (self.n, self.b);

@@ -2,6 +2,7 @@
 //! symmetric banded eigensolver, the small quadratic eigenproblem, 3-vectors.
 
 pub mod band;
+pub mod dense_eigen;
 pub mod projection;
 pub mod quadratic;
 pub mod sym_eigen;

@@ -2,13 +2,25 @@
 //! (MODEL.md §7, Eq. 17).
 //!
 //! Method: block shift-invert Krylov subspace with full M-reorthogonalization, thick
-//! (Ritz-vector) restarts and Rayleigh–Ritz on `K` itself. The operator is
-//! `(K - sigma M)^-1 M` on a band LDLᵀ factorization, reused for every application. A
-//! round pipe has double lateral eigenvalues; a block of four vectors finds both copies,
-//! and the count is confirmed by the inertia (Sturm count) of `K - s M` at a shift `s`
-//! between the last wanted eigenvalue and the next one.
+//! (Ritz-vector) restarts and the standard shift-invert Rayleigh–Ritz (ARPACK's mode 3):
+//! the operator is `Op = (K - sigma M)^-1 M` on a band LDLᵀ factorization, the subspace
+//! keeps the image `Op v` of each of its vectors from the expansion, the Ritz values `nu`
+//! of `Op` give `theta = sigma + 1 / nu`, and convergence is judged on the same operator.
+//! The iteration never multiplies by `K`: its products lose five or six digits on a
+//! long string whose lowest `w²` is ten decades below its axial stiffness.
+//!
+//! A round pipe has double lateral eigenvalues; a block of four vectors finds both
+//! copies, and the count is confirmed by the inertia (Sturm count) of `K - s M` at a
+//! shift `s` between the last wanted eigenvalue and the next one (see [`sturm_count`]).
+//!
+//! When the residuals stop falling (stagnation), the solver escalates: it accepts pairs
+//! whose backward error on the pencil is at the rounding of the matrices, then solves a
+//! small problem densely ([`crate::linalg::dense_eigen`]), then doubles its block. A
+//! small problem asking for a large fraction of its dofs goes to the dense solver at
+//! once. docs/model-notes.md describes the solver and its fallback.
 
-use crate::linalg::band::{BandLdlt, BandMatrix, FactorError};
+use crate::linalg::band::{dot, BandLdlt, BandMatrix, FactorError};
+use crate::linalg::dense_eigen;
 use crate::parallel::pair;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
@@ -35,6 +47,19 @@ pub enum ModalError {
     },
     #[error("modal basis: dense eigensolver failed on the Rayleigh–Ritz problem")]
     Dense,
+    /// The iterative solver stagnated and every escalation was tried.
+    #[error("modal basis: the eigensolver did not converge: {tried}; worst relative residual {residual:e} on mode {mode} after {cycles} cycles")]
+    Stalled {
+        cycles: usize,
+        residual: f64,
+        mode: usize,
+        /// What was run, in order.
+        tried: String,
+    },
+    #[error("modal basis: the dense eigensolver ({dofs} dofs) failed: {reason}")]
+    DenseFallback { dofs: usize, reason: String },
+    #[error("modal basis: no shift between {below:e} and {above:e} gives a Sturm count (each LDLᵀ of K - s M there is singular or inaccurate)")]
+    SturmShift { below: f64, above: f64 },
 }
 
 /// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`
@@ -48,10 +73,34 @@ pub struct Eigenpairs {
     pub shift: f64,
     /// The Sturm check: (shift, eigenvalues below it).
     pub sturm: (f64, usize),
-    /// Restart cycles used.
+    /// Restart cycles used (0: solved densely).
     pub cycles: usize,
     /// Largest relative residual of the shift-invert operator, `|Op x - nu x|_M / |nu|`.
     pub max_residual: f64,
+}
+
+/// Relative residual of the operator for the asked pairs. The operator is applied
+/// through a factorization of a matrix whose condition number reaches 1e11 on a long
+/// string: its rounding floors the residual near 1e-8. Ritz values of a symmetric pencil
+/// are accurate to the square of the residual (1e-12 here).
+const TOLERANCE: f64 = 1e-6;
+/// The pairs beyond the `count` asked for only place the Sturm check's shift and tell
+/// whether the last asked one has a twin: a loose residual is enough.
+const LOOSE_TOLERANCE: f64 = 1e-4;
+/// Problems of at most this many dofs (in the complement of the rigid modes) are solved
+/// densely when they ask for more than a quarter of their modes, or when the iterative
+/// solver stagnates: a few seconds at this size.
+const DENSE_LIMIT: usize = 3000;
+/// Cycles without the worst unconverged residual halving before escalation.
+const PATIENCE: usize = 8;
+/// Backward error of a pair on the pencil, `|K x - theta M x| / (||K| x| + |theta| ||M| x|)`,
+/// at which it is converged to the rounding of the matrices themselves (a band product
+/// of 23 terms a row rounds at about 5e-15 of these sums).
+const BACKWARD_ERROR: f64 = 1e-12;
+
+/// Whether `r` is a residual within `tol`: a NaN or infinite residual never is.
+fn within(r: f64, tol: f64) -> bool {
+    r <= tol
 }
 
 /// Deterministic pseudo-random numbers for start vectors (reproducible results).
@@ -67,14 +116,11 @@ impl Lcg {
     }
 }
 
-use crate::linalg::band::dot;
-
 fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
     }
 }
-
 /// `a^T b` of two tall matrices with the same rows: the products of the two fixed halves
 /// of the rows, in parallel for a large subspace (see [`crate::parallel`]), summed. These
 /// products read the whole subspace and are bound by memory traffic, which two cores
@@ -109,13 +155,15 @@ fn tall_product_into(
     );
 }
 
-/// The subspace: M-orthonormal vectors with their images by K and M, stored as the
-/// first `len` columns of dense `n × capacity` matrices so that the Gram–Schmidt and
-/// Rayleigh–Ritz products run as matrix products.
+/// The subspace: M-orthonormal vectors with their images by M and by the operator,
+/// stored as the first `len` columns of dense `n × capacity` matrices so that the
+/// Gram–Schmidt and Rayleigh–Ritz products run as matrix products.
 struct Subspace {
     v: Mat<f64>,
-    kv: Mat<f64>,
     mv: Mat<f64>,
+    /// `Op v`, computed once when `v` joins the subspace (it is also the next block of
+    /// the expansion), carried through the restarts.
+    w: Mat<f64>,
     len: usize,
 }
 
@@ -123,19 +171,40 @@ impl Subspace {
     fn new(n: usize, capacity: usize) -> Subspace {
         Subspace {
             v: Mat::zeros(n, capacity),
-            kv: Mat::zeros(n, capacity),
             mv: Mat::zeros(n, capacity),
+            w: Mat::zeros(n, capacity),
             len: 0,
+        }
+    }
+
+    fn capacity(&self) -> usize {
+        self.v.ncols()
+    }
+
+    /// Widens the storage to `capacity` columns, keeping the subspace.
+    fn grow(&mut self, capacity: usize) {
+        if capacity <= self.capacity() {
+            return;
+        }
+        let (rows, len) = (self.v.nrows(), self.len);
+        for x in [&mut self.v, &mut self.mv, &mut self.w] {
+            let mut wider = Mat::<f64>::zeros(rows, capacity);
+            wider
+                .as_mut()
+                .subcols_mut(0, len)
+                .copy_from(x.as_ref().subcols(0, len));
+            *x = wider;
         }
     }
 
     /// Appends a block of vectors: first made M-orthogonal to the subspace as a block
     /// (two passes of block Gram–Schmidt, matrix products that read the subspace once per
     /// block instead of once per vector: this stage is bound by memory traffic), then to
-    /// each other one by one. Returns the columns added.
-    fn push_block(&mut self, ws: Vec<Vec<f64>>, k: &BandMatrix, m: &BandMatrix) -> Vec<usize> {
+    /// each other one by one. Returns the columns added; their operator images are to be
+    /// set with [`Subspace::set_images`].
+    fn push_block(&mut self, ws: Vec<Vec<f64>>, m: &BandMatrix) -> Vec<usize> {
         let rows = self.v.nrows();
-        let p = ws.len().min(self.v.ncols() - self.len);
+        let p = ws.len().min(self.capacity() - self.len);
         if p == 0 {
             return Vec::new();
         }
@@ -171,7 +240,8 @@ impl Subspace {
                     axpy(&mut mx, -c, mv);
                 }
             }
-            if dot(&x, &x).sqrt() < 1e-10 * norm0 {
+            let left = dot(&x, &x).sqrt();
+            if left.is_nan() || left < 1e-10 * norm0 {
                 continue;
             }
             let norm = dot(&x, &mx).max(0.0).sqrt();
@@ -184,33 +254,37 @@ impl Subspace {
             }
             accepted.push((x, mx));
         }
-        let kx = k.mul_vecs(&accepted.iter().map(|(x, _)| &x[..]).collect::<Vec<_>>());
         let mut added = Vec::new();
-        for ((x, mx), kx) in accepted.iter().zip(&kx) {
+        for (x, mx) in &accepted {
             let q = self.len;
             self.v.col_as_slice_mut(q).copy_from_slice(x);
             self.mv.col_as_slice_mut(q).copy_from_slice(mx);
-            self.kv.col_as_slice_mut(q).copy_from_slice(kx);
             self.len += 1;
             added.push(q);
         }
         added
     }
 
-    fn len(&self) -> usize {
-        self.len
+    /// The images `M v` of some columns.
+    fn mass_images(&self, columns: &[usize]) -> Vec<Vec<f64>> {
+        columns
+            .iter()
+            .map(|&j| self.mv.col_as_slice(j).to_vec())
+            .collect()
     }
 
-    fn column(&self, j: usize) -> Vec<f64> {
-        self.v.col_as_slice(j).to_vec()
+    fn set_images(&mut self, columns: &[usize], images: &[Vec<f64>]) {
+        for (&j, image) in columns.iter().zip(images) {
+            self.w.col_as_slice_mut(j).copy_from_slice(image);
+        }
     }
 
     /// Replaces the subspace by `V Y[:, ..keep]` (Ritz vectors), with their images.
-    fn restart(&mut self, y: &Mat<f64>, keep: usize) {
+    fn restart(&mut self, y: MatRef<'_, f64>, keep: usize) {
         let len = self.len;
-        let ys = y.as_ref().subrows(0, len).subcols(0, keep);
+        let ys = y.subrows(0, len).subcols(0, keep);
         let mut new = Mat::<f64>::zeros(self.v.nrows(), keep);
-        for x in [&mut self.v, &mut self.kv, &mut self.mv] {
+        for x in [&mut self.v, &mut self.mv, &mut self.w] {
             tall_product_into(
                 new.as_mut(),
                 Accum::Replace,
@@ -224,6 +298,77 @@ impl Subspace {
     }
 }
 
+/// The operator `P (K - shift M)^-1 P^T M` (`P` projects off the deflated rigid modes),
+/// on blocks of vectors.
+struct Operator<'a> {
+    m: &'a BandMatrix,
+    deflation: &'a Deflation,
+    shift: f64,
+    factor: BandLdlt,
+}
+
+impl Operator<'_> {
+    /// The operator from the images `M x` (the subspace keeps them: no band product).
+    fn apply_to_images(&self, mut ys: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+        for y in ys.iter_mut() {
+            self.deflation.project_load(y);
+        }
+        self.factor.solve_many(&mut ys);
+        for y in ys.iter_mut() {
+            self.deflation.project(y);
+        }
+        ys
+    }
+
+    fn apply(&self, xs: &[&[f64]]) -> Vec<Vec<f64>> {
+        self.apply_to_images(self.m.mul_vecs(xs))
+    }
+
+    /// The eigenvalue of the pencil from one of the operator (`+inf` for a null one).
+    fn value(&self, nu: f64, scale: f64) -> f64 {
+        if nu.abs() > 1e-14 * scale {
+            self.shift + 1.0 / nu
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// Relative residuals `|Op x - nu x|_M / |nu|` of the first `judged` columns of a
+/// subspace that holds Ritz vectors with Ritz values `nu`: `Op x` is the carried image.
+fn operator_residuals(space: &Subspace, m: &BandMatrix, nu: &[f64], judged: usize) -> Vec<f64> {
+    let r: Vec<Vec<f64>> = (0..judged)
+        .map(|j| {
+            let mut r = space.w.col_as_slice(j).to_vec();
+            axpy(&mut r, -nu[j], space.v.col_as_slice(j));
+            r
+        })
+        .collect();
+    let mr = m.mul_vecs(&r.iter().map(|v| &v[..]).collect::<Vec<_>>());
+    (0..judged)
+        .map(|j| dot(&r[j], &mr[j]).max(0.0).sqrt() / nu[j].abs())
+        .collect()
+}
+
+/// Backward errors `|K x - theta M x| / (||K| |x|| + |theta| ||M| |x||)` of some pairs on
+/// the pencil itself: how far from the rounding of the matrices each pair is.
+fn backward_errors(k: &BandMatrix, m: &BandMatrix, pairs: &[(f64, &[f64])]) -> Vec<f64> {
+    let (k_abs, m_abs) = (k.abs(), m.abs());
+    pairs
+        .iter()
+        .map(|&(theta, x)| {
+            let kx = k.mul_vec(x);
+            let mx = m.mul_vec(x);
+            let x_abs: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+            let (kx_abs, mx_abs) = (k_abs.mul_vec(&x_abs), m_abs.mul_vec(&x_abs));
+            let mut r = kx;
+            axpy(&mut r, -theta, &mx);
+            let mut bound = kx_abs;
+            axpy(&mut bound, theta.abs(), &mx_abs);
+            dot(&r, &r).sqrt() / dot(&bound, &bound).sqrt()
+        })
+        .collect()
+}
 /// Rigid-body modes to keep out of the eigensolver (see `rigid`): the operator works in
 /// their M-orthogonal complement, where the stiffness is regular.
 #[derive(Debug, Clone, Default)]
@@ -240,7 +385,7 @@ pub struct Deflation {
 
 impl Deflation {
     /// `P x = x - sum_j r_j (M r_j . x)`: the M-orthogonal projection off the rigid modes.
-    fn project(&self, x: &mut [f64]) {
+    pub(crate) fn project(&self, x: &mut [f64]) {
         for (r, mr) in self.modes.iter().zip(&self.mass_images) {
             let c = dot(mr, x);
             axpy(x, -c, r);
@@ -249,7 +394,7 @@ impl Deflation {
 
     /// `P^T f = f - sum_j M r_j (r_j . f)`: a load with no work on the rigid modes
     /// (`P^T M x = M P x`).
-    fn project_load(&self, f: &mut [f64]) {
+    pub(crate) fn project_load(&self, f: &mut [f64]) {
         for (r, mr) in self.modes.iter().zip(&self.mass_images) {
             let c = dot(r, f);
             axpy(f, -c, mr);
@@ -297,6 +442,7 @@ pub fn lowest_eigenpairs(
 
 /// The `count` lowest eigenpairs of `(k, m)` in the M-orthogonal complement of the
 /// deflated rigid-body modes (whose eigenvalue is 0); the Sturm check counts them too.
+/// Asking for more modes than the complement has is an error ([`ModalError::TooFewDofs`]).
 pub fn lowest_eigenpairs_deflated(
     k: &BandMatrix,
     m: &BandMatrix,
@@ -304,10 +450,7 @@ pub fn lowest_eigenpairs_deflated(
     deflation: &Deflation,
 ) -> Result<Eigenpairs, ModalError> {
     // The dimension of the complement of the deflated modes.
-    let size = k.size();
-    let n = size.saturating_sub(deflation.modes.len());
-    // Two extra pairs beyond the wanted ones give the Sturm check a gap to sit in.
-    let wanted = (count + 2).min(n);
+    let n = k.size().saturating_sub(deflation.modes.len());
     if count > n {
         return Err(ModalError::TooFewDofs {
             dofs: n,
@@ -315,178 +458,340 @@ pub fn lowest_eigenpairs_deflated(
         });
     }
     let (shift, factor) = choose_shift(k, m, deflation)?;
-    // The operator `P (K - shift M)^-1 M`, on a block of vectors at once (`P` projects
-    // off the deflated rigid modes).
-    // The operator from the images `M x` (the subspace keeps them: no second band product).
-    let op_from_images = |mut ys: Vec<Vec<f64>>| -> Vec<Vec<f64>> {
-        for y in ys.iter_mut() {
-            deflation.project_load(y);
-        }
-        factor.solve_many(&mut ys);
-        for y in ys.iter_mut() {
-            deflation.project(y);
-        }
-        ys
+    let op = Operator {
+        m,
+        deflation,
+        shift,
+        factor,
     };
-    let op_many = |xs: &[&[f64]]| -> Vec<Vec<f64>> { op_from_images(m.mul_vecs(xs)) };
-    let block = 4.min(n);
-    let max_dim = (2 * wanted + 2 * block).max(wanted + 6 * block).min(n);
-    // The operator is applied through a factorization of a matrix whose condition number
-    // reaches 1e11 on a long string: its rounding floors the residual near 1e-8. Ritz values
-    // of a symmetric pencil are accurate to the square of the residual (1e-12 here).
-    let tolerance = 1e-6;
+    // Two extra pairs beyond the wanted ones give the Sturm check a gap to sit in.
+    let wanted = (count + 2).min(n);
+    if n <= DENSE_LIMIT && 4 * wanted > n {
+        return dense_pairs(k, m, count, &op, n);
+    }
+    krylov(k, m, count, &op, n)
+}
+
+/// The pairs by the dense solver ([`dense_eigen`]): the whole spectrum, so that the
+/// Sturm check always has a gap (or a shift above every eigenvalue).
+fn dense_pairs(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    count: usize,
+    op: &Operator,
+    n: usize,
+) -> Result<Eigenpairs, ModalError> {
+    let wanted = (count + 2).min(n);
+    let dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, wanted)
+        .map_err(|reason| ModalError::DenseFallback { dofs: n, reason })?;
+    let images = op.apply(
+        &dense.vectors[..count]
+            .iter()
+            .map(|x| &x[..])
+            .collect::<Vec<_>>(),
+    );
+    let mut max_residual = 0.0f64;
+    for (j, mut r) in images.into_iter().enumerate() {
+        let nu = 1.0 / (dense.values[j] - op.shift);
+        axpy(&mut r, -nu, &dense.vectors[j]);
+        let res = m.bilinear(&r, &r).max(0.0).sqrt() / nu.abs();
+        if !within(res, max_residual) {
+            max_residual = res;
+        }
+    }
+    let sturm = match sturm_check(k, m, &dense.values, count, true)? {
+        Some(at) => at,
+        None => unreachable!("the whole spectrum leaves a shift above it"),
+    };
+    let rigid = if sturm.0 > 0.0 {
+        op.deflation.modes.len()
+    } else {
+        0
+    };
+    let found = rigid + dense.values.iter().filter(|&&t| t < sturm.0).count();
+    if found != sturm.1 {
+        return Err(ModalError::SturmMismatch {
+            shift: sturm.0,
+            expected: sturm.1,
+            found,
+        });
+    }
+    Ok(Eigenpairs {
+        values: dense.values[..wanted].to_vec(),
+        vectors: dense.vectors,
+        shift: op.shift,
+        sturm,
+        cycles: 0,
+        max_residual,
+    })
+}
+
+/// The block shift-invert Krylov solver, with its escalation on stagnation.
+fn krylov(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    count: usize,
+    op: &Operator,
+    n: usize,
+) -> Result<Eigenpairs, ModalError> {
+    let size = k.size();
+    let rigid_modes = op.deflation.modes.len();
+    let mut wanted = (count + 2).min(n);
+    let mut block = 4.min(n);
+    let dims = |wanted: usize, block: usize| {
+        (2 * wanted + 2 * block)
+            .max(wanted + 6 * block)
+            .min(n)
+            .min(size)
+    };
+    let mut max_dim = dims(wanted, block);
+    // Each cycle converges about a block of pairs on a well-separated spectrum; the
+    // stagnation test stops a hopeless run long before this limit.
+    let max_cycles = 100 + 20 * wanted.div_ceil(block);
+    let mut tried = vec![format!(
+        "block shift-invert Krylov (block {block}, subspace {max_dim}, shift {:e}, {n} dofs)",
+        op.shift
+    )];
     let mut rng = Lcg(0x5eed_1234_abcd_0001);
     // A block of the operator applied to pseudo-random vectors (start and restarts).
-    let random_block = |rng: &mut Lcg| -> Vec<Vec<f64>> {
+    let random_block = |rng: &mut Lcg, block: usize| -> Vec<Vec<f64>> {
         let xs: Vec<Vec<f64>> = (0..block)
             .map(|_| (0..size).map(|_| rng.next()).collect())
             .collect();
-        op_many(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
+        op.apply(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
     };
     let mut space = Subspace::new(size, max_dim);
-    let mut next_block: Vec<Vec<f64>> = random_block(&mut rng);
-    let max_cycles = 200;
+    let mut next_block: Vec<Vec<f64>> = random_block(&mut rng, block);
     let mut extra_random = 0;
-    for cycle in 1..=max_cycles {
-        // Expand the subspace block by block.
+    let (mut best, mut stalled) = (f64::INFINITY, 0usize);
+    let mut cycle = 0;
+    loop {
+        cycle += 1;
+        // Expand the subspace block by block; each new vector's operator image is the
+        // next block (and is kept for the Rayleigh–Ritz step).
         let mut empty_blocks = 0;
-        while space.len() < max_dim {
-            let added = space.push_block(std::mem::take(&mut next_block), k, m);
+        while space.len < max_dim {
+            let added = space.push_block(std::mem::take(&mut next_block), m);
             if added.is_empty() {
                 // Invariant subspace reached: continue from fresh random vectors, unless
                 // they are rejected too (the numerical rank of M is exhausted).
                 empty_blocks += 1;
-                if space.len() >= n || empty_blocks > 4 {
+                if space.len >= n || empty_blocks > 4 {
                     break;
                 }
-                next_block = random_block(&mut rng);
+                next_block = random_block(&mut rng, block);
                 continue;
             }
-            let images: Vec<Vec<f64>> = added
-                .iter()
-                .map(|&j| space.mv.col_as_slice(j).to_vec())
-                .collect();
-            next_block = op_from_images(images);
+            let images = op.apply_to_images(space.mass_images(&added));
+            space.set_images(&added, &images);
+            next_block = images;
         }
-        // Rayleigh–Ritz on K (the basis is M-orthonormal).
-        let dim = space.len();
-        let vt_kv = tall_transpose_product(
-            space.v.as_ref().subcols(0, dim),
-            space.kv.as_ref().subcols(0, dim),
+        // Rayleigh–Ritz on the operator (the basis is M-orthonormal, the operator
+        // M-symmetric): V^T M Op V.
+        let dim = space.len;
+        let t = tall_transpose_product(
+            space.mv.as_ref().subcols(0, dim),
+            space.w.as_ref().subcols(0, dim),
         );
-        let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (vt_kv[(i, j)] + vt_kv[(j, i)]));
+        let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (t[(i, j)] + t[(j, i)]));
         let eig = h
             .self_adjoint_eigen(Side::Lower)
             .map_err(|_| ModalError::Dense)?;
-        let y = eig.U().to_owned();
-        let theta: Vec<f64> = (0..dim).map(|i| eig.S()[i]).collect();
+        let scale = (0..dim).map(|i| eig.S()[i].abs()).fold(0.0, f64::max);
+        let mut order: Vec<usize> = (0..dim).collect();
+        let theta_all: Vec<f64> = (0..dim).map(|i| op.value(eig.S()[i], scale)).collect();
+        order.sort_by(|&a, &b| theta_all[a].total_cmp(&theta_all[b]));
+        let u = eig.U();
+        let y = Mat::<f64>::from_fn(dim, dim, |i, j| u[(i, order[j])]);
+        let theta: Vec<f64> = order.iter().map(|&i| theta_all[i]).collect();
+        let nu: Vec<f64> = order.iter().map(|&i| eig.S()[i]).collect();
         let keep = (wanted + block).min(dim);
-        // The Ritz vectors replace the subspace (a thick restart keeps them all).
-        space.restart(&y, keep);
-        let x: Vec<Vec<f64>> = (0..keep).map(|j| space.column(j)).collect();
-        // Residual of the operator's eigenproblem (as ARPACK measures it):
-        // |Op x - nu x|_M / |nu| with nu = 1 / (theta - shift). A residual of K x - theta
-        // M x itself cannot go below the rounding of K x (K spans ten decades here).
-        // Only the wanted pairs are judged: the `block` Ritz vectors kept beyond them need
-        // no residual (each costs an operator application).
+        // The Ritz vectors replace the subspace (a thick restart keeps them all), their
+        // operator images with them: the residuals need no operator application.
+        space.restart(y.as_ref(), keep);
         let judged = wanted.min(keep);
-        // The restart carried the images `M x` along (`space.mv`).
-        let mut images = op_from_images(
-            (0..judged)
-                .map(|j| space.mv.col_as_slice(j).to_vec())
-                .collect(),
-        );
-        for (j, y) in images.iter_mut().enumerate() {
-            axpy(y, -1.0 / (theta[j] - shift), &x[j]);
+        let residuals = operator_residuals(&space, m, &nu, judged);
+        let tolerance = |j: usize| {
+            if j < count {
+                TOLERANCE
+            } else {
+                LOOSE_TOLERANCE
+            }
+        };
+        let mut unconverged: Vec<usize> = (0..judged)
+            .filter(|&j| !within(residuals[j], tolerance(j)))
+            .collect();
+        if judged < wanted {
+            // The subspace is smaller than the pairs wanted: not converged.
+            unconverged.extend(judged..wanted);
         }
-        let m_images = m.mul_vecs(&images.iter().map(|v| &v[..]).collect::<Vec<_>>());
-        let residuals: Vec<f64> = (0..judged)
-            .map(|j| {
-                let nu = 1.0 / (theta[j] - shift);
-                dot(&images[j], &m_images[j]).max(0.0).sqrt() / nu.abs()
-            })
-            .collect();
-        // The two modes beyond the `count` asked for only place the Sturm check's shift
-        // and tell whether the last asked one has a twin: they need no more than a loose
-        // residual (after a wide gap, a stiff mode's residual can sit at the rounding of a
-        // factorization that spans 10 decades).
-        let unconverged: Vec<usize> = (0..wanted)
-            .filter(|&j| residuals[j] > if j < count { tolerance } else { 1e-4 })
-            .collect();
-        if unconverged.is_empty() {
-            // Sturm check between the wanted eigenvalues and the next distinct one.
-            let check = sturm_check(k, m, &theta[..wanted], count)?;
-            if let Some((s, below)) = check {
-                let rigid = if s > 0.0 { deflation.modes.len() } else { 0 };
-                let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
-                if below != found {
-                    if extra_random < 3 {
-                        // A copy was missed: widen the space with new random directions.
-                        extra_random += 1;
-                        next_block = random_block(&mut rng);
-                        continue;
-                    }
-                    return Err(ModalError::SturmMismatch {
-                        shift: s,
-                        expected: below,
-                        found,
+        let worst = |unconverged: &[usize]| -> (usize, f64) {
+            unconverged
+                .iter()
+                .map(|&j| {
+                    let r = residuals.get(j).copied().unwrap_or(f64::INFINITY);
+                    (j, if r.is_nan() { f64::INFINITY } else { r })
+                })
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a })
+        };
+        if !unconverged.is_empty() {
+            let (mode, residual) = worst(&unconverged);
+            if residual < 0.5 * best {
+                (best, stalled) = (residual, 0);
+            } else {
+                stalled += 1;
+            }
+            if stalled >= PATIENCE || cycle >= max_cycles {
+                // Escalation 1: pairs at the rounding of the matrices are converged.
+                let pairs: Vec<(f64, &[f64])> = unconverged
+                    .iter()
+                    .filter(|&&j| j < judged)
+                    .map(|&j| (theta[j], space.v.col_as_slice(j)))
+                    .collect();
+                let errors = backward_errors(k, m, &pairs);
+                if pairs.len() == unconverged.len()
+                    && errors.iter().all(|&e| within(e, BACKWARD_ERROR))
+                {
+                    unconverged.clear();
+                } else if n <= DENSE_LIMIT {
+                    // Escalation 2: a small problem is solved densely.
+                    return dense_pairs(k, m, count, op, n);
+                } else if block < 16 && cycle < max_cycles {
+                    // Escalation 3: a larger block and subspace (a cluster wider than
+                    // the block converges slowly).
+                    block = (2 * block).min(n);
+                    max_dim = dims(wanted, block);
+                    space.grow(max_dim);
+                    tried.push(format!(
+                        "stagnated at {residual:.1e} (mode {}) after cycle {cycle}: block {block}, subspace {max_dim}",
+                        mode + 1
+                    ));
+                    (best, stalled) = (residual, 0);
+                } else {
+                    tried.push(format!("stagnated after cycle {cycle}"));
+                    return Err(ModalError::Stalled {
+                        cycles: cycle,
+                        residual,
+                        mode: mode + 1,
+                        tried: tried.join(", then "),
                     });
                 }
             }
-            let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
-            let sturm = check.unwrap_or((f64::NAN, count));
-            return Ok(Eigenpairs {
-                values: theta[..wanted].to_vec(),
-                vectors: x.into_iter().take(wanted).collect(),
-                shift,
-                sturm,
-                cycles: cycle,
-                max_residual,
-            });
         }
-        if cycle == max_cycles {
-            let (mode, residual) = unconverged
-                .iter()
-                .map(|&j| (j, residuals[j]))
-                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-            return Err(ModalError::NotConverged {
-                cycles: max_cycles,
-                residual,
-                mode: mode + 1,
-            });
+        if unconverged.is_empty() {
+            // Sturm check between the wanted eigenvalues and the next distinct one.
+            match sturm_check(k, m, &theta[..wanted], count, wanted == n)? {
+                None => {
+                    // No gap after the last asked pair: widen the count.
+                    wanted = (wanted + block).min(n);
+                    max_dim = dims(wanted, block);
+                    space.grow(max_dim);
+                    next_block = random_block(&mut rng, block);
+                    continue;
+                }
+                Some((s, below)) => {
+                    let rigid = if s > 0.0 { rigid_modes } else { 0 };
+                    let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
+                    if below != found {
+                        if extra_random < 3 {
+                            // A copy was missed: widen the space with new random
+                            // directions.
+                            extra_random += 1;
+                            next_block = random_block(&mut rng, block);
+                            continue;
+                        }
+                        if n <= DENSE_LIMIT {
+                            return dense_pairs(k, m, count, op, n);
+                        }
+                        return Err(ModalError::SturmMismatch {
+                            shift: s,
+                            expected: below,
+                            found,
+                        });
+                    }
+                    let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
+                    let keep_out = (count + 2).min(n);
+                    return Ok(Eigenpairs {
+                        values: theta[..keep_out].to_vec(),
+                        vectors: (0..keep_out)
+                            .map(|j| space.v.col_as_slice(j).to_vec())
+                            .collect(),
+                        shift: op.shift,
+                        sturm: (s, below),
+                        cycles: cycle,
+                        max_residual,
+                    });
+                }
+            }
         }
-        // Thick restart: keep the Ritz vectors, continue from the unconverged ones.
-        let restart_from: Vec<Vec<f64>> = unconverged
+        // Thick restart: keep the Ritz vectors, continue from the operator images of
+        // the unconverged ones (carried by the restart: no operator application).
+        next_block = unconverged
             .iter()
+            .filter(|&&j| j < space.len)
             .take(block)
-            .map(|&j| space.mv.col_as_slice(j).to_vec())
+            .map(|&j| space.w.col_as_slice(j).to_vec())
             .collect();
-        next_block = op_from_images(restart_from);
+        if next_block.is_empty() {
+            next_block = random_block(&mut rng, block);
+        }
     }
-    unreachable!("the loop returns")
 }
 
-/// The inertia of `K - s M` at a shift `s` in the first clear gap after the `count`-th
-/// eigenvalue: returns `(s, number of eigenvalues below s)`, or `None` when the computed
-/// values leave no gap to test in.
+/// The Sturm check: a shift `s` in the first clear gap after the `count`-th of the
+/// computed eigenvalues `theta`, with the number of eigenvalues of the pencil below it
+/// (from [`sturm_count`]). When `theta` is the whole spectrum and has no gap there, the
+/// shift is placed above it. `None`: no gap among the computed values (the caller
+/// computes more).
 fn sturm_check(
     k: &BandMatrix,
     m: &BandMatrix,
     theta: &[f64],
     count: usize,
+    whole_spectrum: bool,
 ) -> Result<Option<(f64, usize)>, ModalError> {
     for j in count.saturating_sub(1)..theta.len().saturating_sub(1) {
         let (a, b) = (theta[j], theta[j + 1]);
         let scale = a.abs().max(b.abs()).max(1e-30);
         if b - a > 1e-6 * scale {
-            let s = 0.5 * (a + b);
-            let f = k.plus_scaled(m, -s).ldlt().map_err(ModalError::Shift)?;
-            return Ok(Some((s, f.negative_count())));
+            return sturm_count(k, m, a, b).map(Some);
         }
+    }
+    if whole_spectrum {
+        let last = theta.last().copied().unwrap_or(0.0);
+        return sturm_count(k, m, last, last + last.abs().max(1.0)).map(Some);
     }
     Ok(None)
 }
 
+/// Pivot growth of an LDLᵀ above which its inertia is not trusted, relative to the
+/// largest entry of the matrix.
+const STURM_GROWTH: f64 = 1e6;
+
+/// `(s, number of eigenvalues of (K, M) below s)` for a shift `s` inside the gap
+/// `(below, above)` between two computed eigenvalues, by the inertia of `K - s M`
+/// (Sylvester). The factorization is a band LDLᵀ without pivoting, which keeps the band
+/// (a pivoted symmetric-indefinite factorization fills it): it is trusted only when it
+/// exists and its pivot growth `max_i sum_k L_ik² |d_k|` stays below [`STURM_GROWTH`] times
+/// the largest entry, so that the factors are those of a matrix near `K - s M`. A shift
+/// where a leading block is nearly singular (a large growth or a zero pivot) is moved
+/// within the gap: the midpoint first, then points nearer each end.
+fn sturm_count(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    below: f64,
+    above: f64,
+) -> Result<(f64, usize), ModalError> {
+    for t in [0.5, 0.3, 0.7, 0.15, 0.85, 0.05, 0.95] {
+        let s = below + t * (above - below);
+        let a = k.plus_scaled(m, -s);
+        let Ok(f) = a.ldlt() else { continue };
+        if within(f.pivot_growth(), STURM_GROWTH * a.max_abs()) {
+            return Ok((s, f.negative_count()));
+        }
+    }
+    Err(ModalError::SturmShift { below, above })
+}
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -527,5 +832,109 @@ mod tests {
             );
         }
         assert_eq!(pairs.sturm.1, 10);
+    }
+    #[test]
+    fn a_nan_or_infinite_residual_is_never_converged() {
+        assert!(within(1e-7, TOLERANCE));
+        assert!(!within(f64::NAN, TOLERANCE));
+        assert!(!within(f64::INFINITY, TOLERANCE));
+        assert!(!within(f64::NAN, f64::INFINITY));
+    }
+
+    /// The spring chain of `doubled_chain` (one copy) with `M = I`, minus `c I`: an
+    /// indefinite `K` whose leading entry `K_00 - s` vanishes at `s = 2 - c`.
+    fn shifted_chain(n: usize, c: f64) -> (BandMatrix, BandMatrix) {
+        let mut k = BandMatrix::zeros(n, 1);
+        let mut m = BandMatrix::zeros(n, 1);
+        for i in 0..n {
+            k.add(i, i, if i + 1 < n { 2.0 } else { 1.0 } - c);
+            if i + 1 < n {
+                k.add(i, i + 1, -1.0);
+                k.add(i + 1, i, -1.0);
+            }
+            m.add(i, i, 1.0);
+        }
+        (k, m)
+    }
+
+    #[test]
+    fn sturm_count_of_an_indefinite_matrix_moves_off_a_zero_or_tiny_pivot() {
+        let (n, c) = (60, 1.5);
+        let (k, m) = shifted_chain(n, c);
+        let dense = faer::Mat::<f64>::from_fn(n, n, |i, j| k.get(i, j));
+        let eig = dense
+            .self_adjoint_eigenvalues(faer::Side::Lower)
+            .expect("eigen");
+        let below = |s: f64| eig.iter().filter(|&&v| v < s).count();
+        // A gap whose midpoint zeroes the first pivot (K_00 - s = 0 at s = 0.5), then one
+        // whose midpoint leaves it at 1e-13 (an element growth of 1e13).
+        for (a, b) in [(0.4, 0.6), (0.5 - 1e-13 - 0.1, 0.5 - 1e-13 + 0.1)] {
+            let s_mid = 0.5 * (a + b);
+            let plain = k.plus_scaled(&m, -s_mid).ldlt();
+            if let Ok(f) = &plain {
+                assert!(f.pivot_growth() > STURM_GROWTH * k.max_abs());
+            }
+            let (s, count) = sturm_count(&k, &m, a, b).expect("a usable shift");
+            assert!(s > a && s < b && s != s_mid, "{s}");
+            assert_eq!(count, below(s), "at {s}");
+        }
+        // Eigenvalues on both sides of the shifts: the matrix is indefinite there.
+        assert!(below(0.5) > 0 && below(0.5) < n);
+    }
+
+    /// `copies` uncoupled identical chains interleaved: every eigenvalue `copies`-fold.
+    fn copied_chain(n: usize, copies: usize) -> (BandMatrix, BandMatrix) {
+        let mut k = BandMatrix::zeros(copies * n, copies);
+        let mut m = BandMatrix::zeros(copies * n, copies);
+        for c in 0..copies {
+            for i in 0..n {
+                let d = copies * i + c;
+                k.add(d, d, if i + 1 < n { 2.0 } else { 1.0 });
+                if i + 1 < n {
+                    k.add(d, d + copies, -1.0);
+                    k.add(d + copies, d, -1.0);
+                }
+                m.add(d, d, 1.0);
+            }
+        }
+        (k, m)
+    }
+
+    #[test]
+    fn no_gap_widens_the_count_instead_of_skipping_the_check() {
+        // Every eigenvalue fourfold: one mode asked, three computed, all equal, no gap.
+        let (k, m) = copied_chain(300, 4);
+        let pairs = lowest_eigenpairs(&k, &m, 1).expect("converges");
+        assert!(pairs.sturm.0.is_finite(), "{:?}", pairs.sturm);
+        assert_eq!(pairs.sturm.1, 4, "{:?}", pairs.sturm);
+    }
+
+    #[test]
+    fn dense_path_agrees_with_the_krylov_path() {
+        let (k, m) = doubled_chain(60);
+        // 40 of 120 modes: dense at once; 8: Krylov.
+        let dense = lowest_eigenpairs(&k, &m, 40).expect("dense");
+        let krylov = lowest_eigenpairs(&k, &m, 8).expect("krylov");
+        assert_eq!(dense.cycles, 0);
+        assert!(krylov.cycles > 0);
+        for j in 0..8 {
+            let (a, b) = (dense.values[j], krylov.values[j]);
+            assert!((a - b).abs() < 1e-10 * b, "{j}: {a} vs {b}");
+        }
+        let below = dense.values.iter().filter(|&&t| t < dense.sturm.0).count();
+        assert!(below >= 40 && below <= dense.values.len());
+    }
+
+    #[test]
+    fn more_modes_than_dofs_is_an_error_not_a_cut() {
+        let (k, m) = doubled_chain(5);
+        assert!(lowest_eigenpairs(&k, &m, 10).is_ok());
+        match lowest_eigenpairs(&k, &m, 11) {
+            Err(ModalError::TooFewDofs {
+                dofs: 10,
+                wanted: 11,
+            }) => {}
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -69,11 +69,11 @@ impl ModalBasis {
                 .collect(),
             modes: free_motions,
         };
-        let n = model.dofs.free_count() - deflation.modes.len();
         // The solver returns two more than asked (loosely converged): enough to see
-        // whether the last asked mode has a twin.
-        let ask = requested.min(n);
-        let pairs = sym_eigen::lowest_eigenpairs_deflated(&k_sym, &system.mass, ask, &deflation)?;
+        // whether the last asked mode has a twin. More modes than the free dofs (less the
+        // rigid modes) is an error there, never a silent cut.
+        let pairs =
+            sym_eigen::lowest_eigenpairs_deflated(&k_sym, &system.mass, requested, &deflation)?;
         // Keep the requested modes, plus the twin of a double eigenvalue cut in half.
         let mut keep = requested.min(pairs.values.len());
         while keep < pairs.values.len() {
