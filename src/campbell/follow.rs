@@ -1,5 +1,7 @@
 //! Mode following: the root that continues a given mode at another speed, by inverse
-//! iteration on the reduced pencil, or by a full solve and NC2O when that fails.
+//! iteration on the reduced pencil, or by a full solve and NC2O when that fails; and the
+//! continuous path of one root over a speed range, in steps small enough that each one
+//! stays on the same root.
 
 use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
@@ -29,6 +31,55 @@ pub(super) fn follow(
         .map(|(_, m)| m);
     best.ok_or(ModalError::Dense)
 }
+
+/// NC2O between the modes of two consecutive steps of [`follow_path`] below which the step
+/// is halved: the root has changed too much over it to be sure it is the same one (two
+/// roots veering, or a backward whirl passing near f = 0).
+const PATH_NC2O: f64 = 0.9;
+
+/// Smallest step of [`follow_path`], rpm: below it a step is taken whatever its NC2O.
+const PATH_MIN_STEP_RPM: f64 = 1e-4;
+
+/// Follows `reference` (the mode at `from`) continuously towards `to`, in steps of at
+/// most `max_step` rpm, each halved until the mode at its end has an NC2O of at least
+/// [`PATH_NC2O`] with the one at its start and doubled again after a step taken. Stops at
+/// the first step whose end satisfies `stop`, and returns that step's two ends (start,
+/// end), or `None` when `to` is reached first.
+pub(super) fn follow_path(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    (from, reference): (f64, &Mode),
+    to: f64,
+    max_step: f64,
+    stop: &dyn Fn(&Mode) -> bool,
+) -> Result<Option<PathStep>, ModalError> {
+    let direction = if to >= from { 1.0 } else { -1.0 };
+    let max_step = max_step.max(PATH_MIN_STEP_RPM);
+    let mut here = (from, reference.clone());
+    let mut step = max_step;
+    while (to - here.0) * direction > 0.0 {
+        let next_speed = if (to - here.0).abs() <= step {
+            to
+        } else {
+            here.0 + direction * step
+        };
+        let next = follow(reduced, energy, &here.1, next_speed)?;
+        let taken = (next_speed - here.0).abs();
+        if nc2o(&here.1, &next) < PATH_NC2O && taken > 2.0 * PATH_MIN_STEP_RPM {
+            step = 0.5 * taken;
+            continue;
+        }
+        if stop(&next) {
+            return Ok(Some((here, (next_speed, next))));
+        }
+        here = (next_speed, next);
+        step = (2.0 * taken).min(max_step);
+    }
+    Ok(None)
+}
+
+/// One step of a followed path: the speed and mode at its start and at its end.
+pub(super) type PathStep = ((f64, Mode), (f64, Mode));
 
 /// The root near `reference.root` at `speed` by two-sided inverse iteration on the
 /// companion matrix, shifted at the reference root, from the reference's own left and

@@ -1,14 +1,13 @@
 //! Critical speeds and instability ranges read from a tracked sweep: the sign changes of
-//! `f - order rpm / 60` and of the growth rate between grid speeds, each refined by
-//! regula falsi while following the mode, and the search for divergence windows
-//! narrower than the grid.
+//! `f - order rpm / 60` between grid speeds, refined by regula falsi while following the
+//! mode; the unstable stretches of each track, followed continuously down to their onset
+//! and up to their end; and the search for unstable windows narrower than the grid.
 
 use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
-use crate::model::dofs::Kind;
 use rayon::prelude::*;
 
-use super::follow::follow;
+use super::follow::{follow, follow_path};
 use super::workers::on_workers;
 use super::{CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution};
 
@@ -64,29 +63,53 @@ fn refine(
     Ok((x, best))
 }
 
-/// What a refinement between two grid speeds looks for.
-#[derive(Debug, Clone, Copy)]
-enum Crossing {
-    /// `f = order * rpm / 60`.
-    Excitation(f64),
-    /// `alpha = 0`, the track becoming unstable (`true`) or stable again (`false`).
-    Stability(bool),
-}
-
-/// One bracket to refine: track `track` between two speeds where the crossing value
-/// changes sign, with the track's mode at both.
+/// One crossing of a track with an excitation line to refine: track `track` between two
+/// grid speeds where `f - order rpm / 60` changes sign, with the track's mode at both.
 #[derive(Debug, Clone)]
 struct Bracket {
     track: usize,
     a: (f64, Mode),
     b: (f64, Mode),
-    crossing: Crossing,
+    order: f64,
 }
 
-fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
-    match crossing {
-        Crossing::Excitation(order) => mode.frequency_hz - order * rpm / 60.0,
-        Crossing::Stability(_) => mode.instability_margin(),
+fn excitation_value(order: f64, mode: &Mode, rpm: f64) -> f64 {
+    mode.frequency_hz - order * rpm / 60.0
+}
+
+/// An unstable stretch of one track seen on the grid (or inside one grid interval): the
+/// mode at its lowest and at its highest unstable speed, from which the root is followed
+/// down to its onset and up to the end of its range.
+#[derive(Debug, Clone)]
+struct Run {
+    track: usize,
+    first: (f64, Mode),
+    last: (f64, Mode),
+    /// `first` is the first speed of the sweep (the range starts there, unrefined).
+    from_start: bool,
+    /// `last` is the last speed of the sweep (the range ends there).
+    to_end: bool,
+    /// Seen on the grid (not a window found inside one grid interval).
+    on_grid: bool,
+}
+
+/// Why a grid interval where a track is stable at both ends is searched for an unstable
+/// window inside it (see [`analyse`]), and what the search minimizes.
+#[derive(Debug, Clone, Copy)]
+enum Suspicion {
+    /// The frequency may pass through zero (divergence): minimize the frequency.
+    ZeroFrequency,
+    /// The growth rate rises towards both ends from outside and may peak above zero:
+    /// maximize the growth rate.
+    GrowthPeak,
+}
+
+impl Suspicion {
+    fn key(self, mode: &Mode) -> f64 {
+        match self {
+            Suspicion::ZeroFrequency => mode.frequency_hz,
+            Suspicion::GrowthPeak => -mode.instability_margin(),
+        }
     }
 }
 
@@ -94,15 +117,39 @@ fn crossing_value(crossing: Crossing, mode: &Mode, rpm: f64) -> f64 {
 /// zero (see [`analyse`]).
 const ZERO_FREQUENCY_SUBSTEPS: usize = 8;
 
+/// Largest step, rpm, of the path followed from an unstable speed to where its growth
+/// rate crosses zero (MODEL.md §10, docs/model-notes.md): small against the speed over
+/// which two roots veer, so that the onset does not depend on the grid.
+const STABILITY_PATH_STEP_RPM: f64 = 1.0;
+
+/// Width (rpm) of the bracket at which the regula falsi of an onset or a range end stops:
+/// the growth rate is checked on both sides of the speed reported, this close to it.
+const STABILITY_END_TOLERANCE_RPM: f64 = 1e-5;
+
+/// Two ranges whose ends agree to this (rpm) are one root's (each end is refined to
+/// [`STABILITY_END_TOLERANCE_RPM`]).
+const SAME_RANGE_RPM: f64 = 1e-4;
+
 /// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
 /// (the searches and refinements run in parallel on `threads` workers; a worker's panic
 /// is [`ModalError::WorkerPanicked`]).
 ///
-/// A track whose frequency passes through zero between two grid speeds (a backward whirl
-/// pushed down by the fluid) can be unstable over a window narrower than the grid (a
-/// real positive root, divergence) while both grid speeds are stable. Wherever a track's
-/// frequency at an end of an interval is smaller than its change over the interval, the
-/// interval is searched at [`ZERO_FREQUENCY_SUBSTEPS`] sub-speeds, following the mode.
+/// Each unstable stretch of a track on the grid is followed continuously
+/// ([`follow_path`], NC2O-checked steps of at most [`STABILITY_PATH_STEP_RPM`]) down from
+/// its lowest unstable grid speed to where its growth rate crosses zero, possibly below the
+/// previous grid speed (where the grid's track may be another root), and up from its
+/// highest to where it is stable again; each crossing is then refined by regula falsi
+/// inside the last step, so both sides of it are checked. Ranges of one track that
+/// overlap are merged; a window found inside a grid interval that is another track's
+/// range (its root followed is that one) is dropped.
+///
+/// A track can also be unstable over a window narrower than the grid while both grid
+/// speeds are stable: a backward whirl whose frequency passes through zero (a real
+/// positive root, divergence), or a growth rate peaking between two speeds. Wherever a
+/// track's frequency at an end of an interval is smaller than its change over the
+/// interval, or the growth rate rises into the interval from both sides and its two
+/// tangents meet above zero, the interval is searched at [`ZERO_FREQUENCY_SUBSTEPS`]
+/// sub-speeds, following the mode, and the unstable root found is followed as above.
 pub fn analyse(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -111,9 +158,14 @@ pub fn analyse(
     threads: usize,
 ) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), ModalError> {
     let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
+    let (Some(first), Some(last)) = (speeds.first(), speeds.last()) else {
+        return Ok((Vec::new(), Vec::new()));
+    };
+    let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
     let mut brackets = Vec::new();
     let mut critical = Vec::new();
     let mut suspicious = Vec::new();
+    let mut runs = Vec::new();
     for t in 0..tracks {
         for w in speeds.windows(2) {
             let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
@@ -123,10 +175,9 @@ pub fn analyse(
                 continue;
             }
             for &order in orders {
-                let crossing = Crossing::Excitation(order);
                 let (ha, hb) = (
-                    crossing_value(crossing, ma, sa),
-                    crossing_value(crossing, mb, sb),
+                    excitation_value(order, ma, sa),
+                    excitation_value(order, mb, sb),
                 );
                 if ha == 0.0 && sa > 0.0 {
                     critical.push(CriticalSpeed {
@@ -142,43 +193,82 @@ pub fn analyse(
                         track: t,
                         a: (sa, ma.clone()),
                         b: (sb, mb.clone()),
-                        crossing,
+                        order,
                     });
                 }
             }
-            let (ga, gb) = (ma.instability_margin(), mb.instability_margin());
-            if (ga > 0.0) != (gb > 0.0) {
-                brackets.push(Bracket {
+        }
+        // Unstable stretches of the grid, and stable intervals to search.
+        let unstable = |i: usize| !speeds[i].modes[t].stable();
+        let margin = |i: usize| speeds[i].modes[t].instability_margin();
+        let mut i = 0;
+        while i < speeds.len() {
+            if unstable(i) {
+                let mut j = i;
+                while j + 1 < speeds.len() && unstable(j + 1) {
+                    j += 1;
+                }
+                runs.push(Run {
                     track: t,
-                    a: (sa, ma.clone()),
-                    b: (sb, mb.clone()),
-                    crossing: Crossing::Stability(gb > 0.0),
+                    first: (speeds[i].speed_rpm, speeds[i].modes[t].clone()),
+                    last: (speeds[j].speed_rpm, speeds[j].modes[t].clone()),
+                    from_start: i == 0,
+                    to_end: j + 1 == speeds.len(),
+                    on_grid: true,
                 });
-            } else if ga <= 0.0
-                && gb <= 0.0
-                && ma.frequency_hz.min(mb.frequency_hz) < (mb.frequency_hz - ma.frequency_hz).abs()
-            {
-                suspicious.push((t, sa, ma.clone(), sb));
+                i = j + 1;
+                continue;
             }
+            if i + 1 < speeds.len() && !unstable(i + 1) {
+                let (ma, mb) = (&speeds[i].modes[t], &speeds[i + 1].modes[t]);
+                let (sa, sb) = (speeds[i].speed_rpm, speeds[i + 1].speed_rpm);
+                let slope = |k: usize| {
+                    (margin(k + 1) - margin(k)) / (speeds[k + 1].speed_rpm - speeds[k].speed_rpm)
+                };
+                let peak = (i > 0 && i + 2 < speeds.len()) && {
+                    let (la, lb) = (slope(i - 1), slope(i + 1));
+                    let (ga, gb) = (margin(i), margin(i + 1));
+                    la > 0.0 && lb < 0.0 && {
+                        let x = (gb - ga + la * sa - lb * sb) / (la - lb);
+                        x > sa && x < sb && ga + la * (x - sa) > 0.0
+                    }
+                };
+                if ma.rigid || mb.rigid {
+                } else if ma.frequency_hz.min(mb.frequency_hz)
+                    < (mb.frequency_hz - ma.frequency_hz).abs()
+                {
+                    suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
+                } else if peak {
+                    suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
+                }
+            }
+            i += 1;
         }
     }
-    let refined: Vec<Result<(f64, Mode), ModalError>> = on_workers(threads, || {
-        // Search the intervals where a frequency may pass through zero.
-        let searched: Vec<Result<Vec<Bracket>, ModalError>> = suspicious
+    let (refined, ranges) = on_workers(threads, || {
+        // Search the stable intervals where a window may be unstable.
+        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = suspicious
             .par_iter()
-            .map(|&(track, sa, ref ma, sb)| {
-                divergence_brackets(reduced, energy, track, (sa, ma), sb)
-            })
+            .map(|&(_, sa, ref ma, sb, why)| unstable_inside(reduced, energy, (sa, ma), sb, why))
             .collect();
-        for r in searched {
-            brackets.extend(r?);
+        for (r, s) in searched.into_iter().zip(&suspicious) {
+            if let Some(seed) = r? {
+                runs.push(Run {
+                    track: s.0,
+                    first: seed.clone(),
+                    last: seed,
+                    from_start: false,
+                    to_end: false,
+                    on_grid: false,
+                });
+            }
         }
-        // Refine every bracket; each is independent.
-        Ok(brackets
+        // Refine every excitation crossing; each is independent.
+        let refined: Vec<Result<(f64, Mode), ModalError>> = brackets
             .par_iter()
             .map(|b| {
-                let crossing = b.crossing;
-                let h = move |m: &Mode, rpm: f64| crossing_value(crossing, m, rpm);
+                let order = b.order;
+                let h = move |m: &Mode, rpm: f64| excitation_value(order, m, rpm);
                 let ((sa, ma), (sb, mb)) = (&b.a, &b.b);
                 // A thousandth of the bracket, at most 1e-4 rpm finer.
                 let tolerance = (1e-3 * (sb - sa)).max(1e-4);
@@ -192,59 +282,79 @@ pub fn analyse(
                     tolerance,
                 )
             })
-            .collect())
+            .collect();
+        // Follow every unstable run to both ends of its range.
+        let ranges: Vec<Result<(InstabilityRange, bool), ModalError>> = runs
+            .par_iter()
+            .map(|run| {
+                let onset = if run.from_start {
+                    None
+                } else {
+                    stability_end(reduced, energy, &run.first, lowest)?
+                };
+                let end = if run.to_end {
+                    None
+                } else {
+                    stability_end(reduced, energy, &run.last, highest)?
+                };
+                let kind = match &onset {
+                    Some((_, mode)) => mode.kind.kind,
+                    None => last.modes[run.track].kind.kind,
+                };
+                let range = InstabilityRange {
+                    track: run.track,
+                    kind,
+                    from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
+                    to_rpm: end.map_or(highest, |e| e.0),
+                    onset_refined: onset.is_some(),
+                };
+                Ok((range, run.on_grid))
+            })
+            .collect();
+        Ok::<_, ModalError>((refined, ranges))
     })?;
-    // Stability events per track, in speed order, pair into ranges.
-    let mut events: Vec<(usize, f64, bool, Kind)> = Vec::new();
     for (b, r) in brackets.iter().zip(refined) {
         let (x, mode) = r?;
-        match b.crossing {
-            Crossing::Excitation(order) => critical.push(CriticalSpeed {
-                track: b.track,
-                order,
-                speed_rpm: x,
-                frequency_hz: mode.frequency_hz,
-                kind: mode.kind.kind,
-            }),
-            Crossing::Stability(becomes_unstable) => {
-                events.push((b.track, x, becomes_unstable, b.a.1.kind.kind))
+        critical.push(CriticalSpeed {
+            track: b.track,
+            order: b.order,
+            speed_rpm: x,
+            frequency_hz: mode.frequency_hz,
+            kind: mode.kind.kind,
+        });
+    }
+    let mut found = ranges.into_iter().collect::<Result<Vec<_>, _>>()?;
+    found.sort_by(|(a, _), (b, _)| {
+        a.track
+            .cmp(&b.track)
+            .then(a.from_rpm.total_cmp(&b.from_rpm))
+    });
+    // Ranges of one track that overlap (two runs followed to the same root) are one.
+    let mut merged: Vec<(InstabilityRange, bool)> = Vec::new();
+    for (r, on_grid) in found {
+        match merged.last_mut() {
+            Some((u, u_on_grid)) if u.track == r.track && r.from_rpm <= u.to_rpm => {
+                u.to_rpm = u.to_rpm.max(r.to_rpm);
+                *u_on_grid |= on_grid;
             }
+            _ => merged.push((r, on_grid)),
         }
     }
-    events.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut unstable = Vec::new();
-    let mut start: Vec<Option<(f64, bool)>> = (0..tracks)
-        .map(|t| {
-            speeds
-                .first()
-                .filter(|s| !s.modes[t].stable() && !s.modes[t].rigid)
-                .map(|s| (s.speed_rpm, false))
-        })
-        .collect();
-    for (track, x, becomes_unstable, kind) in events {
-        if becomes_unstable {
-            start[track] = Some((x, true));
-        } else if let Some((from, refined)) = start[track].take() {
-            unstable.push(InstabilityRange {
-                track,
-                kind,
-                from_rpm: from,
-                to_rpm: x,
-                onset_refined: refined,
-            });
-        }
-    }
-    if let Some(last) = speeds.last() {
-        for (t, s) in start.into_iter().enumerate() {
-            if let Some((from, refined)) = s {
-                unstable.push(InstabilityRange {
-                    track: t,
-                    kind: last.modes[t].kind.kind,
-                    from_rpm: from,
-                    to_rpm: last.speed_rpm,
-                    onset_refined: refined,
-                });
-            }
+    // A window found inside a grid interval whose root, followed, is the one of another
+    // track's range is that range (the grid's track keeps it).
+    let same = |a: &InstabilityRange, b: &InstabilityRange| {
+        (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
+            && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
+    };
+    let mut unstable: Vec<InstabilityRange> = Vec::new();
+    for (i, (r, on_grid)) in merged.iter().enumerate() {
+        let duplicate = !on_grid
+            && merged
+                .iter()
+                .enumerate()
+                .any(|(j, (o, o_on_grid))| j != i && same(r, o) && (*o_on_grid || j < i));
+        if !duplicate {
+            unstable.push(r.clone());
         }
     }
     critical.sort_by(|a, b| {
@@ -260,97 +370,113 @@ pub fn analyse(
     Ok((critical, unstable))
 }
 
-/// The stability brackets inside the grid interval `sa..sb` of `track` (its mode `ma` at
-/// `sa`, stable at both ends) where its frequency may pass through zero: the interval at
-/// [`ZERO_FREQUENCY_SUBSTEPS`] sub-speeds, following the mode, then, when no sub-speed
-/// changes sign, a golden-section search for the lowest frequency.
-fn divergence_brackets(
+/// Where the unstable root `seed` (speed, mode) stops being unstable, following it
+/// continuously towards `limit` (down to its onset when `limit` is below, up to the end
+/// of its range when above): the zero of its growth rate inside the first step where it
+/// is stable, by regula falsi, with the mode there; `None` when it is unstable up to
+/// `limit`.
+fn stability_end(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
-    track: usize,
+    seed: &(f64, Mode),
+    limit: f64,
+) -> Result<Option<(f64, Mode)>, ModalError> {
+    let stable = |m: &Mode| m.stable();
+    let Some((unstable, stable)) = follow_path(
+        reduced,
+        energy,
+        (seed.0, &seed.1),
+        limit,
+        STABILITY_PATH_STEP_RPM,
+        &stable,
+    )?
+    else {
+        return Ok(None);
+    };
+    let h = |m: &Mode, _: f64| m.instability_margin();
+    let (a, b) = if stable.0 < unstable.0 {
+        (stable, unstable)
+    } else {
+        (unstable, stable)
+    };
+    refine(
+        reduced,
+        energy,
+        &a.1,
+        (a.0, h(&a.1, a.0)),
+        (b.0, h(&b.1, b.0)),
+        &h,
+        STABILITY_END_TOLERANCE_RPM,
+    )
+    .map(Some)
+}
+
+/// An unstable root inside the grid interval `sa..sb` (the track's mode `ma` at `sa`,
+/// stable at both ends) suspected of an unstable window (`why`): the interval at
+/// [`ZERO_FREQUENCY_SUBSTEPS`] sub-speeds, following the mode, then, when every sub-speed
+/// is stable, a golden-section search for the lowest frequency or the highest growth
+/// rate around the best sample. `None` when none is found.
+fn unstable_inside(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
     (sa, ma): (f64, &Mode),
     sb: f64,
-) -> Result<Vec<Bracket>, ModalError> {
-    let mut found = Vec::new();
+    why: Suspicion,
+) -> Result<Option<(f64, Mode)>, ModalError> {
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
         let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
         let mode = follow(reduced, energy, &previous.1, s)?;
-        let (ga, gb) = (previous.1.instability_margin(), mode.instability_margin());
-        if (ga > 0.0) != (gb > 0.0) {
-            found.push(Bracket {
-                track,
-                a: previous.clone(),
-                b: (s, mode.clone()),
-                crossing: Crossing::Stability(gb > 0.0),
-            });
+        if !mode.stable() {
+            return Ok(Some((s, mode)));
         }
         samples.push((s, mode));
     }
-    if found.is_empty() {
-        // The divergence window sits where the frequency touches zero: find the
-        // lowest frequency around the lowest sample (golden section) and look there.
-        let k = (0..samples.len())
-            .min_by(|&i, &j| {
-                samples[i]
-                    .1
-                    .frequency_hz
-                    .total_cmp(&samples[j].1.frequency_hz)
-            })
-            .unwrap_or(0);
-        let (lo, hi) = (k.saturating_sub(1), (k + 1).min(samples.len() - 1));
-        if lo < k && k < hi {
-            let golden = 0.5 * (5f64.sqrt() - 1.0);
-            let (mut x0, mut x1) = (samples[lo].0, samples[hi].0);
-            let mut best = samples[k].clone();
-            // Golden section, one new speed an iteration (the inner point kept is
-            // the other one of the next interval).
-            let (mut c, mut d) = (x1 - golden * (x1 - x0), x0 + golden * (x1 - x0));
-            let mut mc = follow(reduced, energy, &best.1, c)?;
-            let mut md = follow(reduced, energy, &best.1, d)?;
-            for (x, mode) in [(c, &mc), (d, &md)] {
-                if mode.frequency_hz < best.1.frequency_hz {
-                    best = (x, mode.clone());
-                }
+    // The window sits where the key (frequency, or minus the growth rate) is lowest:
+    // golden section around the lowest sample.
+    let key = |m: &Mode| why.key(m);
+    let k = (0..samples.len())
+        .min_by(|&i, &j| key(&samples[i].1).total_cmp(&key(&samples[j].1)))
+        .unwrap_or(0);
+    let (lo, hi) = (k.saturating_sub(1), (k + 1).min(samples.len() - 1));
+    if !(lo < k && k < hi) {
+        return Ok(None);
+    }
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x0, mut x1) = (samples[lo].0, samples[hi].0);
+    let mut best = samples[k].clone();
+    // Golden section, one new speed an iteration (the inner point kept is the other one
+    // of the next interval).
+    let (mut c, mut d) = (x1 - golden * (x1 - x0), x0 + golden * (x1 - x0));
+    let mut mc = follow(reduced, energy, &best.1, c)?;
+    let mut md = follow(reduced, energy, &best.1, d)?;
+    for (x, mode) in [(c, &mc), (d, &md)] {
+        if key(mode) < key(&best.1) {
+            best = (x, mode.clone());
+        }
+    }
+    for _ in 0..16 {
+        if !best.1.stable() {
+            break;
+        }
+        if key(&mc) < key(&md) {
+            x1 = d;
+            (d, md) = (c, mc);
+            c = x1 - golden * (x1 - x0);
+            mc = follow(reduced, energy, &best.1, c)?;
+            if key(&mc) < key(&best.1) {
+                best = (c, mc.clone());
             }
-            for _ in 0..16 {
-                if !best.1.stable() {
-                    break;
-                }
-                if mc.frequency_hz < md.frequency_hz {
-                    x1 = d;
-                    (d, md) = (c, mc);
-                    c = x1 - golden * (x1 - x0);
-                    mc = follow(reduced, energy, &best.1, c)?;
-                    if mc.frequency_hz < best.1.frequency_hz {
-                        best = (c, mc.clone());
-                    }
-                } else {
-                    x0 = c;
-                    (c, mc) = (d, md);
-                    d = x0 + golden * (x1 - x0);
-                    md = follow(reduced, energy, &best.1, d)?;
-                    if md.frequency_hz < best.1.frequency_hz {
-                        best = (d, md.clone());
-                    }
-                }
-            }
-            if !best.1.stable() {
-                found.push(Bracket {
-                    track,
-                    a: samples[lo].clone(),
-                    b: best.clone(),
-                    crossing: Crossing::Stability(true),
-                });
-                found.push(Bracket {
-                    track,
-                    a: best,
-                    b: samples[hi].clone(),
-                    crossing: Crossing::Stability(false),
-                });
+        } else {
+            x0 = c;
+            (c, mc) = (d, md);
+            d = x0 + golden * (x1 - x0);
+            md = follow(reduced, energy, &best.1, d)?;
+            if key(&md) < key(&best.1) {
+                best = (d, md.clone());
             }
         }
     }
-    Ok(found)
+    Ok((!best.1.stable()).then_some(best))
 }
