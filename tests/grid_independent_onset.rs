@@ -23,10 +23,11 @@
 //! rate: solving the reduced system at onset − 0.005 rpm every non-rigid root is stable,
 //! at onset + 0.005 rpm at least one is unstable.
 //!
-//! **Tolerance.** Each onset is refined by regula falsi to a thousandth of a path step of
-//! at most 1 rpm (1e-3 rpm), so two grids that follow the same root agree to a few 1e-3
-//! rpm; 0.01 rpm is well below the grid effects of the issue (0.1 to 6.6 rpm) and equal to
-//! the ± 0.005 rpm check on both sides. After the fix the onsets agree to 2e-6 rpm.
+//! **Tolerance.** Each onset is the alpha = 0 crossing of one root followed continuously,
+//! refined by regula falsi to a bracket of 1e-5 rpm, so two grids that follow the same
+//! root agree to about 1e-5 rpm; 0.01 rpm is well below the grid effects of the issue
+//! (0.6 to 6.6 rpm here) and matches the ± 0.005 rpm check on both sides. After the fix
+//! every grid gives 3.368513 rpm (vertical) and 22.225793 rpm (build and hold).
 
 mod common;
 
