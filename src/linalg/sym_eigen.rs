@@ -804,15 +804,21 @@ mod tests {
     /// A fixed–free chain of springs and masses with a doubled copy (two uncoupled
     /// identical chains interleaved), so that every eigenvalue is double.
     fn doubled_chain(n: usize) -> (BandMatrix, BandMatrix) {
-        let mut k = BandMatrix::zeros(2 * n, 2);
-        let mut m = BandMatrix::zeros(2 * n, 2);
-        for c in 0..2 {
+        spring_chain(n, 2, 0.0)
+    }
+
+    /// `copies` interleaved fixed–free chains of `n` unit springs and masses (dof
+    /// `copies i + c` is mass `i` of chain `c`), with `shift` taken off K's diagonal.
+    fn spring_chain(n: usize, copies: usize, shift: f64) -> (BandMatrix, BandMatrix) {
+        let mut k = BandMatrix::zeros(copies * n, copies);
+        let mut m = BandMatrix::zeros(copies * n, copies);
+        for c in 0..copies {
             for i in 0..n {
-                let d = 2 * i + c;
-                k.add(d, d, if i + 1 < n { 2.0 } else { 1.0 });
+                let d = copies * i + c;
+                k.add(d, d, if i + 1 < n { 2.0 } else { 1.0 } - shift);
                 if i + 1 < n {
-                    k.add(d, d + 2, -1.0);
-                    k.add(d + 2, d, -1.0);
+                    k.add(d, d + copies, -1.0);
+                    k.add(d + copies, d, -1.0);
                 }
                 m.add(d, d, 1.0);
             }
@@ -838,6 +844,7 @@ mod tests {
         }
         assert_eq!(pairs.sturm.1, 10);
     }
+
     #[test]
     fn a_nan_or_infinite_residual_is_never_converged() {
         assert!(within(1e-7, TOLERANCE));
@@ -849,17 +856,7 @@ mod tests {
     /// The spring chain of `doubled_chain` (one copy) with `M = I`, minus `c I`: an
     /// indefinite `K` whose leading entry `K_00 - s` vanishes at `s = 2 - c`.
     fn shifted_chain(n: usize, c: f64) -> (BandMatrix, BandMatrix) {
-        let mut k = BandMatrix::zeros(n, 1);
-        let mut m = BandMatrix::zeros(n, 1);
-        for i in 0..n {
-            k.add(i, i, if i + 1 < n { 2.0 } else { 1.0 } - c);
-            if i + 1 < n {
-                k.add(i, i + 1, -1.0);
-                k.add(i + 1, i, -1.0);
-            }
-            m.add(i, i, 1.0);
-        }
-        (k, m)
+        spring_chain(n, 1, c)
     }
 
     #[test]
