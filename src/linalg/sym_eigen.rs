@@ -886,20 +886,7 @@ mod tests {
 
     /// `copies` uncoupled identical chains interleaved: every eigenvalue `copies`-fold.
     fn copied_chain(n: usize, copies: usize) -> (BandMatrix, BandMatrix) {
-        let mut k = BandMatrix::zeros(copies * n, copies);
-        let mut m = BandMatrix::zeros(copies * n, copies);
-        for c in 0..copies {
-            for i in 0..n {
-                let d = copies * i + c;
-                k.add(d, d, if i + 1 < n { 2.0 } else { 1.0 });
-                if i + 1 < n {
-                    k.add(d, d + copies, -1.0);
-                    k.add(d + copies, d, -1.0);
-                }
-                m.add(d, d, 1.0);
-            }
-        }
-        (k, m)
+        spring_chain(n, copies, 0.0)
     }
 
     #[test]
