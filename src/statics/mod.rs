@@ -29,6 +29,7 @@ mod problem;
 pub mod rigid;
 mod start;
 mod stiffness;
+pub mod tangent;
 
 pub use forces::element_forces;
 pub use loads::{buoyed_weight, static_loads};
@@ -45,6 +46,7 @@ use loads::loads_with_parts;
 use newton::{newton, NewtonFailure, NewtonSettings, RESIDUAL_TOLERANCE};
 use problem::Problem;
 use stiffness::StaticStiffness;
+pub use tangent::StaticTangent;
 
 #[derive(Debug, thiserror::Error)]
 pub enum StaticError {
@@ -87,6 +89,32 @@ pub struct StaticSolution {
     pub friction: bool,
     /// Continuation stages of lambda used.
     pub lambda_stages: Vec<f64>,
+    /// Whether the equilibrium is stable, and whether the string buckled to reach it.
+    pub stability: Stability,
+}
+
+/// The stability of the static solution (MODEL.md §12): the inertia of the symmetric
+/// tangent `K_a + K_GF(F0) + K_b` at the equilibrium, with what the critical WOB needs.
+#[derive(Debug, Clone)]
+pub struct Stability {
+    /// Negative eigenvalues of the tangent (`None`: no trusted factorization).
+    pub negative: Option<usize>,
+    /// Where the lowest unstable mode moves the string most (MD, m).
+    pub unstable_md: Option<f64>,
+    /// Whether the Newton solve had the geometric stiffness (else it cannot buckle).
+    pub tension_stiffening: bool,
+    /// Element axial forces of a 1 N WOB alone on the equilibrium (`None` when the bit is
+    /// held axially or the tangent is singular).
+    pub unit_wob_axial_force: Option<Vec<f64>>,
+    /// The tangent itself (for the critical WOB, `crate::buckling`).
+    pub tangent: std::sync::Arc<StaticTangent>,
+}
+
+impl Stability {
+    /// The equilibrium found is unstable: the string is past buckling.
+    pub fn is_unstable(&self) -> bool {
+        self.negative.is_some_and(|c| c > 0)
+    }
 }
 
 impl StaticSolution {
@@ -170,173 +198,68 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
     };
 
-    let mut d = start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
+    let d = start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
         .map_err(singular)?;
 
-    let geometric = case
-        .statics
-        .tension_stiffening
-        .then(|| static_stiffness.geometric(mesh, dofs, &k_a));
-    let stiffness_at = |d: &[f64], k: &mut BandMatrix| match &geometric {
-        Some(g) => {
+    let geometric = static_stiffness.geometric(mesh, dofs, &k_a);
+    let tension = case.statics.tension_stiffening;
+    let stiffness_at = |d: &[f64], k: &mut BandMatrix| {
+        if tension {
             let axial = static_stiffness.axial_forces(mesh, &dofs.expand(d));
-            g.evaluate(&k_a, &axial, k);
+            geometric.evaluate(&k_a, &axial, k);
+        } else {
+            k.copy_from(&k_a);
         }
-        None => k.copy_from(&k_a),
     };
-    let tension = geometric.is_some();
-
     let final_law = ContactLaw {
         stiffness: case.contact.stiffness,
         regularization: case.contact.regularization,
     };
-    let settings = NewtonSettings {
-        tolerance: case.statics.tolerance,
-        residual: RESIDUAL_TOLERANCE,
-        max_iterations: case.statics.max_iterations,
+    let solver = Solver {
+        problem: &problem,
+        final_law,
+        settings: NewtonSettings {
+            tolerance: case.statics.tolerance,
+            residual: RESIDUAL_TOLERANCE,
+            max_iterations: case.statics.max_iterations,
+        },
+        contact: case.contact.enabled,
+        stiffness_at: &stiffness_at,
+        singular: &singular,
     };
     let mut iterations = 0;
-    // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
-    // instead of nanometres) finds the contact set in fewer iterations; its solution,
-    // converged loosely, starts a stage at lambda / 100, whose solution starts the solve
-    // with the case's lambda (see SMOOTH_STAGES). A stage that does not converge is
-    // skipped (the next starts from the last converged one).
-    // The lambdas of the stages that converged, the case's own last.
-    let mut stages = Vec::new();
-    if case.contact.enabled {
-        for &(fraction, residual) in &SMOOTH_STAGES {
-            let law = ContactLaw {
-                regularization: final_law.regularization * fraction,
-                ..final_law
-            };
-            let stage = NewtonSettings {
-                tolerance: 1e-4,
-                residual,
-                max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
-            };
-            if let Ok((next, _)) = newton(
-                &problem,
-                &law,
-                &stiffness_at,
-                d.clone(),
-                &stage,
-                &mut iterations,
-            ) {
-                d = next;
-                stages.push(law.regularization);
-            }
-        }
-    }
-    stages.push(final_law.regularization);
-    let direct = newton(
-        &problem,
-        &final_law,
-        &stiffness_at,
-        d.clone(),
-        &settings,
-        &mut iterations,
-    );
-    let (d_final, residual) = match direct {
-        Ok(result) => result,
-        // Without contact there is no contact law to smooth: the direct solve is all.
-        Err(failure) if !case.contact.enabled => {
-            return Err(match failure {
-                NewtonFailure::Singular(err) => singular(err),
-                NewtonFailure::Stalled {
-                    reason,
-                    residual,
-                    worst,
-                } => StaticError::NotConverged {
-                    reason: format!("{reason}, contact disabled"),
-                    iterations,
-                    residual,
-                    worst,
-                },
-            });
-        }
-        Err(first_failure) => {
-            // Continuation on lambda: a smooth law first, then sharper ones.
-            stages = (0..=4)
-                .rev()
-                .map(|k| final_law.regularization / 10f64.powi(k))
-                .collect();
-            let mut last = None;
-            for (s, &lambda) in stages.iter().enumerate() {
-                let law = ContactLaw {
-                    regularization: lambda,
-                    ..final_law
-                };
-                match newton(
-                    &problem,
-                    &law,
-                    &stiffness_at,
-                    d.clone(),
-                    &settings,
-                    &mut iterations,
-                ) {
-                    Ok((next, res)) => {
-                        d = next;
-                        last = Some(res);
-                    }
-                    Err(e) => {
-                        if s + 1 == stages.len() || iterations >= 4 * settings.max_iterations {
-                            return Err(match e {
-                                NewtonFailure::Singular(err) => singular(err),
-                                NewtonFailure::Stalled { reason, residual, worst } => {
-                                    StaticError::NotConverged {
-                                        reason: format!(
-                                            "{reason} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
-                                            s + 1,
-                                            stages.len(),
-                                            first_failure.describe()
-                                        ),
-                                        iterations,
-                                        residual,
-                                        worst,
-                                    }
-                                }
-                            });
-                        }
-                    }
-                }
-            }
-            match last {
-                Some(res) => (d, res),
-                None => {
-                    return Err(StaticError::NotConverged {
-                        reason: "no continuation stage converged".into(),
-                        iterations,
-                        residual: f64::NAN,
-                        worst: String::new(),
-                    })
-                }
-            }
-        }
-    };
+    let (d_final, residual, stages) = solver.equilibrium(d, &mut iterations)?;
+    check_grounds(&grounds, &d_final, &free_motions, dofs, mesh, load_norm)?;
 
-    // The grounding springs must carry nothing: otherwise the loads have no equilibrium.
-    if let Some(&(i, g)) = grounds.iter().max_by(|a, b| {
-        (a.1 * d_final[a.0])
-            .abs()
-            .total_cmp(&(b.1 * d_final[b.0]).abs())
-    }) {
-        let force = (g * d_final[i]).abs();
-        if force > 1e-6 * load_norm {
-            let full = dofs.full_index[i];
-            return Err(StaticError::Unheld {
-                motion: format!(
-                    "{} free rigid-body motion(s), e.g. along dof {} of node {} at MD {:.2} m",
-                    free_motions.len(),
-                    crate::case::DOF_NAMES[full % 6],
-                    full / 6,
-                    mesh.nodes[full / 6].md
-                ),
-                force,
-            });
-        }
-    }
+    // Stability (MODEL.md §12): the inertia of the symmetric tangent at the equilibrium.
     let full = dofs.expand(&d_final);
     let state = problem.contacts(&final_law, &full);
+    let axial = static_stiffness.axial_forces(mesh, &full);
+    let tangent = StaticTangent::new(&problem, &k_a, geometric, &state.nodes);
+    let k_t = tangent.at(&axial);
+    let negative = tangent::inertia_near(&k_t);
+    let unstable_md = match negative {
+        Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0)
+            .map(|(_, phi)| peak_lateral_md(mesh, dofs, &phi)),
+        _ => None,
+    };
+    // The axial forces of a 1 N WOB alone on the equilibrium (MODEL.md §12): the linear
+    // response of the tangent to that load.
+    let unit_wob_axial_force = tangent.bit_axial.and_then(|bit| {
+        let lu = k_t.lu().ok()?;
+        let mut x = vec![0.0; tangent.size()];
+        x[bit] = -1.0;
+        lu.solve_in_place(&mut x);
+        let unit = static_stiffness.axial_forces(mesh, &dofs.expand(&x));
+        unit.iter().all(|f| f.is_finite()).then_some(unit)
+    });
+    let stability = Stability {
+        negative,
+        unstable_md,
+        tension_stiffening: tension,
+        unit_wob_axial_force,
+        tangent: std::sync::Arc::new(tangent),
+    };
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
     let (hook_load, surface_torque) = top_reaction(
         &static_stiffness,
@@ -363,5 +286,170 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         max_penetration,
         friction: friction_on,
         lambda_stages: stages,
+        stability,
     })
+}
+
+/// What the Newton solves of one case share: the problem, the case's contact law and
+/// stopping rules, and the stiffness of an iterate.
+struct Solver<'a> {
+    problem: &'a Problem<'a>,
+    final_law: ContactLaw,
+    settings: NewtonSettings,
+    contact: bool,
+    stiffness_at: &'a dyn Fn(&[f64], &mut BandMatrix),
+    singular: &'a dyn Fn(crate::linalg::band::FactorError) -> StaticError,
+}
+
+impl Solver<'_> {
+    /// An equilibrium from the iterate `d`: the smooth start, the solve with the case's
+    /// contact law and, when that fails, continuation on lambda. Returns the solution, its
+    /// relative residual and the lambdas of the stages that converged (the case's last).
+    fn equilibrium(
+        &self,
+        mut d: Vec<f64>,
+        iterations: &mut usize,
+    ) -> Result<(Vec<f64>, f64, Vec<f64>), StaticError> {
+        let (problem, settings, final_law) = (self.problem, &self.settings, self.final_law);
+        // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
+        // instead of nanometres) finds the contact set in fewer iterations; its solution,
+        // converged loosely, starts a stage at lambda / 100, whose solution starts the solve
+        // with the case's lambda (see SMOOTH_STAGES). A stage that does not converge is
+        // skipped (the next starts from the last converged one).
+        let mut stages = Vec::new();
+        if self.contact {
+            for &(fraction, residual) in &SMOOTH_STAGES {
+                let law = ContactLaw {
+                    regularization: final_law.regularization * fraction,
+                    ..final_law
+                };
+                let stage = NewtonSettings {
+                    tolerance: 1e-4,
+                    residual,
+                    max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
+                };
+                if let Ok((next, _)) =
+                    newton(problem, &law, self.stiffness_at, d.clone(), &stage, iterations)
+                {
+                    d = next;
+                    stages.push(law.regularization);
+                }
+            }
+        }
+        stages.push(final_law.regularization);
+        let first_failure =
+            match newton(problem, &final_law, self.stiffness_at, d.clone(), settings, iterations) {
+                Ok((d, residual)) => return Ok((d, residual, stages)),
+                // Without contact there is no contact law to smooth: the direct solve is all.
+                Err(failure) if !self.contact => {
+                    return Err(match failure {
+                        NewtonFailure::Singular(err) => (self.singular)(err),
+                        NewtonFailure::Stalled {
+                            reason,
+                            residual,
+                            worst,
+                        } => StaticError::NotConverged {
+                            reason: format!("{reason}, contact disabled"),
+                            iterations: *iterations,
+                            residual,
+                            worst,
+                        },
+                    });
+                }
+                Err(failure) => failure,
+            };
+        // Continuation on lambda: a smooth law first, then sharper ones.
+        let stages: Vec<f64> = (0..=4)
+            .rev()
+            .map(|k| final_law.regularization / 10f64.powi(k))
+            .collect();
+        let mut last = None;
+        for (s, &lambda) in stages.iter().enumerate() {
+            let law = ContactLaw {
+                regularization: lambda,
+                ..final_law
+            };
+            match newton(problem, &law, self.stiffness_at, d.clone(), settings, iterations) {
+                Ok((next, res)) => {
+                    d = next;
+                    last = Some(res);
+                }
+                Err(e) => {
+                    if s + 1 == stages.len() || *iterations >= 4 * settings.max_iterations {
+                        return Err(match e {
+                            NewtonFailure::Singular(err) => (self.singular)(err),
+                            NewtonFailure::Stalled {
+                                reason,
+                                residual,
+                                worst,
+                            } => StaticError::NotConverged {
+                                reason: format!(
+                                    "{reason} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
+                                    s + 1,
+                                    stages.len(),
+                                    first_failure.describe()
+                                ),
+                                iterations: *iterations,
+                                residual,
+                                worst,
+                            },
+                        });
+                    }
+                }
+            }
+        }
+        match last {
+            Some(res) => Ok((d, res, stages)),
+            None => Err(StaticError::NotConverged {
+                reason: "no continuation stage converged".into(),
+                iterations: *iterations,
+                residual: f64::NAN,
+                worst: String::new(),
+            }),
+        }
+    }
+}
+
+/// The grounding springs must carry nothing: otherwise the loads have no equilibrium.
+fn check_grounds(
+    grounds: &[(usize, f64)],
+    d: &[f64],
+    free_motions: &[Vec<f64>],
+    dofs: &DofMap,
+    mesh: &Mesh,
+    load_norm: f64,
+) -> Result<(), StaticError> {
+    let Some(&(i, g)) = grounds
+        .iter()
+        .max_by(|a, b| (a.1 * d[a.0]).abs().total_cmp(&(b.1 * d[b.0]).abs()))
+    else {
+        return Ok(());
+    };
+    let force = (g * d[i]).abs();
+    if force > 1e-6 * load_norm {
+        let full = dofs.full_index[i];
+        return Err(StaticError::Unheld {
+            motion: format!(
+                "{} free rigid-body motion(s), e.g. along dof {} of node {} at MD {:.2} m",
+                free_motions.len(),
+                crate::case::DOF_NAMES[full % 6],
+                full / 6,
+                mesh.nodes[full / 6].md
+            ),
+            force,
+        });
+    }
+    Ok(())
+}
+
+/// MD of the node with the largest lateral displacement in `x` (free dofs).
+fn peak_lateral_md(mesh: &Mesh, dofs: &DofMap, x: &[f64]) -> f64 {
+    let lateral = |node: usize| {
+        let get = |a: usize| dofs.free_index[6 * node + a].map(|i| x[i]).unwrap_or(0.0);
+        get(0).hypot(get(1))
+    };
+    (0..mesh.nodes.len())
+        .max_by(|&a, &b| lateral(a).total_cmp(&lateral(b)))
+        .map(|n| mesh.nodes[n].md)
+        .unwrap_or(f64::NAN)
 }
