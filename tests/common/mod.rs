@@ -2,7 +2,11 @@
 //! pipeline (statics → `SystemMatrices` → `ModalBasis` → `ReducedSystem` → Campbell),
 //! picking modes and tracks, the section properties of a round tube, and running the CLI
 //! binary in a temporary directory. Each test file uses a subset (hence `dead_code`).
+//! `heavy_column`: an independent solution of the hanging heavy column's buckling, the
+//! reference of the critical WOB (it uses nothing of the crate).
 #![allow(dead_code)]
+
+pub mod heavy_column;
 
 use drillstring::campbell::Campbell;
 use drillstring::case::Case;
