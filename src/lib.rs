@@ -20,6 +20,7 @@
 //! # Ok::<(), drillstring::Error>(())
 //! ```
 
+pub mod buckling;
 pub mod campbell;
 pub mod case;
 pub mod fe;
