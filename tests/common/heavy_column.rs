@@ -35,14 +35,13 @@
 //!
 //! Integration: classical Runge–Kutta 4, steps aligned on the section changes, the step a
 //! fraction `1/steps` of the local length scale `min(m, sqrt(EI/|N|max), L)`,
-//! `m = (EI/w)^(1/3)`. Root: a coarse scan of the WOB upward from below
+//! `m = (EI/w)^(1/3)`. Root: a coarse scan of the WOB upward by factors of 1.03 from below
 //! `π² EI_min / (4 L²)`, a lower bound of the critical WOB for the three tops (Rayleigh:
 //! `WOB ∫θ² = ∫EI θ'² + ∫(∫₀ˣw) θ²` with `θ'(0) = 0`, and `∫θ'²/∫θ² ≥ (π/2L)²` whether
-//! `θ(L) = 0` or `∫θ = 0`), by factors of
-//! 1.03, on a coarse grid; then regula falsi (Illinois) to 1e-13 on the fine grid inside the
-//! bracket.
-//! RK4's error goes as `steps⁻⁴`: `DEFAULT_STEPS` = 64 is converged to about 1e-9
-//! (`tests/heavy_column_reference.rs` shows it with two resolutions).
+//! `θ(L) = 0` or `∫θ = 0`), on a coarse grid; then regula falsi (Illinois) to 1e-13 on the
+//! fine grid inside the bracket. RK4's error goes as `steps⁻⁴`: `DEFAULT_STEPS` = 64 is
+//! converged to about 1e-9 (`tests/heavy_column_reference.rs` shows it with three
+//! resolutions).
 #![allow(dead_code)]
 
 use std::f64::consts::PI;
