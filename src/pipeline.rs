@@ -3,6 +3,7 @@
 //! through [`Run`]; each stage runs the ones before it if they have not run yet, and
 //! records its warnings and its wall-clock time.
 
+use crate::buckling::{self, Buckling};
 use crate::campbell::{self, Campbell, Mode, ReducedSystem};
 use crate::case::Case;
 use crate::modal::basis::ModalBasis;
@@ -16,6 +17,8 @@ use std::time::Instant;
 pub struct Run {
     pub model: Model,
     pub statics: Option<StaticSolution>,
+    /// Stability, critical WOB and states along the string (run with the statics).
+    pub buckling: Option<Buckling>,
     /// The static solution with friction switched the other way (for the comparison
     /// figures), when asked for and converged.
     pub friction_comparison: Option<StaticSolution>,
@@ -38,6 +41,7 @@ impl Run {
         let mut run = Run {
             model,
             statics: None,
+            buckling: None,
             friction_comparison: None,
             system: None,
             basis: None,
@@ -69,8 +73,12 @@ impl Run {
         if self.statics.is_none() {
             let m = &self.model;
             let st = statics::solve(&m.case, &m.mesh, &m.dofs)?;
-            self.statics = Some(st);
             self.lap("static");
+            let b = buckling::analyse(&self.model, &st);
+            self.warnings.extend(b.warnings.iter().cloned());
+            self.buckling = Some(b);
+            self.statics = Some(st);
+            self.lap("buckling");
         }
         self.statics.as_ref().ok_or(Error::Stage("statics"))
     }

@@ -137,6 +137,39 @@ pub fn static_elements(model: &Model, st: &StaticSolution) -> String {
     t.finish()
 }
 
+/// `buckling.csv`: every element's axial force, its closed-form sinusoidal and helical
+/// critical compressions (N, positive; `inf` where the body has no clearance) and its
+/// state (`none`, `sinusoidal`, `helical`).
+pub fn buckling(b: &crate::buckling::Buckling) -> String {
+    use crate::buckling::criteria::State;
+    let mut t = Table::new(&[
+        "element",
+        "md_top",
+        "md_bottom",
+        "axial_force",
+        "f_sinusoidal",
+        "f_helical",
+        "state",
+    ]);
+    for e in &b.elements {
+        let state = match e.state {
+            State::None => "none",
+            State::Sinusoidal => "sinusoidal",
+            State::Helical => "helical",
+        };
+        t.row::<dyn Display>(&[
+            &e.element,
+            &e.md_top,
+            &e.md_bottom,
+            &e.axial_force,
+            &e.f_sinusoidal,
+            &e.f_helical,
+            &state,
+        ]);
+    }
+    t.finish()
+}
+
 /// `modes.csv`: the basis modes at rest, the rigid-body modes first.
 pub fn modes(basis: &ModalBasis) -> String {
     let rigid = basis.rigid_modes.iter().map(|r| (0.0, &r.kind, true));

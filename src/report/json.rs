@@ -2,6 +2,7 @@
 //! `CASE_FORMAT.md`). Stages not run leave their keys out; keys are written in
 //! alphabetical order.
 
+use crate::buckling::Buckling;
 use crate::campbell::Campbell;
 use crate::modal::basis::ModalBasis;
 use crate::statics::StaticSolution;
@@ -18,6 +19,8 @@ pub struct Summary {
     pub statics: Option<StaticSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub basis: Option<BasisSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub buckling: Option<BucklingSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub campbell: Option<CampbellSummary>,
     /// First speed (rpm) of an unstable range; `null` when the run is stable or has not
@@ -58,6 +61,37 @@ pub struct StaticSummary {
     pub static_friction: bool,
     /// Contact-law stiffness of each continuation stage (N/m).
     pub lambda_stages: Vec<f64>,
+}
+
+/// Stability and buckling (`docs/buckling.md`).
+#[derive(Debug, Serialize)]
+pub struct BucklingSummary {
+    /// The static equilibrium found is unstable (negative eigenvalues of its tangent):
+    /// the string is past buckling.
+    pub buckled: bool,
+    /// MD ranges `[top, bottom]` (m) whose compression exceeds the closed-form
+    /// sinusoidal critical force (`buckling.csv`).
+    pub buckled_ranges: Vec<[f64; 2]>,
+    /// N; `null` with `critical_wob_reason` when there is none in the range searched.
+    pub critical_wob: Option<f64>,
+    pub critical_wob_reason: Option<String>,
+    /// MD (m) where the first buckling mode moves the string most.
+    pub critical_wob_md: Option<f64>,
+    /// Negative eigenvalues of the static tangent (`null`: not determined).
+    pub static_tangent_negative: Option<usize>,
+}
+
+impl BucklingSummary {
+    pub fn new(b: &Buckling) -> BucklingSummary {
+        BucklingSummary {
+            buckled: b.unstable,
+            buckled_ranges: b.buckled_ranges.iter().map(|r| [r.0, r.1]).collect(),
+            critical_wob: b.critical.value,
+            critical_wob_reason: b.critical.reason.clone(),
+            critical_wob_md: b.critical.mode_md,
+            static_tangent_negative: b.negative,
+        }
+    }
 }
 
 /// The modal basis.
@@ -125,6 +159,7 @@ impl Summary {
                 },
                 basis_max_residual: b.max_residual,
             }),
+            buckling: None,
             campbell: campbell.map(|c| CampbellSummary {
                 tracks: c.track_count(),
                 speeds: c.speeds.len(),

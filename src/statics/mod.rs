@@ -443,7 +443,7 @@ fn check_grounds(
 }
 
 /// MD of the node with the largest lateral displacement in `x` (free dofs).
-fn peak_lateral_md(mesh: &Mesh, dofs: &DofMap, x: &[f64]) -> f64 {
+pub fn peak_lateral_md(mesh: &Mesh, dofs: &DofMap, x: &[f64]) -> f64 {
     let lateral = |node: usize| {
         let get = |a: usize| dofs.free_index[6 * node + a].map(|i| x[i]).unwrap_or(0.0);
         get(0).hypot(get(1))

@@ -128,6 +128,10 @@ impl Outputs {
         self.write("mesh_nodes.csv", &report::csv::mesh_nodes(m))?;
         self.write("static_nodes.csv", &report::csv::static_nodes(m, st))?;
         self.write("static_elements.csv", &report::csv::static_elements(m, st))?;
+        self.write(
+            "buckling.csv",
+            &report::csv::buckling(done(&self.run.buckling, "buckling")?),
+        )?;
         if self.plots {
             self.run.friction_comparison()?;
             let (m, d) = (&self.run.model, &self.dir);
@@ -217,6 +221,7 @@ impl Outputs {
             r.basis.as_ref(),
             r.campbell.as_ref(),
         );
+        s.buckling = r.buckling.as_ref().map(report::json::BucklingSummary::new);
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
         s.warnings = r.warnings.clone();
         self.write("summary.json", &s.to_json())?;

@@ -196,6 +196,28 @@ pub fn run(run: &Run, dir: &Path) -> String {
             st.max_penetration
         );
     }
+    if let Some(b) = &run.buckling {
+        let critical = match (b.critical.value, &b.critical.reason) {
+            (Some(v), _) => format!(
+                "critical WOB {:.1} kN{}",
+                v / 1e3,
+                b.critical
+                    .mode_md
+                    .map(|md| format!(" (first mode largest near MD {md:.1} m)"))
+                    .unwrap_or_default()
+            ),
+            (None, Some(reason)) => format!("critical WOB: none ({reason})"),
+            (None, None) => "critical WOB: none".into(),
+        };
+        let state = if b.unstable {
+            "BUCKLED (the straight equilibrium is unstable)"
+        } else if b.negative.is_none() {
+            "stability not determined"
+        } else {
+            "stable"
+        };
+        let _ = writeln!(s, "buckling: {critical}; static equilibrium {state}");
+    }
     if let Some(b) = &run.basis {
         let f = b.frequencies_hz();
         let _ = writeln!(
