@@ -68,7 +68,8 @@ pub enum ModalError {
 }
 
 /// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`
-/// asked for, converged to the solver's tolerance, then up to two more (loosely).
+/// asked for, converged to the solver's tolerance, then (loosely) two more, or as many
+/// as reach the Sturm check's shift (a cluster the count cuts) and one above it.
 #[derive(Debug, Clone)]
 pub struct Eigenpairs {
     /// `w^2` (rad²/s²); may be negative for a prestressed, indefinite `K`.
@@ -487,8 +488,18 @@ fn dense_pairs(
     n: usize,
 ) -> Result<Eigenpairs, ModalError> {
     let wanted = (count + 2).min(n);
-    let dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, wanted)
+    let mut dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, wanted)
         .map_err(|reason| ModalError::DenseFallback { dofs: n, reason })?;
+    let Some(check) = sturm_check(k, m, &dense.values, count, true)? else {
+        unreachable!("the whole spectrum leaves a shift above it")
+    };
+    // Every pair below the shift (a cluster may reach past the two extra ones), and the
+    // next one.
+    let keep_out = wanted.max(check.computed_below + 1).min(dense.values.len());
+    if keep_out > dense.vectors.len() {
+        dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, keep_out)
+            .map_err(|reason| ModalError::DenseFallback { dofs: n, reason })?;
+    }
     let images = op.apply(
         &dense.vectors[..count]
             .iter()
@@ -504,10 +515,7 @@ fn dense_pairs(
             max_residual = res;
         }
     }
-    let sturm = match sturm_check(k, m, &dense.values, count, true)? {
-        Some(at) => at,
-        None => unreachable!("the whole spectrum leaves a shift above it"),
-    };
+    let sturm = (check.shift, check.below);
     let rigid = if sturm.0 > 0.0 {
         op.deflation.modes.len()
     } else {
@@ -521,8 +529,9 @@ fn dense_pairs(
             found,
         });
     }
+    dense.vectors.truncate(keep_out);
     Ok(Eigenpairs {
-        values: dense.values[..wanted].to_vec(),
+        values: dense.values[..keep_out].to_vec(),
         vectors: dense.vectors,
         shift: op.shift,
         sturm,
@@ -694,7 +703,8 @@ fn krylov(
                     next_block = random_block(&mut rng, block);
                     continue;
                 }
-                Some((s, below)) => {
+                Some(check) => {
+                    let (s, below) = (check.shift, check.below);
                     let rigid = if s > 0.0 { rigid_modes } else { 0 };
                     let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
                     if below != found {
@@ -715,7 +725,9 @@ fn krylov(
                         });
                     }
                     let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
-                    let keep_out = (count + 2).min(n);
+                    // Every pair below the shift (a cluster may reach past the two extra
+                    // ones), and the next one.
+                    let keep_out = (count + 2).max(check.computed_below + 1).min(wanted);
                     return Ok(Eigenpairs {
                         values: theta[..keep_out].to_vec(),
                         vectors: (0..keep_out)
@@ -743,10 +755,21 @@ fn krylov(
     }
 }
 
-/// The Sturm check: a shift `s` in the first clear gap after the `count`-th of the
-/// computed eigenvalues `theta`, with the number of eigenvalues of the pencil below it
-/// (from [`sturm_count`]). When `theta` is the whole spectrum and has no gap there, the
-/// shift is placed above it. `None`: no gap among the computed values (the caller
+/// Relative gap below which two eigenvalues are one (near-)double eigenvalue, such as
+/// the two copies of a whirling pair: a cluster the basis keeps whole
+/// ([`crate::modal::basis`]) and the Sturm check never splits.
+pub const PAIR_TOLERANCE: f64 = 1e-4;
+
+/// Whether `a <= b` (ascending neighbours) are one eigenvalue up to [`PAIR_TOLERANCE`].
+pub fn same_eigenvalue(a: f64, b: f64) -> bool {
+    (b - a).abs() <= PAIR_TOLERANCE * a.abs().max(b.abs())
+}
+
+/// The Sturm check: a shift `s` in the first gap after the `count`-th of the computed
+/// eigenvalues `theta` that is not inside a cluster ([`same_eigenvalue`]), with the
+/// number of eigenvalues of the pencil below it (from [`sturm_count`]) and how many of
+/// `theta` lie below the gap. When `theta` is the whole spectrum and has no gap there,
+/// the shift is placed above it. `None`: no gap among the computed values (the caller
 /// computes more).
 fn sturm_check(
     k: &BandMatrix,
@@ -754,19 +777,36 @@ fn sturm_check(
     theta: &[f64],
     count: usize,
     whole_spectrum: bool,
-) -> Result<Option<(f64, usize)>, ModalError> {
+) -> Result<Option<SturmCheck>, ModalError> {
     for j in count.saturating_sub(1)..theta.len().saturating_sub(1) {
         let (a, b) = (theta[j], theta[j + 1]);
-        let scale = a.abs().max(b.abs()).max(1e-30);
-        if b - a > 1e-6 * scale {
-            return sturm_count(k, m, a, b).map(Some);
+        if !same_eigenvalue(a, b) {
+            let (shift, below) = sturm_count(k, m, a, b)?;
+            return Ok(Some(SturmCheck {
+                shift,
+                below,
+                computed_below: j + 1,
+            }));
         }
     }
     if whole_spectrum {
         let last = theta.last().copied().unwrap_or(0.0);
-        return sturm_count(k, m, last, last + last.abs().max(1.0)).map(Some);
+        let (shift, below) = sturm_count(k, m, last, last + last.abs().max(1.0))?;
+        return Ok(Some(SturmCheck {
+            shift,
+            below,
+            computed_below: theta.len(),
+        }));
     }
     Ok(None)
+}
+
+/// A Sturm check's shift, the pencil's eigenvalues below it (inertia), and the computed
+/// eigenvalues below it (those the caller returns, with one more above the gap).
+struct SturmCheck {
+    shift: f64,
+    below: usize,
+    computed_below: usize,
 }
 
 /// Pivot growth of an LDLᵀ above which its inertia is not trusted, relative to the
@@ -896,6 +936,38 @@ mod tests {
         let pairs = lowest_eigenpairs(&k, &m, 1).expect("converges");
         assert!(pairs.sturm.0.is_finite(), "{:?}", pairs.sturm);
         assert_eq!(pairs.sturm.1, 4, "{:?}", pairs.sturm);
+        // Every pair below the shift is returned, and one above it.
+        assert_eq!(pairs.values.len(), 5);
+        assert!(pairs.values[3] < pairs.sturm.0 && pairs.values[4] > pairs.sturm.0);
+    }
+
+    /// Robustness seeds 5 and 40: the `count`-th eigenvalue is one of a near-double pair
+    /// (relative gap 2e-6, inside [`PAIR_TOLERANCE`]) whose twin the basis keeps; the
+    /// Sturm shift fell between the two, one below the basis size. It must lie after the
+    /// pair, with the twin among the pairs returned, on the Krylov and the dense path.
+    #[test]
+    fn the_sturm_shift_never_splits_a_near_double_pair() {
+        for (chain, path_cycles) in [(400, true), (8, false)] {
+            let (k, mut m) = doubled_chain(chain);
+            // The second chain's masses 1 / (1 + 2e-6): its eigenvalues 2e-6 higher.
+            for i in 0..chain {
+                m.add(2 * i + 1, 2 * i + 1, 1.0 / (1.0 + 2e-6) - 1.0);
+            }
+            let pairs = lowest_eigenpairs(&k, &m, 3).expect("converges");
+            assert_eq!(pairs.cycles > 0, path_cycles, "{chain}");
+            let (shift, below) = pairs.sturm;
+            assert_eq!(
+                below, 4,
+                "{chain}: shift {shift:e}, values {:?}",
+                pairs.values
+            );
+            assert!(
+                pairs.values[3] < shift && pairs.values[4] > shift,
+                "{chain}"
+            );
+            assert!(same_eigenvalue(pairs.values[2], pairs.values[3]));
+            assert_eq!(pairs.vectors.len(), pairs.values.len());
+        }
     }
 
     #[test]

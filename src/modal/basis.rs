@@ -46,10 +46,6 @@ pub struct ModalBasis {
     pub max_residual: f64,
 }
 
-/// Relative gap below which two eigenvalues are one double eigenvalue (a pair that the
-/// basis must not split: the reduced model needs both copies of a whirling pair).
-const PAIR_TOLERANCE: f64 = 1e-4;
-
 impl ModalBasis {
     pub fn new(model: &Model, system: &SystemMatrices) -> Result<ModalBasis, ModalError> {
         let requested = model.case.campbell.modes;
@@ -69,16 +65,18 @@ impl ModalBasis {
                 .collect(),
             modes: free_motions,
         };
-        // The solver returns two more than asked (loosely converged): enough to see
-        // whether the last asked mode has a twin. More modes than the free dofs (less the
+        // The solver returns at least two more than asked (loosely converged), up to the
+        // first one above its Sturm shift: enough to see whether the last asked mode has
+        // a twin. More modes than the free dofs (less the
         // rigid modes) is an error there, never a silent cut.
         let pairs =
             sym_eigen::lowest_eigenpairs_deflated(&k_sym, &system.mass, requested, &deflation)?;
         // Keep the requested modes, plus the twin of a double eigenvalue cut in half.
         let mut keep = requested.min(pairs.values.len());
         while keep < pairs.values.len() {
-            let (a, b) = (pairs.values[keep - 1], pairs.values[keep]);
-            if (b - a).abs() <= PAIR_TOLERANCE * a.abs().max(b.abs()) {
+            // A pair the basis must not split: the reduced model needs both copies of a
+            // whirling pair (the Sturm check's shift lies after the whole cluster).
+            if sym_eigen::same_eigenvalue(pairs.values[keep - 1], pairs.values[keep]) {
                 keep += 1;
             } else {
                 break;
