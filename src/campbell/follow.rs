@@ -22,6 +22,18 @@ pub(super) fn follow(
             return Ok(m);
         }
     }
+    follow_by_full_solve(reduced, energy, reference, speed)
+}
+
+/// The mode at `speed` with the largest NC2O against `reference`, from a full solve.
+fn follow_by_full_solve(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    reference: &Mode,
+    speed: f64,
+) -> Result<Mode, ModalError> {
+    #[cfg(test)]
+    tests::FULL_SOLVES.with(|n| n.set(n.get() + 1));
     let s = solve_speed(reduced, energy, speed)?;
     let best = s
         .modes
@@ -63,12 +75,19 @@ pub(super) fn follow_path(
         } else {
             here.0 + direction * step
         };
-        let next = follow(reduced, energy, &here.1, next_speed)?;
         let taken = (next_speed - here.0).abs();
-        if nc2o(&here.1, &next) < PATH_NC2O && taken > 2.0 * PATH_MIN_STEP_RPM {
-            step = 0.5 * taken;
-            continue;
-        }
+        // Inverse iteration from this step's mode first. When it does not give a root
+        // this close to it (it lands on another root, or converges to none, as where two
+        // roots meet), the step is too long: halved at once, without the full solve that
+        // would only confirm it. At the smallest step the full solve decides.
+        let next = match follow_by_inverse_iteration(reduced, energy, &here.1, next_speed) {
+            Some(m) if nc2o(&here.1, &m) >= PATH_NC2O => m,
+            _ if taken > 2.0 * PATH_MIN_STEP_RPM => {
+                step = 0.5 * taken;
+                continue;
+            }
+            _ => follow_by_full_solve(reduced, energy, &here.1, next_speed)?,
+        };
         if stop(&next) {
             return Ok(Some((here, (next_speed, next))));
         }
@@ -256,4 +275,72 @@ pub fn mode_at(
         return Ok(reference.clone());
     }
     follow(reduced, energy, reference, speed_rpm)
+}
+
+#[cfg(test)]
+pub(super) mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    thread_local! {
+        /// Full solves of [`follow_by_full_solve`] on this thread.
+        pub(in crate::campbell) static FULL_SOLVES: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// One coordinate, `r² + 2 r + k(Omega) = 0`, `k = 0.5 + Omega² / (2 pi²)`: two real
+    /// roots below 30 rpm (overdamped), which meet at -1 there (an exceptional point)
+    /// and go on as a complex pair.
+    fn overdamped_to_complex() -> (ReducedSystem, EnergySplit) {
+        let one = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+        let zero = Mat::<f64>::zeros(1, 1);
+        let reduced = ReducedSystem {
+            mass: one.clone(),
+            structural_mass: zero.clone(),
+            structural_stiffness: zero.clone(),
+            stiffness: Mat::from_fn(1, 1, |_, _| 0.5),
+            gyroscopic: zero.clone(),
+            fluid_damping: zero.clone(),
+            fluid_stiffness: Mat::from_fn(1, 1, |_, _| 0.5 / std::f64::consts::PI.powi(2)),
+            support_damping: Mat::from_fn(1, 1, |_, _| 2.0),
+            viscous: vec![0.0],
+            rigid: vec![false],
+            rigid_root_floor: 0.0,
+            rayleigh_mass: 0.0,
+            rayleigh_stiffness: 0.0,
+        };
+        let energy = EnergySplit {
+            mass: [one.clone(), zero.clone(), zero.clone()],
+            stiffness: [one, zero.clone(), zero],
+        };
+        (reduced, energy)
+    }
+
+    /// Across the exceptional point inverse iteration converges to no root; a step there
+    /// is halved on the inverse iteration alone (a full solve at each halving was most of
+    /// the Campbell time of robustness seeds 7, 24 and 32, docs/robustness.md), and the
+    /// path still lands on the root of the full solve past the point.
+    #[test]
+    fn a_path_through_an_exceptional_point_halves_without_full_solves() {
+        let (reduced, energy) = overdamped_to_complex();
+        let start = solve_speed(&reduced, &energy, 20.0).expect("solves");
+        let reference = &start.modes[0];
+        // The larger real root, -1 + sqrt(1 - k).
+        assert!(reference.root.im.abs() < 1e-12 && reference.root.re > -1.0);
+        FULL_SOLVES.with(|n| n.set(0));
+        let complex = |m: &Mode| m.frequency_hz > 0.05;
+        let ((_, before), (speed, after)) =
+            follow_path(&reduced, &energy, (20.0, reference), 40.0, 1.0, &complex)
+                .expect("follows")
+                .expect("the pair turns complex before 40 rpm");
+        assert!(speed > 30.0 && speed <= 40.0, "{speed}");
+        assert!(!complex(&before));
+        let exact = solve_speed(&reduced, &energy, speed).expect("solves").modes[0].root;
+        assert!(
+            (after.root - exact).norm() < 1e-9,
+            "{} vs {exact}",
+            after.root
+        );
+        let full = FULL_SOLVES.with(|n| n.get());
+        assert!(full <= 2, "{full} full solves");
+    }
 }
