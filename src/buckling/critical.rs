@@ -52,7 +52,10 @@ pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
     let (upper, scale_name) = if wob > 0.0 {
         (RANGE * wob, "the case's WOB")
     } else {
-        (RANGE * weight, "the string's buoyed weight (the case has no WOB)")
+        (
+            RANGE * weight,
+            "the string's buoyed weight (the case has no WOB)",
+        )
     };
     if !(upper > 0.0) {
         return CriticalWob::none(

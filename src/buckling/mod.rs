@@ -69,7 +69,11 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
     if helical + sinusoidal > 0 {
         let md = |r: &(f64, f64)| format!("{:.1}-{:.1} m", r.0, r.1);
         let list: Vec<String> = buckled_ranges.iter().take(4).map(md).collect();
-        let more = if buckled_ranges.len() > 4 { ", ..." } else { "" };
+        let more = if buckled_ranges.len() > 4 {
+            ", ..."
+        } else {
+            ""
+        };
         warnings.push(format!(
             "compression above the closed-form critical force in {sinusoidal} element(s) (sinusoidal) and {helical} (helical), MD {}{more} (buckling.csv)",
             list.join(", ")

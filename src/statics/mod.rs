@@ -239,8 +239,9 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let k_t = tangent.at(&axial);
     let negative = tangent::inertia_near(&k_t);
     let unstable_md = match negative {
-        Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0)
-            .map(|(_, phi)| peak_lateral_md(mesh, dofs, &phi)),
+        Some(c) if c > 0 => {
+            tangent::lowest_eigenpair(&k_t, 0.0).map(|(_, phi)| peak_lateral_md(mesh, dofs, &phi))
+        }
         _ => None,
     };
     // The axial forces of a 1 N WOB alone on the equilibrium (MODEL.md §12): the linear
@@ -328,36 +329,47 @@ impl Solver<'_> {
                     residual,
                     max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
                 };
-                if let Ok((next, _)) =
-                    newton(problem, &law, self.stiffness_at, d.clone(), &stage, iterations)
-                {
+                if let Ok((next, _)) = newton(
+                    problem,
+                    &law,
+                    self.stiffness_at,
+                    d.clone(),
+                    &stage,
+                    iterations,
+                ) {
                     d = next;
                     stages.push(law.regularization);
                 }
             }
         }
         stages.push(final_law.regularization);
-        let first_failure =
-            match newton(problem, &final_law, self.stiffness_at, d.clone(), settings, iterations) {
-                Ok((d, residual)) => return Ok((d, residual, stages)),
-                // Without contact there is no contact law to smooth: the direct solve is all.
-                Err(failure) if !self.contact => {
-                    return Err(match failure {
-                        NewtonFailure::Singular(err) => (self.singular)(err),
-                        NewtonFailure::Stalled {
-                            reason,
-                            residual,
-                            worst,
-                        } => StaticError::NotConverged {
-                            reason: format!("{reason}, contact disabled"),
-                            iterations: *iterations,
-                            residual,
-                            worst,
-                        },
-                    });
-                }
-                Err(failure) => failure,
-            };
+        let first_failure = match newton(
+            problem,
+            &final_law,
+            self.stiffness_at,
+            d.clone(),
+            settings,
+            iterations,
+        ) {
+            Ok((d, residual)) => return Ok((d, residual, stages)),
+            // Without contact there is no contact law to smooth: the direct solve is all.
+            Err(failure) if !self.contact => {
+                return Err(match failure {
+                    NewtonFailure::Singular(err) => (self.singular)(err),
+                    NewtonFailure::Stalled {
+                        reason,
+                        residual,
+                        worst,
+                    } => StaticError::NotConverged {
+                        reason: format!("{reason}, contact disabled"),
+                        iterations: *iterations,
+                        residual,
+                        worst,
+                    },
+                });
+            }
+            Err(failure) => failure,
+        };
         // Continuation on lambda: a smooth law first, then sharper ones.
         let stages: Vec<f64> = (0..=4)
             .rev()
@@ -369,7 +381,14 @@ impl Solver<'_> {
                 regularization: lambda,
                 ..final_law
             };
-            match newton(problem, &law, self.stiffness_at, d.clone(), settings, iterations) {
+            match newton(
+                problem,
+                &law,
+                self.stiffness_at,
+                d.clone(),
+                settings,
+                iterations,
+            ) {
                 Ok((next, res)) => {
                     d = next;
                     last = Some(res);

@@ -144,7 +144,9 @@ pub fn lowest_eigenpair(a: &BandMatrix, hint: f64) -> Option<(f64, Vec<f64>)> {
     let scale = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
     let shift = lo - 1e-6 * scale;
     let f = shifted(a, -shift).ldlt().ok()?;
-    let mut x: Vec<f64> = (0..n).map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0).collect();
+    let mut x: Vec<f64> = (0..n)
+        .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
+        .collect();
     let mut value = hi;
     for _ in 0..60 {
         let norm = crate::linalg::band::dot(&x, &x).sqrt();
@@ -225,6 +227,63 @@ pub fn critical_factor(
         }
     }
     CriticalFactor::Found(0.5 * (lo + hi))
+}
+
+/// The first `count` load factors in `(0, upper]` at which `at(dead + lambda unit)`
+/// becomes singular (the `j`-th: where its inertia reaches `j`), ascending; fewer when
+/// the range holds fewer, empty when the tangent is not positive definite at 0 or a count
+/// is not trusted. The buckling loads of the higher modes, for checks of which mode
+/// buckles first.
+pub fn critical_factors(
+    tangent: &StaticTangent,
+    dead: &[f64],
+    unit: &[f64],
+    upper: f64,
+    count: usize,
+) -> Vec<f64> {
+    let inertia_at = |lambda: f64| {
+        let axial: Vec<f64> = dead.iter().zip(unit).map(|(d, u)| d + lambda * u).collect();
+        inertia_near(&tangent.at(&axial))
+    };
+    if inertia_at(0.0) != Some(0) {
+        return Vec::new();
+    }
+    let Some(top) = inertia_at(upper) else {
+        return Vec::new();
+    };
+    let mut roots = Vec::new();
+    for j in 1..=count.min(top) {
+        let (mut lo, mut hi) = (roots.last().copied().unwrap_or(0.0) * (1.0 - 1e-12), upper);
+        while hi - lo > CRITICAL_PRECISION * hi {
+            let mid = 0.5 * (lo + hi);
+            match inertia_at(mid) {
+                Some(c) if c >= j => hi = mid,
+                Some(_) => lo = mid,
+                None => return roots,
+            }
+        }
+        roots.push(0.5 * (lo + hi));
+    }
+    roots
+}
+
+/// The eigenvector of the eigenvalue of `a` nearest zero (inverse iteration with no
+/// shift, unit norm): the buckling mode of a tangent taken at its critical load.
+pub fn null_vector(a: &BandMatrix) -> Option<Vec<f64>> {
+    let f = a.ldlt().ok()?;
+    let n = a.size();
+    let mut x: Vec<f64> = (0..n)
+        .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
+        .collect();
+    for _ in 0..30 {
+        f.solve_in_place(&mut x);
+        let norm = crate::linalg::band::dot(&x, &x).sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
+        }
+        x.iter_mut().for_each(|v| *v /= norm);
+    }
+    Some(x)
 }
 
 #[cfg(test)]
