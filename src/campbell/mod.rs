@@ -85,20 +85,31 @@ pub fn campbell(
     workers::on_workers(threads, || {
         let mut speeds = sweep(reduced, energy, &settings.speeds_rpm, threads, progress)?;
         track_on(&mut speeds, threads);
-        let (critical_speeds, instabilities) = analyse(
+        let (mut critical_speeds, instabilities) = analyse(
             reduced,
             energy,
             &speeds,
             &settings.excitation_orders,
             threads,
         )?;
+        let buckled = buckled_at_rest(reduced)?;
+        if buckled {
+            // A real root at rest (a buckled motion) meets every excitation line at
+            // Omega = 0: that is no critical speed (the buckling issue).
+            critical_speeds.retain(|c| !at_rest(c.speed_rpm, c.frequency_hz));
+        }
         Ok(Campbell {
             speeds,
             critical_speeds,
             instabilities,
-            buckled_at_rest: buckled_at_rest(reduced)?,
+            buckled_at_rest: buckled,
         })
     })
+}
+
+/// A critical speed of a zero-frequency root at (numerically) zero speed.
+fn at_rest(speed_rpm: f64, frequency_hz: f64) -> bool {
+    speed_rpm.abs() < 1e-3 && frequency_hz.abs() < 1e-3
 }
 
 #[cfg(test)]

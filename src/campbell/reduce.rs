@@ -121,9 +121,12 @@ pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
     } else {
         0.0
     };
+    // A real root: its imaginary part is rounding. A double real root (the two planes of
+    // a straight string) is computed as a pair `a ± i b` with `b` of order
+    // `sqrt(eps) scale`, hence the tolerance 1e-6 rather than a multiple of eps.
     Ok(q.roots
         .iter()
-        .any(|r| r.im.abs() <= 1e-9 * scale && r.re >= -1e-12 * scale && r.norm() > rigid_floor))
+        .any(|r| r.im.abs() <= 1e-6 * scale && r.re >= -1e-12 * scale && r.norm() > rigid_floor))
 }
 
 /// The physical shape `X = Phi q` of a mode: 6 complex dofs per node, nodal frames,
