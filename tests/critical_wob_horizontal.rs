@@ -109,7 +109,7 @@ fn end_modes_first_then_dawson_paslay_on_the_wall() {
     assert!((critical - roots[0]).abs() < 1e-6 * critical);
     let (first, first_md) = modes[0];
     assert!(
-        first_md < 0.1 * LENGTH || first_md > 0.9 * LENGTH,
+        !(0.1 * LENGTH..=0.9 * LENGTH).contains(&first_md),
         "the first mode is an end mode (MD {first_md})"
     );
     let ratio = first / dawson_paslay;
@@ -118,7 +118,7 @@ fn end_modes_first_then_dawson_paslay_on_the_wall() {
     let (interior, md) = modes
         .iter()
         .copied()
-        .find(|&(_, md)| md > 0.25 * LENGTH && md < 0.75 * LENGTH)
+        .find(|&(_, md)| (0.25 * LENGTH..0.75 * LENGTH).contains(&md))
         .expect("an interior mode among the first roots");
     let error = (interior - dawson_paslay).abs() / dawson_paslay;
     println!(

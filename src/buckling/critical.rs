@@ -57,7 +57,7 @@ pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
             "the string's buoyed weight (the case has no WOB)",
         )
     };
-    if !(upper > 0.0) {
+    if upper.is_nan() || upper <= 0.0 {
         return CriticalWob::none(
             "the case has no WOB and the string no weight: nothing sets the range of the search"
                 .into(),

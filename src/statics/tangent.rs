@@ -117,7 +117,7 @@ pub fn lowest_eigenpair(a: &BandMatrix, hint: f64) -> Option<(f64, Vec<f64>)> {
         lo = lo.min(a.get(i, i) - off);
     }
     let mut hi = hint;
-    if !(lo < hi) {
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
         return None;
     }
     let count = |s: f64| inertia(&shifted(a, -s));
