@@ -42,7 +42,7 @@ use crate::model::dofs::DofMap;
 use crate::model::mesh::Mesh;
 use forces::top_reaction;
 use loads::loads_with_parts;
-use newton::{newton, NewtonFailure, NewtonSettings, RESIDUAL_TOLERANCE};
+use newton::{newton, Converged, NewtonFailure, NewtonSettings, Stiffness, RESIDUAL_TOLERANCE};
 use problem::Problem;
 use stiffness::StaticStiffness;
 
@@ -82,6 +82,10 @@ pub struct StaticSolution {
     pub iterations: usize,
     /// Final `|R| / |F_s|`.
     pub residual: f64,
+    /// The relative residual the arithmetic can attain on this solution,
+    /// `sqrt(2b + 1) eps || |K| |d| + |F| || / |F_s|`: the equilibrium is accepted when the
+    /// residual is below the larger of this and 1e-7 (docs/robustness.md, session 5).
+    pub residual_floor: f64,
     /// Largest penetration `G` of a node into the wall (m).
     pub max_penetration: f64,
     pub friction: bool,
@@ -185,6 +189,13 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         None => k.copy_from(&k_a),
     };
     let tension = geometric.is_some();
+    let tangent_at = |full: &[f64], jacobian: &mut BandMatrix| {
+        static_stiffness.add_tension_tangent(mesh, dofs, full, jacobian)
+    };
+    let stiffness = Stiffness {
+        at: &stiffness_at,
+        tangent: tension.then_some(&tangent_at as &dyn Fn(&[f64], &mut BandMatrix)),
+    };
 
     let final_law = ContactLaw {
         stiffness: case.contact.stiffness,
@@ -214,10 +225,13 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 residual,
                 max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
             };
-            if let Ok((next, _)) = newton(
+            if let Ok(Converged {
+                displacements: next,
+                ..
+            }) = newton(
                 &problem,
                 &law,
-                &stiffness_at,
+                &stiffness,
                 d.clone(),
                 &stage,
                 &mut iterations,
@@ -231,12 +245,16 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let direct = newton(
         &problem,
         &final_law,
-        &stiffness_at,
+        &stiffness,
         d.clone(),
         &settings,
         &mut iterations,
     );
-    let (d_final, residual) = match direct {
+    let Converged {
+        displacements: d_final,
+        residual,
+        floor: residual_floor,
+    } = match direct {
         Ok(result) => result,
         // Without contact there is no contact law to smooth: the direct solve is all.
         Err(failure) if !case.contact.enabled => {
@@ -245,9 +263,10 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 NewtonFailure::Stalled {
                     reason,
                     residual,
+                    floor,
                     worst,
                 } => StaticError::NotConverged {
-                    reason: format!("{reason}, contact disabled"),
+                    reason: format!("{reason}, contact disabled; round-off floor {floor:.1e}"),
                     iterations,
                     residual,
                     worst,
@@ -269,23 +288,23 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 match newton(
                     &problem,
                     &law,
-                    &stiffness_at,
+                    &stiffness,
                     d.clone(),
                     &settings,
                     &mut iterations,
                 ) {
-                    Ok((next, res)) => {
-                        d = next;
-                        last = Some(res);
+                    Ok(converged) => {
+                        d = converged.displacements.clone();
+                        last = Some(converged);
                     }
                     Err(e) => {
                         if s + 1 == stages.len() || iterations >= 4 * settings.max_iterations {
                             return Err(match e {
                                 NewtonFailure::Singular(err) => singular(err),
-                                NewtonFailure::Stalled { reason, residual, worst } => {
+                                NewtonFailure::Stalled { reason, residual, floor, worst } => {
                                     StaticError::NotConverged {
                                         reason: format!(
-                                            "{reason} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
+                                            "{reason}, round-off floor {floor:.1e} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
                                             s + 1,
                                             stages.len(),
                                             first_failure.describe()
@@ -301,7 +320,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 }
             }
             match last {
-                Some(res) => (d, res),
+                Some(converged) => converged,
                 None => {
                     return Err(StaticError::NotConverged {
                         reason: "no continuation stage converged".into(),
@@ -360,6 +379,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         surface_torque,
         iterations,
         residual,
+        residual_floor,
         max_penetration,
         friction: friction_on,
         lambda_stages: stages,

@@ -94,6 +94,41 @@ impl Problem<'_> {
         }
     }
 
+    /// The round-off floor of the residual (absolute, N): `sqrt(2b + 1) eps || |K| |d| +
+    /// |F_s| + |F_c| ||`. A row of `K d - F` sums up to `2b + 1` products, each exact to
+    /// `eps` of its size, and `d` itself is known only to `eps` of each component: no
+    /// iterate, and no evaluation of the residual, can do better than `eps |K| |d|` in
+    /// each row (Higham, *Accuracy and Stability of Numerical Algorithms*, §3.1 and the
+    /// `sqrt(n)` rule of thumb of §3.6 for the sum of `n` independent rounding errors).
+    /// A residual below it is a backward error of rounding size (Rigal and Gaches): the
+    /// iterate is the exact equilibrium of data perturbed by a few ulps.
+    pub(super) fn residual_floor(&self, k: &BandMatrix, d: &[f64], state: &ContactState) -> f64 {
+        let b = k.half_bandwidth();
+        let n = d.len();
+        let mut size: Vec<f64> = (0..n)
+            .map(|i| {
+                let (j0, j1) = (i.saturating_sub(b), (i + b).min(n.saturating_sub(1)));
+                (j0..=j1).map(|j| (k.get(i, j) * d[j]).abs()).sum::<f64>()
+                    + self.loads[self.dofs.full_index[i]].abs()
+            })
+            .collect();
+        for (node, c) in state.nodes.iter().enumerate() {
+            if !self.candidates[node] {
+                continue;
+            }
+            for (a, value) in [
+                (0usize, c.force[0]),
+                (1, c.force[1]),
+                (5, c.friction_torque),
+            ] {
+                if let Some(i) = self.dofs.free_index[6 * node + a] {
+                    size[i] += value.abs();
+                }
+            }
+        }
+        ((2 * b + 1) as f64).sqrt() * f64::EPSILON * Self::norm(&size)
+    }
+
     /// The contact part of the Jacobian `K - dF_c/dd`: the entries `-dF_c/dd` to add to
     /// `K`, each `(row, column)` at most once (the factorization adds them to its copy of
     /// `K`, which saves a copy of the whole matrix).

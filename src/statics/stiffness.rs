@@ -77,6 +77,35 @@ impl StaticStiffness {
         ScaledSum::new(shape, entries)
     }
 
+    /// Adds to `jacobian` the part of the tangent of `K(F0(d)) d` that comes from `F0`
+    /// depending on `d`: `sum_e (K_GF^e(1) d_e) (dF0_e / dd_e)^T`, with `F0_e = E S (w2 -
+    /// w1) / l` linear in the element's dofs. With it the Jacobian of the residual is
+    /// exact (not symmetric); without it Newton converges only linearly, at a rate that
+    /// grows with the lateral displacement (docs/robustness.md, session 5).
+    pub(super) fn add_tension_tangent(
+        &self,
+        mesh: &Mesh,
+        dofs: &DofMap,
+        full: &[f64],
+        jacobian: &mut BandMatrix,
+    ) {
+        for (e, el) in mesh.elements.iter().enumerate() {
+            let top = 6 * el.top;
+            let d_e = &full[top..top + 12];
+            let g = &self.geometric_unit[e];
+            let t = &self.transforms[e];
+            let lateral: [f64; 12] =
+                std::array::from_fn(|i| (0..12).map(|j| g[i][j] * d_e[j]).sum());
+            let s = &el.section;
+            let axial = s.young_modulus * s.area / el.length;
+            let gradient: [f64; 12] =
+                std::array::from_fn(|j| axial * (t[6 + element::W][j] - t[element::W][j]));
+            let block: element::Mat12 =
+                std::array::from_fn(|i| std::array::from_fn(|j| lateral[i] * gradient[j]));
+            assembly::add_element(jacobian, dofs, el.top, &block);
+        }
+    }
+
     /// Element axial forces (`E S (w2 - w1) / l`) of a full displacement vector (each
     /// half of the string on its own thread).
     pub(super) fn axial_forces(&self, mesh: &Mesh, full: &[f64]) -> Vec<f64> {
@@ -100,5 +129,67 @@ impl StaticStiffness {
             crate::parallel::pair(mesh.dof_count(), || forces(0..half), || forces(half..count));
         top.extend(bottom);
         top
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+    use crate::model::Model;
+    use std::path::Path;
+
+    /// `R(d) = K(F0(d)) d` is quadratic in `d`, so its central difference is exact up to
+    /// rounding: `J v = K(F0(d)) v + sum_e (K_GF^e(1) d_e)(dF0_e/dd_e . v_e)` must match
+    /// `(R(d + v) - R(d - v)) / 2` to rounding (measured 1.5e-14 of it; bound 1e-10), on
+    /// the paper's S well (1811 elements, kinked chords) with a metre of lateral and a
+    /// centimetre of axial displacement; without the tangent the mismatch is 42 %.
+    #[test]
+    fn tension_tangent_matches_central_differences() {
+        let text = std::fs::read_to_string("cases/paper_s_well.toml").expect("case file");
+        let case = Case::from_str_in(&text, Path::new("paper_s_well.toml"), Path::new("cases"))
+            .expect("valid case");
+        let model = Model::new(case).expect("mesh");
+        let (mesh, dofs) = (&model.mesh, &model.dofs);
+        let cache = StaticStiffness::new(mesh, Coupling::AxisFollowingTorsion);
+        let k_a = cache.assemble(mesh, dofs);
+        let sum = cache.geometric(mesh, dofs, &k_a);
+        let n = dofs.free_count();
+        let d: Vec<f64> = (0..n)
+            .map(|i| match dofs.full_index[i] % 6 {
+                0 | 1 => (0.01 * i as f64).sin(),
+                2 => 1e-2 * (0.003 * i as f64).cos(),
+                _ => 1e-3 * (0.02 * i as f64).sin(),
+            })
+            .collect();
+        let v: Vec<f64> = (0..n).map(|i| 1e-3 * (0.7 * i as f64).cos()).collect();
+        let residual = |x: &[f64]| {
+            let mut k = BandMatrix::zeros(n, dofs.half_bandwidth);
+            sum.evaluate(&k_a, &cache.axial_forces(mesh, &dofs.expand(x)), &mut k);
+            k.mul_vec(x)
+        };
+        let plus: Vec<f64> = d.iter().zip(&v).map(|(a, b)| a + b).collect();
+        let minus: Vec<f64> = d.iter().zip(&v).map(|(a, b)| a - b).collect();
+        let difference: Vec<f64> = residual(&plus)
+            .iter()
+            .zip(residual(&minus))
+            .map(|(p, m)| 0.5 * (p - m))
+            .collect();
+        let mut frozen = BandMatrix::zeros(n, dofs.half_bandwidth);
+        sum.evaluate(
+            &k_a,
+            &cache.axial_forces(mesh, &dofs.expand(&d)),
+            &mut frozen,
+        );
+        let mut exact = frozen.clone();
+        cache.add_tension_tangent(mesh, dofs, &dofs.expand(&d), &mut exact);
+        let norm = |x: &[f64]| x.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let error = |j: &BandMatrix| {
+            let jv = j.mul_vec(&v);
+            let e: Vec<f64> = jv.iter().zip(&difference).map(|(a, b)| a - b).collect();
+            norm(&e) / norm(&difference)
+        };
+        assert!(error(&exact) < 1e-10, "exact tangent: {:e}", error(&exact));
+        assert!(error(&frozen) > 0.1, "frozen tangent: {:e}", error(&frozen));
     }
 }

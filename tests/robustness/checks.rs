@@ -34,7 +34,8 @@ pub const ONSET_TOLERANCE_RPM: f64 = 0.01;
 pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 
 /// Relative force residual `|R| / |F_s|` below which the statics accept an equilibrium
-/// (docs/case-format.md, `[static]`).
+/// (docs/case-format.md, `[static]`), unless the round-off floor of the residual
+/// (`StaticSolution::residual_floor`) is above it.
 pub const STATIC_RESIDUAL: f64 = 1e-7;
 
 /// What can go wrong with a case.
@@ -49,7 +50,8 @@ pub enum Check {
     /// A valid case is solved: no solver failure (Newton, eigensolver, Sturm count).
     Solved,
     /// Static force residual (relative to the loads) at or below the acceptance of the
-    /// statics, [`STATIC_RESIDUAL`]. The case's `[static] tolerance` bounds the relative
+    /// statics, the larger of [`STATIC_RESIDUAL`] and the solution's round-off floor
+    /// (`residual_floor`: a string sagging metres with no wall). The case's `[static] tolerance` bounds the relative
     /// displacement correction, not the residual (docs/case-format.md, MODEL.md §6).
     StaticResidual,
     /// The Sturm count equals the number of basis modes (rigid ones included).
@@ -321,12 +323,13 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
     let case = &run.model.case;
 
     // Static residual against the documented acceptance.
-    if !within(st.residual, STATIC_RESIDUAL) {
+    let acceptance = STATIC_RESIDUAL.max(st.residual_floor);
+    if !within(st.residual, acceptance) {
         fail(
             Check::StaticResidual,
             format!(
-                "static residual {:.3e} > {STATIC_RESIDUAL:.1e}",
-                st.residual
+                "static residual {:.3e} > {acceptance:.1e} (the larger of {STATIC_RESIDUAL:.0e} and the round-off floor {:.1e})",
+                st.residual, st.residual_floor
             ),
         );
     }
