@@ -166,6 +166,25 @@ fn missing_section_below_the_bit() {
 }
 
 #[test]
+fn drill_pipe_length_left_over_with_no_drill_pipe_to_take_it() {
+    // Issue 13, item 4: the BHA ends 1 cm below the surface. The 1 cm of drill pipe, less
+    // than 5 % of its first element (a 0.3 m tool joint), used to be added silently to the
+    // collar's top element, and the drill pipe had no element at all.
+    let case = VALID.replace("length = 9.0", "length = 199.99");
+    expect_error(
+        "leftover_length",
+        &case,
+        SURVEY,
+        &[
+            "string[2] 'drill_pipe'",
+            "0.010000 m of the 200 m well are left over",
+            "BHA (199.990000 m)",
+            "0 whole joint(s) of 9.5 m",
+        ],
+    );
+}
+
+#[test]
 fn unknown_key() {
     let case = VALID.replace("friction = 0.3", "friction = 0.3\nfricton = 0.2");
     expect_error("unknown_key", &case, SURVEY, &["fricton"]);

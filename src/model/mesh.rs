@@ -346,14 +346,28 @@ fn layout(case: &Case, well: &Well) -> Result<Vec<Piece>, MeshError> {
         stabilizer_elements: None,
     };
     let tiny = 1e-6;
+    let mut whole = 0usize;
     while remaining > dp.length - tiny {
         for &(l, od, id) in &joint {
             pieces.push(piece(l, od, id));
         }
         remaining -= dp.length;
+        whole += 1;
     }
     // The last joint, cut to fit: its elements bottom-up until the length runs out; a
-    // sliver shorter than 5 % of an element is merged into the element below it.
+    // sliver shorter than 5 % of an element is merged into the drill-pipe element below
+    // it. Length that would go into another component is an error (`leftover`).
+    let key = format!("string[{}] '{}'", ci + 1, dp.name);
+    let leftover = |length: f64, why: &str| {
+        MeshError::Position {
+        file: file.clone(),
+        key: key.clone(),
+        message: format!(
+            "{length:.6} m of the {bottom} m well are left over above the BHA ({bha:.6} m) and {} whole joint(s) of {} m: {why}",
+            whole, dp.length
+        ),
+    }
+    };
     if remaining > tiny {
         for &(l, od, id) in &joint {
             if remaining <= tiny {
@@ -361,7 +375,17 @@ fn layout(case: &Case, well: &Well) -> Result<Vec<Piece>, MeshError> {
             }
             if remaining <= l * 1.05 {
                 match pieces.last_mut() {
-                    Some(last) if remaining < 0.05 * l => last.length += remaining,
+                    Some(last) if remaining < 0.05 * l && last.component == ci => {
+                        last.length += remaining
+                    }
+                    _ if remaining < 0.05 * l => {
+                        return Err(leftover(
+                            remaining,
+                            &format!(
+                                "less than 5 % of a drill-pipe element ({l} m), with no drill pipe below to take it; make the BHA or the well match"
+                            ),
+                        ))
+                    }
                     _ => pieces.push(piece(remaining, od, id)),
                 }
                 remaining = 0.0;
@@ -372,9 +396,7 @@ fn layout(case: &Case, well: &Well) -> Result<Vec<Piece>, MeshError> {
         }
     }
     if remaining.abs() > tiny {
-        if let Some(last) = pieces.last_mut() {
-            last.length += remaining;
-        }
+        return Err(leftover(remaining, "not placed by the layout"));
     }
     Ok(pieces)
 }
