@@ -122,6 +122,10 @@ const ZERO_FREQUENCY_SUBSTEPS: usize = 8;
 /// which two roots veer, so that the onset does not depend on the grid.
 const STABILITY_PATH_STEP_RPM: f64 = 1.0;
 
+/// Smallest step (rpm) that [`stability_end`] follows again, finer, when the frequency may
+/// have passed through zero inside it: ten times the regula falsi's final bracket.
+const ZERO_FREQUENCY_MIN_STEP_RPM: f64 = 1e-4;
+
 /// Width (rpm) of the bracket at which the regula falsi of an onset or a range end stops:
 /// the growth rate is checked on both sides of the speed reported, this close to it.
 const STABILITY_END_TOLERANCE_RPM: f64 = 1e-5;
@@ -381,17 +385,34 @@ fn stability_end(
     seed: &(f64, Mode),
     limit: f64,
 ) -> Result<Option<(f64, Mode)>, ModalError> {
-    let stable = |m: &Mode| m.stable();
-    let Some((unstable, stable)) = follow_path(
-        reduced,
-        energy,
-        (seed.0, &seed.1),
-        limit,
-        STABILITY_PATH_STEP_RPM,
-        &stable,
-    )?
-    else {
-        return Ok(None);
+    let is_stable = |m: &Mode| m.stable();
+    let mut start = seed.clone();
+    let mut step = STABILITY_PATH_STEP_RPM;
+    let (unstable, stable) = loop {
+        let Some((unstable, stable)) = follow_path(
+            reduced,
+            energy,
+            (start.0, &start.1),
+            limit,
+            step,
+            &is_stable,
+        )?
+        else {
+            return Ok(None);
+        };
+        // A root whose frequency is smaller than its change over the last step, or than
+        // the step itself (in Hz: the whirl pair splits by about the speed), may have
+        // passed through f = 0 inside it (a backward whirl turning into a divergence, the
+        // onset just beyond), and the stable mode at the far end may be the other root of
+        // the pair. Follow that step again, finer.
+        let (fu, fs) = (unstable.1.frequency_hz, stable.1.frequency_hz);
+        let taken = (stable.0 - unstable.0).abs();
+        if fu.min(fs) < (fu - fs).abs().max(taken / 60.0) && taken > ZERO_FREQUENCY_MIN_STEP_RPM {
+            step = taken / ZERO_FREQUENCY_SUBSTEPS as f64;
+            start = unstable;
+            continue;
+        }
+        break (unstable, stable);
     };
     let h = |m: &Mode, _: f64| m.instability_margin();
     let (a, b) = if stable.0 < unstable.0 {
