@@ -194,7 +194,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     };
     let stiffness = Stiffness {
         at: &stiffness_at,
-        tangent: tension.then_some(&tangent_at as &dyn Fn(&[f64], &mut BandMatrix)),
+        tangent: tension.then_some(&tangent_at as newton::MatrixOf),
     };
 
     let final_law = ContactLaw {

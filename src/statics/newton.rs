@@ -43,13 +43,16 @@ impl NewtonFailure {
     }
 }
 
+/// Writes (or adds) a matrix that depends on a displacement vector.
+pub(super) type MatrixOf<'a> = &'a dyn Fn(&[f64], &mut BandMatrix);
+
 /// The stiffness of the static problem as a function of the iterate.
 pub(super) struct Stiffness<'a> {
     /// `K(F0(d))` of a free-dof iterate into the matrix.
-    pub(super) at: &'a dyn Fn(&[f64], &mut BandMatrix),
+    pub(super) at: MatrixOf<'a>,
     /// Where `K` depends on `d` (tension stiffening): adds the rest of the tangent of
     /// `K(F0(d)) d` for a full displacement vector. `None`: `K` is constant.
-    pub(super) tangent: Option<&'a dyn Fn(&[f64], &mut BandMatrix)>,
+    pub(super) tangent: Option<MatrixOf<'a>>,
 }
 
 /// A converged Newton solve.
