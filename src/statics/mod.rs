@@ -43,7 +43,7 @@ use crate::model::dofs::DofMap;
 use crate::model::mesh::Mesh;
 use forces::top_reaction;
 use loads::loads_with_parts;
-use newton::{newton, NewtonFailure, NewtonSettings, RESIDUAL_TOLERANCE};
+use newton::{newton, Converged, NewtonFailure, NewtonSettings, Stiffness, RESIDUAL_TOLERANCE};
 use problem::Problem;
 use stiffness::StaticStiffness;
 pub use tangent::StaticTangent;
@@ -84,6 +84,10 @@ pub struct StaticSolution {
     pub iterations: usize,
     /// Final `|R| / |F_s|`.
     pub residual: f64,
+    /// The relative residual the arithmetic can attain on this solution,
+    /// `sqrt(2b + 1) eps || |K| |d| + |F| || / |F_s|`: the equilibrium is accepted when the
+    /// residual is below the larger of this and 1e-7 (docs/robustness.md, session 5).
+    pub residual_floor: f64,
     /// Largest penetration `G` of a node into the wall (m).
     pub max_penetration: f64,
     pub friction: bool,
@@ -211,6 +215,13 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
             k.copy_from(&k_a);
         }
     };
+    let tension_tangent = |full: &[f64], jacobian: &mut BandMatrix| {
+        static_stiffness.add_tension_tangent(mesh, dofs, full, jacobian)
+    };
+    let stiffness = Stiffness {
+        at: &stiffness_at,
+        tangent: tension.then_some(&tension_tangent as newton::MatrixOf),
+    };
     let final_law = ContactLaw {
         stiffness: case.contact.stiffness,
         regularization: case.contact.regularization,
@@ -224,11 +235,18 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
             max_iterations: case.statics.max_iterations,
         },
         contact: case.contact.enabled,
-        stiffness_at: &stiffness_at,
+        stiffness: &stiffness,
         singular: &singular,
     };
     let mut iterations = 0;
-    let (d_final, residual, stages) = solver.equilibrium(d, &mut iterations)?;
+    let (
+        Converged {
+            displacements: d_final,
+            residual,
+            floor: residual_floor,
+        },
+        stages,
+    ) = solver.equilibrium(d, &mut iterations)?;
     check_grounds(&grounds, &d_final, &free_motions, dofs, mesh, load_norm)?;
 
     // Stability (MODEL.md §12): the inertia of the symmetric tangent at the equilibrium.
@@ -284,6 +302,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         surface_torque,
         iterations,
         residual,
+        residual_floor,
         max_penetration,
         friction: friction_on,
         lambda_stages: stages,
@@ -298,7 +317,7 @@ struct Solver<'a> {
     final_law: ContactLaw,
     settings: NewtonSettings,
     contact: bool,
-    stiffness_at: &'a dyn Fn(&[f64], &mut BandMatrix),
+    stiffness: &'a Stiffness<'a>,
     singular: &'a dyn Fn(crate::linalg::band::FactorError) -> StaticError,
 }
 
@@ -310,7 +329,7 @@ impl Solver<'_> {
         &self,
         mut d: Vec<f64>,
         iterations: &mut usize,
-    ) -> Result<(Vec<f64>, f64, Vec<f64>), StaticError> {
+    ) -> Result<(Converged, Vec<f64>), StaticError> {
         let (problem, settings, final_law) = (self.problem, &self.settings, self.final_law);
         // A smooth start: the contact law with lambda / 10^4 (a transition over ~0.1 mm
         // instead of nanometres) finds the contact set in fewer iterations; its solution,
@@ -329,10 +348,13 @@ impl Solver<'_> {
                     residual,
                     max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
                 };
-                if let Ok((next, _)) = newton(
+                if let Ok(Converged {
+                    displacements: next,
+                    ..
+                }) = newton(
                     problem,
                     &law,
-                    self.stiffness_at,
+                    self.stiffness,
                     d.clone(),
                     &stage,
                     iterations,
@@ -346,12 +368,12 @@ impl Solver<'_> {
         let first_failure = match newton(
             problem,
             &final_law,
-            self.stiffness_at,
+            self.stiffness,
             d.clone(),
             settings,
             iterations,
         ) {
-            Ok((d, residual)) => return Ok((d, residual, stages)),
+            Ok(converged) => return Ok((converged, stages)),
             // Without contact there is no contact law to smooth: the direct solve is all.
             Err(failure) if !self.contact => {
                 return Err(match failure {
@@ -359,9 +381,10 @@ impl Solver<'_> {
                     NewtonFailure::Stalled {
                         reason,
                         residual,
+                        floor,
                         worst,
                     } => StaticError::NotConverged {
-                        reason: format!("{reason}, contact disabled"),
+                        reason: format!("{reason}, contact disabled; round-off floor {floor:.1e}"),
                         iterations: *iterations,
                         residual,
                         worst,
@@ -384,14 +407,14 @@ impl Solver<'_> {
             match newton(
                 problem,
                 &law,
-                self.stiffness_at,
+                self.stiffness,
                 d.clone(),
                 settings,
                 iterations,
             ) {
-                Ok((next, res)) => {
-                    d = next;
-                    last = Some(res);
+                Ok(converged) => {
+                    d = converged.displacements.clone();
+                    last = Some(converged);
                 }
                 Err(e) => {
                     if s + 1 == stages.len() || *iterations >= 4 * settings.max_iterations {
@@ -400,10 +423,11 @@ impl Solver<'_> {
                             NewtonFailure::Stalled {
                                 reason,
                                 residual,
+                                floor,
                                 worst,
                             } => StaticError::NotConverged {
                                 reason: format!(
-                                    "{reason} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
+                                    "{reason}, round-off floor {floor:.1e} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
                                     s + 1,
                                     stages.len(),
                                     first_failure.describe()
@@ -418,7 +442,7 @@ impl Solver<'_> {
             }
         }
         match last {
-            Some(res) => Ok((d, res, stages)),
+            Some(converged) => Ok((converged, stages)),
             None => Err(StaticError::NotConverged {
                 reason: "no continuation stage converged".into(),
                 iterations: *iterations,
