@@ -351,14 +351,8 @@ impl Solver<'_> {
                 if let Ok(Converged {
                     displacements: next,
                     ..
-                }) = newton(
-                    problem,
-                    &law,
-                    self.stiffness,
-                    d.clone(),
-                    &stage,
-                    iterations,
-                ) {
+                }) = newton(problem, &law, self.stiffness, d.clone(), &stage, iterations)
+                {
                     d = next;
                     stages.push(law.regularization);
                 }
