@@ -388,6 +388,7 @@ fn stability_end(
     let is_stable = |m: &Mode| m.stable();
     let mut start = seed.clone();
     let mut step = STABILITY_PATH_STEP_RPM;
+    let mut previous = f64::INFINITY;
     let (unstable, stable) = loop {
         let Some((unstable, stable)) = follow_path(
             reduced,
@@ -407,7 +408,15 @@ fn stability_end(
         // the pair. Follow that step again, finer.
         let (fu, fs) = (unstable.1.frequency_hz, stable.1.frequency_hz);
         let taken = (stable.0 - unstable.0).abs();
-        if fu.min(fs) < (fu - fs).abs().max(taken / 60.0) && taken > ZERO_FREQUENCY_MIN_STEP_RPM {
+        // Only while the steps shrink: `follow_path` has a smallest step of its own, and
+        // a step it cannot cut any more ends the refinement (it looped forever on a case
+        // whose smallest step sat a rounding above ZERO_FREQUENCY_MIN_STEP_RPM).
+        let shrinking = taken < 0.5 * previous;
+        previous = taken;
+        if fu.min(fs) < (fu - fs).abs().max(taken / 60.0)
+            && taken > ZERO_FREQUENCY_MIN_STEP_RPM
+            && shrinking
+        {
             step = taken / ZERO_FREQUENCY_SUBSTEPS as f64;
             start = unstable;
             continue;
