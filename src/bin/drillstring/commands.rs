@@ -146,7 +146,8 @@ impl Outputs {
             plot::contact_forces(m, st, &d.join("contact_forces.svg")).map_err(plot_err)?;
             plot::cross_section(m, with, without, section_md, &d.join("cross_section.svg"))
                 .map_err(plot_err)?;
-            plot::axial_force_and_torque(m, with, without, &d.join("axial_force_torque.svg"))
+            let b = self.run.buckling.as_ref();
+            plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
                 .map_err(plot_err)?;
             self.run.lap("static_plots");
         }

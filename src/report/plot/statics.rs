@@ -320,6 +320,7 @@ pub fn axial_force_and_torque(
     model: &Model,
     with_friction: &StaticSolution,
     without_friction: Option<&StaticSolution>,
+    buckling: Option<&crate::buckling::Buckling>,
     path: &Path,
 ) -> Result<(), PlotError> {
     let mid = |e: &crate::model::mesh::Element| 0.5 * (e.md_top + e.md_bottom);
@@ -342,6 +343,20 @@ pub fn axial_force_and_torque(
         C_BLUE,
         series(&with_friction.torque, 1e-3),
     )];
+    // The closed-form critical compressions of each element's section in its hole, as
+    // negative forces (compression is negative): where the axial force is below a line,
+    // that state is past its criterion (`buckling.csv`).
+    if let Some(b) = buckling {
+        let limit = |f: fn(&crate::buckling::ElementState) -> f64| -> Vec<(f64, f64)> {
+            b.elements
+                .iter()
+                .filter(|e| f(e).is_finite())
+                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
+                .collect()
+        };
+        force.push(Curve::new("sinusoidal limit", C_ORANGE, limit(|e| e.f_sinusoidal)).dashed());
+        force.push(Curve::new("helical limit", C_RED, limit(|e| e.f_helical)).dashed());
+    }
     if let Some(st) = without_friction {
         force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
         torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
@@ -382,7 +397,8 @@ mod tests {
         contact_forces(&model, &st, &p("contact.svg")).unwrap();
         cross_section(&model, &st, Some(&no_friction), 25.0, &p("section.svg")).unwrap();
         cross_section(&model, &st, None, 60.0, &p("section_alone.svg")).unwrap();
-        axial_force_and_torque(&model, &st, Some(&no_friction), &p("force.svg")).unwrap();
+        let b = crate::buckling::analyse(&model, &st);
+        axial_force_and_torque(&model, &st, Some(&no_friction), Some(&b), &p("force.svg")).unwrap();
         check(&p("disp.svg"), "Static displacements (plot_test");
         check(&p("contact.svg"), "Contact forces (plot_test");
         check(&p("section.svg"), "Cross-section at MD");
