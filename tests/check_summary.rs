@@ -42,3 +42,15 @@ fn every_line_ends_with_a_newline() {
         assert!(text.contains("constraints "), "{case}: {text}");
     }
 }
+
+/// `check` solves the statics for the critical WOB (the buckling issue: "`critical_wob`
+/// in … `check`/`static` output") and says whether the equilibrium is stable.
+#[test]
+fn check_prints_the_critical_wob() {
+    let text = check("cases/vertical_pipe_in_mud.toml");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("buckling   critical WOB "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(line.ends_with("static equilibrium stable"), "{line}");
+}

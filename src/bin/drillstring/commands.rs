@@ -34,8 +34,17 @@ fn output_dir(common: &Common, model: &Model) -> PathBuf {
 
 /// `check`: the case validated, its mesh and well summarized.
 pub fn check(case: &Path) -> Result<(), Error> {
-    let model = Model::from_file(case)?;
-    print!("{}", summary::check(&model));
+    let mut run = Run::new(Case::from_file(case)?)?;
+    print!("{}", summary::check(&run.model));
+    // The critical WOB needs the static equilibrium: solved here (the case is valid
+    // whatever it gives; a failure is reported, not an error of `check`).
+    match run.statics() {
+        Ok(_) => match &run.buckling {
+            Some(b) => println!("buckling   {}", summary::buckling_line(b)),
+            None => println!("buckling   not computed"),
+        },
+        Err(e) => println!("buckling   not computed: {e}"),
+    }
     Ok(())
 }
 

@@ -197,26 +197,7 @@ pub fn run(run: &Run, dir: &Path) -> String {
         );
     }
     if let Some(b) = &run.buckling {
-        let critical = match (b.critical.value, &b.critical.reason) {
-            (Some(v), _) => format!(
-                "critical WOB {:.1} kN{}",
-                v / 1e3,
-                b.critical
-                    .mode_md
-                    .map(|md| format!(" (first mode largest near MD {md:.1} m)"))
-                    .unwrap_or_default()
-            ),
-            (None, Some(reason)) => format!("critical WOB: none ({reason})"),
-            (None, None) => "critical WOB: none".into(),
-        };
-        let state = if b.unstable {
-            "BUCKLED (the straight equilibrium is unstable)"
-        } else if b.negative.is_none() {
-            "stability not determined"
-        } else {
-            "stable"
-        };
-        let _ = writeln!(s, "buckling: {critical}; static equilibrium {state}");
+        let _ = writeln!(s, "buckling: {}", buckling_line(b));
     }
     if let Some(b) = &run.basis {
         let f = b.frequencies_hz();
@@ -301,4 +282,28 @@ fn first_of(items: impl ExactSizeIterator<Item = String>, limit: usize, what: &s
     } else {
         head.join(", ")
     }
+}
+
+/// The critical WOB and the stability of the static equilibrium, in one line.
+pub fn buckling_line(b: &drillstring::buckling::Buckling) -> String {
+    let critical = match (b.critical.value, &b.critical.reason) {
+        (Some(v), _) => format!(
+            "critical WOB {:.1} kN{}",
+            v / 1e3,
+            b.critical
+                .mode_md
+                .map(|md| format!(" (first mode largest near MD {md:.1} m)"))
+                .unwrap_or_default()
+        ),
+        (None, Some(reason)) => format!("critical WOB: none ({reason})"),
+        (None, None) => "critical WOB: none".into(),
+    };
+    let state = if b.unstable {
+        "BUCKLED (the straight equilibrium is unstable)"
+    } else if b.negative.is_none() {
+        "stability not determined"
+    } else {
+        "stable"
+    };
+    format!("{critical}; static equilibrium {state}")
 }
