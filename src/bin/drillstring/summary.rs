@@ -261,8 +261,8 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
             let _ = writeln!(
                 s,
-                "UNSTABLE from {:.1} rpm: {ranges}",
-                c.instability_onset_rpm().unwrap_or(f64::NAN)
+                "UNSTABLE from {} rpm: {ranges}",
+                onset_text(c.instability_onset_rpm().unwrap_or(f64::NAN))
             );
         }
     }
@@ -306,4 +306,30 @@ pub fn buckling_line(b: &drillstring::buckling::Buckling) -> String {
         "stable"
     };
     format!("{critical}; static equilibrium {state}")
+}
+
+/// An onset speed to one decimal, or to three significant digits below 1 rpm, so that an
+/// onset just above rest (0.018 rpm) does not read as "from 0.0 rpm", which would say the
+/// string is unstable at rest.
+fn onset_text(rpm: f64) -> String {
+    if rpm == 0.0 || rpm.abs() >= 1.0 || !rpm.is_finite() {
+        format!("{rpm:.1}")
+    } else {
+        let digits = (2.0 - rpm.abs().log10().floor()).clamp(1.0, 12.0) as usize;
+        format!("{rpm:.digits$}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::onset_text;
+
+    #[test]
+    fn an_onset_near_rest_keeps_its_digits() {
+        assert_eq!(onset_text(0.017927), "0.0179");
+        assert_eq!(onset_text(0.5), "0.500");
+        assert_eq!(onset_text(0.0), "0.0");
+        assert_eq!(onset_text(101.5), "101.5");
+        assert_eq!(onset_text(3.368513), "3.4");
+    }
 }
