@@ -105,8 +105,6 @@ pub struct Stability {
     pub negative: Option<usize>,
     /// Where the lowest unstable mode moves the string most (MD, m).
     pub unstable_md: Option<f64>,
-    /// Whether the Newton solve had the geometric stiffness (else it cannot buckle).
-    pub tension_stiffening: bool,
     /// Element axial forces of a 1 N WOB alone on the equilibrium (`None` when the bit is
     /// held axially or the tangent is singular).
     pub unit_wob_axial_force: Option<Vec<f64>>,
@@ -275,7 +273,6 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let stability = Stability {
         negative,
         unstable_md,
-        tension_stiffening: tension,
         unit_wob_axial_force,
         tangent: std::sync::Arc::new(tangent),
     };
@@ -322,6 +319,30 @@ struct Solver<'a> {
 }
 
 impl Solver<'_> {
+    /// The error of a failed Newton solve after `iterations` in all, its reason written
+    /// by `reason(newton's reason, round-off floor)`.
+    fn failure(
+        &self,
+        failure: NewtonFailure,
+        iterations: usize,
+        reason: impl FnOnce(String, f64) -> String,
+    ) -> StaticError {
+        match failure {
+            NewtonFailure::Singular(err) => (self.singular)(err),
+            NewtonFailure::Stalled {
+                reason: why,
+                residual,
+                floor,
+                worst,
+            } => StaticError::NotConverged {
+                reason: reason(why, floor),
+                iterations,
+                residual,
+                worst,
+            },
+        }
+    }
+
     /// An equilibrium from the iterate `d`: the smooth start, the solve with the case's
     /// contact law and, when that fails, continuation on lambda. Returns the solution, its
     /// relative residual and the lambdas of the stages that converged (the case's last).
@@ -370,20 +391,9 @@ impl Solver<'_> {
             Ok(converged) => return Ok((converged, stages)),
             // Without contact there is no contact law to smooth: the direct solve is all.
             Err(failure) if !self.contact => {
-                return Err(match failure {
-                    NewtonFailure::Singular(err) => (self.singular)(err),
-                    NewtonFailure::Stalled {
-                        reason,
-                        residual,
-                        floor,
-                        worst,
-                    } => StaticError::NotConverged {
-                        reason: format!("{reason}, contact disabled; round-off floor {floor:.1e}"),
-                        iterations: *iterations,
-                        residual,
-                        worst,
-                    },
-                });
+                return Err(self.failure(failure, *iterations, |reason, floor| {
+                    format!("{reason}, contact disabled; round-off floor {floor:.1e}")
+                }));
             }
             Err(failure) => failure,
         };
@@ -412,25 +422,14 @@ impl Solver<'_> {
                 }
                 Err(e) => {
                     if s + 1 == stages.len() || *iterations >= 4 * settings.max_iterations {
-                        return Err(match e {
-                            NewtonFailure::Singular(err) => (self.singular)(err),
-                            NewtonFailure::Stalled {
-                                reason,
-                                residual,
-                                floor,
-                                worst,
-                            } => StaticError::NotConverged {
-                                reason: format!(
-                                    "{reason}, round-off floor {floor:.1e} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
-                                    s + 1,
-                                    stages.len(),
-                                    first_failure.describe()
-                                ),
-                                iterations: *iterations,
-                                residual,
-                                worst,
-                            },
-                        });
+                        return Err(self.failure(e, *iterations, |reason, floor| {
+                            format!(
+                                "{reason}, round-off floor {floor:.1e} (lambda continuation stage {}/{}, lambda {lambda:e}; the direct solve failed too: {})",
+                                s + 1,
+                                stages.len(),
+                                first_failure.describe()
+                            )
+                        }));
                     }
                 }
             }
