@@ -22,13 +22,18 @@ pub struct Buckling {
     /// Negative eigenvalues of the static tangent at the equilibrium (`None`: not
     /// determined).
     pub negative: Option<usize>,
-    /// The equilibrium found is unstable: the string is past buckling.
+    /// The equilibrium found is unstable: the string is past buckling (and no buckled
+    /// equilibrium was solved: contact disabled).
     pub unstable: bool,
+    /// The straight equilibrium was unstable and the statics solved the buckled one, in
+    /// contact with the wall (`statics::buckled`).
+    pub buckled: bool,
     /// Where the lowest unstable mode moves the string most (MD, m).
     pub unstable_md: Option<f64>,
     /// Every element's axial force, critical forces and state.
     pub elements: Vec<ElementState>,
-    /// MD ranges (top, bottom) of the elements past the sinusoidal critical force.
+    /// MD ranges (top, bottom) of the buckled shape when solved, else of the elements past
+    /// the sinusoidal critical force.
     pub buckled_ranges: Vec<(f64, f64)>,
     /// One line each: what the user should know.
     pub warnings: Vec<String>,
@@ -38,21 +43,38 @@ pub struct Buckling {
 pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
     let critical = critical::critical_wob(model, statics);
     let elements = states::element_states(model, statics);
-    let buckled_ranges = states::ranges_past_sinusoidal(&elements);
     let stability = &statics.stability;
+    let buckled_ranges = match &stability.departure {
+        Some(departure) => states::ranges_of_buckled_shape(model, departure),
+        None => states::ranges_past_sinusoidal(&elements),
+    };
     let unstable = stability.is_unstable();
     let mut warnings = Vec::new();
+    let critical_text = match critical.value {
+        Some(v) => format!(" (critical WOB {:.1} kN)", v / 1e3),
+        None => String::new(),
+    };
+    if stability.buckled {
+        let md = |r: &(f64, f64)| format!("{:.1}-{:.1} m", r.0, r.1);
+        let list: Vec<String> = buckled_ranges.iter().take(4).map(md).collect();
+        warnings.push(format!(
+            "BUCKLED: the straight equilibrium is unstable{critical_text}; the statics solved the buckled string in contact with the wall, MD {} (buckled_ranges)",
+            list.join(", ")
+        ));
+        if stability.friction_fraction < 1.0 {
+            warnings.push(format!(
+                "the buckled equilibrium holds with only {:.0} % of the friction coefficients (no static equilibrium was found with more: the circumferential friction of a rotating string turns a helix about the hole, and a vertical hole does not hold it; the string would whirl): its contact friction, torque and drag are those of that fraction",
+                100.0 * stability.friction_fraction
+            ));
+        }
+    }
     if unstable {
         let at = stability
             .unstable_md
             .map(|md| format!(", its lowest mode largest near MD {md:.1} m"))
             .unwrap_or_default();
-        let critical_text = match critical.value {
-            Some(v) => format!(" (critical WOB {:.1} kN)", v / 1e3),
-            None => String::new(),
-        };
         warnings.push(format!(
-            "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b{at}){critical_text}: the string is past buckling and lies against the wall; the buckled equilibrium is not solved (docs/buckling.md), so the statics and the Campbell diagram are those of the straight, unstable string",
+            "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b{at}){critical_text}: the string is past buckling; with contact disabled no buckled equilibrium is solved, so the statics and the Campbell diagram are those of the straight, unstable string",
             stability.negative.unwrap_or(0)
         ));
     } else if stability.negative.is_none() {
@@ -83,6 +105,7 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
         critical,
         negative: stability.negative,
         unstable,
+        buckled: stability.buckled,
         unstable_md: stability.unstable_md,
         elements,
         buckled_ranges,

@@ -104,3 +104,26 @@ pub fn ranges_past_sinusoidal(elements: &[ElementState]) -> Vec<(f64, f64)> {
     }
     ranges
 }
+
+/// A node of a buckled solution is part of the buckled shape when it has moved by more
+/// than this fraction of its clearance from the straight equilibrium.
+const DEPARTED: f64 = 0.5;
+
+/// MD ranges (top, bottom) of the elements whose two nodes the buckled solution moved
+/// away from the straight equilibrium (`departure`: per node, a fraction of the
+/// clearance), gaps under [`RANGE_GAP`] merged.
+pub fn ranges_of_buckled_shape(model: &Model, departure: &[f64]) -> Vec<(f64, f64)> {
+    let mut ranges: Vec<(f64, f64)> = Vec::new();
+    for el in &model.mesh.elements {
+        let moved = |k: usize| departure.get(k).is_some_and(|&d| d > DEPARTED);
+        if !(moved(el.top) && moved(el.bottom)) {
+            continue;
+        }
+        let (top, bottom) = (el.md_top, el.md_bottom);
+        match ranges.last_mut() {
+            Some(last) if top - last.1 < RANGE_GAP => last.1 = bottom,
+            _ => ranges.push((top, bottom)),
+        }
+    }
+    ranges
+}

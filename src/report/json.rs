@@ -84,7 +84,7 @@ pub struct BucklingSummary {
 impl BucklingSummary {
     pub fn new(b: &Buckling) -> BucklingSummary {
         BucklingSummary {
-            buckled: b.unstable,
+            buckled: b.unstable || b.buckled,
             buckled_ranges: b.buckled_ranges.iter().map(|r| [r.0, r.1]).collect(),
             critical_wob: b.critical.value,
             critical_wob_reason: b.critical.reason.clone(),

@@ -22,6 +22,7 @@
 //! `start` (the initial iterate), `newton` (one damped Newton solve), `rigid` (rigid-body
 //! motions nothing holds); here: the errors, the solution and the continuation driver.
 
+mod buckled;
 mod forces;
 mod loads;
 mod newton;
@@ -59,6 +60,8 @@ pub enum StaticError {
     },
     #[error("static equilibrium: the loads push the string along a rigid-body motion that no constraint or support holds ({motion}; unbalanced force {force:.3e} N): add [[constraints]] or [[supports]], or remove the load")]
     Unheld { motion: String, force: f64 },
+    #[error("static equilibrium: the straight equilibrium is unstable (past buckling, largest lateral motion at MD {md:.1} m) and no stable buckled equilibrium was found: {reason}")]
+    Unstable { reason: String, md: f64 },
     #[error("static equilibrium: the stiffness matrix is singular at free dof {dof} (node {node}, MD {md:.2} m): is the string held (constraints)?")]
     Singular { dof: usize, node: usize, md: f64 },
 }
@@ -101,6 +104,15 @@ pub struct StaticSolution {
 /// tangent `K_a + K_GF(F0) + K_b` at the equilibrium, with what the critical WOB needs.
 #[derive(Debug, Clone)]
 pub struct Stability {
+    /// The string buckled: the straight equilibrium was unstable and this solution is
+    /// the stable one in contact reached from it (`buckled`).
+    pub buckled: bool,
+    /// The fraction of the friction coefficients the buckled equilibrium was solved with
+    /// (1 unless the continuation on friction stopped short: `buckled`).
+    pub friction_fraction: f64,
+    /// When buckled: each node's lateral distance from where the straight (unstable)
+    /// equilibrium had it, as a fraction of its clearance (0 for a node that cannot touch).
+    pub departure: Option<Vec<f64>>,
     /// Negative eigenvalues of the tangent (`None`: no trusted factorization).
     pub negative: Option<usize>,
     /// Where the lowest unstable mode moves the string most (MD, m).
@@ -108,7 +120,7 @@ pub struct Stability {
     /// Element axial forces of a 1 N WOB alone on the equilibrium (`None` when the bit is
     /// held axially or the tangent is singular).
     pub unit_wob_axial_force: Option<Vec<f64>>,
-    /// The tangent itself (for the critical WOB, `crate::buckling`).
+    /// The tangent of the straight equilibrium (for the critical WOB, `crate::buckling`).
     pub tangent: std::sync::Arc<StaticTangent>,
 }
 
@@ -137,6 +149,9 @@ const SMOOTH_STAGES: [(f64, f64); 2] = [(1e-4, 1e-2), (1e-2, 1e-4)];
 /// long hold); a smooth start cut short is thrown away and the solve begins again from
 /// the axis, which costs more than it saves.
 const SMOOTH_START_ITERATIONS: usize = 100;
+
+/// Searches for the buckled equilibrium, each from where the last ended (see `buckled`).
+const BUCKLED_ROUNDS: usize = 3;
 
 /// Solves the static equilibrium of `case` on `mesh` with constraints `dofs`.
 pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, StaticError> {
@@ -248,20 +263,23 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     check_grounds(&grounds, &d_final, &free_motions, dofs, mesh, load_norm)?;
 
     // Stability (MODEL.md §12): the inertia of the symmetric tangent at the equilibrium.
-    let full = dofs.expand(&d_final);
-    let state = problem.contacts(&final_law, &full);
-    let axial = static_stiffness.axial_forces(mesh, &full);
-    let tangent = StaticTangent::new(&problem, &k_a, geometric, &state.nodes);
-    let k_t = tangent.at(&axial);
-    let negative = tangent::inertia_near(&k_t);
-    let unstable_md = match negative {
-        Some(c) if c > 0 => {
-            tangent::lowest_eigenpair(&k_t, 0.0).map(|(_, phi)| peak_lateral_md(mesh, dofs, &phi))
-        }
-        _ => None,
+    let stability_at = |d: &[f64]| {
+        let full = dofs.expand(d);
+        let state = problem.contacts(&final_law, &full);
+        let axial = static_stiffness.axial_forces(mesh, &full);
+        let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
+        let k_t = tangent.at(&axial);
+        let negative = tangent::inertia_near(&k_t);
+        let lowest = match negative {
+            Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0),
+            _ => None,
+        };
+        (full, state, tangent, k_t, negative, lowest)
     };
-    // The axial forces of a 1 N WOB alone on the equilibrium (MODEL.md §12): the linear
-    // response of the tangent to that load.
+    let (mut full, mut state, tangent, k_t, mut negative, mut lowest) = stability_at(&d_final);
+    // The axial forces of a 1 N WOB alone on the straight equilibrium (MODEL.md §12):
+    // the linear response of its tangent to that load. The critical WOB is that of the
+    // straight string, with this tangent (kept in `Stability`), buckled or not.
     let unit_wob_axial_force = tangent.bit_axial.and_then(|bit| {
         let lu = k_t.lu().ok()?;
         let mut x = vec![0.0; tangent.size()];
@@ -270,11 +288,73 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         let unit = static_stiffness.axial_forces(mesh, &dofs.expand(&x));
         unit.iter().all(|f| f.is_finite()).then_some(unit)
     });
+    let straight_tangent = std::sync::Arc::new(tangent.clone());
+    let straight_full = full.clone();
+    let (mut residual, mut residual_floor) = (residual, residual_floor);
+    let mut buckled = false;
+    let mut friction_fraction = 1.0;
+    // Past buckling: the stable equilibrium in contact with the wall (see `buckled`). A
+    // search may end on another unstable equilibrium (a planar shape above which the helix
+    // lies): it starts again from there, a few times.
+    let mut rounds = 0;
+    while let (true, Some((_, mode))) = (case.contact.enabled, lowest.as_ref()) {
+        let md = peak_lateral_md(mesh, dofs, mode);
+        if rounds == BUCKLED_ROUNDS {
+            return Err(StaticError::Unstable {
+                reason: format!(
+                    "{BUCKLED_ROUNDS} searches each ended on an equilibrium with unstable directions"
+                ),
+                md,
+            });
+        }
+        rounds += 1;
+        let search = buckled::Search {
+            problem: &problem,
+            law: ContactLaw {
+                regularization: final_law.regularization * buckled::SMOOTH,
+                ..final_law
+            },
+            stiffness: &stiffness,
+            elastic: &k_a,
+            geometric: &geometric,
+            static_stiffness: &static_stiffness,
+        };
+        let start = dofs.restrict(&full);
+        let (polished, fraction) = search
+            .equilibrium(&solver, &start, mode, &mut iterations)
+            .map_err(|e| StaticError::Unstable {
+                reason: e.reason,
+                md,
+            })?;
+        friction_fraction = fraction;
+        (full, state, _, _, negative, lowest) = stability_at(&polished.displacements);
+        residual = polished.residual;
+        residual_floor = polished.floor;
+        buckled = true;
+    }
+    let unstable_md = lowest
+        .as_ref()
+        .map(|(_, phi)| peak_lateral_md(mesh, dofs, phi));
+    let departure = buckled.then(|| {
+        (0..mesh.nodes.len())
+            .map(|k| {
+                if !problem.candidates[k] {
+                    return 0.0;
+                }
+                let du = full[6 * k] - straight_full[6 * k];
+                let dv = full[6 * k + 1] - straight_full[6 * k + 1];
+                du.hypot(dv) / mesh.nodes[k].clearance.max(1e-6)
+            })
+            .collect()
+    });
     let stability = Stability {
+        buckled,
+        friction_fraction,
+        departure,
         negative,
         unstable_md,
         unit_wob_axial_force,
-        tangent: std::sync::Arc::new(tangent),
+        tangent: straight_tangent,
     };
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
     let (hook_load, surface_torque) = top_reaction(

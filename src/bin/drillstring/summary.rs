@@ -298,7 +298,9 @@ pub fn buckling_line(b: &drillstring::buckling::Buckling) -> String {
         (None, Some(reason)) => format!("critical WOB: none ({reason})"),
         (None, None) => "critical WOB: none".into(),
     };
-    let state = if b.unstable {
+    let state = if b.buckled {
+        "BUCKLED (solved in contact with the wall)"
+    } else if b.unstable {
         "BUCKLED (the straight equilibrium is unstable)"
     } else if b.negative.is_none() {
         "stability not determined"

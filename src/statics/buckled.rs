@@ -1,0 +1,336 @@
+//! The buckled equilibrium (MODEL.md §12, "stability of a static solution"): from an
+//! unstable straight equilibrium, the way down to the stable one in contact with the wall.
+//!
+//! Newton cannot leave an unstable equilibrium: off the wall the static problem is linear,
+//! so from any perturbation of the straight solution its first step lands back on it.
+//! Here each step is instead a shifted Newton step `(J + sigma I) delta = -R` with
+//! `sigma = 2 |mu|`, `mu` the lowest eigenvalue of the symmetric tangent at the iterate
+//! when it is negative: the implicit Euler step of the gradient flow `dd/dt = -R(d)` with
+//! the time step `1 / sigma`. A component along an unstable direction grows by
+//! `sigma / (sigma - |mu|) = 2` a step, one along a stable direction of stiffness `k`
+//! shrinks by `sigma / (sigma + k)`: the string moves out along its buckling mode until
+//! the wall holds it, and settles there. When the tangent is no longer indefinite,
+//! `sigma = 0` and the steps are Newton's.
+//!
+//! In a vertical hole the helix may turn about the hole's axis at no cost: its tangent has
+//! a zero eigenvalue, which the test for "no longer indefinite" allows for (a negative
+//! eigenvalue smaller than `NEUTRAL` of the tangent's largest entry counts as zero).
+
+use super::newton::{newton, Converged, Stiffness};
+use super::problem::{ContactState, Problem};
+use super::stiffness::StaticStiffness;
+use super::tangent::{self, StaticTangent};
+use crate::fe::contact::ContactLaw;
+use crate::linalg::band::{BandMatrix, ScaledSum};
+
+/// First step of the continuation on the friction coefficients (a fraction of the
+/// case's), and the smallest before it gives up.
+const FRICTION_STEP: f64 = 0.25;
+const MIN_FRICTION_STEP: f64 = 1.0 / 64.0;
+
+/// Newton iterations a stage of the continuation on friction may take (a stage that
+/// converges takes a few tens).
+const FRICTION_STAGE_ITERATIONS: usize = 60;
+
+/// Steps the search may take.
+const MAX_STEPS: usize = 400;
+
+/// Size of the first perturbation along the buckling mode, as a fraction of the clearance
+/// of the node it moves most.
+const KICK: f64 = 0.1;
+
+/// A negative eigenvalue of the tangent above `-NEUTRAL` times its largest entry is the
+/// neutral turn of a helix about the axis of a vertical hole, not an instability.
+const NEUTRAL: f64 = 1e-9;
+
+/// Largest lateral step of a node in one step of the search, as a fraction of its
+/// clearance (as in Newton).
+const STEP_BOUND: f64 = 0.5;
+
+/// The contact laws of the descent after the smooth one, as fractions of the case's
+/// regularization.
+const SHARPER: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
+
+/// Relative residual at which the search hands over to Newton (with its line search, its
+/// smooth start and its continuation on the contact law) to converge to the case's
+/// tolerance.
+const HAND_OVER: f64 = 1e-3;
+
+/// The same with the case's contact law.
+const FINAL_HAND_OVER: f64 = 1e-6;
+
+/// Factor by which the shift may fall from one step to the next.
+const SHIFT_DECAY: f64 = 0.7;
+
+/// Relative residual of an iterate at rest on an equilibrium (the flow has stopped on an
+/// unstable one, on its stable manifold by symmetry).
+const AT_REST: f64 = 1e-7;
+
+/// The search runs with the contact law of the smooth start (a transition over ~0.1 mm):
+/// with the case's law, full steps chatter as nodes touch and leave the wall.
+pub(super) const SMOOTH: f64 = 1e-4;
+
+/// What the search needs of the static problem.
+#[derive(Clone, Copy)]
+pub(super) struct Search<'a> {
+    pub(super) problem: &'a Problem<'a>,
+    pub(super) law: ContactLaw,
+    pub(super) stiffness: &'a Stiffness<'a>,
+    /// `K_a` with supports and grounds.
+    pub(super) elastic: &'a BandMatrix,
+    pub(super) geometric: &'a ScaledSum,
+    pub(super) static_stiffness: &'a StaticStiffness,
+}
+
+/// Why the search did not reach a stable equilibrium in contact.
+#[derive(Debug)]
+pub(super) struct NotFound {
+    pub(super) reason: String,
+}
+
+impl Search<'_> {
+    /// The stable equilibrium past buckling and the fraction of the friction coefficients
+    /// it holds with, from the unstable `straight` one and its lowest mode: the descent of [`Search::descend`] and Newton's solve (with its smooth
+    /// start and continuation, `solver`) without friction, then continuation on the
+    /// friction coefficients up to the case's. Friction is left out of the descent: its
+    /// circumferential forces all turn a helix the same way about the hole, along the
+    /// direction in which a vertical hole holds it least, and from a shape far from
+    /// equilibrium Newton stalls on them (the buckling issue's vertical string: relative
+    /// residual 4e-2 after 800 iterations, against convergence without them).
+    pub(super) fn equilibrium(
+        &self,
+        solver: &super::Solver,
+        straight: &[f64],
+        mode: &[f64],
+        iterations: &mut usize,
+    ) -> Result<(Converged, f64), NotFound> {
+        let problem = self.problem;
+        let with_friction = |fraction: f64| Problem {
+            mesh: problem.mesh,
+            dofs: problem.dofs,
+            candidates: problem.candidates.clone(),
+            friction: problem.friction.iter().map(|mu| fraction * mu).collect(),
+            loads: problem.loads.clone(),
+            load_norm: problem.load_norm,
+        };
+        let frictionless = with_friction(0.0);
+        let search = Search {
+            problem: &frictionless,
+            ..*self
+        };
+        // The descent with the smooth law, then with sharper ones up to the case's (as
+        // Newton's continuation on lambda), each from the last.
+        let mut d = search.descend(straight, Some(mode), HAND_OVER, iterations)?;
+        for fraction in SHARPER {
+            let stage = Search {
+                law: ContactLaw {
+                    regularization: solver.final_law.regularization * fraction,
+                    ..solver.final_law
+                },
+                ..search
+            };
+            // The last, with the case's law, far enough for Newton only to polish.
+            let hand_over = if fraction == 1.0 {
+                FINAL_HAND_OVER
+            } else {
+                HAND_OVER
+            };
+            d = stage.descend(&d, None, hand_over, iterations)?;
+        }
+        let mut converged = newton(
+            &frictionless,
+            &solver.final_law,
+            solver.stiffness,
+            d,
+            &solver.settings,
+            iterations,
+        )
+        .map_err(|e| NotFound {
+            reason: format!(
+                "Newton from the buckled shape, without friction: {}",
+                e.describe()
+            ),
+        })?;
+        if problem.friction.iter().all(|&mu| mu == 0.0) {
+            return Ok((converged, 1.0));
+        }
+        // Continuation on the friction coefficients, the step halved on a failure.
+        let (mut done, mut step) = (0.0, FRICTION_STEP);
+        while done < 1.0 {
+            let fraction = (done + step).min(1.0);
+            let stage = with_friction(fraction);
+            let stage_settings = super::NewtonSettings {
+                max_iterations: solver
+                    .settings
+                    .max_iterations
+                    .min(FRICTION_STAGE_ITERATIONS),
+                ..solver.settings
+            };
+            match newton(
+                &stage,
+                &solver.final_law,
+                solver.stiffness,
+                converged.displacements.clone(),
+                &stage_settings,
+                iterations,
+            ) {
+                Ok(next) => {
+                    converged = next;
+                    done = fraction;
+                    step = (1.5 * step).min(1.0);
+                }
+                Err(_) if step > MIN_FRICTION_STEP => step *= 0.5,
+                // No static equilibrium with more friction (in a vertical hole nothing
+                // holds a helix against the turn its friction forces give it: the string
+                // whirls): the last one found, said in the warnings.
+                Err(_) => return Ok((converged, done)),
+            }
+        }
+        Ok((converged, 1.0))
+    }
+
+    /// From the unstable equilibrium `straight` and its lowest mode `mode` (free dofs), an
+    /// iterate near a stable equilibrium (relative residual below [`HAND_OVER`], tangent
+    /// not indefinite), for Newton to finish.
+    pub(super) fn descend(
+        &self,
+        start: &[f64],
+        mode: Option<&[f64]>,
+        hand_over: f64,
+        iterations: &mut usize,
+    ) -> Result<Vec<f64>, NotFound> {
+        let problem = self.problem;
+        let (mesh, dofs) = (problem.mesh, problem.dofs);
+        let n = dofs.free_count();
+        let mut d = start.to_vec();
+        if let Some(mode) = mode {
+            self.kick(&mut d, mode)?;
+        }
+        let mut k = BandMatrix::zeros(n, dofs.half_bandwidth);
+        let mut state = ContactState { nodes: Vec::new() };
+        let mut r = vec![0.0; n];
+        let mut terms = Vec::new();
+        let mut lu_storage = None;
+        let mut last_sigma: f64 = 0.0;
+        for step_count in 0..MAX_STEPS {
+            let full = dofs.expand(&d);
+            problem.contacts_into(&self.law, &full, &mut state);
+            (self.stiffness.at)(&d, &mut k);
+            problem.residual_into(&k, &d, &state, &mut r);
+            let relative = Problem::norm(&r) / problem.load_norm;
+            let axial = self.static_stiffness.axial_forces(mesh, &full);
+            let k_t =
+                StaticTangent::new(problem, self.elastic, self.geometric.clone(), &state.nodes)
+                    .at(&axial);
+            let neutral = NEUTRAL * k_t.max_abs();
+            let lowest = match tangent::inertia(&k_t) {
+                Some(0) => None,
+                _ => tangent::lowest_eigenpair(&k_t, 0.0).filter(|(mu, _)| *mu < -neutral),
+            };
+            if std::env::var("DS_DEBUG").is_ok() {
+                eprintln!(
+                    "buckled search {step_count}: r {relative:.3e} lowest {:?} contacts {}",
+                    lowest.as_ref().map(|l| l.0),
+                    state.nodes.iter().filter(|c| c.gap > 0.0).count()
+                );
+            }
+            let sigma = match &lowest {
+                None if relative < hand_over => return Ok(d),
+                // Stable but not converged: the shift decays towards Newton's steps (a
+                // sudden zero shift lets near-neutral directions, such as the turn of a
+                // helix about a vertical hole, take huge steps that chatter).
+                None => SHIFT_DECAY * last_sigma,
+                // At rest on an unstable equilibrium again (a planar buckled shape in a
+                // vertical hole, say, that the helix is below): push along its mode.
+                Some((_, phi)) if relative < AT_REST => {
+                    self.kick(&mut d, phi)?;
+                    continue;
+                }
+                Some((mu, _)) => (-2.0 * mu).max(SHIFT_DECAY * last_sigma),
+            };
+            last_sigma = sigma;
+            *iterations += 1;
+            problem.jacobian_contact_terms(&state, &mut terms);
+            if sigma > 0.0 {
+                terms.extend((0..n).map(|i| (i, i, sigma)));
+            }
+            let lu = k.lu_plus(&terms, lu_storage.take()).map_err(|e| NotFound {
+                reason: format!("the shifted tangent is singular ({e})"),
+            })?;
+            let mut step: Vec<f64> = r.iter().map(|x| -x).collect();
+            lu.solve_in_place(&mut step);
+            lu_storage = Some(lu);
+            let alpha = self.step_bound(&step);
+            if std::env::var("DS_DEBUG").is_ok() {
+                let snorm = Problem::norm(&step);
+                let lat = (0..mesh.nodes.len())
+                    .filter_map(|k| {
+                        Some(d[dofs.free_index[6 * k]?].hypot(d[dofs.free_index[6 * k + 1]?]))
+                    })
+                    .fold(0.0f64, f64::max);
+                eprintln!(
+                    "   alpha {alpha:.3e} step {snorm:.3e} max lateral {lat:.3e} sigma {sigma:.3e}"
+                );
+            }
+            for (x, s) in d.iter_mut().zip(&step) {
+                *x += alpha * s;
+            }
+            if !d.iter().all(|x| x.is_finite()) {
+                return Err(NotFound {
+                    reason: "the search diverged (non-finite displacement)".into(),
+                });
+            }
+        }
+        Err(NotFound {
+            reason: format!("no stable equilibrium within {MAX_STEPS} steps of the search"),
+        })
+    }
+
+    /// Adds `mode`, scaled so that the node it moves most moves by [`KICK`] of its
+    /// clearance.
+    fn kick(&self, d: &mut [f64], mode: &[f64]) -> Result<(), NotFound> {
+        let (mesh, dofs) = (self.problem.mesh, self.problem.dofs);
+        let mut largest: f64 = 0.0;
+        for (node, nd) in mesh.nodes.iter().enumerate() {
+            if !self.problem.candidates[node] {
+                continue;
+            }
+            if let (Some(iu), Some(iv)) = (dofs.free_index[6 * node], dofs.free_index[6 * node + 1])
+            {
+                let lateral = mode[iu].hypot(mode[iv]);
+                largest = largest.max(lateral / nd.clearance.max(1e-6));
+            }
+        }
+        if !(largest > 0.0 && largest.is_finite()) {
+            return Err(NotFound {
+                reason: "the buckling mode does not move the string laterally".into(),
+            });
+        }
+        let scale = KICK / largest;
+        for (x, m) in d.iter_mut().zip(mode) {
+            *x += scale * m;
+        }
+        Ok(())
+    }
+
+    /// The fraction of `step` that keeps every node's lateral step within
+    /// [`STEP_BOUND`] of its clearance.
+    fn step_bound(&self, step: &[f64]) -> f64 {
+        let (mesh, dofs) = (self.problem.mesh, self.problem.dofs);
+        let mut alpha: f64 = 1.0;
+        for (node, nd) in mesh.nodes.iter().enumerate() {
+            if !self.problem.candidates[node] {
+                continue;
+            }
+            if let (Some(iu), Some(iv)) = (dofs.free_index[6 * node], dofs.free_index[6 * node + 1])
+            {
+                let s = step[iu].hypot(step[iv]);
+                let bound = STEP_BOUND * nd.clearance.max(2e-3);
+                if s > bound {
+                    alpha = alpha.min(bound / s);
+                }
+            }
+        }
+        alpha
+    }
+}
