@@ -69,12 +69,16 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
         }
     }
     if unstable {
+        let why = match &stability.search_failure {
+            Some(reason) => format!("no stable buckled equilibrium was found ({reason})"),
+            None => "with contact disabled no buckled equilibrium is solved".into(),
+        };
         let at = stability
             .unstable_md
             .map(|md| format!(", its lowest mode largest near MD {md:.1} m"))
             .unwrap_or_default();
         warnings.push(format!(
-            "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b{at}){critical_text}: the string is past buckling; with contact disabled no buckled equilibrium is solved, so the statics and the Campbell diagram are those of the straight, unstable string",
+            "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b{at}){critical_text}: the string is past buckling, and {why}; the statics and the Campbell diagram are those of this unstable equilibrium",
             stability.negative.unwrap_or(0)
         ));
     } else if stability.negative.is_none() {

@@ -41,15 +41,15 @@ const KICK: f64 = 0.1;
 
 /// A negative eigenvalue of the tangent above `-NEUTRAL` times its largest entry is the
 /// neutral turn of a helix about the axis of a vertical hole, not an instability.
-const NEUTRAL: f64 = 1e-9;
+const NEUTRAL: f64 = 1e-13;
 
 /// Largest lateral step of a node in one step of the search, as a fraction of its
 /// clearance (as in Newton).
 const STEP_BOUND: f64 = 0.5;
 
-/// The contact laws of the descent after the smooth one, as fractions of the case's
-/// regularization.
-const SHARPER: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
+/// The contact laws of the descent, as fractions of the case's regularization: the
+/// smooth start's first, the case's last.
+const DESCENT_LAWS: [f64; 5] = [SMOOTH, 1e-3, 1e-2, 1e-1, 1.0];
 
 /// Relative residual at which the search hands over to Newton (with its line search, its
 /// smooth start and its continuation on the contact law) to converge to the case's
@@ -68,7 +68,7 @@ const AT_REST: f64 = 1e-7;
 
 /// The search runs with the contact law of the smooth start (a transition over ~0.1 mm):
 /// with the case's law, full steps chatter as nodes touch and leave the wall.
-pub(super) const SMOOTH: f64 = 1e-4;
+const SMOOTH: f64 = 1e-4;
 
 /// What the search needs of the static problem.
 #[derive(Clone, Copy)]
@@ -118,15 +118,38 @@ impl Search<'_> {
             problem: &frictionless,
             ..*self
         };
-        // The descent with the smooth law, then with sharper ones up to the case's (as
-        // Newton's continuation on lambda), each from the last.
-        let mut d = search.descend(straight, Some(mode), HAND_OVER, iterations)?;
-        for fraction in SHARPER {
+        // The descent with the smoothest law under which the straight equilibrium is
+        // still unstable (the atan tail of a smooth law is a lateral spring at every node,
+        // 5 kN/m with lambda / 10^4 at 28 mm from the wall, enough to hold a string just
+        // past its critical WOB), then with sharper ones up to the case's (as Newton's
+        // continuation on lambda), each from the last.
+        let law = |fraction: f64| ContactLaw {
+            regularization: solver.final_law.regularization * fraction,
+            ..solver.final_law
+        };
+        // (Judged off the axis: at a node on the axis the contact law has no tail.)
+        let mut kicked = straight.to_vec();
+        search.kick(&mut kicked, mode)?;
+        let first = DESCENT_LAWS
+            .iter()
+            .position(|&fraction| {
+                Search {
+                    law: law(fraction),
+                    ..search
+                }
+                .unstable_at(&kicked)
+            })
+            .ok_or_else(|| NotFound {
+                reason: "a step off the axis already holds: the atan tail of the regularized contact law is a lateral spring that outweighs the instability, so the string is within the law's regularization of its critical WOB".into(),
+            })?;
+        let mut d = Search {
+            law: law(DESCENT_LAWS[first]),
+            ..search
+        }
+        .descend(&kicked, None, HAND_OVER, iterations)?;
+        for &fraction in &DESCENT_LAWS[first + 1..] {
             let stage = Search {
-                law: ContactLaw {
-                    regularization: solver.final_law.regularization * fraction,
-                    ..solver.final_law
-                },
+                law: law(fraction),
                 ..search
             };
             // The last, with the case's law, far enough for Newton only to polish.
@@ -284,6 +307,18 @@ impl Search<'_> {
         Err(NotFound {
             reason: format!("no stable equilibrium within {MAX_STEPS} steps of the search"),
         })
+    }
+
+    /// Whether the symmetric tangent at `d` (free dofs) has a negative eigenvalue under
+    /// this search's contact law.
+    fn unstable_at(&self, d: &[f64]) -> bool {
+        let problem = self.problem;
+        let full = problem.dofs.expand(d);
+        let state = problem.contacts(&self.law, &full);
+        let axial = self.static_stiffness.axial_forces(problem.mesh, &full);
+        let k_t = StaticTangent::new(problem, self.elastic, self.geometric.clone(), &state.nodes)
+            .at(&axial);
+        tangent::inertia(&k_t).is_some_and(|c| c > 0)
     }
 
     /// Adds `mode`, scaled so that the node it moves most moves by [`KICK`] of its

@@ -60,8 +60,6 @@ pub enum StaticError {
     },
     #[error("static equilibrium: the loads push the string along a rigid-body motion that no constraint or support holds ({motion}; unbalanced force {force:.3e} N): add [[constraints]] or [[supports]], or remove the load")]
     Unheld { motion: String, force: f64 },
-    #[error("static equilibrium: the straight equilibrium is unstable (past buckling, largest lateral motion at MD {md:.1} m) and no stable buckled equilibrium was found: {reason}")]
-    Unstable { reason: String, md: f64 },
     #[error("static equilibrium: the stiffness matrix is singular at free dof {dof} (node {node}, MD {md:.2} m): is the string held (constraints)?")]
     Singular { dof: usize, node: usize, md: f64 },
 }
@@ -110,6 +108,9 @@ pub struct Stability {
     /// The fraction of the friction coefficients the buckled equilibrium was solved with
     /// (1 unless the continuation on friction stopped short: `buckled`).
     pub friction_fraction: f64,
+    /// Why no buckled equilibrium was found, when the straight one is unstable and the
+    /// search for it failed (the solution is then the unstable one).
+    pub search_failure: Option<String>,
     /// When buckled: each node's lateral distance from where the straight (unstable)
     /// equilibrium had it, as a fraction of its clearance (0 for a node that cannot touch).
     pub departure: Option<Vec<f64>>,
@@ -296,45 +297,47 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     // Past buckling: the stable equilibrium in contact with the wall (see `buckled`). A
     // search may end on another unstable equilibrium (a planar shape above which the helix
     // lies): it starts again from there, a few times.
+    // When no search succeeds, the straight equilibrium stands, unstable, with the reason
+    // (`Stability::search_failure`).
     let mut rounds = 0;
+    let mut search_failure = None;
     while let (true, Some((_, mode))) = (case.contact.enabled, lowest.as_ref()) {
-        let md = peak_lateral_md(mesh, dofs, mode);
         if rounds == BUCKLED_ROUNDS {
-            return Err(StaticError::Unstable {
-                reason: format!(
-                    "{BUCKLED_ROUNDS} searches each ended on an equilibrium with unstable directions"
-                ),
-                md,
-            });
+            search_failure = Some(format!(
+                "{BUCKLED_ROUNDS} searches each ended on an equilibrium with unstable directions"
+            ));
+            break;
         }
         rounds += 1;
         let search = buckled::Search {
             problem: &problem,
-            law: ContactLaw {
-                regularization: final_law.regularization * buckled::SMOOTH,
-                ..final_law
-            },
+            law: final_law,
             stiffness: &stiffness,
             elastic: &k_a,
             geometric: &geometric,
             static_stiffness: &static_stiffness,
         };
         let start = dofs.restrict(&full);
-        let (polished, fraction) = search
-            .equilibrium(&solver, &start, mode, &mut iterations)
-            .map_err(|e| StaticError::Unstable {
-                reason: e.reason,
-                md,
-            })?;
-        friction_fraction = fraction;
-        (full, state, _, _, negative, lowest) = stability_at(&polished.displacements);
-        residual = polished.residual;
-        residual_floor = polished.floor;
-        buckled = true;
+        match search.equilibrium(&solver, &start, mode, &mut iterations) {
+            Ok((polished, fraction)) => {
+                friction_fraction = fraction;
+                (full, state, _, _, negative, lowest) = stability_at(&polished.displacements);
+                residual = polished.residual;
+                residual_floor = polished.floor;
+                buckled = true;
+            }
+            Err(e) => {
+                search_failure = Some(e.reason);
+                break;
+            }
+        }
     }
+    // A search that ended on an unstable equilibrium leaves it, not the straight one: the
+    // result is then that, flagged unstable.
     let unstable_md = lowest
         .as_ref()
         .map(|(_, phi)| peak_lateral_md(mesh, dofs, phi));
+    let buckled = buckled && search_failure.is_none();
     let departure = buckled.then(|| {
         (0..mesh.nodes.len())
             .map(|k| {
@@ -349,6 +352,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     });
     let stability = Stability {
         buckled,
+        search_failure,
         friction_fraction,
         departure,
         negative,
