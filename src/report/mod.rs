@@ -3,6 +3,7 @@
 
 pub mod csv;
 pub mod json;
+pub mod outputs;
 pub mod plot;
 
 pub use json::Summary;

@@ -1,10 +1,12 @@
-//! What each command runs and writes: the stages of the pipeline, then their files
-//! (CSV, JSON, figures) in the output directory.
+//! The CLI's commands: `check` and `well` here; `static`, `modal` and `campbell` through
+//! the library's `report::outputs` (shared with the Python package), then the terminal
+//! summary.
 
 use crate::summary;
 use crate::Common;
 use drillstring::case::Case;
-use drillstring::report::{self, plot, Summary};
+use drillstring::report::outputs::{Command, Options, Outputs};
+use drillstring::report::{self, plot};
 use drillstring::{Error, Model, Run};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -15,14 +17,6 @@ fn io(e: report::OutputError) -> Error {
 
 fn plot_err(e: plot::PlotError) -> Error {
     Error::Output(e.to_string())
-}
-
-/// MD (m) of the paper's cross-section figure (Fig. 8), the default of `--section-md`.
-const PAPER_SECTION_MD: f64 = 113.0;
-
-/// The result of a stage that has run.
-fn done<'a, T>(result: &'a Option<T>, stage: &'static str) -> Result<&'a T, Error> {
-    result.as_ref().ok_or(Error::Stage(stage))
 }
 
 fn output_dir(common: &Common, model: &Model) -> PathBuf {
@@ -62,17 +56,20 @@ pub fn well(common: &Common) -> Result<(), Error> {
 
 /// `static`: the static equilibrium and its files.
 pub fn static_equilibrium(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
-    let mut out = Outputs::start(common)?;
-    out.statics(section_md)?;
-    out.finish()
+    let options = Options {
+        section_md,
+        ..Options::default()
+    };
+    execute(common, Command::Static, options)
 }
 
 /// `modal`: statics, then the prestressed modal basis.
 pub fn modal(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
-    let mut out = Outputs::start(common)?;
-    out.statics(section_md)?;
-    out.modal()?;
-    out.finish()
+    let options = Options {
+        section_md,
+        ..Options::default()
+    };
+    execute(common, Command::Modal, options)
 }
 
 /// `campbell`: everything, with the Campbell diagram and the mode shapes asked for.
@@ -83,159 +80,45 @@ pub fn campbell(
     mode_shapes: &[usize],
     speed: f64,
 ) -> Result<(), Error> {
-    let mut out = Outputs::start(common)?;
-    out.statics(section_md)?;
-    out.modal()?;
-    out.campbell(threads, mode_shapes, speed)?;
-    out.finish()
+    let options = Options {
+        section_md,
+        threads,
+        mode_shapes: mode_shapes.to_vec(),
+        speed,
+        plots: false,
+    };
+    execute(common, Command::Campbell, options)
 }
 
-/// A run of the pipeline and the files written from it.
-struct Outputs {
-    run: Run,
-    dir: PathBuf,
-    plots: bool,
-}
-
-impl Outputs {
-    fn start(common: &Common) -> Result<Outputs, Error> {
-        let mut case = Case::from_file(&common.case)?;
-        if let Some(modes) = common.modes {
-            if modes == 0 {
-                return Err(Error::Input("--modes must be at least 1".into()));
-            }
-            case.campbell.modes = modes;
+/// Reads the case, runs the command of the library (`report::outputs`, shared with the
+/// Python package) into the output directory, and prints the run summary.
+fn execute(common: &Common, command: Command, mut options: Options) -> Result<(), Error> {
+    let mut case = Case::from_file(&common.case)?;
+    if let Some(modes) = common.modes {
+        if modes == 0 {
+            return Err(Error::Input("--modes must be at least 1".into()));
         }
-        let run = Run::new(case)?;
-        let dir = output_dir(common, &run.model);
-        Ok(Outputs {
-            run,
-            dir,
-            plots: !common.no_plots,
-        })
+        case.campbell.modes = modes;
     }
-
-    fn write(&self, name: &str, text: &str) -> Result<(), Error> {
-        report::write_file(&self.dir, name, text).map_err(io)?;
-        Ok(())
-    }
-
-    fn statics(&mut self, section_md: Option<f64>) -> Result<(), Error> {
-        let length = self.run.model.mesh.string_length();
-        let section_md = match section_md {
-            Some(md) if md >= 0.0 && md <= length => md,
-            Some(md) => {
-                return Err(Error::Input(format!(
-                    "--section-md: MD {md} m is not on the string (MD 0 to {length:.3} m)"
-                )))
+    let run = Run::new(case)?;
+    let dir = output_dir(common, &run.model);
+    options.plots = !common.no_plots;
+    let show = std::io::stderr().is_terminal() && run.model.case.campbell.speeds_rpm.len() > 20;
+    let progress = move |done: usize, total: usize| {
+        if show && (done.is_multiple_of(5) || done == total) {
+            let width = 40;
+            let filled = width * done / total.max(1);
+            eprint!(
+                "\rCampbell [{}{}] {done}/{total} speeds",
+                "#".repeat(filled),
+                " ".repeat(width - filled)
+            );
+            if done == total {
+                eprintln!();
             }
-            None => PAPER_SECTION_MD.min(length),
-        };
-        self.run.statics()?;
-        report::create_dir(&self.dir).map_err(io)?;
-        let (m, st) = (&self.run.model, done(&self.run.statics, "statics")?);
-        self.write("mesh_nodes.csv", &report::csv::mesh_nodes(m))?;
-        self.write("static_nodes.csv", &report::csv::static_nodes(m, st))?;
-        self.write("static_elements.csv", &report::csv::static_elements(m, st))?;
-        self.write(
-            "buckling.csv",
-            &report::csv::buckling(done(&self.run.buckling, "buckling")?),
-        )?;
-        if self.plots {
-            self.run.friction_comparison()?;
-            let (m, d) = (&self.run.model, &self.dir);
-            let (Some(st), Some((with, without))) =
-                (&self.run.statics, self.run.with_and_without_friction())
-            else {
-                return Err(Error::Stage("statics"));
-            };
-            plot::well_trajectory(m, &d.join("well_trajectory.svg")).map_err(plot_err)?;
-            plot::static_displacements(m, st, &d.join("static_displacements.svg"))
-                .map_err(plot_err)?;
-            plot::contact_forces(m, st, &d.join("contact_forces.svg")).map_err(plot_err)?;
-            plot::cross_section(m, with, without, section_md, &d.join("cross_section.svg"))
-                .map_err(plot_err)?;
-            let b = self.run.buckling.as_ref();
-            plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
-                .map_err(plot_err)?;
-            self.run.lap("static_plots");
         }
-        Ok(())
-    }
-
-    fn modal(&mut self) -> Result<(), Error> {
-        self.run.modal()?;
-        let basis = done(&self.run.basis, "modal basis")?;
-        self.write("modes.csv", &report::csv::modes(basis))
-    }
-
-    fn campbell(
-        &mut self,
-        threads: Option<usize>,
-        mode_shapes: &[usize],
-        speed: f64,
-    ) -> Result<(), Error> {
-        let show =
-            std::io::stderr().is_terminal() && self.run.model.case.campbell.speeds_rpm.len() > 20;
-        let progress = move |done: usize, total: usize| {
-            if show && (done.is_multiple_of(5) || done == total) {
-                let width = 40;
-                let filled = width * done / total.max(1);
-                eprint!(
-                    "\rCampbell [{}{}] {done}/{total} speeds",
-                    "#".repeat(filled),
-                    " ".repeat(width - filled)
-                );
-                if done == total {
-                    eprintln!();
-                }
-            }
-        };
-        self.run.campbell(threads, &progress)?;
-        let c = done(&self.run.campbell, "Campbell diagram")?;
-        self.write("campbell.csv", &report::csv::campbell(c))?;
-        self.write("critical_speeds.csv", &report::csv::critical_speeds(c))?;
-        self.write("instability.csv", &report::csv::instability(c))?;
-        if self.plots {
-            let (m, d) = (&self.run.model, &self.dir);
-            plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
-            plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
-            if !mode_shapes.is_empty() {
-                let mut shapes = Vec::new();
-                for &track in mode_shapes {
-                    let (mode, shape) = self.run.mode_shape(track, speed).map_err(|e| {
-                        Error::Input(format!("--mode-shapes {track} --speed {speed}: {e}"))
-                    })?;
-                    shapes.push(plot::ModeShape {
-                        track,
-                        speed_rpm: speed,
-                        frequency_hz: mode.frequency_hz,
-                        kind: mode.kind.kind,
-                        shape,
-                    });
-                }
-                plot::mode_shapes(m, &shapes, &d.join("mode_shapes.svg")).map_err(plot_err)?;
-                plot::orbits(m, &shapes, &d.join("orbits.svg")).map_err(plot_err)?;
-            }
-            self.run.lap("campbell_plots");
-        }
-        Ok(())
-    }
-
-    fn finish(mut self) -> Result<(), Error> {
-        self.run.lap("outputs");
-        let r = &self.run;
-        let mut s = Summary::new(
-            &r.model,
-            r.statics.as_ref(),
-            r.basis.as_ref(),
-            r.campbell.as_ref(),
-        );
-        s.buckling = r.buckling.as_ref().map(report::json::BucklingSummary::new);
-        s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
-        s.warnings = r.warnings.clone();
-        self.write("summary.json", &s.to_json())?;
-        print!("{}", summary::run(&self.run, &self.dir));
-        Ok(())
-    }
+    };
+    let out = Outputs::execute(run, command, options, Some(dir.clone()), &progress)?;
+    print!("{}", summary::run(&out.run, &dir));
+    Ok(())
 }

@@ -1,0 +1,274 @@
+//! What each command runs and writes: the stages of the pipeline, then their files
+//! (CSV, JSON, figures). The CLI and the Python package both call [`Outputs::execute`],
+//! so a run from either gives the same files.
+//!
+//! With an output directory every file is written as soon as its stage has run (a
+//! failure later leaves the earlier files in place); without one the text files are
+//! only kept in [`Outputs::files`], to be written later by [`Outputs::save`].
+
+use super::{plot, Summary};
+use crate::{Error, Run};
+use std::path::{Path, PathBuf};
+
+fn io(e: super::OutputError) -> Error {
+    Error::Output(e.to_string())
+}
+
+fn plot_err(e: plot::PlotError) -> Error {
+    Error::Output(e.to_string())
+}
+
+/// MD (m) of the paper's cross-section figure (Fig. 8), the default of `--section-md`.
+pub const PAPER_SECTION_MD: f64 = 113.0;
+
+/// The result of a stage that has run.
+fn done<'a, T>(result: &'a Option<T>, stage: &'static str) -> Result<&'a T, Error> {
+    result.as_ref().ok_or(Error::Stage(stage))
+}
+
+/// The commands that run the pipeline and write `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Command {
+    /// The static equilibrium (and its buckling checks).
+    Static,
+    /// Statics, then the prestressed modal basis.
+    Modal,
+    /// Statics, modal basis, Campbell diagram, critical speeds, instability.
+    Campbell,
+}
+
+impl Command {
+    /// The command of its CLI name (`static`, `modal`, `campbell`).
+    pub fn from_name(name: &str) -> Option<Command> {
+        match name {
+            "static" => Some(Command::Static),
+            "modal" => Some(Command::Modal),
+            "campbell" => Some(Command::Campbell),
+            _ => None,
+        }
+    }
+}
+
+/// The options of a command (the CLI's flags).
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// MD (m) of the cross-section figure (default: [`PAPER_SECTION_MD`], or the bit).
+    pub section_md: Option<f64>,
+    /// Worker threads of the speed sweep (default: every core).
+    pub threads: Option<usize>,
+    /// Tracks whose mode shapes and orbits are drawn.
+    pub mode_shapes: Vec<usize>,
+    /// Speed (rpm) of the mode shapes.
+    pub speed: f64,
+    /// Draw the SVG figures (only where files are written).
+    pub plots: bool,
+}
+
+/// A run of the pipeline and the files made from it.
+pub struct Outputs {
+    pub run: Run,
+    /// Where files are written as they are made (`None`: kept in memory only).
+    pub dir: Option<PathBuf>,
+    /// Every text file made, in the order written: (file name, contents).
+    pub files: Vec<(String, String)>,
+    options: Options,
+    section_md: f64,
+}
+
+impl Outputs {
+    /// Runs `command` on `run`, writing into `dir` when given; `progress(done, total)` is
+    /// called as Campbell speeds are solved. The last file is `summary.json`.
+    pub fn execute(
+        run: Run,
+        command: Command,
+        options: Options,
+        dir: Option<PathBuf>,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Outputs, Error> {
+        let mut out = Outputs {
+            run,
+            dir,
+            files: Vec::new(),
+            options,
+            section_md: 0.0,
+        };
+        out.statics()?;
+        if matches!(command, Command::Modal | Command::Campbell) {
+            out.modal()?;
+        }
+        if command == Command::Campbell {
+            out.campbell(progress)?;
+        }
+        out.finish()?;
+        Ok(out)
+    }
+
+    /// The text of a file made (`summary.json`, `static_nodes.csv`, ...).
+    pub fn file(&self, name: &str) -> Option<&str> {
+        self.files
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, text)| text.as_str())
+    }
+
+    /// Writes every text file made into `dir`, and the figures when `plots` is set.
+    pub fn save(&mut self, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, Error> {
+        super::create_dir(dir).map_err(io)?;
+        let mut written = Vec::new();
+        for (name, text) in &self.files {
+            written.push(super::write_file(dir, name, text).map_err(io)?);
+        }
+        if plots {
+            if self.run.statics.is_some() {
+                self.static_plots(dir)?;
+            }
+            if self.run.campbell.is_some() {
+                self.campbell_plots(dir)?;
+            }
+        }
+        Ok(written)
+    }
+
+    fn add(&mut self, name: &str, text: String) -> Result<(), Error> {
+        if let Some(dir) = &self.dir {
+            super::write_file(dir, name, &text).map_err(io)?;
+        }
+        self.files.push((name.to_string(), text));
+        Ok(())
+    }
+
+    fn plot_dir(&self) -> Option<PathBuf> {
+        self.dir.clone().filter(|_| self.options.plots)
+    }
+
+    fn statics(&mut self) -> Result<(), Error> {
+        let length = self.run.model.mesh.string_length();
+        self.section_md = match self.options.section_md {
+            Some(md) if md >= 0.0 && md <= length => md,
+            Some(md) => {
+                return Err(Error::Input(format!(
+                    "--section-md: MD {md} m is not on the string (MD 0 to {length:.3} m)"
+                )))
+            }
+            None => PAPER_SECTION_MD.min(length),
+        };
+        self.run.statics()?;
+        if let Some(dir) = &self.dir {
+            super::create_dir(dir).map_err(io)?;
+        }
+        let (m, st) = (&self.run.model, done(&self.run.statics, "statics")?);
+        let tables = [
+            ("mesh_nodes.csv", super::csv::mesh_nodes(m)),
+            ("static_nodes.csv", super::csv::static_nodes(m, st)),
+            ("static_elements.csv", super::csv::static_elements(m, st)),
+            (
+                "buckling.csv",
+                super::csv::buckling(done(&self.run.buckling, "buckling")?),
+            ),
+        ];
+        for (name, text) in tables {
+            self.add(name, text)?;
+        }
+        if let Some(dir) = self.plot_dir() {
+            self.static_plots(&dir)?;
+            self.run.lap("static_plots");
+        }
+        Ok(())
+    }
+
+    /// The figures of the statics (the comparison solve with friction switched the other
+    /// way is run first).
+    fn static_plots(&mut self, d: &Path) -> Result<(), Error> {
+        self.run.friction_comparison()?;
+        let m = &self.run.model;
+        let (Some(st), Some((with, without))) =
+            (&self.run.statics, self.run.with_and_without_friction())
+        else {
+            return Err(Error::Stage("statics"));
+        };
+        plot::well_trajectory(m, &d.join("well_trajectory.svg")).map_err(plot_err)?;
+        plot::static_displacements(m, st, &d.join("static_displacements.svg")).map_err(plot_err)?;
+        plot::contact_forces(m, st, &d.join("contact_forces.svg")).map_err(plot_err)?;
+        plot::cross_section(
+            m,
+            with,
+            without,
+            self.section_md,
+            &d.join("cross_section.svg"),
+        )
+        .map_err(plot_err)?;
+        let b = self.run.buckling.as_ref();
+        plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
+            .map_err(plot_err)?;
+        Ok(())
+    }
+
+    fn modal(&mut self) -> Result<(), Error> {
+        self.run.modal()?;
+        let text = super::csv::modes(done(&self.run.basis, "modal basis")?);
+        self.add("modes.csv", text)
+    }
+
+    fn campbell(&mut self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<(), Error> {
+        self.run.campbell(self.options.threads, progress)?;
+        let c = done(&self.run.campbell, "Campbell diagram")?;
+        let tables = [
+            ("campbell.csv", super::csv::campbell(c)),
+            ("critical_speeds.csv", super::csv::critical_speeds(c)),
+            ("instability.csv", super::csv::instability(c)),
+        ];
+        for (name, text) in tables {
+            self.add(name, text)?;
+        }
+        if let Some(dir) = self.plot_dir() {
+            self.campbell_plots(&dir)?;
+            self.run.lap("campbell_plots");
+        }
+        Ok(())
+    }
+
+    /// The Campbell and growth-rate figures, and the mode shapes and orbits asked for.
+    fn campbell_plots(&mut self, d: &Path) -> Result<(), Error> {
+        let (m, c) = (
+            &self.run.model,
+            done(&self.run.campbell, "Campbell diagram")?,
+        );
+        plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
+        plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
+        if !self.options.mode_shapes.is_empty() {
+            let speed = self.options.speed;
+            let mut shapes = Vec::new();
+            for &track in &self.options.mode_shapes {
+                let (mode, shape) = self.run.mode_shape(track, speed).map_err(|e| {
+                    Error::Input(format!("--mode-shapes {track} --speed {speed}: {e}"))
+                })?;
+                shapes.push(plot::ModeShape {
+                    track,
+                    speed_rpm: speed,
+                    frequency_hz: mode.frequency_hz,
+                    kind: mode.kind.kind,
+                    shape,
+                });
+            }
+            plot::mode_shapes(m, &shapes, &d.join("mode_shapes.svg")).map_err(plot_err)?;
+            plot::orbits(m, &shapes, &d.join("orbits.svg")).map_err(plot_err)?;
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<(), Error> {
+        self.run.lap("outputs");
+        let r = &self.run;
+        let mut s = Summary::new(
+            &r.model,
+            r.statics.as_ref(),
+            r.basis.as_ref(),
+            r.campbell.as_ref(),
+        );
+        s.buckling = r.buckling.as_ref().map(super::json::BucklingSummary::new);
+        s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
+        s.warnings = r.warnings.clone();
+        let text = s.to_json();
+        self.add("summary.json", text)
+    }
+}
