@@ -83,7 +83,12 @@ def study(n):
         td = time.perf_counter() - t
     print(f"LocalCluster(2) start               {start:.1f} s")
     print(f"LocalCluster(2) study               {td:.1f} s   speed-up {ts / td:.2f}x ({ts / (td + start):.2f}x with the start)")
-    pd.testing.assert_frame_equal(serial.drop(columns="time_s"), frame.drop(columns="time_s"), check_exact=True)
+    print(f"median seconds a case: serial {serial['time_s'].median():.2f}, on the cluster {frame['time_s'].median():.2f}"
+          f" (equal on two free cores; larger when other work takes the cores)")
+    print(f"cases running at once on the cluster (sum of case times / wall): {frame['time_s'].sum() / td:.2f}")
+    print(f"median CPU seconds a case: serial {serial['cpu_s'].median():.2f}, on the cluster {frame['cpu_s'].median():.2f}")
+    times = ["time_s", "cpu_s"]
+    pd.testing.assert_frame_equal(serial.drop(columns=times), frame.drop(columns=times), check_exact=True)
     print(f"rows equal; failed cases: {int(serial['error'].notna().sum())}")
     print(f"load average {os.getloadavg()[0]:.1f}")
 

@@ -12,7 +12,7 @@ from . import _native
 from .case import Case
 
 #: Columns every row has, whatever its case.
-BASE_COLUMNS = ("case", "error", "error_type", "time_s")
+BASE_COLUMNS = ("case", "error", "error_type", "time_s", "cpu_s")
 
 
 def _flatten(prefix: str, value: Any, row: dict) -> None:
@@ -43,7 +43,7 @@ def _task(payload: tuple) -> dict:
     that it travels through a process pool or Dask as text."""
     text, path, directory, params, name, command, modes, threads = payload
     row: dict = {**params, "case": name}
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         native = _native.run(text, path, directory, command, modes=modes, threads=threads)
         files = dict(native.files())
@@ -57,6 +57,7 @@ def _task(payload: tuple) -> dict:
         row["error"] = str(e)
         row["error_type"] = type(e).__name__
     row["time_s"] = time.perf_counter() - start
+    row["cpu_s"] = time.process_time() - cpu
     return row
 
 
@@ -97,7 +98,8 @@ def study(
     Columns: the parameters (``loads.wob``, ...), ``case`` (its name), every value of
     ``summary.json`` but the timings, ``warnings``, ``error`` (the CLI's one-line
     message, ``None`` when the case ran), ``error_type`` (``CaseError``,
-    ``SolverError``) and ``time_s`` (the case's wall-clock seconds).
+    ``SolverError``), ``time_s`` and ``cpu_s`` (the case's wall-clock and CPU seconds, the
+latter of the whole worker process while the case ran).
 
     ``on_error="record"`` keeps going when a case fails (its row holds the error);
     ``"raise"`` raises the first failure once every case has run. ``parquet`` writes the
@@ -135,7 +137,7 @@ def study(
     frame = pd.DataFrame(rows)
     params = list(dict.fromkeys(k for p in payloads for k in p[3]))
     first = [c for c in [*params, "case"] if c in frame.columns]
-    last = [c for c in ("warnings", "error", "error_type", "time_s") if c in frame.columns]
+    last = [c for c in ("warnings", "error", "error_type", "time_s", "cpu_s") if c in frame.columns]
     middle = [c for c in frame.columns if c not in first and c not in last]
     frame = frame[first + middle + last]
     if parquet is not None:

@@ -4,7 +4,7 @@ local processes and on `dask.distributed.LocalCluster(n_workers=2, processes=Tru
 Reference: the serial study itself, row by row. Each case is an independent run of the
 same deterministic pipeline (its outputs are the same bytes whatever the process or the
 thread count, docs/architecture.md), so the distributed rows must equal the serial rows
-exactly (every column but the wall-clock `time_s`), in input order. One case is made to
+exactly (every column but the times `time_s` and `cpu_s`), in input order. One case is made to
 fail (the paper S well allowed one Newton iteration, as in tests/static_failure.rs): its
 row holds the CLI's SolverError message and every other case completes. Each row's
 values are also checked against a direct `drillstring.run` of its case for a sample.
@@ -60,7 +60,7 @@ def comparable(frame):
             return [cell(x) for x in v]
         return None if v is None or (isinstance(v, float) and v != v) else v
 
-    frame = frame.drop(columns="time_s").reset_index(drop=True)
+    frame = frame.drop(columns=["time_s", "cpu_s"]).reset_index(drop=True)
     return frame.apply(lambda column: column.map(cell)).astype(object)
 
 
