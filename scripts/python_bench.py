@@ -3,6 +3,7 @@
 
     .venv-test/bin/python scripts/python_bench.py overhead [--repeat 9]
     .venv-test/bin/python scripts/python_bench.py study [--cases 100]
+    .venv-test/bin/python scripts/python_bench.py alternate [--cases 20 --rounds 4]
 
 overhead: the paper S well's `campbell` (10 modes, 61 speeds, no plots), the CLI binary
 (a process: read, run, write the files) against drillstring.run + Result.save in a warm
@@ -93,10 +94,40 @@ def study(n):
     print(f"load average {os.getloadavg()[0]:.1f}")
 
 
+def alternate(n, rounds):
+    """The same comparison in short blocks, serial and cluster alternated, so that both
+    see the same average load of a shared machine."""
+    import distributed
+
+    base = drillstring.Case.from_file(CASE)
+    cases = [base.replace({"loads": {"wob": 20e3 + 35e3 * i / max(n - 1, 1)}}) for i in range(n)]
+    serial = cluster_time = 0.0
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        client.wait_for_workers(2)
+        drillstring.study(cases[:2], client=client)  # workers import the package
+        for r in range(rounds):
+            t = time.perf_counter()
+            drillstring.study(cases)
+            s = time.perf_counter() - t
+            t = time.perf_counter()
+            drillstring.study(cases, client=client)
+            c = time.perf_counter() - t
+            serial, cluster_time = serial + s, cluster_time + c
+            print(f"round {r + 1}: serial {s:.1f} s, LocalCluster(2) {c:.1f} s, {s / c:.2f}x; load {os.getloadavg()[0]:.1f}")
+    print(f"{rounds} x {n} cases: serial {serial:.1f} s, LocalCluster(2) {cluster_time:.1f} s, speed-up {serial / cluster_time:.2f}x")
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
-    parser.add_argument("what", choices=["overhead", "study"])
+    parser.add_argument("what", choices=["overhead", "study", "alternate"])
+    parser.add_argument("--rounds", type=int, default=4)
     parser.add_argument("--repeat", type=int, default=9)
     parser.add_argument("--cases", type=int, default=100)
     args = parser.parse_args()
-    overhead(args.repeat) if args.what == "overhead" else study(args.cases)
+    if args.what == "overhead":
+        overhead(args.repeat)
+    elif args.what == "study":
+        study(args.cases)
+    else:
+        alternate(args.cases, args.rounds)
