@@ -1,7 +1,8 @@
-//! Outputs of a run: the CSV tables (`csv`), `summary.json` (`json`) and the SVG figures
-//! (`plot`), and the writing of files.
+//! Outputs of a run: the CSV tables (`csv`), `summary.json` (`json`), the SVG figures
+//! (`plot`), the self-contained HTML report (`html`), and the writing of files.
 
 pub mod csv;
+pub mod html;
 pub mod json;
 pub mod plot;
 

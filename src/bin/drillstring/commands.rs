@@ -90,6 +90,49 @@ pub fn campbell(
     out.finish()
 }
 
+/// `report`: everything the case asks for (statics, buckling, modal basis, Campbell),
+/// the files of each stage, and `report.html` showing them on one self-contained page.
+/// A stage that fails still leaves a report of the stages before it (then the error).
+pub fn report(
+    common: &Common,
+    section_md: Option<f64>,
+    threads: Option<usize>,
+) -> Result<(), Error> {
+    let mut out = Outputs::start(common)?;
+    let stages = (|| {
+        out.statics(section_md)?;
+        out.modal()?;
+        out.campbell(threads, &[], 0.0)
+    })();
+    let failure = stages.as_ref().err().map(|e| e.to_string());
+    report::create_dir(&out.dir).map_err(io)?;
+    let page = out.report_html(common, failure)?;
+    stages?;
+    out.finish()?;
+    println!("report: {}", page.display());
+    Ok(())
+}
+
+/// The command line as a shell would take it back (arguments with spaces or shell
+/// characters single-quoted), the program named `drillstring`.
+fn command_line() -> String {
+    let quote = |a: String| {
+        let plain = !a.is_empty()
+            && a
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
+        if plain {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    std::iter::once("drillstring".to_string())
+        .chain(std::env::args().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// A run of the pipeline and the files written from it.
 struct Outputs {
     run: Run,
@@ -220,6 +263,52 @@ impl Outputs {
             self.run.lap("campbell_plots");
         }
         Ok(())
+    }
+
+    /// `report.html` of the stages run so far (`failure`: the error that stopped the
+    /// run), with the figures already written in the output directory inlined.
+    fn report_html(&self, common: &Common, failure: Option<String>) -> Result<PathBuf, Error> {
+        use report::html::{self, Figure, Place};
+        const FIGURES: [(Place, &str, &str); 7] = [
+            (Place::Well, "well_trajectory.svg", "Well trajectory: plan view, vertical section and 3D view, with the section bottoms (paper Fig. 5)."),
+            (Place::Statics, "static_displacements.svg", "Static displacements against MD: lateral u, v with the clearance, radial against the clearance, axial w (paper Fig. 6)."),
+            (Place::Statics, "contact_forces.svg", "Normal contact force, friction force and friction torque at the nodes (paper Fig. 7)."),
+            (Place::Statics, "cross_section.svg", "Cross-section of the string in its hole with and without friction (paper Fig. 8)."),
+            (Place::Statics, "axial_force_torque.svg", "Axial force and torque along the string, with friction (solid) and without (dashed) (paper Fig. 9)."),
+            (Place::Campbell, "campbell.svg", "Campbell diagram: frequency of every track against speed, the excitation lines and the critical speeds (paper Fig. 10)."),
+            (Place::Campbell, "growth_rate.svg", "Growth rate of every track against speed; positive is unstable."),
+        ];
+        let mut figures = Vec::new();
+        if self.plots {
+            for (place, file, caption) in FIGURES {
+                // A figure of a stage that did not run was not drawn: left out.
+                if let Ok(svg) = std::fs::read_to_string(self.dir.join(file)) {
+                    figures.push(Figure {
+                        place,
+                        caption: caption.to_string(),
+                        svg,
+                    });
+                }
+            }
+        }
+        let r = &self.run;
+        let page = html::Report {
+            model: &r.model,
+            statics: r.statics.as_ref(),
+            buckling: r.buckling.as_ref(),
+            basis: r.basis.as_ref(),
+            campbell: r.campbell.as_ref(),
+            warnings: &r.warnings,
+            failure,
+            figures,
+            plots: self.plots,
+            reproduce: html::Reproduce {
+                program: format!("drillstring {}", env!("CARGO_PKG_VERSION")),
+                command: command_line(),
+                inputs: html::input_files(&common.case).map_err(io)?,
+            },
+        };
+        report::write_file(&self.dir, "report.html", &page.html()).map_err(io)
     }
 
     fn finish(mut self) -> Result<(), Error> {

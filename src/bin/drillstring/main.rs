@@ -82,6 +82,19 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Everything the case asks for, then `report.html`: one self-contained page (inline
+    /// CSS and SVG figures) with the case, the results, the warnings and how to reproduce.
+    Report {
+        #[command(flatten)]
+        common: Common,
+        /// MD (m) of the cross-section drawn with and without friction (Fig. 8;
+        /// default: 113 m as in the paper, or the bit on a shorter string).
+        #[arg(long)]
+        section_md: Option<f64>,
+        /// Worker threads for the speed sweep (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -99,6 +112,11 @@ fn main() -> ExitCode {
             speed,
             threads,
         } => commands::campbell(&common, section_md, threads, &mode_shapes, speed),
+        Command::Report {
+            common,
+            section_md,
+            threads,
+        } => commands::report(&common, section_md, threads),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
