@@ -39,7 +39,8 @@ pub enum Quantity {
     Viscosity,
 }
 
-/// `value` (SI) as the report writes it: the number and its unit, one space between.
+/// `value` (SI) as the report writes it: the number, a no-break space (the unit does not
+/// wrap onto the next line of a table cell), the unit.
 /// Not finite values (an infinite critical force where there is no clearance) are
 /// written as words, never as a misleading number.
 pub fn quantity(q: Quantity, value: f64) -> String {
@@ -51,24 +52,25 @@ pub fn quantity(q: Quantity, value: f64) -> String {
     }
     // `+ 0.0` turns a -0.0 (a weightless case's hook load) into 0.0.
     let v = value + 0.0;
-    match q {
-        Quantity::Force => format!("{:.1} kN", v / 1e3 + 0.0),
-        Quantity::SmallForce => format!("{v:.1} N"),
-        Quantity::Torque => format!("{:.2} kN·m", v / 1e3 + 0.0),
-        Quantity::Depth => format!("{v:.1} m"),
-        Quantity::Length => format!("{v:.3} m"),
-        Quantity::Diameter => format!("{v:.4} m"),
-        Quantity::Penetration => format!("{v:.2e} m"),
-        Quantity::Speed => format!("{} rpm", speed_digits(v)),
-        Quantity::Frequency => format!("{v:.4} Hz"),
-        Quantity::Density => format!("{v:.0} kg/m³"),
-        Quantity::DoglegSeverity => format!("{v:.2} °/30 m"),
-        Quantity::Acceleration => format!("{v:.2} m/s²"),
-        Quantity::Mass => format!("{v:.4} kg"),
-        Quantity::Inertia => format!("{v:.4e} kg·m²"),
-        Quantity::Stiffness => format!("{v:.3e} N/m"),
-        Quantity::Viscosity => format!("{v:.3e} m²/s"),
-    }
+    let (number, unit) = match q {
+        Quantity::Force => (format!("{:.1}", v / 1e3 + 0.0), "kN"),
+        Quantity::SmallForce => (format!("{v:.1}"), "N"),
+        Quantity::Torque => (format!("{:.2}", v / 1e3 + 0.0), "kN·m"),
+        Quantity::Depth => (format!("{v:.1}"), "m"),
+        Quantity::Length => (format!("{v:.3}"), "m"),
+        Quantity::Diameter => (format!("{v:.4}"), "m"),
+        Quantity::Penetration => (format!("{v:.2e}"), "m"),
+        Quantity::Speed => (speed_digits(v), "rpm"),
+        Quantity::Frequency => (format!("{v:.4}"), "Hz"),
+        Quantity::Density => (format!("{v:.0}"), "kg/m³"),
+        Quantity::DoglegSeverity => (format!("{v:.2}"), "°/30\u{a0}m"),
+        Quantity::Acceleration => (format!("{v:.2}"), "m/s²"),
+        Quantity::Mass => (format!("{v:.4}"), "kg"),
+        Quantity::Inertia => (format!("{v:.4e}"), "kg·m²"),
+        Quantity::Stiffness => (format!("{v:.3e}"), "N/m"),
+        Quantity::Viscosity => (format!("{v:.3e}"), "m²/s"),
+    };
+    format!("{number}\u{a0}{unit}")
 }
 
 /// A speed to one decimal, or to three significant digits below 1 rpm, so that an onset
@@ -88,13 +90,14 @@ mod tests {
 
     #[test]
     fn numbers_carry_their_unit_and_precision() {
-        assert_eq!(quantity(Quantity::Force, 49050.0), "49.0 kN"); // 49.05 is 49.04999...
-        assert_eq!(quantity(Quantity::Force, 49060.0), "49.1 kN");
-        assert_eq!(quantity(Quantity::Force, -0.0), "0.0 kN");
-        assert_eq!(quantity(Quantity::Torque, 4905.0), "4.91 kN·m");
-        assert_eq!(quantity(Quantity::Speed, 0.017927), "0.0179 rpm");
-        assert_eq!(quantity(Quantity::Speed, 101.55), "101.5 rpm"); // 101.549999...
-        assert_eq!(quantity(Quantity::Diameter, 0.2159), "0.2159 m");
+        let q = |k, v| quantity(k, v).replace('\u{a0}', " ");
+        assert_eq!(quantity(Quantity::Force, 49050.0), "49.0\u{a0}kN"); // 49.05 is 49.04999...
+        assert_eq!(q(Quantity::Force, 49060.0), "49.1 kN");
+        assert_eq!(q(Quantity::Force, -0.0), "0.0 kN");
+        assert_eq!(q(Quantity::Torque, 4905.0), "4.91 kN·m");
+        assert_eq!(q(Quantity::Speed, 0.017927), "0.0179 rpm");
+        assert_eq!(q(Quantity::Speed, 101.55), "101.5 rpm"); // 101.549999...
+        assert_eq!(q(Quantity::Diameter, 0.2159), "0.2159 m");
         assert_eq!(quantity(Quantity::Force, f64::INFINITY), "infinite");
         assert_eq!(quantity(Quantity::Force, f64::NAN), "not a number");
     }
