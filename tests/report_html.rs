@@ -131,8 +131,8 @@ fn attribute_values<'a>(html: &'a str, attr: &str) -> Vec<&'a str> {
 fn assert_self_contained(html: &str) {
     let lower = html.to_ascii_lowercase();
     for bad in [
-        "<script", "<img", "<iframe", "<embed", "<object", "<link", "<image", "<use",
-        "<video", "<audio", "<source", "@import", "url(",
+        "<script", "<img", "<iframe", "<embed", "<object", "<link", "<image", "<use", "<video",
+        "<audio", "<source", "@import", "url(",
     ] {
         assert!(!lower.contains(bad), "the report holds {bad:?}");
     }
@@ -205,10 +205,8 @@ fn the_report_is_self_contained_and_escapes_user_text() {
 fn a_failed_stage_still_leaves_a_report() {
     // No constraint and no support: gravity pushes the string along a rigid motion that
     // nothing holds, and the static solve fails (it does not converge).
-    let (ok, html, out_dir, _) = report(
-        "failed",
-        &case_text("unheld <string>", "constraints = []"),
-    );
+    let (ok, html, out_dir, _) =
+        report("failed", &case_text("unheld <string>", "constraints = []"));
     assert!(!ok, "the run must fail");
     assert_self_contained(&html);
     assert!(html.contains("The run stopped before its end"));

@@ -118,8 +118,7 @@ pub fn report(
 fn command_line() -> String {
     let quote = |a: String| {
         let plain = !a.is_empty()
-            && a
-                .chars()
+            && a.chars()
                 .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
         if plain {
             a

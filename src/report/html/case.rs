@@ -232,7 +232,15 @@ fn string_table(model: &Model) -> Table {
     let mut t = Table::new(
         "data",
         &[
-            "Type", "Name", "Count", "Length", "OD", "ID", "Elements", "Material", "Tool joint",
+            "Type",
+            "Name",
+            "Count",
+            "Length",
+            "OD",
+            "ID",
+            "Elements",
+            "Material",
+            "Tool joint",
         ],
     );
     for (ci, c) in model.case.components.iter().enumerate() {

@@ -97,6 +97,8 @@ mod tests {
         let mut t = Table::new("data", &["name"]);
         t.row(vec!["<b>".into()]);
         assert!(t.html().contains("<td>&lt;b&gt;</td>"));
-        assert!(facts(&[("a<", "b>".into())]).contains("<th scope=\"row\">a&lt;</th><td>b&gt;</td>"));
+        assert!(
+            facts(&[("a<", "b>".into())]).contains("<th scope=\"row\">a&lt;</th><td>b&gt;</td>")
+        );
     }
 }

@@ -21,6 +21,7 @@ pub use format::{quantity, Quantity};
 pub use markup::escape;
 pub use sha256::sha256_hex;
 
+use super::OutputError;
 use crate::buckling::Buckling;
 use crate::campbell::Campbell;
 use crate::modal::basis::ModalBasis;
@@ -29,7 +30,6 @@ use crate::Model;
 use markup::{facts, para};
 use std::fmt::Write as _;
 use std::path::Path;
-use super::OutputError;
 
 /// The section of the report a figure belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -135,10 +135,10 @@ impl Report<'_> {
             escape(&self.model.case.file.display().to_string())
         );
         if let Some(f) = &self.failure {
-            let _ = write!(
+            let _ = writeln!(
                 s,
                 "<div class=\"failure\"><strong>The run stopped before its end:</strong> {}. \
-                 The sections below show the stages that finished; the others are marked not computed.</div>\n",
+                 The sections below show the stages that finished; the others are marked not computed.</div>",
                 escape(f)
             );
         }
@@ -200,7 +200,8 @@ impl Report<'_> {
         ));
         rows.push((
             "Static equilibrium",
-            self.buckling.map_or_else(not, |b| results::stability_text(b).into()),
+            self.buckling
+                .map_or_else(not, |b| results::stability_text(b).into()),
         ));
         let (lowest, onset) = match self.campbell {
             Some(c) => (
@@ -305,9 +306,16 @@ fn inline_figure(caption: &str, svg: &str) -> String {
         _ => "",
     };
     let lower = body.to_ascii_lowercase();
-    let unsafe_content = ["<script", "href", "<image", "<foreignobject", "url(", "@import"]
-        .iter()
-        .any(|p| lower.contains(p));
+    let unsafe_content = [
+        "<script",
+        "href",
+        "<image",
+        "<foreignobject",
+        "url(",
+        "@import",
+    ]
+    .iter()
+    .any(|p| lower.contains(p));
     if body.is_empty() || unsafe_content {
         return format!(
             "<figure><p class=\"missing\">Figure not inlined (not a plain SVG): {caption}</p></figure>\n"

@@ -63,7 +63,12 @@ pub fn section() -> String {
          (the full notes: <code>docs/model-notes.md</code> of the program's source):</p>\n<ul>\n",
     );
     for (name, what) in DEPARTURES {
-        let _ = writeln!(s, "<li><strong>{}</strong>: {}</li>", escape(name), escape(what));
+        let _ = writeln!(
+            s,
+            "<li><strong>{}</strong>: {}</li>",
+            escape(name),
+            escape(what)
+        );
     }
     s.push_str("</ul>\n<p>Topics of the model notes: ");
     s.push_str(&escape(&topics().join("; ")));

@@ -43,7 +43,10 @@ pub fn statics(model: &Model, st: Option<&StaticSolution>, figures: &str) -> Str
     let stages: Vec<String> = st.lambda_stages.iter().map(|l| format!("{l:e}")).collect();
     let rows = vec![
         ("Hook load", quantity(Quantity::Force, st.hook_load)),
-        ("Surface torque", quantity(Quantity::Torque, st.surface_torque)),
+        (
+            "Surface torque",
+            quantity(Quantity::Torque, st.surface_torque),
+        ),
         ("Solution", solution.to_string()),
         (
             "Newton",
@@ -175,7 +178,9 @@ pub fn buckling(b: Option<&Buckling>) -> String {
     ];
     let mut s = open("buckling", title);
     s.push_str(&facts(&rows));
-    s.push_str("<h3>Buckled ranges (compression above the closed-form sinusoidal critical force)</h3>\n");
+    s.push_str(
+        "<h3>Buckled ranges (compression above the closed-form sinusoidal critical force)</h3>\n",
+    );
     if b.buckled_ranges.is_empty() {
         s.push_str(&para(
             "None: no element's compression exceeds its sinusoidal critical force.",
@@ -230,7 +235,15 @@ pub fn modal_basis(basis: Option<&ModalBasis>) -> String {
     ];
     let mut t = Table::new(
         "data",
-        &["Mode", "Frequency at rest", "Kind", "N_F", "N_T", "N_L", "Rigid"],
+        &[
+            "Mode",
+            "Frequency at rest",
+            "Kind",
+            "N_F",
+            "N_T",
+            "N_L",
+            "Rigid",
+        ],
     );
     let rigid_modes = b.rigid_modes.iter().map(|r| (0.0, &r.kind, true));
     let frequencies = b.frequencies_hz();
