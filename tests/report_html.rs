@@ -19,7 +19,9 @@
 //! (kN to 0.1).
 //!
 //! A second case whose static solve fails (a string held by nothing under gravity) must
-//! still leave a report, with the error and the later stages "not computed", and exit 1.
+//! still leave a report, with the error and the later stages "not computed", and exit 1;
+//! written into the folder of an earlier successful run, it shows none of that run's
+//! figures.
 
 mod common;
 
@@ -98,7 +100,11 @@ modes = 4
 /// Writes the case in a fresh directory, runs `report` on it; (exit ok, report text,
 /// output directory, case path).
 fn report(label: &str, text: &str) -> (bool, String, std::path::PathBuf, std::path::PathBuf) {
-    let dir = common::temp_dir(label);
+    report_in(&common::temp_dir(label), text)
+}
+
+/// Writes the case in `dir` and runs `report` on it into `dir/out`.
+fn report_in(dir: &Path, text: &str) -> (bool, String, std::path::PathBuf, std::path::PathBuf) {
     let case = dir.join("case.toml");
     std::fs::write(&case, text).expect("case written");
     let out_dir = dir.join("out");
@@ -203,11 +209,20 @@ fn the_report_is_self_contained_and_escapes_user_text() {
 
 #[test]
 fn a_failed_stage_still_leaves_a_report() {
+    // A successful run first, into the same folder: its figures must not be shown in the
+    // report of the failed run that follows.
+    let dir = common::temp_dir("failed");
+    let (ok, _, _, _) = report_in(&dir, &case_text("first", ""));
+    assert!(ok);
     // No constraint and no support: gravity pushes the string along a rigid motion that
     // nothing holds, and the static solve fails (it does not converge).
-    let (ok, html, out_dir, _) =
-        report("failed", &case_text("unheld <string>", "constraints = []"));
+    let (ok, html, out_dir, _) = report_in(&dir, &case_text("unheld <string>", "constraints = []"));
     assert!(!ok, "the run must fail");
+    assert!(out_dir.join("campbell.svg").exists());
+    assert!(
+        !html.contains("<svg"),
+        "a figure of the earlier run is shown"
+    );
     assert_self_contained(&html);
     assert!(html.contains("The run stopped before its end"));
     assert!(html.contains("unheld &lt;string&gt;"));

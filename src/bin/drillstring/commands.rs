@@ -137,6 +137,9 @@ struct Outputs {
     run: Run,
     dir: PathBuf,
     plots: bool,
+    /// The SVG files drawn by this run (the report inlines these, never a figure left in
+    /// the directory by an earlier run).
+    drawn: Vec<&'static str>,
 }
 
 impl Outputs {
@@ -154,6 +157,7 @@ impl Outputs {
             run,
             dir,
             plots: !common.no_plots,
+            drawn: Vec::new(),
         })
     }
 
@@ -200,6 +204,13 @@ impl Outputs {
             let b = self.run.buckling.as_ref();
             plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
                 .map_err(plot_err)?;
+            self.drawn.extend([
+                "well_trajectory.svg",
+                "static_displacements.svg",
+                "contact_forces.svg",
+                "cross_section.svg",
+                "axial_force_torque.svg",
+            ]);
             self.run.lap("static_plots");
         }
         Ok(())
@@ -242,6 +253,7 @@ impl Outputs {
             let (m, d) = (&self.run.model, &self.dir);
             plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
             plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
+            self.drawn.extend(["campbell.svg", "growth_rate.svg"]);
             if !mode_shapes.is_empty() {
                 let mut shapes = Vec::new();
                 for &track in mode_shapes {
@@ -278,16 +290,18 @@ impl Outputs {
             (Place::Campbell, "growth_rate.svg", "Growth rate of every track against speed; positive is unstable."),
         ];
         let mut figures = Vec::new();
-        if self.plots {
-            for (place, file, caption) in FIGURES {
-                // A figure of a stage that did not run was not drawn: left out.
-                if let Ok(svg) = std::fs::read_to_string(self.dir.join(file)) {
-                    figures.push(Figure {
-                        place,
-                        caption: caption.to_string(),
-                        svg,
-                    });
-                }
+        // A figure of a stage that did not run (or failed) was not drawn: left out.
+        for (place, file, caption) in FIGURES {
+            if self.drawn.contains(&file) {
+                let path = self.dir.join(file);
+                let svg = std::fs::read_to_string(&path).map_err(|e| {
+                    Error::Output(format!("{}: cannot read it back: {e}", path.display()))
+                })?;
+                figures.push(Figure {
+                    place,
+                    caption: caption.to_string(),
+                    svg,
+                });
             }
         }
         let r = &self.run;
