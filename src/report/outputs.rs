@@ -73,6 +73,9 @@ pub struct Outputs {
     pub files: Vec<(String, String)>,
     options: Options,
     section_md: f64,
+    /// The SVG files drawn by this run (the report inlines these, never a figure left in
+    /// the directory by an earlier run).
+    drawn: Vec<&'static str>,
 }
 
 impl Outputs {
@@ -85,22 +88,93 @@ impl Outputs {
         dir: Option<PathBuf>,
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<Outputs, Error> {
-        let mut out = Outputs {
+        let mut out = Outputs::start(run, options, dir);
+        out.stages(command, progress)?;
+        out.finish()?;
+        Ok(out)
+    }
+
+    /// Outputs of `run` not computed yet: [`Outputs::stages`] then [`Outputs::finish`]
+    /// make them (what [`Outputs::execute`] does), with a report in between if wanted.
+    pub fn start(run: Run, options: Options, dir: Option<PathBuf>) -> Outputs {
+        Outputs {
             run,
             dir,
             files: Vec::new(),
             options,
             section_md: 0.0,
-        };
-        out.statics()?;
+            drawn: Vec::new(),
+        }
+    }
+
+    /// The stages of `command` and their files, up to the first that fails.
+    pub fn stages(
+        &mut self,
+        command: Command,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<(), Error> {
+        self.statics()?;
         if matches!(command, Command::Modal | Command::Campbell) {
-            out.modal()?;
+            self.modal()?;
         }
         if command == Command::Campbell {
-            out.campbell(progress)?;
+            self.campbell(progress)?;
         }
-        out.finish()?;
-        Ok(out)
+        Ok(())
+    }
+
+    /// `report.html` of the stages run so far (`failure`: the error that stopped the
+    /// run), with the figures this run drew inlined; `None` without an output directory.
+    pub fn report_html(
+        &self,
+        failure: Option<String>,
+        reproduce: super::html::Reproduce,
+    ) -> Result<Option<PathBuf>, Error> {
+        use super::html::{self, Figure, Place};
+        const FIGURES: [(Place, &str, &str); 7] = [
+            (Place::Well, "well_trajectory.svg", "Well trajectory: plan view, vertical section and 3D view, with the section bottoms (paper Fig. 5)."),
+            (Place::Statics, "static_displacements.svg", "Static displacements against MD: lateral u, v with the clearance, radial against the clearance, axial w (paper Fig. 6)."),
+            (Place::Statics, "contact_forces.svg", "Normal contact force, friction force and friction torque at the nodes (paper Fig. 7)."),
+            (Place::Statics, "cross_section.svg", "Cross-section of the string in its hole with and without friction (paper Fig. 8)."),
+            (Place::Statics, "axial_force_torque.svg", "Axial force and torque along the string, with friction (solid) and without (dashed) (paper Fig. 9)."),
+            (Place::Campbell, "campbell.svg", "Campbell diagram: frequency of every track against speed, the excitation lines and the critical speeds (paper Fig. 10)."),
+            (Place::Campbell, "growth_rate.svg", "Growth rate of every track against speed; positive is unstable."),
+        ];
+        let Some(dir) = &self.dir else {
+            return Ok(None);
+        };
+        super::create_dir(dir).map_err(io)?;
+        let mut figures = Vec::new();
+        // A figure of a stage that did not run (or failed) was not drawn: left out.
+        for (place, file, caption) in FIGURES {
+            if self.drawn.contains(&file) {
+                let path = dir.join(file);
+                let svg = std::fs::read_to_string(&path).map_err(|e| {
+                    Error::Output(format!("{}: cannot read it back: {e}", path.display()))
+                })?;
+                figures.push(Figure {
+                    place,
+                    caption: caption.to_string(),
+                    svg,
+                });
+            }
+        }
+        let r = &self.run;
+        let page = html::Report {
+            model: &r.model,
+            statics: r.statics.as_ref(),
+            buckling: r.buckling.as_ref(),
+            basis: r.basis.as_ref(),
+            campbell: r.campbell.as_ref(),
+            warnings: &r.warnings,
+            failure,
+            figures,
+            plots: self.options.plots,
+            reproduce,
+        };
+        super::write_file(dir, "report.html", &page.html())
+            .map(Some)
+            .map_err(io)
     }
 
     /// The text of a file made (`summary.json`, `static_nodes.csv`, ...).
@@ -200,6 +274,13 @@ impl Outputs {
         let b = self.run.buckling.as_ref();
         plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
             .map_err(plot_err)?;
+        self.drawn.extend([
+            "well_trajectory.svg",
+            "static_displacements.svg",
+            "contact_forces.svg",
+            "cross_section.svg",
+            "axial_force_torque.svg",
+        ]);
         Ok(())
     }
 
@@ -235,6 +316,7 @@ impl Outputs {
         );
         plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
         plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
+        self.drawn.extend(["campbell.svg", "growth_rate.svg"]);
         if !self.options.mode_shapes.is_empty() {
             let speed = self.options.speed;
             let mut shapes = Vec::new();
@@ -256,7 +338,8 @@ impl Outputs {
         Ok(())
     }
 
-    fn finish(&mut self) -> Result<(), Error> {
+    /// `summary.json`, the last file.
+    pub fn finish(&mut self) -> Result<(), Error> {
         self.run.lap("outputs");
         let r = &self.run;
         let mut s = Summary::new(

@@ -122,3 +122,56 @@ fn execute(common: &Common, command: Command, mut options: Options) -> Result<()
     print!("{}", summary::run(&out.run, &dir));
     Ok(())
 }
+
+/// `report`: everything the case asks for (statics, buckling, modal basis, Campbell),
+/// the files of each stage, and `report.html` showing them on one self-contained page.
+/// A stage that fails still leaves a report of the stages before it (then the error).
+pub fn report(
+    common: &Common,
+    section_md: Option<f64>,
+    threads: Option<usize>,
+) -> Result<(), Error> {
+    let run = Run::new(Case::from_file(&common.case)?)?;
+    let dir = output_dir(common, &run.model);
+    let options = Options {
+        section_md,
+        threads,
+        plots: !common.no_plots,
+        ..Options::default()
+    };
+    let mut out = Outputs::start(run, options, Some(dir.clone()));
+    let stages = out.stages(Command::Campbell, &|_, _| {});
+    let failure = stages.as_ref().err().map(|e| e.to_string());
+    let reproduce = report::html::Reproduce {
+        program: format!("drillstring {}", env!("CARGO_PKG_VERSION")),
+        command: command_line(),
+        inputs: report::html::input_files(&common.case).map_err(io)?,
+    };
+    let page = out.report_html(failure, reproduce)?;
+    stages?;
+    out.finish()?;
+    print!("{}", summary::run(&out.run, &dir));
+    if let Some(page) = page {
+        println!("report: {}", page.display());
+    }
+    Ok(())
+}
+
+/// The command line as a shell would take it back (arguments with spaces or shell
+/// characters single-quoted), the program named `drillstring`.
+fn command_line() -> String {
+    let quote = |a: String| {
+        let plain = !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c));
+        if plain {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    std::iter::once("drillstring".to_string())
+        .chain(std::env::args().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
