@@ -31,6 +31,7 @@ pub mod parallel;
 pub mod pipeline;
 pub mod report;
 pub mod statics;
+pub mod torque_drag;
 
 pub use model::Model;
 pub use pipeline::{Analysis, Run};

@@ -42,7 +42,8 @@ pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
             "the static tangent is singular: no unit-WOB response".into()
         });
     };
-    let wob = model.case.loads.wob;
+    // The WOB of the solution's operation (0 off bottom).
+    let wob = model.case.statics.bit_loads(&model.case.loads).0;
     let weight: f64 = model
         .mesh
         .elements

@@ -21,6 +21,7 @@ pub(super) struct CaseFile {
     #[serde(rename = "static")]
     pub(super) statics: Option<StaticFile>,
     pub(super) campbell: Option<CampbellFile>,
+    pub(super) td: Option<TdFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -47,6 +48,7 @@ pub(super) struct MaterialFile {
     pub(super) young_modulus: f64,
     pub(super) poisson_ratio: f64,
     pub(super) shear_factor: Option<f64>,
+    pub(super) yield_strength: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -158,6 +160,11 @@ pub(super) struct StaticFile {
     pub(super) tension_stiffening: Option<bool>,
     pub(super) tolerance: Option<f64>,
     pub(super) max_iterations: Option<i64>,
+    pub(super) operation: Option<String>,
+    pub(super) operations: Option<Vec<String>>,
+    pub(super) trip_speed: Option<f64>,
+    pub(super) rpm: Option<f64>,
+    pub(super) off_bottom_torque: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -207,4 +214,14 @@ pub(super) struct CampbellFile {
     pub(super) speeds_rpm: Option<SpeedsFile>,
     pub(super) modes: Option<i64>,
     pub(super) excitation_orders: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TdFile {
+    pub(super) bit_depths: Option<SpeedRangeFile>,
+    pub(super) friction_factors: Option<Vec<f64>>,
+    pub(super) hook_load_readings: Option<String>,
+    pub(super) readings_operation: Option<String>,
+    pub(super) stiff_step: Option<f64>,
 }

@@ -73,6 +73,9 @@ pub struct Material {
     /// section takes Cowper's value for its own hollow circle
     /// ([`crate::model::section::cowper_shear_factor`]).
     pub shear_factor: Option<f64>,
+    /// Minimum yield strength (Pa), for the tension and torsion limits of the
+    /// torque-and-drag figure (API RP 7G); `None` when the case does not give it.
+    pub yield_strength: Option<f64>,
 }
 
 impl Material {
@@ -220,12 +223,122 @@ pub struct Constraint {
     pub dofs: Vec<usize>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StaticSettings {
     pub friction: bool,
     pub tension_stiffening: bool,
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// The rig operation the static solution is for (docs/torque-drag.md).
+    pub operation: Operation,
+    /// The operations of the torque-and-drag table (`td.csv`); the first is `operation`.
+    pub operations: Vec<Operation>,
+    /// Axial speed of the string for `rotating_while_tripping` (m/s, positive = into the
+    /// hole, negative = pulling out).
+    pub trip_speed: f64,
+    /// Rotary speed for `rotating_while_tripping` (rpm).
+    pub rpm: Option<f64>,
+    /// Torque on bit of the off-bottom operations (N.m; default 0).
+    pub off_bottom_torque: f64,
+}
+
+/// A rig operation: which loads act at the bit and which way the string slides against
+/// the wall (the direction of the friction force, opposing the contact point's velocity).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Operation {
+    /// Drilling with the string rotating: the case's WOB and TOB, friction
+    /// circumferential (the paper's Eq. 15; the default).
+    RotatingOnBottom,
+    /// Rotating off bottom: WOB 0, TOB = `off_bottom_torque`, friction circumferential.
+    RotatingOffBottom,
+    /// Pick-up: the string pulled out, not rotating; WOB 0, TOB 0, friction axial
+    /// (downhole, opposing the upward motion).
+    TrippingOut,
+    /// Slack-off: the string lowered, not rotating; WOB 0, TOB 0, friction axial (uphole).
+    TrippingIn,
+    /// Drilling with a motor, the string not rotating: the case's WOB, TOB 0 at the string
+    /// (the motor's reactive torque is not modelled), friction axial (uphole).
+    Sliding,
+    /// Rotating and moving axially (reaming, back-reaming): WOB 0, TOB =
+    /// `off_bottom_torque`, friction split between axial and circumferential by the ratio
+    /// of `trip_speed` to the contact point's surface speed `Ω Re`.
+    RotatingWhileTripping,
+}
+
+impl Operation {
+    pub const ALL: [Operation; 6] = [
+        Operation::RotatingOnBottom,
+        Operation::RotatingOffBottom,
+        Operation::TrippingOut,
+        Operation::TrippingIn,
+        Operation::Sliding,
+        Operation::RotatingWhileTripping,
+    ];
+
+    /// The name in the case file and in the outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Operation::RotatingOnBottom => "rotating_on_bottom",
+            Operation::RotatingOffBottom => "rotating_off_bottom",
+            Operation::TrippingOut => "tripping_out",
+            Operation::TrippingIn => "tripping_in",
+            Operation::Sliding => "sliding",
+            Operation::RotatingWhileTripping => "rotating_while_tripping",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Operation> {
+        Operation::ALL.into_iter().find(|op| op.name() == name)
+    }
+}
+
+/// How the friction force of a contact is split (MODEL.md §5 extended,
+/// docs/torque-drag.md): the contact point's velocity relative to the wall is
+/// `v_axial e_z + Ω Re e_t`; the Coulomb force `mu N` opposes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionSplit {
+    /// Fraction of `mu N` acting circumferentially (opposing a positive rotation), in [0, 1].
+    pub circumferential: f64,
+    /// Signed fraction of `mu N` acting along the node's z axis (downhole positive), in
+    /// [-1, 1]: +1 when the string moves up (pick-up), -1 when it moves down.
+    pub axial: f64,
+}
+
+impl StaticSettings {
+    /// The friction split at a contact of outer radius `re` (m) for this operation.
+    pub fn friction_split(&self, re: f64) -> FrictionSplit {
+        let (circumferential, axial) = match self.operation {
+            Operation::RotatingOnBottom | Operation::RotatingOffBottom => (1.0, 0.0),
+            Operation::TrippingOut => (0.0, 1.0),
+            Operation::TrippingIn | Operation::Sliding => (0.0, -1.0),
+            Operation::RotatingWhileTripping => {
+                let surface = self.rpm.unwrap_or(0.0) * std::f64::consts::PI / 30.0 * re;
+                let v = self.trip_speed;
+                let speed = surface.hypot(v);
+                if speed > 0.0 {
+                    (surface / speed, -v / speed)
+                } else {
+                    (1.0, 0.0)
+                }
+            }
+        };
+        FrictionSplit {
+            circumferential,
+            axial,
+        }
+    }
+
+    /// WOB and TOB (N, N.m) of this operation, from the case's `[loads]`.
+    pub fn bit_loads(&self, loads: &Loads) -> (f64, f64) {
+        match self.operation {
+            Operation::RotatingOnBottom => (loads.wob, loads.tob),
+            Operation::RotatingOffBottom | Operation::RotatingWhileTripping => {
+                (0.0, self.off_bottom_torque)
+            }
+            Operation::TrippingOut | Operation::TrippingIn => (0.0, 0.0),
+            Operation::Sliding => (loads.wob, 0.0),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -233,6 +346,22 @@ pub struct CampbellSettings {
     pub speeds_rpm: Vec<f64>,
     pub modes: usize,
     pub excitation_orders: Vec<f64>,
+}
+
+/// `[td]`: bit depths and friction factors of the broomstick plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TdSettings {
+    /// Bit depths (MD, m), increasing; `None` = 10 depths from a tenth of the string's
+    /// length to all of it.
+    pub bit_depths: Option<Vec<f64>>,
+    /// Friction factors, one curve each (applied to every well section).
+    pub friction_factors: Vec<f64>,
+    /// Rig readings `(bit MD m, hook load N)` to overlay and fit the friction factor to.
+    pub hook_load_readings: Vec<(f64, f64)>,
+    /// The operation the readings were taken in (tripping_out by default).
+    pub readings_operation: Operation,
+    /// Spacing of the stiff-string points (m); `None`: at every bit depth.
+    pub stiff_step: Option<f64>,
 }
 
 /// A validated case: what every later stage reads.
@@ -254,6 +383,8 @@ pub struct Case {
     pub supports: Vec<Support>,
     pub statics: StaticSettings,
     pub campbell: CampbellSettings,
+    /// `[td]`: the broomstick plot of `drillstring td` (defaults when absent).
+    pub td: TdSettings,
 }
 
 impl Case {

@@ -3,13 +3,13 @@
 
 use super::file::{
     AtFile, CampbellFile, CaseFile, ComponentFile, DiskFile, MaterialFile, SectionFile,
-    SpeedRangeFile, SpeedsFile, StaticFile, SupportFile,
+    SpeedRangeFile, SpeedsFile, StaticFile, SupportFile, TdFile,
 };
 use super::survey::read_stations;
 use super::{
     disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
     Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Section,
-    StaticSettings, Support, ToolJoint, DOF_NAMES,
+    Operation, StaticSettings, Support, TdSettings, ToolJoint, DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -203,24 +203,7 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
         }
     };
 
-    let statics = {
-        let s = raw.statics.unwrap_or(StaticFile {
-            friction: None,
-            tension_stiffening: None,
-            tolerance: None,
-            max_iterations: None,
-        });
-        StaticSettings {
-            friction: s.friction.unwrap_or(true),
-            tension_stiffening: s.tension_stiffening.unwrap_or(true),
-            tolerance: positive(file, "static.tolerance", s.tolerance.unwrap_or(1e-8))?,
-            max_iterations: count(
-                file,
-                "static.max_iterations",
-                s.max_iterations.unwrap_or(200),
-            )?,
-        }
-    };
+    let statics = validate_statics(raw.statics, file)?;
 
     let campbell = {
         let c = raw.campbell.unwrap_or(CampbellFile {
@@ -307,6 +290,7 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
         supports,
         statics,
         campbell,
+        td: validate_td(raw.td, file, dir)?,
     })
 }
 
@@ -571,6 +555,10 @@ fn validate_materials(
                 .shear_factor
                 .map(|beta| positive(file, &format!("{key}.shear_factor"), beta))
                 .transpose()?,
+            yield_strength: m
+                .yield_strength
+                .map(|y| positive(file, &format!("{key}.yield_strength"), y))
+                .transpose()?,
         };
         if !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) {
             return Err(invalid(
@@ -707,6 +695,228 @@ fn validate_components(
             tool_joint,
             gauge_stiffness,
         });
+    }
+    Ok(out)
+}
+
+/// `[static]`: the Newton settings and the rig operation(s).
+fn validate_statics(raw: Option<StaticFile>, file: &Path) -> Result<StaticSettings, CaseError> {
+    let s = raw.unwrap_or(StaticFile {
+        friction: None,
+        tension_stiffening: None,
+        tolerance: None,
+        max_iterations: None,
+        operation: None,
+        operations: None,
+        trip_speed: None,
+        rpm: None,
+        off_bottom_torque: None,
+    });
+    let operation_named = |key: &str, name: &str| {
+        Operation::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Operation::ALL.iter().map(|op| op.name()).collect();
+            invalid(
+                file,
+                key,
+                format!("unknown operation \"{name}\" (one of {})", names.join(", ")),
+            )
+        })
+    };
+    let mut operations = Vec::new();
+    if let Some(list) = &s.operations {
+        if list.is_empty() {
+            return Err(invalid(file, "static.operations", "is an empty list"));
+        }
+        for (i, name) in list.iter().enumerate() {
+            let op = operation_named(&format!("static.operations[{}]", i + 1), name)?;
+            if operations.contains(&op) {
+                return Err(invalid(
+                    file,
+                    "static.operations",
+                    format!("\"{name}\" is listed twice"),
+                ));
+            }
+            operations.push(op);
+        }
+    }
+    let operation = match &s.operation {
+        Some(name) => operation_named("static.operation", name)?,
+        None => operations
+            .first()
+            .copied()
+            .unwrap_or(Operation::RotatingOnBottom),
+    };
+    if !operations.contains(&operation) {
+        operations.insert(0, operation);
+    } else if operations[0] != operation {
+        operations.retain(|&op| op != operation);
+        operations.insert(0, operation);
+    }
+    let trip_speed = finite(file, "static.trip_speed", s.trip_speed.unwrap_or(0.0))?;
+    let rpm = s
+        .rpm
+        .map(|r| non_negative(file, "static.rpm", r))
+        .transpose()?;
+    if operations.contains(&Operation::RotatingWhileTripping) {
+        let Some(r) = rpm else {
+            return Err(invalid(
+                file,
+                "static.rpm",
+                "is needed by the operation rotating_while_tripping (the rotary speed, rpm)",
+            ));
+        };
+        if r == 0.0 && trip_speed == 0.0 {
+            return Err(invalid(
+                file,
+                "static.trip_speed",
+                "and static.rpm are both 0: rotating_while_tripping needs a motion",
+            ));
+        }
+    }
+    Ok(StaticSettings {
+        friction: s.friction.unwrap_or(true),
+        tension_stiffening: s.tension_stiffening.unwrap_or(true),
+        tolerance: positive(file, "static.tolerance", s.tolerance.unwrap_or(1e-8))?,
+        max_iterations: count(
+            file,
+            "static.max_iterations",
+            s.max_iterations.unwrap_or(200),
+        )?,
+        operation,
+        operations,
+        trip_speed,
+        rpm,
+        off_bottom_torque: finite(
+            file,
+            "static.off_bottom_torque",
+            s.off_bottom_torque.unwrap_or(0.0),
+        )?,
+    })
+}
+
+/// `[td]`: the broomstick plot's bit depths and friction factors, and the rig readings.
+fn validate_td(raw: Option<TdFile>, file: &Path, dir: &Path) -> Result<TdSettings, CaseError> {
+    let Some(t) = raw else {
+        return Ok(TdSettings {
+            bit_depths: None,
+            friction_factors: vec![0.1, 0.2, 0.3, 0.4],
+            hook_load_readings: Vec::new(),
+            readings_operation: Operation::TrippingOut,
+            stiff_step: None,
+        });
+    };
+    let bit_depths = match t.bit_depths {
+        None => None,
+        Some(SpeedRangeFile { from, to, step }) => {
+            let key = "td.bit_depths";
+            positive(file, &format!("{key}.from"), from)?;
+            positive(file, &format!("{key}.step"), step)?;
+            if !(to.is_finite() && to >= from) {
+                return Err(invalid(
+                    file,
+                    format!("{key}.to"),
+                    format!("must be >= from ({from}), got {to}"),
+                ));
+            }
+            let n = ((to - from) / step + 1e-9).floor() as usize;
+            if n > 10_000 {
+                return Err(invalid(file, key, "more than 10000 bit depths"));
+            }
+            let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
+            if let Some(&last) = v.last() {
+                if to - last > 1e-9 * step.max(1.0) {
+                    v.push(to);
+                }
+            }
+            Some(v)
+        }
+    };
+    let friction_factors = t.friction_factors.unwrap_or_else(|| vec![0.1, 0.2, 0.3, 0.4]);
+    if friction_factors.is_empty() {
+        return Err(invalid(file, "td.friction_factors", "is an empty list"));
+    }
+    for (i, mu) in friction_factors.iter().enumerate() {
+        non_negative(file, &format!("td.friction_factors[{}]", i + 1), *mu)?;
+    }
+    let readings_operation = match &t.readings_operation {
+        None => Operation::TrippingOut,
+        Some(name) => Operation::from_name(name).ok_or_else(|| {
+            invalid(
+                file,
+                "td.readings_operation",
+                format!("unknown operation \"{name}\""),
+            )
+        })?,
+    };
+    let hook_load_readings = match &t.hook_load_readings {
+        None => Vec::new(),
+        Some(path) => read_readings(&dir.join(path), file)?,
+    };
+    let stiff_step = t
+        .stiff_step
+        .map(|s| positive(file, "td.stiff_step", s))
+        .transpose()?;
+    Ok(TdSettings {
+        bit_depths,
+        friction_factors,
+        hook_load_readings,
+        readings_operation,
+        stiff_step,
+    })
+}
+
+/// The rig's hook-load readings, a CSV `md,hook_load` (m, N).
+fn read_readings(path: &Path, case_file: &Path) -> Result<Vec<(f64, f64)>, CaseError> {
+    let key = format!("td.hook_load_readings ({})", path.display());
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(|e| invalid(case_file, &key, format!("cannot read the readings: {e}")))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| invalid(case_file, &key, format!("cannot read the header: {e}")))?
+        .clone();
+    let column = |name: &str| -> Result<usize, CaseError> {
+        headers
+            .iter()
+            .position(|h| h.eq_ignore_ascii_case(name))
+            .ok_or_else(|| {
+                invalid(
+                    case_file,
+                    &key,
+                    format!("the header has no column `{name}` (expected md,hook_load)"),
+                )
+            })
+    };
+    let (c_md, c_load) = (column("md")?, column("hook_load")?);
+    let mut out = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let row = i + 2;
+        let record = record.map_err(|e| invalid(case_file, &key, format!("line {row}: {e}")))?;
+        let field = |c: usize, name: &str| -> Result<f64, CaseError> {
+            let text = record.get(c).unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(invalid(
+                    case_file,
+                    &key,
+                    format!("line {row}: {name} \"{text}\" is not a number"),
+                )),
+            }
+        };
+        let md = field(c_md, "md")?;
+        if md <= 0.0 {
+            return Err(invalid(
+                case_file,
+                &key,
+                format!("line {row}: md must be positive, got {md}"),
+            ));
+        }
+        out.push((md, field(c_load, "hook_load")?));
+    }
+    if out.is_empty() {
+        return Err(invalid(case_file, &key, "has no readings"));
     }
     Ok(out)
 }

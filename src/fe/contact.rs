@@ -46,6 +46,11 @@ pub struct NodeContact {
     pub torque_gradient: [f64; 2],
     /// Tangent stiffness of the normal force alone, `-d Fn / d (u, v)` (the `K_b` of §7).
     pub normal_stiffness: [[f64; 2]; 2],
+    /// Axial friction force along the nodal z axis (N, downhole positive): `mu_a f`,
+    /// zero for a string that only rotates.
+    pub axial_friction: f64,
+    /// `d axial_friction / d (u, v)`.
+    pub axial_gradient: [f64; 2],
 }
 
 impl ContactLaw {
@@ -102,8 +107,27 @@ impl ContactLaw {
     }
 
     /// Contact at a node displaced by `(u, v)` from the well axis, with clearance `j0`,
-    /// friction coefficient `mu` (0 for no friction) and outer radius `re`.
+    /// friction coefficient `mu` (0 for no friction) and outer radius `re`; the string
+    /// rotating, not moving axially (friction circumferential, Eq. 15).
     pub fn evaluate(&self, u: f64, v: f64, j0: f64, mu: f64, re: f64) -> NodeContact {
+        self.evaluate_sliding(u, v, j0, mu, 0.0, re)
+    }
+
+    /// [`ContactLaw::evaluate`] with the Coulomb force split between the directions of the
+    /// contact point's motion (docs/torque-drag.md): `mu` is the circumferential part,
+    /// `mu_axial` the signed axial one (downhole positive: a string pulled up gets
+    /// `mu_axial > 0`). With a total coefficient `mu_0` and the split `(c, a)` of
+    /// [`crate::case::FrictionSplit`], `mu = c mu_0` and `mu_axial = a mu_0`, so the
+    /// friction force has magnitude `mu_0 f` and opposes the velocity.
+    pub fn evaluate_sliding(
+        &self,
+        u: f64,
+        v: f64,
+        j0: f64,
+        mu: f64,
+        mu_axial: f64,
+        re: f64,
+    ) -> NodeContact {
         let r = (u * u + v * v).sqrt();
         let gap = r - j0;
         let j = j0.max(1e-7);
@@ -158,6 +182,8 @@ impl ContactLaw {
                 [-normal_jacobian[0][0], -normal_jacobian[0][1]],
                 [-normal_jacobian[1][0], -normal_jacobian[1][1]],
             ],
+            axial_friction: mu_axial * f,
+            axial_gradient: [mu_axial * df * er[0], mu_axial * df * er[1]],
         }
     }
 }
@@ -235,6 +261,37 @@ mod tests {
         }
         // Inside the taper near the axis.
         check_jacobian(law(1e3), 0.015, 0.003, j0, 0.3);
+    }
+
+    /// The axial friction force and its gradient (tripping: `mu_axial = ±mu`).
+    #[test]
+    fn axial_friction_gradient_matches_central_differences() {
+        let j0 = 0.045;
+        let re = 0.0635;
+        for &lambda in &[1e3, 1e5, 7e7] {
+            for &(u, v) in &[(0.0452, 0.0013), (-0.03, 0.0338), (0.02, 0.015)] {
+                for &(mu, mu_a) in &[(0.0, 0.3), (0.0, -0.3), (0.18, -0.24)] {
+                    let l = law(lambda);
+                    let c = l.evaluate_sliding(u, v, j0, mu, mu_a, re);
+                    assert!((c.axial_friction - mu_a * c.normal_force).abs() < 1e-12);
+                    let scale = c.axial_gradient[0].hypot(c.axial_gradient[1]).max(1e-300);
+                    let h = 1e-8;
+                    for k in 0..2 {
+                        let (mut p, mut m) = ([u, v], [u, v]);
+                        p[k] += h;
+                        m[k] -= h;
+                        let fp = l.evaluate_sliding(p[0], p[1], j0, mu, mu_a, re);
+                        let fm = l.evaluate_sliding(m[0], m[1], j0, mu, mu_a, re);
+                        let fd = (fp.axial_friction - fm.axial_friction) / (2.0 * h);
+                        assert!(
+                            (fd - c.axial_gradient[k]).abs() / scale < 1e-6,
+                            "dFa/dq{k}: fd {fd} exact {}",
+                            c.axial_gradient[k]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -447,6 +447,7 @@ mod tests {
             young_modulus: 2.1e11,
             poisson_ratio: 0.3,
             shear_factor: Some(0.9),
+            yield_strength: None,
         }
     }
 

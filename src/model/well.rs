@@ -132,6 +132,39 @@ impl Well {
         (vec3::add(a.position, offset), t)
     }
 
+    /// `dt/ds` at `md` (1/m): the curvature vector of the arc holding `md` (zero on a
+    /// straight interval and beyond the survey). At a station it is the lower interval's.
+    pub fn curvature_at(&self, md: f64) -> Vec3 {
+        if self.stations.len() < 2 {
+            return [0.0; 3];
+        }
+        let i = self.interval(md);
+        let (a, b) = (self.stations[i], self.stations[i + 1]);
+        let length = b.md - a.md;
+        let beta = dogleg(a.tangent, b.tangent);
+        if md > b.md || length <= 0.0 || beta < 1e-9 {
+            return [0.0; 3];
+        }
+        // Derivative of the slerp tangent of `arc_point` (unit length, so no
+        // normalization term).
+        let x = (md - a.md) / length;
+        let sb = beta.sin();
+        let k = beta / (length * sb);
+        vec3::add(
+            vec3::scale(a.tangent, -k * ((1.0 - x) * beta).cos()),
+            vec3::scale(b.tangent, k * (x * beta).cos()),
+        )
+    }
+
+    /// MDs of the survey stations strictly between `from` and `to` (where the curvature
+    /// jumps).
+    pub fn stations_between(&self, from: f64, to: f64) -> impl Iterator<Item = f64> + '_ {
+        self.stations
+            .iter()
+            .map(|s| s.md)
+            .filter(move |&md| md > from && md < to)
+    }
+
     /// Position (north, east, tvd) at `md`.
     pub fn position_at(&self, md: f64) -> Vec3 {
         self.point_at(md).0
@@ -211,6 +244,30 @@ mod tests {
             let theta = md / r;
             assert!((p[2] - r * theta.sin()).abs() < 1e-9 * r);
         }
+    }
+
+    #[test]
+    fn curvature_is_the_derivative_of_the_tangent() {
+        let well = Well::new(
+            &[
+                station(0.0, 0.0, 0.0),
+                station(200.0, 20.0, 30.0),
+                station(500.0, 50.0, 80.0),
+            ],
+            &[],
+        );
+        for &md in &[10.0, 150.0, 250.0, 499.0] {
+            let h = 1e-4;
+            let fd = vec3::scale(
+                vec3::sub(well.tangent_at(md + h), well.tangent_at(md - h)),
+                0.5 / h,
+            );
+            let k = well.curvature_at(md);
+            for c in 0..3 {
+                assert!((fd[c] - k[c]).abs() < 1e-8, "md {md}: {fd:?} vs {k:?}");
+            }
+        }
+        assert_eq!(well.curvature_at(600.0), [0.0; 3]);
     }
 
     #[test]

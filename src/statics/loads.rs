@@ -19,7 +19,8 @@ pub fn buoyed_weight(case: &Case, section: &BeamSection) -> f64 {
 }
 
 /// Static loads `F_s` (full vector, nodal frames): buoyed weight as consistent nodal
-/// loads, and at the bit an axial force −WOB and a torque −TOB.
+/// loads, and at the bit an axial force −WOB and a torque −TOB (those of the operation,
+/// [`crate::case::StaticSettings::bit_loads`]).
 pub fn static_loads(case: &Case, mesh: &Mesh, coupling: Coupling) -> Vec<f64> {
     loads_with_parts(case, mesh, coupling, &Parts::new(case, mesh))
 }
@@ -48,8 +49,10 @@ pub(super) fn loads_with_parts(
             f[6 * node + d] += value;
         }
     }
+    // WOB and TOB of the case's operation (off bottom: none, or the off-bottom torque).
+    let (wob, tob) = case.statics.bit_loads(&case.loads);
     let bit = mesh.bit_node;
-    f[6 * bit + 2] -= case.loads.wob;
-    f[6 * bit + 5] -= case.loads.tob;
+    f[6 * bit + 2] -= wob;
+    f[6 * bit + 5] -= tob;
     f
 }

@@ -145,11 +145,17 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let candidates: Vec<bool> = (0..mesh.nodes.len())
         .map(|k| case.contact.enabled && dofs.is_free(k, 0) && dofs.is_free(k, 1))
         .collect();
-    let friction: Vec<f64> = mesh
+    // The Coulomb force mu N split by the operation between the circumferential and the
+    // axial directions (the contact point's velocity, docs/torque-drag.md).
+    let (friction, axial_friction): (Vec<f64>, Vec<f64>) = mesh
         .nodes
         .iter()
-        .map(|n| if friction_on { n.friction } else { 0.0 })
-        .collect();
+        .map(|n| {
+            let mu = if friction_on { n.friction } else { 0.0 };
+            let split = case.statics.friction_split(n.outer_radius);
+            (mu * split.circumferential, mu * split.axial)
+        })
+        .unzip();
     let parts = crate::model::parts::Parts::new(case, mesh);
     let loads = loads_with_parts(case, mesh, coupling, &parts);
     let load_norm = Problem::norm(&dofs.restrict(&loads)).max(1e-30);
@@ -158,6 +164,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         dofs,
         candidates,
         friction,
+        axial_friction,
         loads,
         load_norm,
     };

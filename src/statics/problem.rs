@@ -18,7 +18,12 @@ pub(super) struct Problem<'a> {
     pub(super) mesh: &'a Mesh,
     pub(super) dofs: &'a DofMap,
     pub(super) candidates: Vec<bool>,
+    /// Circumferential friction coefficient of each node (`mu` times the operation's
+    /// circumferential share).
     pub(super) friction: Vec<f64>,
+    /// Signed axial friction coefficient of each node (`mu` times the axial share,
+    /// downhole positive).
+    pub(super) axial_friction: Vec<f64>,
     pub(super) loads: Vec<f64>,
     pub(super) load_norm: f64,
 }
@@ -38,11 +43,12 @@ impl Problem<'_> {
             for (k, c) in (first..).zip(out.iter_mut()) {
                 let node = &self.mesh.nodes[k];
                 *c = if self.candidates[k] {
-                    law.evaluate(
+                    law.evaluate_sliding(
                         full[6 * k],
                         full[6 * k + 1],
                         node.clearance,
                         self.friction[k],
+                        self.axial_friction[k],
                         node.outer_radius,
                     )
                 } else {
@@ -85,6 +91,7 @@ impl Problem<'_> {
             for (a, value) in [
                 (0usize, c.force[0]),
                 (1, c.force[1]),
+                (2, c.axial_friction),
                 (5, c.friction_torque),
             ] {
                 if let Some(i) = self.dofs.free_index[6 * node + a] {
@@ -119,6 +126,7 @@ impl Problem<'_> {
             for (a, value) in [
                 (0usize, c.force[0]),
                 (1, c.force[1]),
+                (2, c.axial_friction),
                 (5, c.friction_torque),
             ] {
                 if let Some(i) = self.dofs.free_index[6 * node + a] {
@@ -151,6 +159,11 @@ impl Problem<'_> {
                 }
                 if let (Some(it), Some(ib)) = (idx(5), idx(a)) {
                     terms.push((it, ib, -c.torque_gradient[a]));
+                }
+                if c.axial_gradient[a] != 0.0 {
+                    if let (Some(iw), Some(ib)) = (idx(2), idx(a)) {
+                        terms.push((iw, ib, -c.axial_gradient[a]));
+                    }
                 }
             }
         }

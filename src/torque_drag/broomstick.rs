@@ -1,0 +1,299 @@
+//! The broomstick plot (docs/torque-drag.md): hook load against bit depth for pick-up,
+//! slack-off and rotating off bottom, one curve per friction factor. The well stays
+//! fixed and the string is shortened from the top as the bit rises (drill pipe taken
+//! off, the BHA unchanged). Soft string at every depth; stiff string at every depth or
+//! every `[td] stiff_step` metres (each point is a full static solve). Rig readings are
+//! fitted by least squares on the friction factor.
+
+use super::soft_string;
+use crate::case::{Case, Component, Operation};
+use crate::statics;
+use crate::Model;
+
+/// The operations of the plot.
+pub const OPERATIONS: [Operation; 3] = [
+    Operation::TrippingOut,
+    Operation::TrippingIn,
+    Operation::RotatingOffBottom,
+];
+
+/// One point of the plot.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// Bit MD (m): the shortened string's length.
+    pub bit_md: f64,
+    pub friction_factor: f64,
+    pub operation: Operation,
+    /// Soft-string hook load (N).
+    pub soft: f64,
+    /// Stiff-string hook load (N), `None` where not computed (coarser set) or failed.
+    pub stiff: Option<f64>,
+}
+
+/// The friction factor fitted to the rig's readings.
+#[derive(Debug, Clone)]
+pub struct Fit {
+    pub operation: Operation,
+    /// Least-squares friction factor, soft string.
+    pub friction_factor: f64,
+    /// Root-mean-square misfit at that factor (N).
+    pub rms: f64,
+    pub readings: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct Broomstick {
+    pub points: Vec<Point>,
+    pub fit: Option<Fit>,
+    /// Stiff-string solves that failed (one line each).
+    pub failures: Vec<String>,
+    /// Wall-clock seconds of the stiff-string solves, and how many.
+    pub stiff_seconds: f64,
+    pub stiff_solves: usize,
+}
+
+/// `case` with its string shortened from the top so that it is `length` m long (whole
+/// drill-pipe joints taken off where the pipe has tool joints, so the length is then
+/// rounded up to a joint) and every well section's friction set to `mu`. `None` when
+/// the BHA alone is longer than `length`.
+pub fn shortened(case: &Case, length: f64, mu: f64) -> Option<Case> {
+    let mut c = case.clone();
+    for s in &mut c.sections {
+        s.friction = mu;
+    }
+    let total: f64 = c.components.iter().map(|k| k.count as f64 * k.length).sum();
+    let mut remove = total - length;
+    // Components are listed from the bit up: take from the last.
+    while remove > 1e-9 {
+        let top = c.components.pop()?;
+        let piece = top.length;
+        let whole = (remove / piece).floor() as usize;
+        if whole >= top.count {
+            remove -= top.count as f64 * piece;
+            continue;
+        }
+        let left = top.count - whole;
+        remove -= whole as f64 * piece;
+        if remove <= 1e-9 {
+            c.components.push(Component { count: left, ..top });
+            break;
+        }
+        // Part of one piece: a pipe without tool joints is cut; a jointed pipe loses the
+        // whole joint (the string ends up shorter than asked by less than a joint).
+        if top.tool_joint.is_none() {
+            let keep = piece - remove;
+            if left > 1 {
+                c.components.push(Component {
+                    count: left - 1,
+                    ..top.clone()
+                });
+            }
+            let elements = ((top.elements as f64 * keep / piece).round() as usize).max(1);
+            c.components.push(Component {
+                count: 1,
+                length: keep,
+                elements,
+                ..top
+            });
+        } else if left > 1 {
+            c.components.push(Component {
+                count: left - 1,
+                ..top
+            });
+        }
+        break;
+    }
+    (!c.components.is_empty()).then_some(c)
+}
+
+/// The bit depths of the plot: the case's `[td] bit_depths`, or ten depths up to the
+/// string's length.
+pub fn bit_depths(case: &Case) -> Vec<f64> {
+    let total: f64 = case
+        .components
+        .iter()
+        .map(|k| k.count as f64 * k.length)
+        .sum();
+    case.td
+        .bit_depths
+        .clone()
+        .unwrap_or_else(|| (1..=10).map(|k| total * k as f64 / 10.0).collect())
+}
+
+/// Builds the plot for `model`'s case; `progress(done, total)` after each depth.
+pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomstick, String> {
+    let case = &model.case;
+    let total: f64 = case
+        .components
+        .iter()
+        .map(|k| k.count as f64 * k.length)
+        .sum();
+    let depths = bit_depths(case);
+    if let Some(&deepest) = depths.last() {
+        if deepest > total + 1e-6 {
+            return Err(format!(
+                "{}: td.bit_depths: the deepest bit depth {deepest} m is longer than the string ({total:.2} m)",
+                case.file.display()
+            ));
+        }
+    }
+    let stiff_at = stiff_depths(&depths, case.td.stiff_step);
+    let mut points = Vec::new();
+    let mut failures = Vec::new();
+    let clock = std::time::Instant::now();
+    let mut stiff_solves = 0;
+    let mut stiff_seconds = 0.0;
+    for (i, &depth) in depths.iter().enumerate() {
+        for &mu in &case.td.friction_factors {
+            let Some(short) = shortened(case, depth, mu) else {
+                failures.push(format!(
+                    "bit depth {depth} m: shorter than the BHA, skipped"
+                ));
+                break;
+            };
+            let m = match Model::new(short) {
+                Ok(m) => m,
+                Err(e) => {
+                    failures.push(format!("bit depth {depth} m: {e}"));
+                    continue;
+                }
+            };
+            let bit_md = m.mesh.string_length();
+            for op in OPERATIONS {
+                let c = super::case_for(&m.case, op);
+                let soft = soft_string::solve(&c, &m.well, &m.mesh).hook_load;
+                let stiff = if stiff_at[i] {
+                    let t = std::time::Instant::now();
+                    let r = statics::solve(&c, &m.mesh, &m.dofs);
+                    stiff_seconds += t.elapsed().as_secs_f64();
+                    stiff_solves += 1;
+                    match r {
+                        Ok(st) => Some(st.hook_load),
+                        Err(e) => {
+                            failures.push(format!(
+                                "bit depth {bit_md:.1} m, mu {mu}, {}: {e}",
+                                op.name()
+                            ));
+                            None
+                        }
+                    }
+                } else {
+                    None
+                };
+                points.push(Point {
+                    bit_md,
+                    friction_factor: mu,
+                    operation: op,
+                    soft,
+                    stiff,
+                });
+            }
+        }
+        progress(i + 1, depths.len());
+    }
+    let _ = clock;
+    let fit = fit_friction(case);
+    Ok(Broomstick {
+        points,
+        fit,
+        failures,
+        stiff_seconds,
+        stiff_solves,
+    })
+}
+
+/// Which depths get a stiff solve: all, or the first, the last and one every `step` m.
+fn stiff_depths(depths: &[f64], step: Option<f64>) -> Vec<bool> {
+    let Some(step) = step else {
+        return vec![true; depths.len()];
+    };
+    let mut next = f64::NEG_INFINITY;
+    let n = depths.len();
+    depths
+        .iter()
+        .enumerate()
+        .map(|(i, &d)| {
+            if d >= next - 1e-9 || i + 1 == n {
+                next = d + step;
+                true
+            } else {
+                false
+            }
+        })
+        .collect()
+}
+
+/// The soft-string hook load of the readings' operation at each reading's depth, for a
+/// friction factor `mu`; `None` for a depth the string cannot be shortened to.
+fn model_readings(case: &Case, mu: f64) -> Option<Vec<f64>> {
+    case.td
+        .hook_load_readings
+        .iter()
+        .map(|&(md, _)| {
+            let short = shortened(case, md, mu)?;
+            let m = Model::new(super::case_for(&short, case.td.readings_operation)).ok()?;
+            Some(soft_string::solve(&m.case, &m.well, &m.mesh).hook_load)
+        })
+        .collect()
+}
+
+/// Least-squares friction factor for the readings (soft string): the misfit
+/// `sum (H(mu) - H_i)²` is minimized on [0, 1] by a scan at 0.01 and a golden-section
+/// refinement around the best point (the hook load is monotonic in `mu` for pick-up and
+/// slack-off, so the misfit has one minimum).
+pub fn fit_friction(case: &Case) -> Option<Fit> {
+    let readings = &case.td.hook_load_readings;
+    if readings.is_empty() {
+        return None;
+    }
+    let misfit = |mu: f64| -> f64 {
+        match model_readings(case, mu) {
+            Some(h) => h
+                .iter()
+                .zip(readings)
+                .map(|(m, r)| (m - r.1).powi(2))
+                .sum(),
+            None => f64::INFINITY,
+        }
+    };
+    let (mut best, mut best_f) = (0.0, misfit(0.0));
+    for k in 1..=100 {
+        let mu = 0.01 * k as f64;
+        let f = misfit(mu);
+        if f < best_f {
+            best = mu;
+            best_f = f;
+        }
+    }
+    if !best_f.is_finite() {
+        return None;
+    }
+    let (mut a, mut b) = ((best - 0.01f64).max(0.0), (best + 0.01f64).min(1.0));
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
+    let (mut f1, mut f2) = (misfit(x1), misfit(x2));
+    for _ in 0..40 {
+        if f1 < f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - r * (b - a);
+            f1 = misfit(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + r * (b - a);
+            f2 = misfit(x2);
+        }
+    }
+    let mu = 0.5 * (a + b);
+    let f = misfit(mu);
+    let (mu, f) = if f <= best_f { (mu, f) } else { (best, best_f) };
+    Some(Fit {
+        operation: case.td.readings_operation,
+        friction_factor: mu,
+        rms: (f / readings.len() as f64).sqrt(),
+        readings: readings.len(),
+    })
+}
