@@ -22,6 +22,9 @@ pub struct Run {
     /// The static solution with friction switched the other way (for the comparison
     /// figures), when asked for and converged.
     pub friction_comparison: Option<StaticSolution>,
+    /// Torque and drag of every `[static] operations` entry, stiff and soft string
+    /// (`crate::torque_drag`), when asked for.
+    pub torque_drag: Option<Vec<crate::torque_drag::OperationTd>>,
     pub system: Option<SystemMatrices>,
     pub basis: Option<ModalBasis>,
     pub reduced: Option<ReducedSystem>,
@@ -43,6 +46,7 @@ impl Run {
             statics: None,
             buckling: None,
             friction_comparison: None,
+            torque_drag: None,
             system: None,
             basis: None,
             reduced: None,
@@ -100,6 +104,36 @@ impl Run {
             }
         }
         Ok(self.friction_comparison.as_ref())
+    }
+
+    /// Torque and drag of the case's operations (`[static] operations`; `operations`
+    /// replaces that list when given): the run's static solution for its own operation,
+    /// a static solve for each other one (a failure is kept in the result and warned
+    /// about), and the soft string of each.
+    pub fn torque_drag(
+        &mut self,
+        operations: Option<Vec<crate::case::Operation>>,
+    ) -> Result<&[crate::torque_drag::OperationTd], Error> {
+        if self.torque_drag.is_none() {
+            self.statics()?;
+            let result = match operations {
+                Some(ops) => {
+                    let mut model = self.model.clone();
+                    model.case.statics.operations = ops;
+                    crate::torque_drag::analyse(&model, self.statics.as_ref())
+                }
+                None => crate::torque_drag::analyse(&self.model, self.statics.as_ref()),
+            };
+            for op in &result {
+                if let Err(e) = &op.stiff {
+                    self.warnings
+                        .push(format!("torque and drag, {}: {e}", op.operation.name()));
+                }
+            }
+            self.torque_drag = Some(result);
+            self.lap("torque_drag");
+        }
+        Ok(self.torque_drag.as_deref().unwrap_or(&[]))
     }
 
     /// The solutions with and without friction, in that order, for the comparison

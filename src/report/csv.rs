@@ -281,3 +281,81 @@ mod tests {
         assert_eq!(&rows[0][1], "-0.5");
     }
 }
+
+/// `td.csv`: per operation and element, the axial force (tension +) and the torque
+/// (positive resisting the rotation) of the stiff and the soft string, and the pipe's
+/// tension and torsional yield limits under the other load (API RP 7G; empty when the
+/// material has no `yield_strength` or the stiff string failed).
+pub fn torque_drag(model: &Model, ops: &[crate::torque_drag::OperationTd]) -> String {
+    use crate::torque_drag::limits;
+    let mut t = Table::new(&[
+        "operation",
+        "element",
+        "md_top",
+        "md_bottom",
+        "axial_force_stiff",
+        "torque_stiff",
+        "axial_force_soft",
+        "torque_soft",
+        "tension_yield",
+        "torsional_yield",
+    ]);
+    let blank = String::new();
+    for op in ops {
+        for (e, el) in model.mesh.elements.iter().enumerate() {
+            let stiff = op.stiff.as_ref().ok();
+            let yield_strength = model
+                .case
+                .components
+                .get(el.component)
+                .and_then(|c| c.material.yield_strength);
+            let (fs, ts) = match stiff {
+                Some(s) => (s.axial_force[e].to_string(), s.torque[e].to_string()),
+                None => (blank.clone(), blank.clone()),
+            };
+            let (ty, qy) = match (stiff, yield_strength) {
+                (Some(s), Some(ym)) => (
+                    limits::tension_yield(&el.section, ym, s.torque[e]).to_string(),
+                    limits::torsional_yield(&el.section, ym, s.axial_force[e]).to_string(),
+                ),
+                _ => (blank.clone(), blank.clone()),
+            };
+            t.row::<dyn Display>(&[
+                &op.operation.name(),
+                &e,
+                &el.md_top,
+                &el.md_bottom,
+                &fs,
+                &ts,
+                &op.soft.element_tension[e],
+                &op.soft.element_torque[e],
+                &ty,
+                &qy,
+            ]);
+        }
+    }
+    t.finish()
+}
+
+/// `broomstick.csv`: hook load against bit depth per operation and friction factor,
+/// soft and stiff string (stiff empty where not computed or failed).
+pub fn broomstick(b: &crate::torque_drag::broomstick::Broomstick) -> String {
+    let mut t = Table::new(&[
+        "operation",
+        "friction_factor",
+        "bit_md",
+        "hook_load_soft",
+        "hook_load_stiff",
+    ]);
+    for p in &b.points {
+        let stiff = p.stiff.map(|h| h.to_string()).unwrap_or_default();
+        t.row::<dyn Display>(&[
+            &p.operation.name(),
+            &p.friction_factor,
+            &p.bit_md,
+            &p.soft,
+            &stiff,
+        ]);
+    }
+    t.finish()
+}

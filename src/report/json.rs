@@ -27,6 +27,12 @@ pub struct Summary {
     /// reached the Campbell stage (written as soon as a basis exists).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub instability_onset_rpm: Option<Option<f64>>,
+    /// Torque and drag per operation (`[static] operations`, `drillstring td`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub td_operations: Option<BTreeMap<String, TdOperationSummary>>,
+    /// The broomstick plot of `drillstring td`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub broomstick: Option<BroomstickSummary>,
     /// Wall-clock seconds of each stage.
     pub timings_s: BTreeMap<String, f64>,
     pub warnings: Vec<String>,
@@ -61,6 +67,75 @@ pub struct StaticSummary {
     pub static_friction: bool,
     /// Contact-law stiffness of each continuation stage (N/m).
     pub lambda_stages: Vec<f64>,
+}
+
+/// Hook load and surface torque of one operation (docs/torque-drag.md).
+#[derive(Debug, Serialize)]
+pub struct TdOperationSummary {
+    /// Stiff string (N; `null` when its static solve failed, with `stiff_error`).
+    pub hook_load: Option<f64>,
+    /// Stiff string (N·m).
+    pub surface_torque: Option<f64>,
+    pub stiff_error: Option<String>,
+    /// Soft string (N).
+    pub soft_hook_load: f64,
+    /// Soft string (N·m).
+    pub soft_surface_torque: f64,
+}
+
+impl TdOperationSummary {
+    pub fn table(ops: &[crate::torque_drag::OperationTd]) -> BTreeMap<String, TdOperationSummary> {
+        ops.iter()
+            .map(|op| {
+                let stiff = op.stiff.as_ref();
+                (
+                    op.operation.name().to_string(),
+                    TdOperationSummary {
+                        hook_load: stiff.ok().map(|s| s.hook_load),
+                        surface_torque: stiff.ok().map(|s| s.surface_torque),
+                        stiff_error: stiff.err().cloned(),
+                        soft_hook_load: op.soft.hook_load,
+                        soft_surface_torque: op.soft.surface_torque,
+                    },
+                )
+            })
+            .collect()
+    }
+}
+
+/// The broomstick plot (docs/torque-drag.md).
+#[derive(Debug, Serialize)]
+pub struct BroomstickSummary {
+    pub friction_factors: Vec<f64>,
+    pub bit_depths: usize,
+    /// Stiff-string static solves and their wall-clock seconds.
+    pub stiff_solves: usize,
+    pub stiff_seconds: f64,
+    pub stiff_failures: Vec<String>,
+    /// Least-squares friction factor of the rig readings (soft string), `null` without
+    /// readings.
+    pub fitted_friction_factor: Option<f64>,
+    /// Operation of the readings and the RMS misfit at the fitted factor (N).
+    pub fit_operation: Option<String>,
+    pub fit_rms: Option<f64>,
+}
+
+impl BroomstickSummary {
+    pub fn new(b: &crate::torque_drag::broomstick::Broomstick, model: &Model) -> Self {
+        let mut depths: Vec<f64> = b.points.iter().map(|p| p.bit_md).collect();
+        depths.sort_by(f64::total_cmp);
+        depths.dedup();
+        BroomstickSummary {
+            friction_factors: model.case.td.friction_factors.clone(),
+            bit_depths: depths.len(),
+            stiff_solves: b.stiff_solves,
+            stiff_seconds: b.stiff_seconds,
+            stiff_failures: b.failures.clone(),
+            fitted_friction_factor: b.fit.as_ref().map(|f| f.friction_factor),
+            fit_operation: b.fit.as_ref().map(|f| f.operation.name().to_string()),
+            fit_rms: b.fit.as_ref().map(|f| f.rms),
+        }
+    }
 }
 
 /// Stability and buckling (`docs/buckling.md`).
@@ -172,6 +247,8 @@ impl Summary {
                 (None, Some(_)) => Some(None),
                 (None, None) => None,
             },
+            td_operations: None,
+            broomstick: None,
             timings_s: BTreeMap::new(),
             warnings: Vec::new(),
         }

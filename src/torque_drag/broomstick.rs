@@ -6,7 +6,7 @@
 //! fitted by least squares on the friction factor.
 
 use super::soft_string;
-use crate::case::{Case, Component, Operation};
+use crate::case::{Case, Component, ComponentKind, Operation};
 use crate::statics;
 use crate::Model;
 
@@ -52,14 +52,36 @@ pub struct Broomstick {
     pub stiff_solves: usize,
 }
 
-/// `case` with its string shortened from the top so that it is `length` m long (whole
-/// drill-pipe joints taken off where the pipe has tool joints, so the length is then
-/// rounded up to a joint) and every well section's friction set to `mu`. `None` when
-/// the BHA alone is longer than `length`.
+/// `case` with its string shortened from the top so that it is `length` m long and
+/// every well section's friction set to `mu`; `None` when the BHA alone is longer than
+/// `length`. A `drill_pipe` is cut at the top as the mesh cuts it; another top component
+/// with tool joints loses whole joints (the string is then shorter than asked by less
+/// than a joint; the bit MD of each point is the shortened string's length).
 pub fn shortened(case: &Case, length: f64, mu: f64) -> Option<Case> {
     let mut c = case.clone();
     for s in &mut c.sections {
         s.friction = mu;
+    }
+    // The hole below the bit does not touch the string: the sections end at the bit.
+    // A `drill_pipe` fills the string up to the surface from the bottom of the last
+    // section, so for it that is the whole shortening (the mesh cuts the top joint).
+    let keep = c
+        .sections
+        .iter()
+        .position(|s| s.bottom_md >= length - 1e-9)
+        .unwrap_or(c.sections.len().saturating_sub(1));
+    c.sections.truncate(keep + 1);
+    if let Some(last) = c.sections.last_mut() {
+        last.bottom_md = last.bottom_md.min(length);
+    }
+    if c.components.iter().any(|k| k.kind == ComponentKind::DrillPipe) {
+        let bha: f64 = c
+            .components
+            .iter()
+            .filter(|k| k.kind != ComponentKind::DrillPipe)
+            .map(|k| k.count as f64 * k.length)
+            .sum();
+        return (length > bha).then_some(c);
     }
     let total: f64 = c.components.iter().map(|k| k.count as f64 * k.length).sum();
     let mut remove = total - length;
@@ -109,25 +131,29 @@ pub fn shortened(case: &Case, length: f64, mu: f64) -> Option<Case> {
 /// The bit depths of the plot: the case's `[td] bit_depths`, or ten depths up to the
 /// string's length.
 pub fn bit_depths(case: &Case) -> Vec<f64> {
-    let total: f64 = case
-        .components
-        .iter()
-        .map(|k| k.count as f64 * k.length)
-        .sum();
+    let total = string_length(case);
     case.td
         .bit_depths
         .clone()
         .unwrap_or_else(|| (1..=10).map(|k| total * k as f64 / 10.0).collect())
 }
 
+/// The string's length as the case gives it: the components, or for a `drill_pipe`
+/// the bottom of the last section (the drill pipe fills the string to the surface).
+fn string_length(case: &Case) -> f64 {
+    if case.components.iter().any(|k| k.kind == ComponentKind::DrillPipe) {
+        return case.sections.last().map(|s| s.bottom_md).unwrap_or(0.0);
+    }
+    case.components
+        .iter()
+        .map(|k| k.count as f64 * k.length)
+        .sum()
+}
+
 /// Builds the plot for `model`'s case; `progress(done, total)` after each depth.
 pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomstick, String> {
     let case = &model.case;
-    let total: f64 = case
-        .components
-        .iter()
-        .map(|k| k.count as f64 * k.length)
-        .sum();
+    let total = model.mesh.string_length();
     let depths = bit_depths(case);
     if let Some(&deepest) = depths.last() {
         if deepest > total + 1e-6 {

@@ -67,6 +67,15 @@ pub fn static_equilibrium(common: &Common, section_md: Option<f64>) -> Result<()
     out.finish()
 }
 
+/// `td`: torque and drag of the operations and the broomstick plot.
+pub fn torque_drag(common: &Common) -> Result<(), Error> {
+    let mut out = Outputs::start(common)?;
+    out.statics(None)?;
+    out.torque_drag(true)?;
+    out.broomstick()?;
+    out.finish()
+}
+
 /// `modal`: statics, then the prestressed modal basis.
 pub fn modal(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
     let mut out = Outputs::start(common)?;
@@ -95,6 +104,7 @@ struct Outputs {
     run: Run,
     dir: PathBuf,
     plots: bool,
+    broomstick: Option<drillstring::torque_drag::broomstick::Broomstick>,
 }
 
 impl Outputs {
@@ -112,6 +122,7 @@ impl Outputs {
             run,
             dir,
             plots: !common.no_plots,
+            broomstick: None,
         })
     }
 
@@ -141,6 +152,9 @@ impl Outputs {
             "buckling.csv",
             &report::csv::buckling(done(&self.run.buckling, "buckling")?),
         )?;
+        if self.run.model.case.statics.operations.len() > 1 {
+            self.torque_drag(false)?;
+        }
         if self.plots {
             self.run.friction_comparison()?;
             let (m, d) = (&self.run.model, &self.dir);
@@ -160,6 +174,57 @@ impl Outputs {
                 .map_err(plot_err)?;
             self.run.lap("static_plots");
         }
+        Ok(())
+    }
+
+    /// td.csv, its figure and the summary keys of the operations: `all` = every
+    /// operation the case allows when `[static] operations` lists only one.
+    fn torque_drag(&mut self, all: bool) -> Result<(), Error> {
+        use drillstring::case::Operation;
+        let statics = &self.run.model.case.statics;
+        let operations = (all && statics.operations.len() == 1).then(|| {
+            let mut ops = vec![statics.operation];
+            for op in Operation::ALL {
+                let usable = op != Operation::RotatingWhileTripping || statics.rpm.is_some();
+                if usable && !ops.contains(&op) {
+                    ops.push(op);
+                }
+            }
+            ops
+        });
+        self.run.torque_drag(operations)?;
+        let (m, ops) = (&self.run.model, done(&self.run.torque_drag, "torque and drag")?);
+        self.write("td.csv", &report::csv::torque_drag(m, ops))?;
+        if self.plots {
+            let b = self.run.buckling.as_ref();
+            plot::torque_drag_profiles(m, ops, b, &self.dir.join("torque_drag.svg"))
+                .map_err(plot_err)?;
+        }
+        self.run.lap("td_outputs");
+        Ok(())
+    }
+
+    /// The broomstick plot: broomstick.csv and broomstick.svg.
+    fn broomstick(&mut self) -> Result<(), Error> {
+        let show = std::io::stderr().is_terminal();
+        let progress = move |done: usize, total: usize| {
+            if show {
+                eprint!("\rbroomstick {done}/{total} bit depths");
+                if done == total {
+                    eprintln!();
+                }
+            }
+        };
+        let b = drillstring::torque_drag::broomstick::compute(&self.run.model, &progress)
+            .map_err(Error::Input)?;
+        self.run.lap("broomstick");
+        self.write("broomstick.csv", &report::csv::broomstick(&b))?;
+        if self.plots {
+            plot::broomstick(&self.run.model, &b, &self.dir.join("broomstick.svg"))
+                .map_err(plot_err)?;
+        }
+        self.run.warnings.extend(b.failures.iter().cloned());
+        self.broomstick = Some(b);
         Ok(())
     }
 
@@ -232,10 +297,21 @@ impl Outputs {
             r.campbell.as_ref(),
         );
         s.buckling = r.buckling.as_ref().map(report::json::BucklingSummary::new);
+        s.td_operations = r
+            .torque_drag
+            .as_deref()
+            .map(report::json::TdOperationSummary::table);
+        s.broomstick = self
+            .broomstick
+            .as_ref()
+            .map(|b| report::json::BroomstickSummary::new(b, &r.model));
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
         s.warnings = r.warnings.clone();
         self.write("summary.json", &s.to_json())?;
         print!("{}", summary::run(&self.run, &self.dir));
+        if let Some(b) = &self.broomstick {
+            print!("{}", summary::broomstick(b));
+        }
         Ok(())
     }
 }

@@ -64,6 +64,12 @@ enum Command {
         #[arg(long)]
         section_md: Option<f64>,
     },
+    /// Torque and drag: the static solution of every operation (stiff and soft string,
+    /// td.csv and its figure) and the broomstick plot (`[td]`).
+    Td {
+        #[command(flatten)]
+        common: Common,
+    },
     /// Static, modal basis, Campbell diagram, critical speeds, instability.
     Campbell {
         #[command(flatten)]
@@ -92,6 +98,7 @@ fn main() -> ExitCode {
         Command::Well { common } => commands::well(&common),
         Command::Static { common, section_md } => commands::static_equilibrium(&common, section_md),
         Command::Modal { common, section_md } => commands::modal(&common, section_md),
+        Command::Td { common } => commands::torque_drag(&common),
         Command::Campbell {
             common,
             section_md,

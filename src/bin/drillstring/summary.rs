@@ -199,6 +199,25 @@ pub fn run(run: &Run, dir: &Path) -> String {
     if let Some(b) = &run.buckling {
         let _ = writeln!(s, "buckling: {}", buckling_line(b));
     }
+    if let Some(ops) = &run.torque_drag {
+        for op in ops {
+            let stiff = match &op.stiff {
+                Ok(st) => format!(
+                    "hook load {:.1} kN, surface torque {:.2} kN.m",
+                    st.hook_load / 1e3 + 0.0,
+                    st.surface_torque / 1e3 + 0.0
+                ),
+                Err(_) => "stiff string failed (see warnings)".to_string(),
+            };
+            let _ = writeln!(
+                s,
+                "td {:<24} {stiff}; soft string {:.1} kN, {:.2} kN.m",
+                op.operation.name(),
+                op.soft.hook_load / 1e3 + 0.0,
+                op.soft.surface_torque / 1e3 + 0.0
+            );
+        }
+    }
     if let Some(b) = &run.basis {
         let f = b.frequencies_hz();
         let _ = writeln!(
@@ -332,4 +351,37 @@ mod tests {
         assert_eq!(onset_text(101.5), "101.5");
         assert_eq!(onset_text(3.368513), "3.4");
     }
+}
+
+/// The broomstick lines: its size, the stiff solves' cost and the fitted friction factor.
+pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> String {
+    let mut s = String::new();
+    let mut depths: Vec<f64> = b.points.iter().map(|p| p.bit_md).collect();
+    depths.sort_by(f64::total_cmp);
+    depths.dedup();
+    let _ = writeln!(
+        s,
+        "broomstick: {} bit depths ({:.0} to {:.0} m), {} stiff-string solves in {:.1} s{}",
+        depths.len(),
+        depths.first().copied().unwrap_or(0.0),
+        depths.last().copied().unwrap_or(0.0),
+        b.stiff_solves,
+        b.stiff_seconds,
+        if b.failures.is_empty() {
+            String::new()
+        } else {
+            format!(", {} failed (see warnings)", b.failures.len())
+        }
+    );
+    if let Some(f) = &b.fit {
+        let _ = writeln!(
+            s,
+            "friction factor fitted to {} {} readings: {:.3} (soft string, RMS misfit {:.1} kN)",
+            f.readings,
+            f.operation.name(),
+            f.friction_factor,
+            f.rms / 1e3
+        );
+    }
+    s
 }

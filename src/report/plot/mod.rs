@@ -7,11 +7,13 @@ mod campbell;
 mod chart;
 mod modes;
 mod statics;
+mod torque_drag;
 mod well;
 
 pub use campbell::{campbell_diagram, growth_rates};
 pub use modes::{mode_shapes, orbits, ModeShape};
 pub use statics::{axial_force_and_torque, contact_forces, cross_section, static_displacements};
+pub use torque_drag::{broomstick, torque_drag_profiles};
 pub use well::well_trajectory;
 
 #[derive(Debug, thiserror::Error)]

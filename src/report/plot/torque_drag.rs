@@ -1,0 +1,219 @@
+//! Torque and drag figures (docs/torque-drag.md): tension and torque against MD per
+//! operation, stiff string solid and soft string dashed, with the buckling limits and
+//! the pipe's yield limits; and the broomstick plot, hook load against bit depth.
+
+use super::chart::{
+    chart, curves_range, draw_curves, md_panels, padded, render, Axes, Curve, C_BLACK, C_BLUE,
+    C_CYAN, C_GREEN, C_GREY, C_MAGENTA, C_ORANGE, C_RED, SIZE, TALL,
+};
+use super::PlotError;
+use crate::torque_drag::broomstick::{Broomstick, OPERATIONS};
+use crate::torque_drag::{limits, OperationTd};
+use crate::Model;
+use plotters::prelude::*;
+use std::path::Path;
+
+const OP_COLORS: [RGBColor; 6] = [C_BLUE, C_RED, C_GREEN, C_MAGENTA, C_CYAN, C_BLACK];
+
+/// Tension and torque against MD for the operations: stiff solid, soft dashed; the
+/// closed-form sinusoidal and helical buckling limits (as compressions) and the API RP 7G
+/// tension and torsional yield limits of the pipe (under the first operation's torque and
+/// tension) when the material gives `yield_strength`.
+pub fn torque_drag_profiles(
+    model: &Model,
+    ops: &[OperationTd],
+    buckling: Option<&crate::buckling::Buckling>,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let mesh = &model.mesh;
+    let mid: Vec<f64> = mesh
+        .elements
+        .iter()
+        .map(|e| 0.5 * (e.md_top + e.md_bottom))
+        .collect();
+    let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
+        mid.iter().zip(v).map(|(&m, &x)| (m, x * scale)).collect()
+    };
+    let mut force = Vec::new();
+    let mut torque = Vec::new();
+    for (k, op) in ops.iter().enumerate() {
+        let color = OP_COLORS[k % OP_COLORS.len()];
+        let name = op.operation.name();
+        match &op.stiff {
+            Ok(s) => {
+                force.push(Curve::new(name, color, series(&s.axial_force, 1e-3)));
+                torque.push(Curve::new(name, color, series(&s.torque, 1e-3)));
+            }
+            Err(_) => {
+                force.push(Curve::new(format!("{name} (stiff failed)"), color, Vec::new()));
+            }
+        }
+        force.push(Curve::new("", color, series(&op.soft.element_tension, 1e-3)).dashed());
+        torque.push(Curve::new("", color, series(&op.soft.element_torque, 1e-3)).dashed());
+    }
+    if let Some(b) = buckling {
+        let limit = |f: fn(&crate::buckling::ElementState) -> f64| -> Vec<(f64, f64)> {
+            b.elements
+                .iter()
+                .filter(|e| f(e).is_finite())
+                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
+                .collect()
+        };
+        force.push(Curve::new("sinusoidal limit", C_ORANGE, limit(|e| e.f_sinusoidal)).width(1));
+        force.push(Curve::new("helical limit", C_GREY, limit(|e| e.f_helical)).width(1));
+    }
+    // Yield limits under the first operation's loads (stiff, else soft).
+    if let Some(first) = ops.first() {
+        let (axial, tq): (&[f64], &[f64]) = match &first.stiff {
+            Ok(s) => (&s.axial_force, &s.torque),
+            Err(_) => (&first.soft.element_tension, &first.soft.element_torque),
+        };
+        let mut tension_limit = Vec::new();
+        let mut torsion_limit = Vec::new();
+        for (e, el) in mesh.elements.iter().enumerate() {
+            let Some(ym) = model
+                .case
+                .components
+                .get(el.component)
+                .and_then(|c| c.material.yield_strength)
+            else {
+                continue;
+            };
+            tension_limit.push((mid[e], limits::tension_yield(&el.section, ym, tq[e]) * 1e-3));
+            torsion_limit.push((
+                mid[e],
+                limits::torsional_yield(&el.section, ym, axial[e]) * 1e-3,
+            ));
+        }
+        if !tension_limit.is_empty() {
+            force.push(
+                Curve::new(
+                    "tension yield (API RP 7G)",
+                    RGBColor(120, 60, 20),
+                    tension_limit,
+                )
+                .width(1),
+            );
+            torque.push(
+                Curve::new(
+                    "torsional yield (API RP 7G)",
+                    RGBColor(120, 60, 20),
+                    torsion_limit,
+                )
+                .width(1),
+            );
+        }
+    }
+    let title = format!(
+        "Torque and drag ({}): stiff string solid, soft string dashed",
+        model.case.name
+    );
+    render(path, TALL, &title, |area| {
+        md_panels(
+            area,
+            model,
+            vec![
+                (
+                    "(a) Axial force (tension positive)".into(),
+                    "axial force (kN)".into(),
+                    force,
+                ),
+                (
+                    "(b) Torque (resisting the rotation)".into(),
+                    "torque (kN.m)".into(),
+                    torque,
+                ),
+            ],
+        )
+    })
+}
+
+/// The broomstick plot: hook load against bit depth (down), one colour per operation,
+/// the shade darkening with the friction factor; soft string dashed, stiff solid (at its
+/// depths); the rig readings as dots.
+pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), PlotError> {
+    let factors = &model.case.td.friction_factors;
+    let mut curves = Vec::new();
+    for (k, op) in OPERATIONS.iter().enumerate() {
+        let base = OP_COLORS[k];
+        for (i, &mu) in factors.iter().enumerate() {
+            // Lighter for a small friction factor.
+            let t = if factors.len() > 1 {
+                0.55 * (1.0 - i as f64 / (factors.len() - 1) as f64)
+            } else {
+                0.0
+            };
+            let mix = |c: u8| (c as f64 + (255.0 - c as f64) * t).round() as u8;
+            let color = RGBColor(mix(base.0), mix(base.1), mix(base.2));
+            let pts = |stiff: bool| -> Vec<(f64, f64)> {
+                b.points
+                    .iter()
+                    .filter(|p| p.operation == *op && p.friction_factor == mu)
+                    .filter_map(|p| {
+                        let h = if stiff { p.stiff? } else { p.soft };
+                        Some((h * 1e-3, p.bit_md))
+                    })
+                    .collect()
+            };
+            let label = format!("{} mu {mu}", op.name());
+            curves.push(Curve::new(label, color, pts(true)));
+            curves.push(Curve::new("", color, pts(false)).dashed());
+        }
+    }
+    let readings: Vec<(f64, f64)> = model
+        .case
+        .td
+        .hook_load_readings
+        .iter()
+        .map(|&(md, h)| (h * 1e-3, md))
+        .collect();
+    let ((x0, x1), (y0, y1)) = curves_range(&curves);
+    let x = padded(
+        (
+            x0.min(readings.iter().map(|r| r.0).fold(x0, f64::min)),
+            x1.max(readings.iter().map(|r| r.0).fold(x1, f64::max)),
+        ),
+        0.04,
+    );
+    let y = (0.0_f64.min(y0), y1 * 1.02);
+    let title = match &b.fit {
+        Some(f) => format!(
+            "Broomstick plot ({}): fitted friction factor {:.3} ({})",
+            model.case.name,
+            f.friction_factor,
+            f.operation.name()
+        ),
+        None => format!("Broomstick plot ({})", model.case.name),
+    };
+    render(path, SIZE, &title, |area| {
+        let axes = Axes {
+            y_down: true,
+            ..Axes::new(
+                "stiff string solid, soft string dashed",
+                "hook load (kN)",
+                "bit MD (m)",
+                x,
+                y,
+            )
+        };
+        let mut c = chart(area, &axes)?;
+        draw_curves(&mut c, &curves)?;
+        if !readings.is_empty() {
+            c.draw_series(
+                readings
+                    .iter()
+                    .map(|&(h, md)| Circle::new((h, -md), 4, C_BLACK.filled())),
+            )?
+            .label("rig readings")
+            .legend(|(x, y)| Circle::new((x + 12, y), 4, C_BLACK.filled()));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .margin(10)
+            .label_font(("sans-serif", 15.0))
+            .background_style(WHITE.mix(0.88))
+            .border_style(RGBColor(140, 140, 140))
+            .draw()?;
+        Ok(())
+    })
+}
