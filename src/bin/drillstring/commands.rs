@@ -308,10 +308,13 @@ impl Outputs {
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
         s.warnings = r.warnings.clone();
         self.write("summary.json", &s.to_json())?;
-        print!("{}", summary::run(&self.run, &self.dir));
+        let mut text = summary::run(&self.run, &self.dir);
         if let Some(b) = &self.broomstick {
-            print!("{}", summary::broomstick(b));
+            // Before the closing "time ...; files in ..." line.
+            let cut = text.trim_end().rfind('\n').map(|i| i + 1).unwrap_or(0);
+            text.insert_str(cut, &summary::broomstick(b));
         }
+        print!("{text}");
         Ok(())
     }
 }

@@ -39,23 +39,39 @@ pub fn torque_drag_profiles(
     for (k, op) in ops.iter().enumerate() {
         let color = OP_COLORS[k % OP_COLORS.len()];
         let name = op.operation.name();
+        // Operations without torque (not rotating, no TOB) stay out of the torque panel.
+        let twisted = op.soft.element_torque.iter().any(|&t| t != 0.0);
         match &op.stiff {
             Ok(s) => {
                 force.push(Curve::new(name, color, series(&s.axial_force, 1e-3)));
-                torque.push(Curve::new(name, color, series(&s.torque, 1e-3)));
+                if twisted {
+                    torque.push(Curve::new(name, color, series(&s.torque, 1e-3)));
+                }
             }
             Err(_) => {
                 force.push(Curve::new(format!("{name} (stiff failed)"), color, Vec::new()));
             }
         }
         force.push(Curve::new("", color, series(&op.soft.element_tension, 1e-3)).dashed());
-        torque.push(Curve::new("", color, series(&op.soft.element_torque, 1e-3)).dashed());
+        if twisted {
+            torque.push(Curve::new("", color, series(&op.soft.element_torque, 1e-3)).dashed());
+        }
     }
+    // The limits of the pipe bodies only: a tool joint's own limits (larger OD, smaller
+    // clearance) would draw a spike at every joint.
+    let body = |e: usize| {
+        let el = &mesh.elements[e];
+        model
+            .case
+            .components
+            .get(el.component)
+            .is_some_and(|c| (2.0 * el.section.outer_radius - c.od).abs() < 1e-9)
+    };
     if let Some(b) = buckling {
         let limit = |f: fn(&crate::buckling::ElementState) -> f64| -> Vec<(f64, f64)> {
             b.elements
                 .iter()
-                .filter(|e| f(e).is_finite())
+                .filter(|e| f(e).is_finite() && body(e.element))
                 .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
                 .collect()
         };
@@ -71,6 +87,14 @@ pub fn torque_drag_profiles(
         let mut tension_limit = Vec::new();
         let mut torsion_limit = Vec::new();
         for (e, el) in mesh.elements.iter().enumerate() {
+            // The pipe bodies (the weakest part; collars are far stronger).
+            let pipe = matches!(
+                el.kind,
+                crate::case::ComponentKind::Pipe | crate::case::ComponentKind::DrillPipe
+            );
+            if !body(e) || !pipe {
+                continue;
+            }
             let Some(ym) = model
                 .case
                 .components
@@ -88,7 +112,7 @@ pub fn torque_drag_profiles(
         if !tension_limit.is_empty() {
             force.push(
                 Curve::new(
-                    "tension yield (API RP 7G)",
+                    "pipe tension yield (API RP 7G)",
                     RGBColor(120, 60, 20),
                     tension_limit,
                 )
@@ -96,7 +120,7 @@ pub fn torque_drag_profiles(
             );
             torque.push(
                 Curve::new(
-                    "torsional yield (API RP 7G)",
+                    "pipe torsional yield (API RP 7G)",
                     RGBColor(120, 60, 20),
                     torsion_limit,
                 )
@@ -151,7 +175,8 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
                     .filter(|p| p.operation == *op && p.friction_factor == mu)
                     .filter_map(|p| {
                         let h = if stiff { p.stiff? } else { p.soft };
-                        Some((h * 1e-3, p.bit_md))
+                        // Depth down: the chart plots -y (`Axes::y_down`).
+                        Some((h * 1e-3, -p.bit_md))
                     })
                     .collect()
             };
@@ -165,9 +190,10 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
         .td
         .hook_load_readings
         .iter()
-        .map(|&(md, h)| (h * 1e-3, md))
+        .map(|&(md, h)| (h * 1e-3, -md))
         .collect();
-    let ((x0, x1), (y0, y1)) = curves_range(&curves);
+    let ((x0, x1), (y0, _)) = curves_range(&curves);
+    let deepest = readings.iter().map(|r| -r.1).fold(-y0, f64::max);
     let x = padded(
         (
             x0.min(readings.iter().map(|r| r.0).fold(x0, f64::min)),
@@ -175,7 +201,7 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
         ),
         0.04,
     );
-    let y = (0.0_f64.min(y0), y1 * 1.02);
+    let y = (0.0, deepest * 1.02);
     let title = match &b.fit {
         Some(f) => format!(
             "Broomstick plot ({}): fitted friction factor {:.3} ({})",
@@ -202,7 +228,7 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
             c.draw_series(
                 readings
                     .iter()
-                    .map(|&(h, md)| Circle::new((h, -md), 4, C_BLACK.filled())),
+                    .map(|&(h, md)| Circle::new((h, md), 4, C_BLACK.filled())),
             )?
             .label("rig readings")
             .legend(|(x, y)| Circle::new((x + 12, y), 4, C_BLACK.filled()));
