@@ -150,19 +150,23 @@ fn string_length(case: &Case) -> f64 {
         .sum()
 }
 
+/// The bit depths must lie on the string (checked before any solve).
+pub fn check(model: &Model) -> Result<(), String> {
+    let total = model.mesh.string_length();
+    match bit_depths(&model.case).last() {
+        Some(&deepest) if deepest > total + 1e-6 => Err(format!(
+            "{}: td.bit_depths: the deepest bit depth {deepest} m is longer than the string ({total:.2} m)",
+            model.case.file.display()
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Builds the plot for `model`'s case; `progress(done, total)` after each depth.
 pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomstick, String> {
+    check(model)?;
     let case = &model.case;
-    let total = model.mesh.string_length();
     let depths = bit_depths(case);
-    if let Some(&deepest) = depths.last() {
-        if deepest > total + 1e-6 {
-            return Err(format!(
-                "{}: td.bit_depths: the deepest bit depth {deepest} m is longer than the string ({total:.2} m)",
-                case.file.display()
-            ));
-        }
-    }
     let stiff_at = stiff_depths(&depths, case.td.stiff_step);
     let mut points = Vec::new();
     let mut failures = Vec::new();

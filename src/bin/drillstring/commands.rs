@@ -70,6 +70,7 @@ pub fn static_equilibrium(common: &Common, section_md: Option<f64>) -> Result<()
 /// `td`: torque and drag of the operations and the broomstick plot.
 pub fn torque_drag(common: &Common) -> Result<(), Error> {
     let mut out = Outputs::start(common)?;
+    drillstring::torque_drag::broomstick::check(&out.run.model).map_err(Error::Input)?;
     out.statics(None)?;
     out.torque_drag(true)?;
     out.broomstick()?;
