@@ -12,7 +12,8 @@
 //!
 //! where `(c, a)` is the operation's split of the Coulomb force `mu N` between the
 //! circumferential and the axial (downhole positive) directions
-//! ([`crate::case::StaticSettings::friction_split`]), and `r` the contact radius. At the
+//! ([`crate::case::StaticSettings::friction_split`]), and `r` the contact radius (the
+//! tool joint's for a drill pipe, else the largest OD at the element's ends). At the
 //! bit `T = -WOB`, `M = TOB`; a lumped mass adds its weight `m g e_Z` as a point load.
 //!
 //! The equations are integrated element by element (and split at survey stations,
@@ -100,11 +101,21 @@ pub fn solve(case: &Case, well: &Well, mesh: &Mesh) -> SoftString {
             node_tension[el.bottom] = state[0];
             node_torque[el.bottom] = state[1];
         }
+        // The contact radius: a drill pipe touches the wall at its tool joints (the
+        // stiff string finds all its contacts there, docs/torque-drag.md), otherwise
+        // the largest OD at the element's ends.
+        let joint = case
+            .components
+            .get(el.component)
+            .and_then(|c| c.tool_joint)
+            .map(|tj| 0.5 * tj.od)
+            .unwrap_or(0.0);
         let segment = Segment {
             weight: crate::statics::buoyed_weight(case, &el.section),
             radius: mesh.nodes[el.top]
                 .outer_radius
-                .max(mesh.nodes[el.bottom].outer_radius),
+                .max(mesh.nodes[el.bottom].outer_radius)
+                .max(joint),
         };
         let split = case.statics.friction_split(segment.radius);
         // Breakpoints: the element's ends and the survey stations inside it.
