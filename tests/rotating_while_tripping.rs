@@ -122,8 +122,14 @@ fn friction_split_follows_the_speed_ratio() {
         }
         in_contact += 1;
         let r = model.mesh.nodes[k].outer_radius;
-        assert!(rel(n.axial_friction, a * MU * n.normal_force) < 1e-12, "node {k}");
-        assert!(rel(-n.friction_torque, c * MU * n.normal_force * r) < 1e-12, "node {k}");
+        assert!(
+            rel(n.axial_friction, a * MU * n.normal_force) < 1e-12,
+            "node {k}"
+        );
+        assert!(
+            rel(-n.friction_torque, c * MU * n.normal_force * r) < 1e-12,
+            "node {k}"
+        );
     }
     let normal: f64 = st.contacts.iter().map(|n| n.normal_force).sum();
     let climbed = w_lat / (1.0 + (c * MU).powi(2)).sqrt();
@@ -160,7 +166,10 @@ fn pure_rotation_and_pure_tripping_are_the_limits() {
     let (_, off_bottom) = solve("rotating_off_bottom", 60.0, 0.0);
     println!(
         "trip_speed 0: hook {:.3} N, torque {:.4} N.m; rotating_off_bottom: {:.3} N, {:.4} N.m",
-        rotating.hook_load, rotating.surface_torque, off_bottom.hook_load, off_bottom.surface_torque
+        rotating.hook_load,
+        rotating.surface_torque,
+        off_bottom.hook_load,
+        off_bottom.surface_torque
     );
     assert!(rel(rotating.hook_load, off_bottom.hook_load) < 1e-12);
     assert!(rel(rotating.surface_torque, off_bottom.surface_torque) < 1e-12);

@@ -47,7 +47,6 @@
 //!   `mu r` × 12 kN of normal force).
 //!   The tolerances (2 % and 4 %) leave a margin of about 2.5 and 1.4 over these.
 
-
 mod common;
 
 use drillstring::torque_drag::soft_string;

@@ -120,7 +120,11 @@ fn survey() -> Vec<(f64, f64)> {
 }
 
 fn inclination(s: &[(f64, f64)], md: f64) -> f64 {
-    let k = s.iter().position(|p| p.0 >= md).unwrap_or(s.len() - 1).max(1);
+    let k = s
+        .iter()
+        .position(|p| p.0 >= md)
+        .unwrap_or(s.len() - 1)
+        .max(1);
     let (a, b) = (s[k - 1], s[k]);
     a.1 + (b.1 - a.1) * (md - a.0) / (b.0 - a.0)
 }
@@ -138,7 +142,11 @@ fn johancsik(ds: f64, a: f64, rotating: bool, wob: f64, tob: f64) -> (f64, f64) 
         let (top, bottom) = (k as f64 * ds, (k + 1) as f64 * ds);
         let (t1, t2) = (inclination(&s, top), inclination(&s, bottom));
         let mean = 0.5 * (t1 + t2);
-        let mu = if 0.5 * (top + bottom) <= 1200.0 { 0.2 } else { 0.3 };
+        let mu = if 0.5 * (top + bottom) <= 1200.0 {
+            0.2
+        } else {
+            0.3
+        };
         let weight = w * ds;
         // Azimuth constant: the Δα term is zero.
         let normal = (f * (t2 - t1) - weight * mean.sin()).abs();
@@ -188,7 +196,11 @@ fn johancsik_discrete_model_converges_to_the_soft_string() {
             assert!(ef < 2e-4, "{name} {what}: {ef:e}");
             // First order where the axial friction enters the tension; second order (the
             // midpoint rule of `W cos θ̄`) where it does not (the rotating hook load).
-            let order = if what == "hook load" && a == 0.0 { 4.0 } else { 2.0 };
+            let order = if what == "hook load" && a == 0.0 {
+                4.0
+            } else {
+                2.0
+            };
             assert!(
                 (0.9 * order..1.1 * order).contains(&(ec / ef)),
                 "{name} {what}: ratio {} (expected {order})",

@@ -51,13 +51,21 @@ fn refused(extra: &str, key: &str, words: &str) {
 
 #[test]
 fn bad_operation_keys_are_named() {
-    refused("[static]\noperation = \"reaming\"", "static.operation", "unknown operation \"reaming\"");
+    refused(
+        "[static]\noperation = \"reaming\"",
+        "static.operation",
+        "unknown operation \"reaming\"",
+    );
     refused(
         "[static]\noperations = [\"tripping_out\", \"drilling\"]",
         "static.operations[2]",
         "unknown operation",
     );
-    refused("[static]\noperations = []", "static.operations", "empty list");
+    refused(
+        "[static]\noperations = []",
+        "static.operations",
+        "empty list",
+    );
     refused(
         "[static]\noperations = [\"tripping_in\", \"tripping_in\"]",
         "static.operations",
@@ -79,8 +87,16 @@ fn bad_operation_keys_are_named() {
 
 #[test]
 fn bad_td_keys_are_named() {
-    refused("[td]\nfriction_factors = []", "td.friction_factors", "empty list");
-    refused("[td]\nfriction_factors = [0.2, -0.1]", "td.friction_factors[2]", "zero or positive");
+    refused(
+        "[td]\nfriction_factors = []",
+        "td.friction_factors",
+        "empty list",
+    );
+    refused(
+        "[td]\nfriction_factors = [0.2, -0.1]",
+        "td.friction_factors[2]",
+        "zero or positive",
+    );
     refused(
         "[td]\nbit_depths = { from = 100.0, to = 50.0, step = 10.0 }",
         "td.bit_depths.to",
@@ -91,8 +107,16 @@ fn bad_td_keys_are_named() {
         "td.bit_depths.from",
         "positive",
     );
-    refused("[td]\nhook_load_readings = \"missing.csv\"", "td.hook_load_readings", "cannot read");
-    refused("[td]\nreadings_operation = \"up\"", "td.readings_operation", "unknown operation");
+    refused(
+        "[td]\nhook_load_readings = \"missing.csv\"",
+        "td.hook_load_readings",
+        "cannot read",
+    );
+    refused(
+        "[td]\nreadings_operation = \"up\"",
+        "td.readings_operation",
+        "unknown operation",
+    );
     refused("[td]\nstiff_step = 0.0", "td.stiff_step", "positive");
     refused("[materials.steel2]\ndensity = 7860.0\nyoung_modulus = 2.1e11\npoisson_ratio = 0.3\nyield_strength = -1.0", "yield_strength", "positive");
 }
@@ -103,8 +127,7 @@ fn readings_with_a_bad_number_are_named_by_line() {
     std::fs::write(dir.join("r.csv"), "md,hook_load\n100,2e5\n200,abc\n").unwrap();
     let text = format!("{BASE}\n[td]\nhook_load_readings = \"r.csv\"");
     let err = Case::from_str_in(&text, Path::new("td.toml"), &dir)
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .to_string();
     println!("{err}");
     assert!(err.contains("td.hook_load_readings") && err.contains("line 3"));

@@ -125,14 +125,20 @@ fn td_command_writes_the_broomstick_the_fit_and_the_table() {
         let soft: f64 = f[3].parse().unwrap();
         let stiff: f64 = f[4].parse().unwrap();
         let expected = closed_form(d, s, mu);
-        assert!((soft - expected).abs() < 1e-9 * expected, "{line}: {expected}");
+        assert!(
+            (soft - expected).abs() < 1e-9 * expected,
+            "{line}: {expected}"
+        );
         let allowance = mu * w() * 60f64.to_radians().sin() * 20.0;
         worst = worst.max((stiff - expected).abs() / allowance.max(1e-9));
         if s != 0.0 {
             assert!((stiff - expected).abs() < allowance, "{line}: {expected}");
         } else {
             // Rotating: no axial friction, the hook load is the weight's axial part.
-            assert!((stiff - expected).abs() < 1e-6 * expected, "{line}: {expected}");
+            assert!(
+                (stiff - expected).abs() < 1e-6 * expected,
+                "{line}: {expected}"
+            );
         }
         rows += 1;
     }
@@ -141,9 +147,10 @@ fn td_command_writes_the_broomstick_the_fit_and_the_table() {
 
     // summary.json
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-            .unwrap();
-    let fitted = summary["broomstick"]["fitted_friction_factor"].as_f64().unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let fitted = summary["broomstick"]["fitted_friction_factor"]
+        .as_f64()
+        .unwrap();
     println!("fitted friction factor {fitted}");
     assert!((fitted - 0.23).abs() < 1e-6);
     let soft = summary["td_operations"]["tripping_out"]["soft_hook_load"]

@@ -108,14 +108,24 @@ fn pick_up_and_slack_off_in_a_straight_inclined_hole() {
             &case_text(name),
         ))
         .expect("mesh");
-        assert_eq!(model.case.statics.operation, Operation::from_name(name).unwrap());
+        assert_eq!(
+            model.case.statics.operation,
+            Operation::from_name(name).unwrap()
+        );
         // The loads of the operation: no WOB, no TOB, whatever [loads] says.
         assert_eq!(model.case.statics.bit_loads(&model.case.loads), (0.0, 0.0));
 
         let soft = soft_string::solve(&model.case, &model.well, &model.mesh);
         let soft_err = (soft.hook_load - expected).abs() / expected;
-        println!("{name}: expected {expected:.1} N, soft {:.3} N (rel {soft_err:.2e})", soft.hook_load);
-        assert!(soft_err < 1e-9, "{name}: soft {} vs {expected}", soft.hook_load);
+        println!(
+            "{name}: expected {expected:.1} N, soft {:.3} N (rel {soft_err:.2e})",
+            soft.hook_load
+        );
+        assert!(
+            soft_err < 1e-9,
+            "{name}: soft {} vs {expected}",
+            soft.hook_load
+        );
         assert!(soft.node_torque.iter().all(|&t| t == 0.0));
 
         let clock = std::time::Instant::now();
@@ -141,7 +151,11 @@ fn pick_up_and_slack_off_in_a_straight_inclined_hole() {
             "{name}: stiff {} vs its own balance {balance}",
             st.hook_load
         );
-        assert!(stiff_err.abs() < 0.01, "{name}: stiff {} vs {expected}", st.hook_load);
+        assert!(
+            stiff_err.abs() < 0.01,
+            "{name}: stiff {} vs {expected}",
+            st.hook_load
+        );
         // No rotation, no TOB: no torque anywhere.
         assert!(st.surface_torque.abs() < 1e-6);
         assert!(st.torque.iter().all(|t| t.abs() < 1e-6));

@@ -8,8 +8,8 @@ use super::file::{
 use super::survey::read_stations;
 use super::{
     disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
-    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Section,
-    Operation, StaticSettings, Support, TdSettings, ToolJoint, DOF_NAMES,
+    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Operation,
+    Section, StaticSettings, Support, TdSettings, ToolJoint, DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -831,7 +831,9 @@ fn validate_td(raw: Option<TdFile>, file: &Path, dir: &Path) -> Result<TdSetting
             Some(v)
         }
     };
-    let friction_factors = t.friction_factors.unwrap_or_else(|| vec![0.1, 0.2, 0.3, 0.4]);
+    let friction_factors = t
+        .friction_factors
+        .unwrap_or_else(|| vec![0.1, 0.2, 0.3, 0.4]);
     if friction_factors.is_empty() {
         return Err(invalid(file, "td.friction_factors", "is an empty list"));
     }

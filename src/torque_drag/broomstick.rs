@@ -74,7 +74,10 @@ pub fn shortened(case: &Case, length: f64, mu: f64) -> Option<Case> {
     if let Some(last) = c.sections.last_mut() {
         last.bottom_md = last.bottom_md.min(length);
     }
-    if c.components.iter().any(|k| k.kind == ComponentKind::DrillPipe) {
+    if c.components
+        .iter()
+        .any(|k| k.kind == ComponentKind::DrillPipe)
+    {
         let bha: f64 = c
             .components
             .iter()
@@ -141,7 +144,11 @@ pub fn bit_depths(case: &Case) -> Vec<f64> {
 /// The string's length as the case gives it: the components, or for a `drill_pipe`
 /// the bottom of the last section (the drill pipe fills the string to the surface).
 fn string_length(case: &Case) -> f64 {
-    if case.components.iter().any(|k| k.kind == ComponentKind::DrillPipe) {
+    if case
+        .components
+        .iter()
+        .any(|k| k.kind == ComponentKind::DrillPipe)
+    {
         return case.sections.last().map(|s| s.bottom_md).unwrap_or(0.0);
     }
     case.components
@@ -278,11 +285,7 @@ pub fn fit_friction(case: &Case) -> Option<Fit> {
     }
     let misfit = |mu: f64| -> f64 {
         match model_readings(case, mu) {
-            Some(h) => h
-                .iter()
-                .zip(readings)
-                .map(|(m, r)| (m - r.1).powi(2))
-                .sum(),
+            Some(h) => h.iter().zip(readings).map(|(m, r)| (m - r.1).powi(2)).sum(),
             None => f64::INFINITY,
         }
     };

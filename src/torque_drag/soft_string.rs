@@ -93,7 +93,9 @@ pub fn solve(case: &Case, well: &Well, mesh: &Mesh) -> SoftString {
         if m > 0.0 {
             let t = well.tangent_at(el.md_bottom);
             let lateral = vec3::norm(vec3::sub([0.0, 0.0, m * g], vec3::scale(t, m * g * t[2])));
-            let split = case.statics.friction_split(mesh.nodes[el.bottom].outer_radius);
+            let split = case
+                .statics
+                .friction_split(mesh.nodes[el.bottom].outer_radius);
             let mu = mu_at(el.md_bottom);
             state[0] += m * g * t[2] + split.axial * mu * lateral;
             state[1] += split.circumferential * mu * lateral * mesh.nodes[el.bottom].outer_radius;

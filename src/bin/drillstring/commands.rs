@@ -194,7 +194,10 @@ impl Outputs {
             ops
         });
         self.run.torque_drag(operations)?;
-        let (m, ops) = (&self.run.model, done(&self.run.torque_drag, "torque and drag")?);
+        let (m, ops) = (
+            &self.run.model,
+            done(&self.run.torque_drag, "torque and drag")?,
+        );
         self.write("td.csv", &report::csv::torque_drag(m, ops))?;
         if self.plots {
             let b = self.run.buckling.as_ref();

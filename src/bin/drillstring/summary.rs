@@ -339,20 +339,6 @@ fn onset_text(rpm: f64) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::onset_text;
-
-    #[test]
-    fn an_onset_near_rest_keeps_its_digits() {
-        assert_eq!(onset_text(0.017927), "0.0179");
-        assert_eq!(onset_text(0.5), "0.500");
-        assert_eq!(onset_text(0.0), "0.0");
-        assert_eq!(onset_text(101.5), "101.5");
-        assert_eq!(onset_text(3.368513), "3.4");
-    }
-}
-
 /// The broomstick lines: its size, the stiff solves' cost and the fitted friction factor.
 pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> String {
     let mut s = String::new();
@@ -384,4 +370,18 @@ pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> Strin
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::onset_text;
+
+    #[test]
+    fn an_onset_near_rest_keeps_its_digits() {
+        assert_eq!(onset_text(0.017927), "0.0179");
+        assert_eq!(onset_text(0.5), "0.500");
+        assert_eq!(onset_text(0.0), "0.0");
+        assert_eq!(onset_text(101.5), "101.5");
+        assert_eq!(onset_text(3.368513), "3.4");
+    }
 }

@@ -49,7 +49,11 @@ pub fn torque_drag_profiles(
                 }
             }
             Err(_) => {
-                force.push(Curve::new(format!("{name} (stiff failed)"), color, Vec::new()));
+                force.push(Curve::new(
+                    format!("{name} (stiff failed)"),
+                    color,
+                    Vec::new(),
+                ));
             }
         }
         force.push(Curve::new("", color, series(&op.soft.element_tension, 1e-3)).dashed());
