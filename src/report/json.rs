@@ -67,6 +67,8 @@ pub struct StaticSummary {
     pub static_friction: bool,
     /// Contact-law stiffness of each continuation stage (N/m).
     pub lambda_stages: Vec<f64>,
+    /// The rig operation of the static solution (`[static] operation`).
+    pub static_operation: String,
 }
 
 /// Hook load and surface torque of one operation (docs/torque-drag.md).
@@ -223,6 +225,7 @@ impl Summary {
                 max_penetration_m: st.max_penetration,
                 static_friction: st.friction,
                 lambda_stages: st.lambda_stages.clone(),
+                static_operation: model.case.statics.operation.name().to_string(),
             }),
             basis: basis.map(|b| BasisSummary {
                 basis_modes: b.len(),

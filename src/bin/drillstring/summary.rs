@@ -179,13 +179,18 @@ pub fn run(run: &Run, dir: &Path) -> String {
     if let Some(st) = &run.statics {
         let _ = writeln!(
             s,
-            "static ({}): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
+            "static ({}{}): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
             if !run.model.case.contact.enabled {
                 "no contact"
             } else if st.friction {
                 "with friction"
             } else {
                 "no friction"
+            },
+            // The operation when it is not the paper's (rotating on bottom).
+            match run.model.case.statics.operation {
+                drillstring::case::Operation::RotatingOnBottom => String::new(),
+                op => format!(", {}", op.name()),
             },
             st.iterations,
             st.residual,
