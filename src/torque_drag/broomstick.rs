@@ -177,7 +177,6 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
     let stiff_at = stiff_depths(&depths, case.td.stiff_step);
     let mut points = Vec::new();
     let mut failures = Vec::new();
-    let clock = std::time::Instant::now();
     let mut stiff_solves = 0;
     let mut stiff_seconds = 0.0;
     for (i, &depth) in depths.iter().enumerate() {
@@ -228,7 +227,6 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
         }
         progress(i + 1, depths.len());
     }
-    let _ = clock;
     let fit = fit_friction(case);
     Ok(Broomstick {
         points,
@@ -329,4 +327,99 @@ pub fn fit_friction(case: &Case) -> Option<Fit> {
         rms: (f / readings.len() as f64).sqrt(),
         readings: readings.len(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    const CASE: &str = r#"
+name = "broomstick_unit"
+
+[well]
+stations = [[0.0, 0.0, 0.0], [300.0, 30.0, 0.0], [1000.0, 30.0, 0.0]]
+
+[[well.sections]]
+name = "casing"
+bottom_md = 400.0
+diameter = 0.2224
+friction = 0.2
+
+[[well.sections]]
+name = "open hole"
+bottom_md = 1000.0
+diameter = 0.2159
+friction = 0.3
+
+[materials.steel]
+density = 7860.0
+young_modulus = 2.1e11
+poisson_ratio = 0.3
+
+[[string]]
+type = "collar"
+count = 2
+length = 10.0
+od = 0.1588
+id = 0.0714
+elements = 5
+
+[[string]]
+type = "TOP"
+length = 9.5
+od = 0.127
+id = 0.1086
+elements = 5
+"#;
+
+    fn case(top: &str) -> Case {
+        let text = CASE.replace("\"TOP\"", top);
+        Case::from_str_in(&text, Path::new("b.toml"), Path::new(".")).unwrap()
+    }
+
+    fn length(c: &Case) -> f64 {
+        Model::new(c.clone()).unwrap().mesh.string_length()
+    }
+
+    #[test]
+    fn a_drill_pipe_string_ends_at_the_bit_depth_and_takes_the_friction_factor() {
+        let c = case("\"drill_pipe\"\ntool_joint = { length = 0.3, od = 0.162, id = 0.095 }");
+        for depth in [100.0, 401.0, 733.3, 1000.0] {
+            let s = shortened(&c, depth, 0.17).unwrap();
+            assert!((length(&s) - depth).abs() < 1e-9, "{depth}: {}", length(&s));
+            assert!(s.sections.iter().all(|x| x.friction == 0.17));
+            assert!(s.sections.last().unwrap().bottom_md == depth);
+        }
+        // Shorter than the BHA (20 m of collars): no string.
+        assert!(shortened(&c, 15.0, 0.2).is_none());
+    }
+
+    #[test]
+    fn a_plain_pipe_is_cut_to_the_depth() {
+        // 2 x 10 m of collars under 100 joints of 9.5 m of plain pipe: 970 m.
+        let mut c = case("\"pipe\"");
+        c.components[1].count = 100; // 950 m of pipe on 20 m of collars
+        for depth in [25.0, 29.5, 500.0, 733.3, 970.0] {
+            let s = shortened(&c, depth, 0.3).unwrap();
+            assert!((length(&s) - depth).abs() < 1e-9, "{depth}: {}", length(&s));
+        }
+        assert!(shortened(&c, 12.0, 0.3).is_some()); // into the collars: cut them too
+        assert!(shortened(&c, 0.0, 0.3).is_none());
+    }
+
+    #[test]
+    fn the_stiff_string_is_solved_every_step_and_at_the_last_depth() {
+        let depths: Vec<f64> = (2..=10).map(|k| 100.0 * k as f64).collect();
+        let at = stiff_depths(&depths, Some(250.0));
+        // 200, then >= 450 (500), then >= 750 (800), then the last (1000).
+        let chosen: Vec<f64> = depths
+            .iter()
+            .zip(&at)
+            .filter(|(_, &b)| b)
+            .map(|(&d, _)| d)
+            .collect();
+        assert_eq!(chosen, vec![200.0, 500.0, 800.0, 1000.0]);
+        assert!(stiff_depths(&depths, None).iter().all(|&b| b));
+    }
 }
