@@ -20,7 +20,11 @@
 //!   td_straight_inclined_hole.rs, shorter for the shorter strings) and of a few metres
 //!   held by bending at the bit.
 //! - The fitted friction factor is 0.23 (1e-6: the readings are exact and the model is
-//!   the same formula; the golden section ends on a bracket below 1e-9).
+//!   the same formula; the golden section ends on a bracket below 1e-9). On the stiff
+//!   string's curves (interpolated between mu 0.1 and 0.3, linear in mu here, and between
+//!   depths) within 0.005 of 0.23: its contacts carry 1 to 2 % less than `W_lat` on
+//!   these shorter strings (the clamp's span), so its drag at a given mu is that much
+//!   lower and the fitted mu that much higher. Measured: 0.23354 (+1.5 %).
 //! - td.csv: 5 operations × 500 elements; the soft-string axial force of the top element
 //!   in pick-up is its mean tension `w (D - l/2) (cos θ + mu sin θ)`, l = 2 m, mu = 0.3
 //!   of the case (1e-9); the tension yield under no torque is `Ym A` (1e-12).
@@ -153,6 +157,11 @@ fn td_command_writes_the_broomstick_the_fit_and_the_table() {
         .unwrap();
     println!("fitted friction factor {fitted}");
     assert!((fitted - 0.23).abs() < 1e-6);
+    let stiff_fit = summary["broomstick"]["fitted_friction_factor_stiff"]
+        .as_f64()
+        .unwrap();
+    println!("fitted on the stiff string {stiff_fit}");
+    assert!((stiff_fit - 0.23).abs() < 0.005);
     let soft = summary["td_operations"]["tripping_out"]["soft_hook_load"]
         .as_f64()
         .unwrap();

@@ -120,6 +120,10 @@ pub struct BroomstickSummary {
     /// Operation of the readings and the RMS misfit at the fitted factor (N).
     pub fit_operation: Option<String>,
     pub fit_rms: Option<f64>,
+    /// The same fit on the stiff string's curves (interpolated between the computed
+    /// depths and friction factors), `null` when it cannot be made.
+    pub fitted_friction_factor_stiff: Option<f64>,
+    pub fit_rms_stiff: Option<f64>,
 }
 
 impl BroomstickSummary {
@@ -136,6 +140,8 @@ impl BroomstickSummary {
             fitted_friction_factor: b.fit.as_ref().map(|f| f.friction_factor),
             fit_operation: b.fit.as_ref().map(|f| f.operation.name().to_string()),
             fit_rms: b.fit.as_ref().map(|f| f.rms),
+            fitted_friction_factor_stiff: b.stiff_fit.as_ref().map(|f| f.friction_factor),
+            fit_rms_stiff: b.stiff_fit.as_ref().map(|f| f.rms),
         }
     }
 }

@@ -45,6 +45,10 @@ pub struct Fit {
 pub struct Broomstick {
     pub points: Vec<Point>,
     pub fit: Option<Fit>,
+    /// The same fit on the stiff string's curves, interpolated linearly in bit depth and
+    /// in the friction factor between the computed ones (`None` without readings, for an
+    /// operation not on the plot, or with fewer than two factors).
+    pub stiff_fit: Option<Fit>,
     /// Stiff-string solves that failed (one line each).
     pub failures: Vec<String>,
     /// Wall-clock seconds of the stiff-string solves, and how many.
@@ -228,9 +232,11 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
         progress(i + 1, depths.len());
     }
     let fit = fit_friction(case);
+    let stiff_fit = fit_friction_stiff(case, &points);
     Ok(Broomstick {
         points,
         fit,
+        stiff_fit,
         failures,
         stiff_seconds,
         stiff_solves,
@@ -287,9 +293,23 @@ pub fn fit_friction(case: &Case) -> Option<Fit> {
             None => f64::INFINITY,
         }
     };
-    let (mut best, mut best_f) = (0.0, misfit(0.0));
+    let (mu, f) = minimize(&misfit, 0.0, 1.0)?;
+    Some(Fit {
+        operation: case.td.readings_operation,
+        friction_factor: mu,
+        rms: (f / readings.len() as f64).sqrt(),
+        readings: readings.len(),
+    })
+}
+
+/// The minimum of `misfit` on `[lo, hi]`: a scan of 100 intervals, then a golden-section
+/// search in the two around the best point (the misfits here have one minimum: the hook
+/// load is monotonic in the friction factor). `None` when no value is finite.
+fn minimize(misfit: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let step = (hi - lo) / 100.0;
+    let (mut best, mut best_f) = (lo, misfit(lo));
     for k in 1..=100 {
-        let mu = 0.01 * k as f64;
+        let mu = lo + step * k as f64;
         let f = misfit(mu);
         if f < best_f {
             best = mu;
@@ -299,7 +319,7 @@ pub fn fit_friction(case: &Case) -> Option<Fit> {
     if !best_f.is_finite() {
         return None;
     }
-    let (mut a, mut b) = ((best - 0.01f64).max(0.0), (best + 0.01f64).min(1.0));
+    let (mut a, mut b) = ((best - step).max(lo), (best + step).min(hi));
     let r = 0.5 * (5f64.sqrt() - 1.0);
     let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
     let (mut f1, mut f2) = (misfit(x1), misfit(x2));
@@ -320,9 +340,75 @@ pub fn fit_friction(case: &Case) -> Option<Fit> {
     }
     let mu = 0.5 * (a + b);
     let f = misfit(mu);
-    let (mu, f) = if f <= best_f { (mu, f) } else { (best, best_f) };
+    Some(if f <= best_f { (mu, f) } else { (best, best_f) })
+}
+
+/// Linear interpolation of `(x, y)` points sorted by x at `x`; `None` outside them.
+fn interpolate(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    let first = points.first()?;
+    if points.len() == 1 {
+        return ((x - first.0).abs() < 1e-6).then_some(first.1);
+    }
+    let k = points
+        .partition_point(|p| p.0 < x)
+        .clamp(1, points.len() - 1);
+    let (a, b) = (points[k - 1], points[k]);
+    if x < a.0 - 1e-6 || x > b.0 + 1e-6 {
+        return None;
+    }
+    Some(a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0))
+}
+
+/// The least-squares friction factor on the stiff string's curves of the readings'
+/// operation: each curve interpolated in bit depth, then linearly between the two
+/// computed friction factors around `mu` (no extrapolation beyond the smallest and the
+/// largest; readings outside the computed depths make the fit `None`).
+pub fn fit_friction_stiff(case: &Case, points: &[Point]) -> Option<Fit> {
+    let readings = &case.td.hook_load_readings;
+    let op = case.td.readings_operation;
+    if readings.is_empty() || !OPERATIONS.contains(&op) {
+        return None;
+    }
+    let mut factors = case.td.friction_factors.clone();
+    factors.sort_by(f64::total_cmp);
+    factors.dedup();
+    if factors.len() < 2 {
+        return None;
+    }
+    // For each factor, its hook load at each reading's depth.
+    let at_readings: Vec<Vec<f64>> = factors
+        .iter()
+        .map(|&mu| {
+            let mut curve: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|p| p.operation == op && p.friction_factor == mu)
+                .filter_map(|p| Some((p.bit_md, p.stiff?)))
+                .collect();
+            curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+            readings
+                .iter()
+                .map(|&(md, _)| interpolate(&curve, md))
+                .collect::<Option<Vec<f64>>>()
+        })
+        .collect::<Option<Vec<Vec<f64>>>>()?;
+    let misfit = |mu: f64| -> f64 {
+        let k = factors
+            .partition_point(|&f| f < mu)
+            .clamp(1, factors.len() - 1);
+        let t = (mu - factors[k - 1]) / (factors[k] - factors[k - 1]);
+        readings
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let h = at_readings[k - 1][i] + t * (at_readings[k][i] - at_readings[k - 1][i]);
+                (h - r.1).powi(2)
+            })
+            .sum()
+    };
+    let (lo, hi) = (factors[0], factors[factors.len() - 1]);
+    let (mu, f) = minimize(&misfit, lo, hi)?;
     Some(Fit {
-        operation: case.td.readings_operation,
+        operation: op,
         friction_factor: mu,
         rms: (f / readings.len() as f64).sqrt(),
         readings: readings.len(),

@@ -374,6 +374,14 @@ pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> Strin
             f.rms / 1e3
         );
     }
+    if let Some(f) = &b.stiff_fit {
+        let _ = writeln!(
+            s,
+            "friction factor fitted on the stiff string: {:.3} (interpolated between the computed curves, RMS misfit {:.1} kN)",
+            f.friction_factor,
+            f.rms / 1e3
+        );
+    }
     s
 }
 
