@@ -35,6 +35,8 @@ pub enum Command {
     Modal,
     /// Statics, modal basis, Campbell diagram, critical speeds, instability.
     Campbell,
+    /// Statics, torque and drag of every operation, the broomstick plot.
+    Td,
 }
 
 impl Command {
@@ -44,6 +46,7 @@ impl Command {
             "static" => Some(Command::Static),
             "modal" => Some(Command::Modal),
             "campbell" => Some(Command::Campbell),
+            "td" => Some(Command::Td),
             _ => None,
         }
     }
@@ -76,6 +79,8 @@ pub struct Outputs {
     /// The SVG files drawn by this run (the report inlines these, never a figure left in
     /// the directory by an earlier run).
     drawn: Vec<&'static str>,
+    /// The broomstick plot, when the command draws it.
+    pub broomstick: Option<crate::torque_drag::broomstick::Broomstick>,
 }
 
 impl Outputs {
@@ -104,6 +109,7 @@ impl Outputs {
             options,
             section_md: 0.0,
             drawn: Vec::new(),
+            broomstick: None,
         }
     }
 
@@ -113,7 +119,14 @@ impl Outputs {
         command: Command,
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<(), Error> {
+        if command == Command::Td {
+            crate::torque_drag::broomstick::check(&self.run.model).map_err(Error::Input)?;
+        }
         self.statics()?;
+        if command == Command::Td {
+            self.torque_drag(true)?;
+            self.broomstick(progress)?;
+        }
         if matches!(command, Command::Modal | Command::Campbell) {
             self.modal()?;
         }
@@ -243,6 +256,9 @@ impl Outputs {
         for (name, text) in tables {
             self.add(name, text)?;
         }
+        if self.run.model.case.statics.operations.len() > 1 {
+            self.torque_drag(false)?;
+        }
         if let Some(dir) = self.plot_dir() {
             self.static_plots(&dir)?;
             self.run.lap("static_plots");
@@ -281,6 +297,51 @@ impl Outputs {
             "cross_section.svg",
             "axial_force_torque.svg",
         ]);
+        Ok(())
+    }
+
+    /// td.csv, its figure and the summary keys of the operations: `all` = every
+    /// operation the case allows when `[static] operations` lists only one.
+    fn torque_drag(&mut self, all: bool) -> Result<(), Error> {
+        use crate::case::Operation;
+        let statics = &self.run.model.case.statics;
+        let operations = (all && statics.operations.len() == 1).then(|| {
+            let mut ops = vec![statics.operation];
+            for op in Operation::ALL {
+                let usable = op != Operation::RotatingWhileTripping || statics.rpm.is_some();
+                if usable && !ops.contains(&op) {
+                    ops.push(op);
+                }
+            }
+            ops
+        });
+        self.run.torque_drag(operations)?;
+        let (m, ops) = (
+            &self.run.model,
+            done(&self.run.torque_drag, "torque and drag")?,
+        );
+        let text = super::csv::torque_drag(m, ops);
+        if let Some(dir) = self.plot_dir() {
+            let b = self.run.buckling.as_ref();
+            plot::torque_drag_profiles(m, ops, b, &dir.join("torque_drag.svg"))
+                .map_err(plot_err)?;
+        }
+        self.add("td.csv", text)?;
+        self.run.lap("td_outputs");
+        Ok(())
+    }
+
+    /// The broomstick plot: broomstick.csv and broomstick.svg.
+    fn broomstick(&mut self, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<(), Error> {
+        let b = crate::torque_drag::broomstick::compute(&self.run.model, progress)
+            .map_err(Error::Input)?;
+        self.run.lap("broomstick");
+        self.add("broomstick.csv", super::csv::broomstick(&b))?;
+        if let Some(dir) = self.plot_dir() {
+            plot::broomstick(&self.run.model, &b, &dir.join("broomstick.svg")).map_err(plot_err)?;
+        }
+        self.run.warnings.extend(b.failures.iter().cloned());
+        self.broomstick = Some(b);
         Ok(())
     }
 
@@ -349,6 +410,14 @@ impl Outputs {
             r.campbell.as_ref(),
         );
         s.buckling = r.buckling.as_ref().map(super::json::BucklingSummary::new);
+        s.td_operations = r
+            .torque_drag
+            .as_deref()
+            .map(super::json::TdOperationSummary::table);
+        s.broomstick = self
+            .broomstick
+            .as_ref()
+            .map(|b| super::json::BroomstickSummary::new(b, &r.model));
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
         s.warnings = r.warnings.clone();
         let text = s.to_json();

@@ -110,6 +110,11 @@ impl Search<'_> {
             dofs: problem.dofs,
             candidates: problem.candidates.clone(),
             friction: problem.friction.iter().map(|mu| fraction * mu).collect(),
+            axial_friction: problem
+                .axial_friction
+                .iter()
+                .map(|mu| fraction * mu)
+                .collect(),
             loads: problem.loads.clone(),
             load_norm: problem.load_norm,
         };
@@ -174,7 +179,12 @@ impl Search<'_> {
                 e.describe()
             ),
         })?;
-        if problem.friction.iter().all(|&mu| mu == 0.0) {
+        if problem
+            .friction
+            .iter()
+            .chain(&problem.axial_friction)
+            .all(|&mu| mu == 0.0)
+        {
             return Ok((converged, 1.0));
         }
         // Continuation on the friction coefficients, the step halved on a failure.

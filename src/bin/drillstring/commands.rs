@@ -63,6 +63,11 @@ pub fn static_equilibrium(common: &Common, section_md: Option<f64>) -> Result<()
     execute(common, Command::Static, options)
 }
 
+/// `td`: torque and drag of the operations and the broomstick plot.
+pub fn torque_drag(common: &Common) -> Result<(), Error> {
+    execute(common, Command::Td, Options::default())
+}
+
 /// `modal`: statics, then the prestressed modal basis.
 pub fn modal(common: &Common, section_md: Option<f64>) -> Result<(), Error> {
     let options = Options {
@@ -103,13 +108,18 @@ fn execute(common: &Common, command: Command, mut options: Options) -> Result<()
     let run = Run::new(case)?;
     let dir = output_dir(common, &run.model);
     options.plots = !common.no_plots;
-    let show = std::io::stderr().is_terminal() && run.model.case.campbell.speeds_rpm.len() > 20;
+    let (stage, items) = match command {
+        Command::Td => ("broomstick", "bit depths"),
+        _ => ("Campbell", "speeds"),
+    };
+    let show = std::io::stderr().is_terminal()
+        && (command == Command::Td || run.model.case.campbell.speeds_rpm.len() > 20);
     let progress = move |done: usize, total: usize| {
         if show && (done.is_multiple_of(5) || done == total) {
             let width = 40;
             let filled = width * done / total.max(1);
             eprint!(
-                "\rCampbell [{}{}] {done}/{total} speeds",
+                "\r{stage} [{}{}] {done}/{total} {items}",
                 "#".repeat(filled),
                 " ".repeat(width - filled)
             );
@@ -119,7 +129,13 @@ fn execute(common: &Common, command: Command, mut options: Options) -> Result<()
         }
     };
     let out = Outputs::execute(run, command, options, Some(dir.clone()), &progress)?;
-    print!("{}", summary::run(&out.run, &dir));
+    let mut text = summary::run(&out.run, &dir);
+    if let Some(b) = &out.broomstick {
+        // Before the closing "time ...; files in ..." line.
+        let cut = text.trim_end().rfind('\n').map(|i| i + 1).unwrap_or(0);
+        text.insert_str(cut, &summary::broomstick(b));
+    }
+    print!("{text}");
     Ok(())
 }
 
