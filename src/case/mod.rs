@@ -6,10 +6,13 @@
 //!
 //! - `file`: the serde structs of the file as written;
 //! - `validate`: the checks turning them into the structs below;
-//! - `survey`: the stations, from an inline table or a CSV file.
+//! - `survey`: the stations, from an inline table or a CSV file;
+//! - `units`: the `[units]` table and values with their unit, converted to SI on the
+//!   parsed tree before `file` reads it.
 
 mod file;
 mod survey;
+pub mod units;
 mod validate;
 
 use std::path::{Path, PathBuf};
@@ -254,6 +257,9 @@ pub struct Case {
     pub supports: Vec<Support>,
     pub statics: StaticSettings,
     pub campbell: CampbellSettings,
+    /// The case's units (`[units]`): every value above is already SI; these are for
+    /// showing results in the units the case was written in.
+    pub units: units::UnitSystem,
 }
 
 impl Case {
@@ -269,11 +275,22 @@ impl Case {
 
     /// Parses case text; `file` names it in messages, `dir` resolves the survey path.
     pub fn from_str_in(text: &str, file: &Path, dir: &Path) -> Result<Case, CaseError> {
-        let raw: file::CaseFile = toml::from_str(text).map_err(|e| CaseError::Syntax {
+        let syntax = |e: toml::de::Error| CaseError::Syntax {
             file: file.to_path_buf(),
             message: syntax_message(text, &e),
-        })?;
-        validate::validate(raw, file, dir)
+        };
+        // Units first, on the parsed tree (`units.rs`); serde then reads SI numbers.
+        let mut tree: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let had_units = tree.contains_key("units");
+        let (units, changed) =
+            units::convert(&mut tree).map_err(|e| invalid(file, e.key, e.message))?;
+        let raw: file::CaseFile = if changed || had_units {
+            toml::Value::Table(tree).try_into().map_err(syntax)?
+        } else {
+            // Nothing converted: read the text itself, whose errors carry line numbers.
+            toml::from_str(text).map_err(syntax)?
+        };
+        validate::validate(raw, file, dir, units)
     }
 
     /// Total length of the BHA: every component that is not drill pipe.

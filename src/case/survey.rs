@@ -1,8 +1,10 @@
 //! The well trajectory: survey stations from the inline `well.stations` table or from a
 //! CSV file (`md,inc,azi`), checked (two or more, MD from 0 and increasing, inclination
-//! in 0..180).
+//! in 0..180). A CSV header may name its units (`md_ft`, `md [ft]`, `inc [rad]`); a
+//! column without one reads in the case's depth unit (MD) or in degrees (angles).
 
 use super::file::WellFile;
+use super::units::{header_unit, Quantity, UnitSystem};
 use super::{invalid, CaseError, Station};
 use std::path::Path;
 
@@ -10,6 +12,7 @@ pub(super) fn read_stations(
     well: &WellFile,
     file: &Path,
     dir: &Path,
+    units: &UnitSystem,
 ) -> Result<Vec<Station>, CaseError> {
     let (stations, key): (Vec<Station>, String) = match (&well.survey, &well.stations) {
         (Some(_), Some(_)) => {
@@ -39,7 +42,7 @@ pub(super) fn read_stations(
         (Some(path), None) => {
             let csv_path = dir.join(path);
             (
-                read_survey_csv(&csv_path, file)?,
+                read_survey_csv(&csv_path, file, units)?,
                 format!("well.survey ({})", csv_path.display()),
             )
         }
@@ -109,7 +112,11 @@ fn dogleg_deg(a: &Station, b: &Station) -> f64 {
     cos.clamp(-1.0, 1.0).acos().to_degrees()
 }
 
-fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseError> {
+fn read_survey_csv(
+    path: &Path,
+    case_file: &Path,
+    units: &UnitSystem,
+) -> Result<Vec<Station>, CaseError> {
     let key = format!("well.survey ({})", path.display());
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -120,32 +127,70 @@ fn read_survey_csv(path: &Path, case_file: &Path) -> Result<Vec<Station>, CaseEr
         .headers()
         .map_err(|e| invalid(case_file, &key, format!("cannot read the header: {e}")))?
         .clone();
-    let column = |name: &str| -> Result<usize, CaseError> {
-        headers
-            .iter()
-            .position(|h| h.eq_ignore_ascii_case(name))
-            .ok_or_else(|| {
-                invalid(
-                    case_file,
-                    &key,
-                    format!("the header has no column `{name}` (expected md,inc,azi)"),
-                )
-            })
+    // A column by name, with the factor from its unit to the internal one.
+    let column = |name: &str, q: Quantity| -> Result<(usize, f64), CaseError> {
+        for (i, h) in headers.iter().enumerate() {
+            let unit = match header_unit(h, name) {
+                None => continue,
+                Some(Ok(unit)) => unit,
+                Some(Err(e)) => return Err(invalid(case_file, &key, format!("header `{h}`: {e}"))),
+            };
+            let factor = match unit {
+                None if q == Quantity::Depth => match units.input_unit(q) {
+                    Some(u) => u.factor / q.internal().factor,
+                    None => 1.0,
+                },
+                None => 1.0,
+                Some(u) if u.dim == q.internal().dim => u.factor / q.internal().factor,
+                Some(u) => {
+                    return Err(invalid(
+                        case_file,
+                        &key,
+                        format!(
+                            "header `{h}`: {} is not a unit of {} (e.g. {})",
+                            u.name,
+                            if q == Quantity::Depth {
+                                "length"
+                            } else {
+                                "angle"
+                            },
+                            if q == Quantity::Depth {
+                                "m, ft"
+                            } else {
+                                "deg, rad"
+                            }
+                        ),
+                    ))
+                }
+            };
+            return Ok((i, factor));
+        }
+        Err(invalid(
+            case_file,
+            &key,
+            format!("the header has no column `{name}` (expected md,inc,azi)"),
+        ))
     };
-    let (c_md, c_inc, c_azi) = (column("md")?, column("inc")?, column("azi")?);
+    let (c_md, c_inc, c_azi) = (
+        column("md", Quantity::Depth)?,
+        column("inc", Quantity::Angle)?,
+        column("azi", Quantity::Angle)?,
+    );
     let mut stations = Vec::new();
     for (i, record) in reader.records().enumerate() {
         let row = i + 2;
         let record = record.map_err(|e| invalid(case_file, &key, format!("line {row}: {e}")))?;
-        let field = |c: usize, name: &str| -> Result<f64, CaseError> {
+        let field = |(c, factor): (usize, f64), name: &str| -> Result<f64, CaseError> {
             let text = record.get(c).unwrap_or("");
-            text.parse::<f64>().map_err(|_| {
+            let x = text.parse::<f64>().map_err(|_| {
                 invalid(
                     case_file,
                     &key,
                     format!("line {row}: {name} \"{text}\" is not a number"),
                 )
-            })
+            })?;
+            // Factor 1 leaves an SI survey's numbers untouched.
+            Ok(if factor == 1.0 { x } else { x * factor })
         };
         stations.push(Station {
             md: field(c_md, "md")?,

@@ -6,6 +6,7 @@ use super::file::{
     SpeedRangeFile, SpeedsFile, StaticFile, SupportFile,
 };
 use super::survey::read_stations;
+use super::units::UnitSystem;
 use super::{
     disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
     Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Section,
@@ -50,11 +51,16 @@ fn count(file: &Path, key: &str, value: i64) -> Result<usize, CaseError> {
     }
 }
 
-pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, CaseError> {
+pub(super) fn validate(
+    raw: CaseFile,
+    file: &Path,
+    dir: &Path,
+    units: UnitSystem,
+) -> Result<Case, CaseError> {
     if raw.name.trim().is_empty() {
         return Err(invalid(file, "name", "must not be empty"));
     }
-    let stations = read_stations(&raw.well, file, dir)?;
+    let stations = read_stations(&raw.well, file, dir, &units)?;
     let sections = validate_sections(&raw.well.sections, file)?;
     let last_station = stations.last().map(|s| s.md).unwrap_or(0.0);
     let bottom = sections.last().map(|s| s.bottom_md).unwrap_or(0.0);
@@ -307,6 +313,7 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
         supports,
         statics,
         campbell,
+        units,
     })
 }
 
