@@ -283,7 +283,11 @@ pub fn parse_value(text: &str) -> Result<(f64, Unit), UnitError> {
     }
     let value: f64 = t[..i].parse().map_err(|_| malformed())?;
     let unit = t[i..].trim();
-    if unit.is_empty() || !value.is_finite() {
+    let starts_well = unit
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_alphanumeric() || c == '°');
+    if !starts_well || !value.is_finite() {
         return Err(malformed());
     }
     Ok((value, Unit::parse(unit)?))
@@ -838,7 +842,7 @@ fn read_units_table(t: &toml::Table) -> Result<UnitSystem, KeyError> {
                 format!("must be a unit in quotes (e.g. \"ft\"), got {value}"),
             ));
         };
-        let unit = Unit::parse(text).map_err(|e| key_error(&key, e.to_string()))?;
+        let unit = Unit::parse(text).map_err(|e| key_error(&key, format!("\"{text}\": {e}")))?;
         check_dim(&key, text, &unit, q)?;
         units.set(q, unit);
     }
@@ -978,8 +982,8 @@ impl Pass<'_> {
             (None, Some(x)) => Err(key_error(
                 key,
                 format!(
-                    "{x}: the unit of this key is not known, so a bare number is ambiguous in \
-                     the {} system (a key with a unit must be listed in case::units::KEYS)",
+                    "{x}: the unit of this key is not known (a misspelt key, or a key missing \
+                     from case::units::KEYS), so its number cannot be read in the {} system",
                     self.units.system.name()
                 ),
             )),
@@ -1045,7 +1049,10 @@ impl Pass<'_> {
                     // Other strings (names, paths) are not values.
                     _ => return Ok(()),
                 };
-                let (x, unit) = parse_value(text).map_err(|e| key_error(key, e.to_string()))?;
+                let (x, unit) = parse_value(text).map_err(|e| match e {
+                    UnitError::Malformed(_) => key_error(key, e.to_string()),
+                    _ => key_error(key, format!("\"{text}\": {e}")),
+                })?;
                 check_dim(key, text, &unit, q)?;
                 *value = toml::Value::Float(x * unit.factor / q.internal().factor);
                 *self.changed = true;
