@@ -614,6 +614,23 @@ impl UnitSystem {
         }
     }
 
+    /// Decimals to show a value in the case's unit at a resolution no coarser than
+    /// `internal_decimals` decimals give in the internal unit (0.0001 m: 0.1 mm,
+    /// 0.001 in, 0.0001 ft; 100 N: 0.01 klbf).
+    pub fn decimals(&self, q: Quantity, internal_decimals: i32) -> usize {
+        let ratio = self.unit(q).factor / q.internal().factor;
+        let shift = (ratio.log10() - 1e-9).ceil() as i32;
+        (internal_decimals + shift).clamp(0, 12) as usize
+    }
+
+    /// An internal value in the case's unit, with its symbol, at the resolution of
+    /// `internal_decimals` decimals in the internal unit: `fixed(Depth, 2000.0, 3)` is
+    /// `"2000.000 m"` in SI, `"6561.68 ft"` in oilfield.
+    pub fn fixed(&self, q: Quantity, value: f64, internal_decimals: i32) -> String {
+        let d = self.decimals(q, internal_decimals);
+        format!("{:.d$}", self.show(q, value))
+    }
+
     /// A column name with its unit: `md [ft]`.
     pub fn column(&self, name: &str, q: Quantity) -> String {
         format!("{name} [{}]", self.label(q))
@@ -625,6 +642,16 @@ impl UnitSystem {
 pub struct Shown {
     pub value: f64,
     pub unit: String,
+}
+
+impl fmt::LowerExp for Shown {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        let v = self.value + 0.0;
+        match f.precision() {
+            Some(p) => write!(f, "{v:.p$e} {}", self.unit),
+            None => write!(f, "{v:e} {}", self.unit),
+        }
+    }
 }
 
 impl fmt::Display for Shown {

@@ -40,7 +40,10 @@ pub fn check(case: &Path) -> Result<(), Error> {
     // whatever it gives; a failure is reported, not an error of `check`).
     match run.statics() {
         Ok(_) => match &run.buckling {
-            Some(b) => println!("buckling   {}", summary::buckling_line(b)),
+            Some(b) => println!(
+                "buckling   {}",
+                summary::buckling_line(b, &run.model.case.units)
+            ),
             None => println!("buckling   not computed"),
         },
         Err(e) => println!("buckling   not computed: {e}"),

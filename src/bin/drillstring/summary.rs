@@ -1,14 +1,18 @@
 //! The terminal text of each command: the case check and the run summary.
 
+use drillstring::case::units::{Quantity, UnitSystem};
 use drillstring::case::ComponentKind;
 use drillstring::{Model, Run};
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// What `check` prints: mesh, string, components, sections, clearances, constraints,
-/// disks and supports.
+/// disks and supports, in the case's units (`[units]`).
 pub fn check(model: &Model) -> String {
     let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
+    let dia = |x: f64| u.fixed(Quantity::Diameter, x, 4);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -27,11 +31,11 @@ pub fn check(model: &Model) -> String {
     );
     let _ = writeln!(
         s,
-        "string     {:.3} m, BHA {:.3} m, bit at MD {:.3} m, TVD {:.3} m",
-        mesh.string_length(),
-        model.case.bha_length(),
-        mesh.nodes[mesh.bit_node].md,
-        mesh.nodes[mesh.bit_node].position[2]
+        "string     {}, BHA {}, bit at MD {}, TVD {}",
+        depth(mesh.string_length(), 3),
+        depth(model.case.bha_length(), 3),
+        depth(mesh.nodes[mesh.bit_node].md, 3),
+        depth(mesh.nodes[mesh.bit_node].position[2], 3)
     );
     let _ = writeln!(s, "components (from the bit upward):");
     for (ci, c) in model.case.components.iter().enumerate() {
@@ -46,25 +50,25 @@ pub fn check(model: &Model) -> String {
             let top = length - whole * c.length;
             if top > 1e-4 {
                 format!(
-                    "{} joints ({} x {:.3} m, the top one cut to {:.3} m)",
+                    "{} joints ({} x {}, the top one cut to {})",
                     whole + 1.0,
                     whole,
-                    c.length,
-                    top
+                    depth(c.length, 3),
+                    depth(top, 3)
                 )
             } else {
-                format!("{whole} joints x {:.3} m", c.length)
+                format!("{whole} joints x {}", depth(c.length, 3))
             }
         } else {
-            format!("{} x {:.3} m", c.count, c.length)
+            format!("{} x {}", c.count, depth(c.length, 3))
         };
         let _ = writeln!(
             s,
-            "  {:<11} {:<20} {joints}, OD {:.4} m, ID {:.4} m, {elements} elements",
+            "  {:<11} {:<20} {joints}, OD {}, ID {}, {elements} elements",
             c.kind.label(),
             c.name,
-            c.od,
-            c.id,
+            dia(c.od),
+            dia(c.id),
         );
     }
     let _ = writeln!(s, "well sections (top down):");
@@ -82,15 +86,20 @@ pub fn check(model: &Model) -> String {
             });
         let _ = writeln!(
             s,
-            "  {:<12} to MD {:>8.1} m, diameter {:.4} m, friction {:.2}, clearance {}",
+            "  {:<12} to MD {:>10}, diameter {}, friction {:.2}, clearance {}",
             sec.name,
-            sec.bottom_md,
-            sec.diameter,
+            depth(sec.bottom_md, 1),
+            dia(sec.diameter),
             sec.friction,
             if clear.is_empty() {
                 "(no node)".to_string()
             } else {
-                format!("{lo:.4} .. {hi:.4} m")
+                let d = u.decimals(Quantity::Diameter, 4);
+                format!(
+                    "{:.d$} .. {}",
+                    u.from_internal(Quantity::Diameter, lo),
+                    dia(hi)
+                )
             }
         );
     }
@@ -100,7 +109,7 @@ pub fn check(model: &Model) -> String {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
             (a.min(n.clearance), b.max(n.clearance))
         });
-    let _ = writeln!(s, "clearance  min {lo:.4} m, max {hi:.4} m");
+    let _ = writeln!(s, "clearance  min {}, max {}", dia(lo), dia(hi));
     let max_dls = mesh
         .nodes
         .iter()
@@ -108,13 +117,14 @@ pub fn check(model: &Model) -> String {
         .fold(0.0, f64::max);
     let _ = writeln!(
         s,
-        "well       max dogleg severity {max_dls:.2} deg/30 m, survey to MD {:.1} m",
-        model.well.survey_end_md()
+        "well       max dogleg severity {}, survey to MD {}",
+        u.fixed(Quantity::DoglegSeverity, max_dls, 2),
+        depth(model.well.survey_end_md(), 1)
     );
     let gauges: Vec<String> = mesh
         .gauge_nodes
         .iter()
-        .map(|&g| format!("node {g} (MD {:.2} m)", mesh.nodes[g].md))
+        .map(|&g| format!("node {g} (MD {})", depth(mesh.nodes[g].md, 2)))
         .collect();
     let _ = writeln!(
         s,
@@ -179,7 +189,7 @@ pub fn run(run: &Run, dir: &Path) -> String {
     if let Some(st) = &run.statics {
         let _ = writeln!(
             s,
-            "static ({}): converged in {} iterations (residual {:.1e}); hook load {:.1} kN, surface torque {:.2} kN.m, {} nodes in contact, max penetration {:.2e} m",
+            "static ({}): converged in {} iterations (residual {:.1e}); hook load {}, surface torque {}, {} nodes in contact, max penetration {}",
             if !run.model.case.contact.enabled {
                 "no contact"
             } else if st.friction {
@@ -189,15 +199,14 @@ pub fn run(run: &Run, dir: &Path) -> String {
             },
             st.iterations,
             st.residual,
-            // + 0.0 turns a -0.0 of a weightless case into 0.0.
-            st.hook_load / 1e3 + 0.0,
-            st.surface_torque / 1e3 + 0.0,
+            force(&m.case.units, st.hook_load),
+            torque(&m.case.units, st.surface_torque),
             st.contact_count(),
-            st.max_penetration
+            format!("{:.2e}", m.case.units.show(Quantity::Diameter, st.max_penetration))
         );
     }
     if let Some(b) = &run.buckling {
-        let _ = writeln!(s, "buckling: {}", buckling_line(b));
+        let _ = writeln!(s, "buckling: {}", buckling_line(b, &m.case.units));
     }
     if let Some(b) = &run.basis {
         let f = b.frequencies_hz();
@@ -284,15 +293,37 @@ fn first_of(items: impl ExactSizeIterator<Item = String>, limit: usize, what: &s
     }
 }
 
+/// A force in the case's units: kN in SI (one decimal), else its force unit.
+fn force(u: &UnitSystem, x: f64) -> String {
+    if u.is_si() {
+        // + 0.0 turns a -0.0 of a weightless case into 0.0.
+        format!("{:.1} kN", x / 1e3 + 0.0)
+    } else {
+        u.fixed(Quantity::Force, x, -2)
+    }
+}
+
+/// A torque in the case's units: kN.m in SI (two decimals), else its torque unit.
+fn torque(u: &UnitSystem, x: f64) -> String {
+    if u.is_si() {
+        format!("{:.2} kN.m", x / 1e3 + 0.0)
+    } else {
+        u.fixed(Quantity::Torque, x, -1)
+    }
+}
+
 /// The critical WOB and the stability of the static equilibrium, in one line.
-pub fn buckling_line(b: &drillstring::buckling::Buckling) -> String {
+pub fn buckling_line(b: &drillstring::buckling::Buckling, u: &UnitSystem) -> String {
     let critical = match (b.critical.value, &b.critical.reason) {
         (Some(v), _) => format!(
-            "critical WOB {:.1} kN{}",
-            v / 1e3,
+            "critical WOB {}{}",
+            force(u, v),
             b.critical
                 .mode_md
-                .map(|md| format!(" (first mode largest near MD {md:.1} m)"))
+                .map(|md| format!(
+                    " (first mode largest near MD {})",
+                    u.fixed(Quantity::Depth, md, 1)
+                ))
                 .unwrap_or_default()
         ),
         (None, Some(reason)) => format!("critical WOB: none ({reason})"),
