@@ -1,9 +1,11 @@
 //! Outputs of a run: the CSV tables (`csv`), `summary.json` (`json`) and the SVG figures
-//! (`plot`), and the writing of files.
+//! (`plot`), their rewriting in the case's units (`units`, `--output-units case`), and
+//! the writing of files.
 
 pub mod csv;
 pub mod json;
 pub mod plot;
+pub mod units;
 
 pub use json::Summary;
 

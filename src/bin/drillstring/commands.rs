@@ -2,7 +2,7 @@
 //! (CSV, JSON, figures) in the output directory.
 
 use crate::summary;
-use crate::Common;
+use crate::{Common, OutputUnits};
 use drillstring::case::Case;
 use drillstring::report::{self, plot, Summary};
 use drillstring::{Error, Model, Run};
@@ -56,7 +56,12 @@ pub fn well(common: &Common) -> Result<(), Error> {
     let model = Model::from_file(&common.case)?;
     let dir = output_dir(common, &model);
     report::create_dir(&dir).map_err(io)?;
-    report::write_file(&dir, "mesh_nodes.csv", &report::csv::mesh_nodes(&model)).map_err(io)?;
+    let table = report::csv::mesh_nodes(&model);
+    let table = match common.output_units {
+        OutputUnits::Si => table,
+        OutputUnits::Case => report::units::csv_in_units(&table, &model.case.units),
+    };
+    report::write_file(&dir, "mesh_nodes.csv", &table).map_err(io)?;
     let path = dir.join("well_trajectory.svg");
     plot::well_trajectory(&model, &path).map_err(plot_err)?;
     println!("well drawn: {}", path.display());
@@ -98,6 +103,7 @@ struct Outputs {
     run: Run,
     dir: PathBuf,
     plots: bool,
+    output_units: OutputUnits,
 }
 
 impl Outputs {
@@ -115,11 +121,22 @@ impl Outputs {
             run,
             dir,
             plots: !common.no_plots,
+            output_units: common.output_units,
         })
     }
 
+    /// Writes a CSV table or summary.json, in the case's units under
+    /// `--output-units case`.
     fn write(&self, name: &str, text: &str) -> Result<(), Error> {
-        report::write_file(&self.dir, name, text).map_err(io)?;
+        let units = &self.run.model.case.units;
+        let text = match self.output_units {
+            OutputUnits::Case if name.ends_with(".csv") => report::units::csv_in_units(text, units),
+            OutputUnits::Case if name.ends_with(".json") => {
+                report::units::json_in_units(text, units)
+            }
+            _ => text.to_string(),
+        };
+        report::write_file(&self.dir, name, &text).map_err(io)?;
         Ok(())
     }
 

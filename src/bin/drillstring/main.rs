@@ -32,6 +32,17 @@ pub struct Common {
     /// Size of the modal basis (overrides `[campbell] modes`).
     #[arg(long)]
     pub modes: Option<usize>,
+    /// Units of the CSV files and summary.json: `si` (the contract) or `case` (the
+    /// case's `[units]`, with the unit in every column name).
+    #[arg(long, value_enum, default_value_t = OutputUnits::Si)]
+    pub output_units: OutputUnits,
+}
+
+/// `--output-units`.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutputUnits {
+    Si,
+    Case,
 }
 
 #[derive(Subcommand)]
