@@ -5,6 +5,7 @@
 //! estimates.
 
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::Model;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -504,12 +505,46 @@ pub(super) fn md_panels(
     panels: Vec<(String, String, Vec<Curve>)>,
 ) -> Drawn {
     let areas = area.split_evenly((panels.len().max(1), 1));
-    for (a, (caption, y_desc, curves)) in areas.iter().zip(&panels) {
-        let (_, y) = curves_range(curves);
-        let axes = Axes::new(caption, MD, y_desc, md_range(model), padded(y, 0.06));
-        line_panel(a, &axes, curves)?;
+    // MD in the case's depth unit (the curves come with MD in metres).
+    let depth = model.case.units.scale(Quantity::Depth);
+    let md_desc = md_label(model);
+    for (a, (caption, y_desc, curves)) in areas.iter().zip(panels) {
+        let curves: Vec<Curve> = curves
+            .into_iter()
+            .map(|mut c| {
+                for p in &mut c.points {
+                    p.0 *= depth;
+                }
+                c
+            })
+            .collect();
+        let (_, y) = curves_range(&curves);
+        let axes = Axes::new(
+            &caption,
+            &md_desc,
+            &y_desc,
+            md_range(model),
+            padded(y, 0.06),
+        );
+        line_panel(a, &axes, &curves)?;
     }
     Ok(())
+}
+
+/// The factor and unit of a plotted quantity in the case's units (`[units]`); in SI,
+/// forces and torques in kN and kN.m, the figures' scale.
+pub(super) fn plot_unit(model: &Model, q: Quantity) -> (f64, String) {
+    let u = &model.case.units;
+    match q {
+        Quantity::Force if u.is_si() => (1e-3, "kN".into()),
+        Quantity::Torque if u.is_si() => (1e-3, "kN.m".into()),
+        _ => (u.scale(q), u.label(q)),
+    }
+}
+
+/// Points with their y values multiplied by `scale`.
+pub(super) fn scale_y(points: Vec<(f64, f64)>, scale: f64) -> Vec<(f64, f64)> {
+    points.into_iter().map(|(x, y)| (x, y * scale)).collect()
 }
 
 /// Smallest and largest finite values (0, 1 when there is none).
@@ -548,13 +583,19 @@ pub(super) fn curves_range(curves: &[Curve]) -> ((f64, f64), (f64, f64)) {
     (extent(pts().map(|p| p.0)), extent(pts().map(|p| p.1)))
 }
 
-/// The MD axis range of the string.
+/// The MD axis range of the string, in the case's depth unit.
 pub(super) fn md_range(model: &Model) -> (f64, f64) {
-    (0.0, model.mesh.string_length().max(1e-9))
+    let depth = model.case.units.scale(Quantity::Depth);
+    (0.0, depth * model.mesh.string_length().max(1e-9))
 }
 
-/// The MD axis name.
-pub(super) const MD: &str = "MD, curvilinear position from the surface (m)";
+/// The MD axis name, in the case's depth unit.
+pub(super) fn md_label(model: &Model) -> String {
+    format!(
+        "MD, curvilinear position from the surface ({})",
+        model.case.units.label(Quantity::Depth)
+    )
+}
 
 #[cfg(test)]
 mod tests {

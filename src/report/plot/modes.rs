@@ -2,9 +2,9 @@
 //! lateral orbits at nodes spread along the string.
 
 use super::chart::{
-    chart, draw_curves, line_panel, md_range, plotting_size, render, Area, Axes, Curve, Drawn,
-    CAPTION_FONT, C_BLACK, C_BLUE, C_GREEN, C_LIGHT_GREY, C_RED, FONT, MARGIN, MD, NOTE_FONT, SIZE,
-    X_LABEL_AREA,
+    chart, draw_curves, line_panel, md_label, md_range, plotting_size, render, Area, Axes, Curve,
+    Drawn, CAPTION_FONT, C_BLACK, C_BLUE, C_GREEN, C_LIGHT_GREY, C_RED, FONT, MARGIN, NOTE_FONT,
+    SIZE, X_LABEL_AREA,
 };
 use super::PlotError;
 use crate::model::dofs::Kind;
@@ -116,6 +116,7 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
             .flat_map(|(k, d)| d[..3].iter().map(|z| z.norm()).chain([twist(k, d)]))
             .fold(0.0, f64::max);
         let inverse = if scale > 0.0 { 1.0 / scale } else { 0.0 };
+        let depth = model.case.units.scale(crate::case::units::Quantity::Depth);
         let part = |d: usize| -> Vec<(f64, f64)> {
             nodes
                 .iter()
@@ -123,7 +124,7 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
                 .enumerate()
                 .map(|(k, (n, z))| {
                     let value = if d == 5 { twist(k, z) } else { z[d].norm() };
-                    (n.md, value * inverse)
+                    (n.md * depth, value * inverse)
                 })
                 .collect()
         };
@@ -134,9 +135,10 @@ pub fn mode_shapes(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(
             Curve::new("|rz| Re (twist at the surface)", C_RED, part(5)).width(1),
         ];
         let caption = shape_caption(s);
+        let md_desc = md_label(model);
         let axes = Axes::new(
             &caption,
-            MD,
+            &md_desc,
             "normalized amplitude",
             md_range(model),
             (0.0, 1.15),

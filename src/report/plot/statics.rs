@@ -2,10 +2,11 @@
 //! string, the cross-section at a node, and the element axial force and torque.
 
 use super::chart::{
-    chart, draw_curves, md_panels, render, side_legend, Axes, Curve, Sample, C_BLACK, C_BLUE,
-    C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
+    chart, draw_curves, md_panels, plot_unit, render, scale_y, side_legend, Axes, Curve, Sample,
+    C_BLACK, C_BLUE, C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
 };
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::statics::StaticSolution;
 use crate::Model;
 use plotters::prelude::*;
@@ -75,7 +76,15 @@ pub fn static_displacements(
             .iter()
             .map(|c| c.length)
             .fold(1.0, f64::max);
-    let envelope = clearance_envelope(model, window);
+    // Displacements in the case's diameter unit (m, mm, in).
+    let (ds, dl) = plot_unit(model, Quantity::Diameter);
+    let (u, v, w, radial) = (
+        scale_y(u, ds),
+        scale_y(v, ds),
+        scale_y(w, ds),
+        scale_y(radial, ds),
+    );
+    let envelope = scale_y(clearance_envelope(model, window), ds);
     let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
     let title = format!(
         "Static displacements ({}, {} friction), nodal frames",
@@ -89,7 +98,7 @@ pub fn static_displacements(
             vec![
                 (
                     "(a) Lateral displacements u, v".into(),
-                    "u, v (m)".into(),
+                    format!("u, v ({dl})"),
                     vec![
                         Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone())
                             .width(1)
@@ -101,7 +110,7 @@ pub fn static_displacements(
                 ),
                 (
                     "(b) Radial displacement against the clearance".into(),
-                    "r = sqrt(u² + v²) (m)".into(),
+                    format!("r = sqrt(u² + v²) ({dl})"),
                     vec![
                         Curve::new("j0 (smallest nearby)", C_GREY, envelope.clone()).width(1),
                         Curve::new("r", C_BLUE, radial),
@@ -109,7 +118,7 @@ pub fn static_displacements(
                 ),
                 (
                     "(c) Axial displacement w".into(),
-                    "w (m)".into(),
+                    format!("w ({dl})"),
                     vec![Curve::new("w", C_GREEN, w.clone())],
                 ),
             ],
@@ -127,9 +136,13 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
             .map(|(n, c)| (n.md, f(c)))
             .collect()
     };
-    let normal = series(&|c| c.normal_force);
-    let friction = series(&|c| c.friction_force);
-    let torque = series(&|c| c.friction_torque);
+    // N and N.m in SI (the contact forces are small), else the case's units.
+    let units = &model.case.units;
+    let (fs, fl) = (units.scale(Quantity::Force), units.label(Quantity::Force));
+    let (ts, tl) = (units.scale(Quantity::Torque), units.label(Quantity::Torque));
+    let normal = scale_y(series(&|c| c.normal_force), fs);
+    let friction = scale_y(series(&|c| c.friction_force), fs);
+    let torque = scale_y(series(&|c| c.friction_torque), ts);
     let title = format!(
         "Contact forces ({}, {} friction, {} nodes in contact)",
         model.case.name,
@@ -143,7 +156,7 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
             vec![
                 (
                     "(a) Normal contact force and friction force".into(),
-                    "force (N)".into(),
+                    format!("force ({fl})"),
                     vec![
                         Curve::new("normal force", C_RED, normal.clone()).width(1),
                         Curve::new("friction force", C_BLUE, friction.clone()).width(1),
@@ -151,7 +164,7 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
                 ),
                 (
                     "(b) Friction torque about the nodal axis".into(),
-                    "torque (N.m)".into(),
+                    format!("torque ({tl})"),
                     vec![Curve::new("friction torque", C_GREEN, torque.clone()).width(1)],
                 ),
             ],
@@ -333,15 +346,17 @@ pub fn axial_force_and_torque(
             .map(|(e, x)| (mid(e), x * scale))
             .collect()
     };
+    let (fs, fl) = plot_unit(model, Quantity::Force);
+    let (ts, tl) = plot_unit(model, Quantity::Torque);
     let mut force = vec![Curve::new(
         "with friction",
         C_BLUE,
-        series(&with_friction.axial_force, 1e-3),
+        series(&with_friction.axial_force, fs),
     )];
     let mut torque = vec![Curve::new(
         "with friction",
         C_BLUE,
-        series(&with_friction.torque, 1e-3),
+        series(&with_friction.torque, ts),
     )];
     // The closed-form critical compressions of each element's section in its hole, as
     // negative forces (compression is negative): where the axial force is below a line,
@@ -351,15 +366,15 @@ pub fn axial_force_and_torque(
             b.elements
                 .iter()
                 .filter(|e| f(e).is_finite())
-                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
+                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * fs))
                 .collect()
         };
         force.push(Curve::new("sinusoidal limit", C_ORANGE, limit(|e| e.f_sinusoidal)).dashed());
         force.push(Curve::new("helical limit", C_RED, limit(|e| e.f_helical)).dashed());
     }
     if let Some(st) = without_friction {
-        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
-        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
+        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, fs)).dashed());
+        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, ts)).dashed());
     }
     let title = format!("Element axial force and torque ({})", model.case.name);
     render(path, SIZE, &title, |area| {
@@ -369,12 +384,12 @@ pub fn axial_force_and_torque(
             vec![
                 (
                     "(a) Axial force (tension positive)".into(),
-                    "axial force (kN)".into(),
+                    format!("axial force ({fl})"),
                     force,
                 ),
                 (
                     "(b) Torque about the downhole axis".into(),
-                    "torque (kN.m)".into(),
+                    format!("torque ({tl})"),
                     torque,
                 ),
             ],

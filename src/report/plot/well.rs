@@ -7,6 +7,7 @@ use super::chart::{
     C_LIGHT_GREY, C_RED, FONT, MARGIN,
 };
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::Model;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -19,16 +20,20 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
     let well = &model.well;
     let bottom = well.bottom_md().max(model.mesh.string_length()).max(1e-9);
     let n = 800;
-    let line: Vec<[f64; 3]> = (0..=n)
-        .map(|i| well.position_at(bottom * i as f64 / n as f64))
-        .collect();
+    // Positions in the case's depth unit.
+    let (depth, unit) = (
+        model.case.units.scale(Quantity::Depth),
+        model.case.units.label(Quantity::Depth),
+    );
+    let at = |md: f64| well.position_at(md).map(|x| x * depth);
+    let line: Vec<[f64; 3]> = (0..=n).map(|i| at(bottom * i as f64 / n as f64)).collect();
     let shoes: Vec<(String, [f64; 3])> = well
         .sections
         .iter()
         .map(|s| {
             (
-                format!("{} ({:.0} m)", s.name, s.bottom_md),
-                well.position_at(s.bottom_md),
+                format!("{} ({:.0} {unit})", s.name, s.bottom_md * depth),
+                at(s.bottom_md),
             )
         })
         .collect();
@@ -44,7 +49,12 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
     if azimuth_deg < 0.0 {
         azimuth_deg += 360.0;
     }
-    let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg (m)");
+    let section_desc = format!("horizontal departure along azimuth {azimuth_deg:.0} deg ({unit})");
+    let (east, north, tvd) = (
+        format!("East ({unit})"),
+        format!("North ({unit})"),
+        format!("TVD ({unit})"),
+    );
     let title = format!(
         "Well trajectory: {} (dots: bottom of each well section, at its MD)",
         model.case.name
@@ -60,8 +70,8 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
         well_view(
             &panels[0],
             "(a) Plan view",
-            "East (m)",
-            "North (m)",
+            &east,
+            &north,
             false,
             plan,
             &plan_shoes,
@@ -75,12 +85,12 @@ pub fn well_trajectory(model: &Model, path: &Path) -> Result<(), PlotError> {
             &panels[1],
             "(b) Vertical section",
             &section_desc,
-            "TVD (m)",
+            &tvd,
             true,
             section,
             &section_shoes,
         )?;
-        well_3d(&view_3d, &line, &shoes)
+        well_3d(&view_3d, &line, &shoes, &unit)
     })
 }
 
@@ -157,7 +167,7 @@ fn oblique([e, n, t]: [f64; 3]) -> (f64, f64) {
 /// floor and two back walls with grids, the line's shadow on the floor, and the
 /// section bottoms. Each axis is scaled to the box, none thinner than 35 % of the
 /// largest, so the view is not at true scale.
-fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Drawn {
+fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])], unit: &str) -> Drawn {
     let area = area.titled("(c) 3D view (axes not to scale)", (FONT, CAPTION_FONT))?;
     // Ranges of east, north and tvd, and the box sides.
     let ranges = [
@@ -260,9 +270,14 @@ fn well_3d(area: &Area, line: &[[f64; 3]], shoes: &[(String, [f64; 3])]) -> Draw
         EmptyElement::at(oblique(at))
             + Text::new(s.to_string(), offset, styled(18.0, h, VPos::Center))
     };
-    texts.push(name("East (m)", [0.5 * le, 0.0, lt], (0, 40), HPos::Center));
-    texts.push(name("North (m)", [le, 0.5 * ln, lt], (20, 36), HPos::Left));
-    texts.push(name("TVD (m)", [0.0, 0.0, 0.0], (0, -22), HPos::Center));
+    let (east, north, tvd) = (
+        format!("East ({unit})"),
+        format!("North ({unit})"),
+        format!("TVD ({unit})"),
+    );
+    texts.push(name(&east, [0.5 * le, 0.0, lt], (0, 40), HPos::Center));
+    texts.push(name(&north, [le, 0.5 * ln, lt], (20, 36), HPos::Left));
+    texts.push(name(&tvd, [0.0, 0.0, 0.0], (0, -22), HPos::Center));
     c.draw_series(texts)?;
 
     c.draw_series(LineSeries::new(
