@@ -973,10 +973,12 @@ impl Pass<'_> {
                 for (i, item) in items.iter_mut().enumerate() {
                     let k = format!("{key}[{}]", i + 1);
                     match columns {
-                        Some(c) => match c.get(i) {
-                            Some(&q) => self.leaf(item, &k, Some(Q(q)))?,
-                            None => {} // a wrong column count is the validation's
-                        },
+                        Some(c) => {
+                            // A wrong column count is the validation's.
+                            if let Some(&q) = c.get(i) {
+                                self.leaf(item, &k, Some(Q(q)))?
+                            }
+                        }
                         None => {
                             let p = format!("{pattern}[]");
                             // An array of numbers takes the kind of `key[]`.
@@ -1105,10 +1107,8 @@ pub fn header_unit(header: &str, column: &str) -> Option<Result<Option<Unit>, Un
         u
     } else if let Some(u) = rest.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
         u
-    } else if let Some(u) = rest.strip_prefix('(').and_then(|r| r.strip_suffix(')')) {
-        u
     } else {
-        return None;
+        rest.strip_prefix('(').and_then(|r| r.strip_suffix(')'))?
     };
     Some(Unit::parse(unit).map(Some))
 }

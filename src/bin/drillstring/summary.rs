@@ -189,7 +189,7 @@ pub fn run(run: &Run, dir: &Path) -> String {
     if let Some(st) = &run.statics {
         let _ = writeln!(
             s,
-            "static ({}): converged in {} iterations (residual {:.1e}); hook load {}, surface torque {}, {} nodes in contact, max penetration {}",
+            "static ({}): converged in {} iterations (residual {:.1e}); hook load {}, surface torque {}, {} nodes in contact, max penetration {:.2e}",
             if !run.model.case.contact.enabled {
                 "no contact"
             } else if st.friction {
@@ -202,7 +202,7 @@ pub fn run(run: &Run, dir: &Path) -> String {
             force(&m.case.units, st.hook_load),
             torque(&m.case.units, st.surface_torque),
             st.contact_count(),
-            format!("{:.2e}", m.case.units.show(Quantity::Diameter, st.max_penetration))
+            m.case.units.show(Quantity::Diameter, st.max_penetration)
         );
     }
     if let Some(b) = &run.buckling {
