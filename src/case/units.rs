@@ -54,11 +54,12 @@ impl Dim {
         )
     }
     fn times(self, o: Dim) -> Dim {
+        // Saturating: a unit of absurd powers gets a dimension that matches nothing.
         dim(
-            self.length + o.length,
-            self.mass + o.mass,
-            self.time + o.time,
-            self.angle + o.angle,
+            self.length.saturating_add(o.length),
+            self.mass.saturating_add(o.mass),
+            self.time.saturating_add(o.time),
+            self.angle.saturating_add(o.angle),
         )
     }
 }
@@ -225,6 +226,9 @@ fn parse_factor(token: &str, whole: &str) -> Result<(f64, Dim), UnitError> {
     } else {
         multiplier.parse().map_err(|_| unknown())?
     };
+    if multiplier <= 0.0 || !multiplier.is_finite() {
+        return Err(unknown());
+    }
     let rest = rest.trim();
     if rest.is_empty() {
         // A pure number: `1` of `1/s`.
@@ -242,6 +246,10 @@ fn parse_factor(token: &str, whole: &str) -> Result<(f64, Dim), UnitError> {
         "" => 1,
         p => p.parse().map_err(|_| unknown())?,
     };
+    // Powers beyond any physical unit would overflow the dimension exponents.
+    if !(-6..=6).contains(&power) {
+        return Err(unknown());
+    }
     if symbol == "lb" {
         return Err(UnitError::Ambiguous(whole.to_string()));
     }
@@ -1096,10 +1104,12 @@ impl Pass<'_> {
 /// names no unit.
 pub fn header_unit(header: &str, column: &str) -> Option<Result<Option<Unit>, UnitError>> {
     let h = header.trim();
-    if h.len() < column.len() || !h[..column.len()].eq_ignore_ascii_case(column) {
+    // `get`: a header with a multi-byte character at that place is not this column.
+    let (name, rest) = (h.get(..column.len())?, h.get(column.len()..)?);
+    if !name.eq_ignore_ascii_case(column) {
         return None;
     }
-    let rest = h[column.len()..].trim();
+    let rest = rest.trim();
     if rest.is_empty() {
         return Some(Ok(None));
     }
@@ -1166,6 +1176,25 @@ mod tests {
         assert!(parse_value("in 6.25").is_err());
         assert!(parse_value("6.25").is_err());
         assert!(parse_value("6,25 in").is_err());
+    }
+
+    #[test]
+    fn absurd_units_are_refused_without_panic() {
+        for text in [
+            "m^100",
+            "m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6.m6",
+            "m/",
+            "/",
+            "..",
+            "1/0",
+            "0m",
+        ] {
+            let _ = Unit::parse(text);
+        }
+        assert!(Unit::parse("m^100").is_err());
+        assert!(Unit::parse("0m").is_err());
+        assert_eq!(header_unit("mé", "md"), None);
+        assert!(parse_value("1e999 m").is_err());
     }
 
     #[test]
