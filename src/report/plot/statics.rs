@@ -184,8 +184,21 @@ pub fn cross_section(
 ) -> Result<(), PlotError> {
     let k = model.mesh.node_nearest(md);
     let node = &model.mesh.nodes[k];
-    let hole = 1e3 * node.hole_radius;
-    let pipe = 1e3 * node.outer_radius;
+    // Lengths in mm in SI and metric, else in the case's diameter unit (in); `d1` the
+    // decimals of 0.1 mm.
+    let units = &model.case.units;
+    let (ls, ll, d1) = if units.is_si() {
+        (1e3, "mm".to_string(), 1)
+    } else {
+        (
+            units.scale(Quantity::Diameter),
+            units.label(Quantity::Diameter),
+            units.decimals(Quantity::Diameter, 4),
+        )
+    };
+    let (d2, d3) = (d1 + 1, d1 + 2);
+    let hole = ls * node.hole_radius;
+    let pipe = ls * node.outer_radius;
     let section = model
         .well
         .sections
@@ -197,25 +210,24 @@ pub fn cross_section(
         states.push(("no friction", C_BLACK, st));
     }
     let offset = |st: &StaticSolution| {
-        let d = |i: usize| 1e3 * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
+        let d = |i: usize| ls * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
         (d(0), d(1))
     };
     let title = format!(
-        "Cross-section at MD {:.1} m ({}, node {k}, {section})",
-        node.md, model.case.name
+        "Cross-section at MD {} ({}, node {k}, {section})",
+        units.fixed(Quantity::Depth, node.md, 1),
+        model.case.name
     );
     let frame = model.mesh.node_frames[k];
     let wall_color = RGBColor(90, 70, 40);
     render(path, SIZE, &title, |area| {
         let (left, right) = area.split_horizontally(680);
         let lim = 1.08 * hole;
-        let mut axes = Axes::new(
-            "",
-            "x, nodal frame (mm)",
-            "y, nodal frame (mm)",
-            (-lim, lim),
-            (-lim, lim),
+        let (x_desc, y_desc) = (
+            format!("x, nodal frame ({ll})"),
+            format!("y, nodal frame ({ll})"),
         );
+        let mut axes = Axes::new("", &x_desc, &y_desc, (-lim, lim), (-lim, lim));
         axes.equal_aspect = true;
         let mut c = chart(&left, &axes)?;
         // Circles as SVG circles (true scale: the chart has equal axes).
@@ -232,12 +244,21 @@ pub fn cross_section(
         )];
         // (indent, text) lines of the notes under the legend.
         let mut text = vec![
-            (0, format!("node {k}, MD {:.2} m, {section}", node.md)),
             (
                 0,
-                format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
+                format!(
+                    "node {k}, MD {}, {section}",
+                    units.fixed(Quantity::Depth, node.md, 2)
+                ),
             ),
-            (0, format!("clearance j0 = {:.1} mm", 1e3 * node.clearance)),
+            (
+                0,
+                format!("hole radius {hole:.d1$} {ll}, pipe radius {pipe:.d1$} {ll}"),
+            ),
+            (
+                0,
+                format!("clearance j0 = {:.d1$} {ll}", ls * node.clearance),
+            ),
             (0, "nodal axes in (North, East, TVD):".to_string()),
             (
                 1,
@@ -292,14 +313,18 @@ pub fn cross_section(
                 ));
             }
             text.push((0, format!("{name}:")));
-            text.push((1, format!("u = {u:.2} mm, v = {v:.2} mm")));
-            text.push((1, format!("r = {r:.2} mm at {angle:.1} deg from x")));
-            text.push((1, format!("gap G = r - j0 = {:.3} mm", 1e3 * contact.gap)));
+            text.push((1, format!("u = {u:.d2$} {ll}, v = {v:.d2$} {ll}")));
+            text.push((1, format!("r = {r:.d2$} {ll} at {angle:.1} deg from x")));
+            text.push((
+                1,
+                format!("gap G = r - j0 = {:.d3$} {ll}", ls * contact.gap),
+            ));
             text.push((
                 1,
                 format!(
-                    "normal {:.1} N, friction {:.1} N",
-                    contact.normal_force, contact.friction_force
+                    "normal {}, friction {}",
+                    units.fixed(Quantity::Force, contact.normal_force, 1),
+                    units.fixed(Quantity::Force, contact.friction_force, 1)
                 ),
             ));
         }
