@@ -186,36 +186,36 @@ pub fn orbits(model: &Model, shapes: &[ModeShape], path: &Path) -> Result<(), Pl
         }
         let caption = shape_caption(s);
         let area = area.titled(&caption, (FONT, CAPTION_FONT))?;
-        // u is drawn along MD: `half_width` m of MD a unit, the pixel length of a unit of v.
-        let x_range = (-0.6 * spacing, length + 0.6 * spacing);
+        // u is drawn along MD: `half_width` of MD a unit, the pixel length of a unit of v.
+        // MD drawn in the case's depth unit (`depth` times metres).
+        let depth = model.case.units.scale(crate::case::units::Quantity::Depth);
+        let x_range = (-0.6 * spacing * depth, (length + 0.6 * spacing) * depth);
         let (pw, ph) = plotting_size(area.dim_in_pixel());
         let px_per_m = pw / (x_range.1 - x_range.0);
-        let mut half_width = 0.45 * spacing;
+        let mut half_width = 0.45 * spacing * depth;
         let mut y_lim = 0.5 * ph / (half_width * px_per_m);
         if y_lim < 1.12 {
             y_lim = 1.12;
             half_width = 0.5 * ph / (y_lim * px_per_m);
         }
-        let mut axes = Axes::new(
-            "",
-            "MD (m); orbits: u horizontal, v vertical, same scale",
-            "v (normalized)",
-            x_range,
-            (-y_lim, y_lim),
+        let x_desc = format!(
+            "MD ({}); orbits: u horizontal, v vertical, same scale",
+            model.case.units.label(crate::case::units::Quantity::Depth)
         );
+        let mut axes = Axes::new("", &x_desc, "v (normalized)", x_range, (-y_lim, y_lim));
         axes.y_labels = 5;
         let mut c = chart(&area, &axes)?;
         let at = |k: usize, t: f64| {
             let e = c64::new(t.cos(), t.sin());
             let (u, v) = ((x[k][0] * e).re * norm, (x[k][1] * e).re * norm);
-            (nodes[k].md + half_width * u, v)
+            (nodes[k].md * depth + half_width * u, v)
         };
         // v at t = 0 at every node, unshifted (shifting by u would fold the line back
         // wherever u changes faster along MD than the orbits' scale).
         let shape: Vec<(f64, f64)> = nodes
             .iter()
             .zip(&x)
-            .map(|(n, d)| (n.md, d[1].re * norm))
+            .map(|(n, d)| (n.md * depth, d[1].re * norm))
             .collect();
         let mut curves = vec![
             Curve::new("", C_LIGHT_GREY, vec![(x_range.0, 0.0), (x_range.1, 0.0)]).width(1),
