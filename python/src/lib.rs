@@ -165,6 +165,7 @@ fn run(
                 mode_shapes,
                 speed,
                 plots: true,
+                case_units: false,
             };
             Outputs::execute(Run::new(case)?, command, options, None, &|_, _| {})
         })

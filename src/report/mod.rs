@@ -1,11 +1,13 @@
 //! Outputs of a run: the CSV tables (`csv`), `summary.json` (`json`), the SVG figures
-//! (`plot`), the self-contained HTML report (`html`), and the writing of files.
+//! (`plot`), the self-contained HTML report (`html`), their rewriting in the case's units
+//! (`units`, `--output-units case`), and the writing of files.
 
 pub mod csv;
 pub mod html;
 pub mod json;
 pub mod outputs;
 pub mod plot;
+pub mod units;
 
 pub use json::Summary;
 

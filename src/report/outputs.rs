@@ -65,6 +65,9 @@ pub struct Options {
     pub speed: f64,
     /// Draw the SVG figures (only where files are written).
     pub plots: bool,
+    /// Write the CSV files and summary.json in the case's units, the unit in every column
+    /// name (`--output-units case`); SI otherwise (the contract).
+    pub case_units: bool,
 }
 
 /// A run of the pipeline and the files made from it.
@@ -217,6 +220,12 @@ impl Outputs {
     }
 
     fn add(&mut self, name: &str, text: String) -> Result<(), Error> {
+        let units = &self.run.model.case.units;
+        let text = match self.options.case_units {
+            true if name.ends_with(".csv") => super::units::csv_in_units(&text, units),
+            true if name.ends_with(".json") => super::units::json_in_units(&text, units),
+            _ => text,
+        };
         if let Some(dir) = &self.dir {
             super::write_file(dir, name, &text).map_err(io)?;
         }

@@ -3,7 +3,7 @@
 //! summary.
 
 use crate::summary;
-use crate::Common;
+use crate::{Common, OutputUnits};
 use drillstring::case::Case;
 use drillstring::report::outputs::{Command, Options, Outputs};
 use drillstring::report::{self, plot};
@@ -34,7 +34,10 @@ pub fn check(case: &Path) -> Result<(), Error> {
     // whatever it gives; a failure is reported, not an error of `check`).
     match run.statics() {
         Ok(_) => match &run.buckling {
-            Some(b) => println!("buckling   {}", summary::buckling_line(b)),
+            Some(b) => println!(
+                "buckling   {}",
+                summary::buckling_line(b, &run.model.case.units)
+            ),
             None => println!("buckling   not computed"),
         },
         Err(e) => println!("buckling   not computed: {e}"),
@@ -47,7 +50,12 @@ pub fn well(common: &Common) -> Result<(), Error> {
     let model = Model::from_file(&common.case)?;
     let dir = output_dir(common, &model);
     report::create_dir(&dir).map_err(io)?;
-    report::write_file(&dir, "mesh_nodes.csv", &report::csv::mesh_nodes(&model)).map_err(io)?;
+    let table = report::csv::mesh_nodes(&model);
+    let table = match common.output_units {
+        OutputUnits::Si => table,
+        OutputUnits::Case => report::units::csv_in_units(&table, &model.case.units),
+    };
+    report::write_file(&dir, "mesh_nodes.csv", &table).map_err(io)?;
     let path = dir.join("well_trajectory.svg");
     plot::well_trajectory(&model, &path).map_err(plot_err)?;
     println!("well drawn: {}", path.display());
@@ -90,7 +98,7 @@ pub fn campbell(
         threads,
         mode_shapes: mode_shapes.to_vec(),
         speed,
-        plots: false,
+        ..Options::default()
     };
     execute(common, Command::Campbell, options)
 }
@@ -108,6 +116,7 @@ fn execute(common: &Common, command: Command, mut options: Options) -> Result<()
     let run = Run::new(case)?;
     let dir = output_dir(common, &run.model);
     options.plots = !common.no_plots;
+    options.case_units = common.output_units == OutputUnits::Case;
     let (stage, items) = match command {
         Command::Td => ("broomstick", "bit depths"),
         _ => ("Campbell", "speeds"),
@@ -153,6 +162,7 @@ pub fn report(
         section_md,
         threads,
         plots: !common.no_plots,
+        case_units: common.output_units == OutputUnits::Case,
         ..Options::default()
     };
     let mut out = Outputs::start(run, options, Some(dir.clone()));

@@ -2,10 +2,11 @@
 //! string, the cross-section at a node, and the element axial force and torque.
 
 use super::chart::{
-    chart, draw_curves, md_panels, render, side_legend, Axes, Curve, Sample, C_BLACK, C_BLUE,
-    C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
+    chart, draw_curves, md_panels, plot_unit, render, scale_y, side_legend, Axes, Curve, Sample,
+    C_BLACK, C_BLUE, C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
 };
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::statics::StaticSolution;
 use crate::Model;
 use plotters::prelude::*;
@@ -75,7 +76,15 @@ pub fn static_displacements(
             .iter()
             .map(|c| c.length)
             .fold(1.0, f64::max);
-    let envelope = clearance_envelope(model, window);
+    // Displacements in the case's diameter unit (m, mm, in).
+    let (ds, dl) = plot_unit(model, Quantity::Diameter);
+    let (u, v, w, radial) = (
+        scale_y(u, ds),
+        scale_y(v, ds),
+        scale_y(w, ds),
+        scale_y(radial, ds),
+    );
+    let envelope = scale_y(clearance_envelope(model, window), ds);
     let minus: Vec<(f64, f64)> = envelope.iter().map(|p| (p.0, -p.1)).collect();
     let title = format!(
         "Static displacements ({}, {} friction), nodal frames",
@@ -89,7 +98,7 @@ pub fn static_displacements(
             vec![
                 (
                     "(a) Lateral displacements u, v".into(),
-                    "u, v (m)".into(),
+                    format!("u, v ({dl})"),
                     vec![
                         Curve::new("±j0 (smallest nearby)", C_GREY, envelope.clone())
                             .width(1)
@@ -101,7 +110,7 @@ pub fn static_displacements(
                 ),
                 (
                     "(b) Radial displacement against the clearance".into(),
-                    "r = sqrt(u² + v²) (m)".into(),
+                    format!("r = sqrt(u² + v²) ({dl})"),
                     vec![
                         Curve::new("j0 (smallest nearby)", C_GREY, envelope.clone()).width(1),
                         Curve::new("r", C_BLUE, radial),
@@ -109,7 +118,7 @@ pub fn static_displacements(
                 ),
                 (
                     "(c) Axial displacement w".into(),
-                    "w (m)".into(),
+                    format!("w ({dl})"),
                     vec![Curve::new("w", C_GREEN, w.clone())],
                 ),
             ],
@@ -127,9 +136,13 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
             .map(|(n, c)| (n.md, f(c)))
             .collect()
     };
-    let normal = series(&|c| c.normal_force);
-    let friction = series(&|c| c.friction_force);
-    let torque = series(&|c| c.friction_torque);
+    // N and N.m in SI (the contact forces are small), else the case's units.
+    let units = &model.case.units;
+    let (fs, fl) = (units.scale(Quantity::Force), units.label(Quantity::Force));
+    let (ts, tl) = (units.scale(Quantity::Torque), units.label(Quantity::Torque));
+    let normal = scale_y(series(&|c| c.normal_force), fs);
+    let friction = scale_y(series(&|c| c.friction_force), fs);
+    let torque = scale_y(series(&|c| c.friction_torque), ts);
     let title = format!(
         "Contact forces ({}, {} friction, {} nodes in contact)",
         model.case.name,
@@ -143,7 +156,7 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
             vec![
                 (
                     "(a) Normal contact force and friction force".into(),
-                    "force (N)".into(),
+                    format!("force ({fl})"),
                     vec![
                         Curve::new("normal force", C_RED, normal.clone()).width(1),
                         Curve::new("friction force", C_BLUE, friction.clone()).width(1),
@@ -151,7 +164,7 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
                 ),
                 (
                     "(b) Friction torque about the nodal axis".into(),
-                    "torque (N.m)".into(),
+                    format!("torque ({tl})"),
                     vec![Curve::new("friction torque", C_GREEN, torque.clone()).width(1)],
                 ),
             ],
@@ -171,8 +184,21 @@ pub fn cross_section(
 ) -> Result<(), PlotError> {
     let k = model.mesh.node_nearest(md);
     let node = &model.mesh.nodes[k];
-    let hole = 1e3 * node.hole_radius;
-    let pipe = 1e3 * node.outer_radius;
+    // Lengths in mm in SI and metric, else in the case's diameter unit (in); `d1` the
+    // decimals of 0.1 mm.
+    let units = &model.case.units;
+    let (ls, ll, d1) = if units.is_si() {
+        (1e3, "mm".to_string(), 1)
+    } else {
+        (
+            units.scale(Quantity::Diameter),
+            units.label(Quantity::Diameter),
+            units.decimals(Quantity::Diameter, 4),
+        )
+    };
+    let (d2, d3) = (d1 + 1, d1 + 2);
+    let hole = ls * node.hole_radius;
+    let pipe = ls * node.outer_radius;
     let section = model
         .well
         .sections
@@ -184,25 +210,24 @@ pub fn cross_section(
         states.push(("no friction", C_BLACK, st));
     }
     let offset = |st: &StaticSolution| {
-        let d = |i: usize| 1e3 * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
+        let d = |i: usize| ls * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
         (d(0), d(1))
     };
     let title = format!(
-        "Cross-section at MD {:.1} m ({}, node {k}, {section})",
-        node.md, model.case.name
+        "Cross-section at MD {} ({}, node {k}, {section})",
+        units.fixed(Quantity::Depth, node.md, 1),
+        model.case.name
     );
     let frame = model.mesh.node_frames[k];
     let wall_color = RGBColor(90, 70, 40);
     render(path, SIZE, &title, |area| {
         let (left, right) = area.split_horizontally(680);
         let lim = 1.08 * hole;
-        let mut axes = Axes::new(
-            "",
-            "x, nodal frame (mm)",
-            "y, nodal frame (mm)",
-            (-lim, lim),
-            (-lim, lim),
+        let (x_desc, y_desc) = (
+            format!("x, nodal frame ({ll})"),
+            format!("y, nodal frame ({ll})"),
         );
+        let mut axes = Axes::new("", &x_desc, &y_desc, (-lim, lim), (-lim, lim));
         axes.equal_aspect = true;
         let mut c = chart(&left, &axes)?;
         // Circles as SVG circles (true scale: the chart has equal axes).
@@ -219,12 +244,21 @@ pub fn cross_section(
         )];
         // (indent, text) lines of the notes under the legend.
         let mut text = vec![
-            (0, format!("node {k}, MD {:.2} m, {section}", node.md)),
             (
                 0,
-                format!("hole radius {hole:.1} mm, pipe radius {pipe:.1} mm"),
+                format!(
+                    "node {k}, MD {}, {section}",
+                    units.fixed(Quantity::Depth, node.md, 2)
+                ),
             ),
-            (0, format!("clearance j0 = {:.1} mm", 1e3 * node.clearance)),
+            (
+                0,
+                format!("hole radius {hole:.d1$} {ll}, pipe radius {pipe:.d1$} {ll}"),
+            ),
+            (
+                0,
+                format!("clearance j0 = {:.d1$} {ll}", ls * node.clearance),
+            ),
             (0, "nodal axes in (North, East, TVD):".to_string()),
             (
                 1,
@@ -279,14 +313,18 @@ pub fn cross_section(
                 ));
             }
             text.push((0, format!("{name}:")));
-            text.push((1, format!("u = {u:.2} mm, v = {v:.2} mm")));
-            text.push((1, format!("r = {r:.2} mm at {angle:.1} deg from x")));
-            text.push((1, format!("gap G = r - j0 = {:.3} mm", 1e3 * contact.gap)));
+            text.push((1, format!("u = {u:.d2$} {ll}, v = {v:.d2$} {ll}")));
+            text.push((1, format!("r = {r:.d2$} {ll} at {angle:.1} deg from x")));
+            text.push((
+                1,
+                format!("gap G = r - j0 = {:.d3$} {ll}", ls * contact.gap),
+            ));
             text.push((
                 1,
                 format!(
-                    "normal {:.1} N, friction {:.1} N",
-                    contact.normal_force, contact.friction_force
+                    "normal {}, friction {}",
+                    units.fixed(Quantity::Force, contact.normal_force, 1),
+                    units.fixed(Quantity::Force, contact.friction_force, 1)
                 ),
             ));
         }
@@ -333,15 +371,17 @@ pub fn axial_force_and_torque(
             .map(|(e, x)| (mid(e), x * scale))
             .collect()
     };
+    let (fs, fl) = plot_unit(model, Quantity::Force);
+    let (ts, tl) = plot_unit(model, Quantity::Torque);
     let mut force = vec![Curve::new(
         "with friction",
         C_BLUE,
-        series(&with_friction.axial_force, 1e-3),
+        series(&with_friction.axial_force, fs),
     )];
     let mut torque = vec![Curve::new(
         "with friction",
         C_BLUE,
-        series(&with_friction.torque, 1e-3),
+        series(&with_friction.torque, ts),
     )];
     // The closed-form critical compressions of each element's section in its hole, as
     // negative forces (compression is negative): where the axial force is below a line,
@@ -351,15 +391,15 @@ pub fn axial_force_and_torque(
             b.elements
                 .iter()
                 .filter(|e| f(e).is_finite())
-                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
+                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * fs))
                 .collect()
         };
         force.push(Curve::new("sinusoidal limit", C_ORANGE, limit(|e| e.f_sinusoidal)).dashed());
         force.push(Curve::new("helical limit", C_RED, limit(|e| e.f_helical)).dashed());
     }
     if let Some(st) = without_friction {
-        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, 1e-3)).dashed());
-        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, 1e-3)).dashed());
+        force.push(Curve::new("no friction", C_BLACK, series(&st.axial_force, fs)).dashed());
+        torque.push(Curve::new("no friction", C_BLACK, series(&st.torque, ts)).dashed());
     }
     let title = format!("Element axial force and torque ({})", model.case.name);
     render(path, SIZE, &title, |area| {
@@ -369,12 +409,12 @@ pub fn axial_force_and_torque(
             vec![
                 (
                     "(a) Axial force (tension positive)".into(),
-                    "axial force (kN)".into(),
+                    format!("axial force ({fl})"),
                     force,
                 ),
                 (
                     "(b) Torque about the downhole axis".into(),
-                    "torque (kN.m)".into(),
+                    format!("torque ({tl})"),
                     torque,
                 ),
             ],
