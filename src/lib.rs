@@ -30,6 +30,7 @@ pub mod model;
 pub mod parallel;
 pub mod pipeline;
 pub mod report;
+pub mod response;
 pub mod statics;
 
 pub use model::Model;
@@ -46,6 +47,8 @@ pub enum Error {
     Static(#[from] statics::StaticError),
     #[error(transparent)]
     Modal(#[from] linalg::sym_eigen::ModalError),
+    #[error(transparent)]
+    Response(#[from] response::ResponseError),
     #[error("{0}")]
     Output(String),
     /// A command-line option that does not fit the case.

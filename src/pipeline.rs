@@ -8,6 +8,7 @@ use crate::campbell::{self, Campbell, Mode, ReducedSystem};
 use crate::case::Case;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
+use crate::response::{self, Response};
 use crate::statics::{self, StaticSolution};
 use crate::{Error, Model};
 use std::time::Instant;
@@ -26,6 +27,8 @@ pub struct Run {
     pub basis: Option<ModalBasis>,
     pub reduced: Option<ReducedSystem>,
     pub campbell: Option<Campbell>,
+    /// The forced response to the case's excitations (none: not run or no excitation).
+    pub response: Option<Response>,
     /// What the user should know that is not an error (one line each).
     pub warnings: Vec<String>,
     /// Seconds spent in each stage, in the order run.
@@ -47,6 +50,7 @@ impl Run {
             basis: None,
             reduced: None,
             campbell: None,
+            response: None,
             warnings: Vec::new(),
             timings: Vec::new(),
             clock,
@@ -186,6 +190,38 @@ impl Run {
         self.campbell
             .as_ref()
             .ok_or(Error::Stage("Campbell diagram"))
+    }
+
+    /// The forced response to the case's excitations at every speed, after the Campbell
+    /// diagram (its growth rates decide the safe speeds), on `threads` workers
+    /// (MODEL.md §12). `None` when the case has no excitation.
+    pub fn response(&mut self, threads: Option<usize>) -> Result<Option<&Response>, Error> {
+        if self.model.case.excitations.is_empty() {
+            return Ok(None);
+        }
+        if self.response.is_none() {
+            self.campbell(threads, &|_, _| {})?;
+            let (Some(system), Some(basis), Some(reduced)) =
+                (&self.system, &self.basis, &self.reduced)
+            else {
+                return Err(Error::Stage("modal basis"));
+            };
+            let threads = threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let r = response::respond(
+                &self.model,
+                system,
+                basis,
+                reduced,
+                self.campbell.as_ref(),
+                self.model.case.response.model,
+                threads,
+            )?;
+            self.lap("response");
+            self.warnings.extend(r.warnings.iter().cloned());
+            self.response = Some(r);
+        }
+        Ok(self.response.as_ref())
     }
 
     /// The mode of track `track` at `speed_rpm` and its shape on every dof of the mesh

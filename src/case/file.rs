@@ -21,6 +21,8 @@ pub(super) struct CaseFile {
     #[serde(rename = "static")]
     pub(super) statics: Option<StaticFile>,
     pub(super) campbell: Option<CampbellFile>,
+    pub(super) excitations: Option<Vec<ExcitationFile>>,
+    pub(super) response: Option<ResponseFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -207,4 +209,27 @@ pub(super) struct CampbellFile {
     pub(super) speeds_rpm: Option<SpeedsFile>,
     pub(super) modes: Option<i64>,
     pub(super) excitation_orders: Option<Vec<f64>>,
+}
+
+/// `[[excitations]]`: a harmonic force or torque of the forced response.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ExcitationFile {
+    pub(super) name: Option<String>,
+    pub(super) kind: String,
+    pub(super) at: Option<AtFile>,
+    pub(super) order: Option<f64>,
+    pub(super) amplitude: Option<f64>,
+    pub(super) mass_eccentricity: Option<f64>,
+    pub(super) phase_deg: Option<f64>,
+}
+
+/// `[response]`: what the forced response writes and how it judges a speed.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ResponseFile {
+    pub(super) probes: Option<Vec<f64>>,
+    pub(super) stress_limit: Option<f64>,
+    pub(super) growth_rate_limit: Option<f64>,
+    pub(super) model: Option<String>,
 }

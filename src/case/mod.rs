@@ -235,6 +235,63 @@ pub struct CampbellSettings {
     pub excitation_orders: Vec<f64>,
 }
 
+/// What drives a forced response (MODEL.md §12, docs/forced-response.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExcitationKind {
+    /// A rotating force `m e ω²` (`amplitude` holds `m e`, kg·m).
+    Unbalance,
+    /// A rotating lateral force (N), forward for a positive order.
+    Lateral,
+    /// An axial force (N) along the nodal z axis.
+    Axial,
+    /// A torque (N·m) about the nodal z axis.
+    Torsional,
+}
+
+impl ExcitationKind {
+    /// The name in the case file.
+    pub fn label(self) -> &'static str {
+        match self {
+            ExcitationKind::Unbalance => "unbalance",
+            ExcitationKind::Lateral => "bit_lateral",
+            ExcitationKind::Axial => "bit_axial",
+            ExcitationKind::Torsional => "bit_torsional",
+        }
+    }
+}
+
+/// One harmonic excitation at `ω = order Ω`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    pub name: String,
+    pub kind: ExcitationKind,
+    pub at: ConstraintAt,
+    /// Multiple of the rotation speed; negative = a backward-rotating lateral force.
+    pub order: f64,
+    /// N, N·m, or kg·m (`m e` of an unbalance).
+    pub amplitude: f64,
+    /// Phase φ of the force `F cos(ωt + φ)`, degrees.
+    pub phase_deg: f64,
+}
+
+/// Full banded model or pseudo-modal basis for the forced response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResponseModel {
+    Full,
+    Reduced,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponseSettings {
+    /// MDs (m) whose amplitudes are written at every speed.
+    pub probes: Vec<f64>,
+    /// Pa: the summed alternating bending stress a safe speed stays below.
+    pub stress_limit: f64,
+    /// 1/s: the growth rate a safe speed stays at or below.
+    pub growth_rate_limit: f64,
+    pub model: ResponseModel,
+}
+
 /// A validated case: what every later stage reads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -254,6 +311,9 @@ pub struct Case {
     pub supports: Vec<Support>,
     pub statics: StaticSettings,
     pub campbell: CampbellSettings,
+    /// The harmonic excitations of the forced response (none: no response is run).
+    pub excitations: Vec<Excitation>,
+    pub response: ResponseSettings,
 }
 
 impl Case {

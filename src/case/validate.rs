@@ -2,14 +2,15 @@
 //! number checked and every default filled in; each message names the key.
 
 use super::file::{
-    AtFile, CampbellFile, CaseFile, ComponentFile, DiskFile, MaterialFile, SectionFile,
-    SpeedRangeFile, SpeedsFile, StaticFile, SupportFile,
+    AtFile, CampbellFile, CaseFile, ComponentFile, DiskFile, ExcitationFile, MaterialFile,
+    ResponseFile, SectionFile, SpeedRangeFile, SpeedsFile, StaticFile, SupportFile,
 };
 use super::survey::read_stations;
 use super::{
     disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
-    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Fluid, Loads, Material, Section,
-    StaticSettings, Support, ToolJoint, DOF_NAMES,
+    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Excitation, ExcitationKind, Fluid,
+    Loads, Material, ResponseModel, ResponseSettings, Section, StaticSettings, Support, ToolJoint,
+    DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -291,6 +292,8 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
 
     let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
     let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
+    let excitations = validate_excitations(raw.excitations.as_deref().unwrap_or(&[]), file)?;
+    let response = validate_response(raw.response, !excitations.is_empty(), file)?;
 
     Ok(Case {
         name: raw.name,
@@ -307,6 +310,177 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
         supports,
         statics,
         campbell,
+        excitations,
+        response,
+    })
+}
+
+/// `[[excitations]]`: kind, amplitude (or `m e`), order, phase and position.
+fn validate_excitations(
+    list: &[ExcitationFile],
+    file: &Path,
+) -> Result<Vec<Excitation>, CaseError> {
+    let mut out: Vec<Excitation> = Vec::new();
+    for (i, x) in list.iter().enumerate() {
+        let key = format!("excitations[{}]", i + 1);
+        let kind = match x.kind.as_str() {
+            "unbalance" => ExcitationKind::Unbalance,
+            "bit_lateral" => ExcitationKind::Lateral,
+            "bit_axial" => ExcitationKind::Axial,
+            "bit_torsional" => ExcitationKind::Torsional,
+            other => {
+                return Err(invalid(
+                    file,
+                    format!("{key}.kind"),
+                    format!(
+                        "unknown kind \"{other}\" (expected unbalance, bit_lateral, bit_axial \
+                         or bit_torsional)"
+                    ),
+                ))
+            }
+        };
+        let amplitude = if kind == ExcitationKind::Unbalance {
+            if x.amplitude.is_some() {
+                return Err(invalid(
+                    file,
+                    format!("{key}.amplitude"),
+                    "an unbalance's force is m e ω²: give mass_eccentricity (kg·m), not amplitude",
+                ));
+            }
+            let Some(me) = x.mass_eccentricity else {
+                return Err(invalid(
+                    file,
+                    format!("{key}.mass_eccentricity"),
+                    "is missing (kg·m, the unbalance m e)",
+                ));
+            };
+            positive(file, &format!("{key}.mass_eccentricity"), me)?
+        } else {
+            if x.mass_eccentricity.is_some() {
+                return Err(invalid(
+                    file,
+                    format!("{key}.mass_eccentricity"),
+                    format!("is a key of an unbalance only, not of {}", kind.label()),
+                ));
+            }
+            let unit = if kind == ExcitationKind::Torsional {
+                "N·m"
+            } else {
+                "N"
+            };
+            let Some(a) = x.amplitude else {
+                return Err(invalid(
+                    file,
+                    format!("{key}.amplitude"),
+                    format!("is missing ({unit}, 0-peak)"),
+                ));
+            };
+            positive(file, &format!("{key}.amplitude"), a)?
+        };
+        let order = x.order.unwrap_or(1.0);
+        if !order.is_finite() || order == 0.0 {
+            return Err(invalid(
+                file,
+                format!("{key}.order"),
+                format!("must be a finite non-zero multiple of the speed, got {order}"),
+            ));
+        }
+        let rotating = matches!(kind, ExcitationKind::Unbalance | ExcitationKind::Lateral);
+        if order < 0.0 && !rotating {
+            return Err(invalid(
+                file,
+                format!("{key}.order"),
+                format!(
+                    "must be positive for {} (a negative order is a backward-rotating lateral \
+                     force), got {order}",
+                    kind.label()
+                ),
+            ));
+        }
+        let phase_deg = finite(file, &format!("{key}.phase_deg"), x.phase_deg.unwrap_or(0.0))?;
+        let at = match &x.at {
+            Some(at) => node_at(file, &key, at)?,
+            None => ConstraintAt::Bit,
+        };
+        let name = match &x.name {
+            Some(n) if n.trim().is_empty() => {
+                return Err(invalid(file, format!("{key}.name"), "must not be empty"))
+            }
+            Some(n) => n.clone(),
+            None if list.iter().filter(|y| y.kind == x.kind).count() == 1 => {
+                kind.label().to_string()
+            }
+            None => format!("{} {}", kind.label(), i + 1),
+        };
+        if out.iter().any(|e| e.name == name) {
+            return Err(invalid(
+                file,
+                format!("{key}.name"),
+                format!("\"{name}\" names two excitations: give each its own name"),
+            ));
+        }
+        out.push(Excitation {
+            name,
+            kind,
+            at,
+            order,
+            amplitude,
+            phase_deg,
+        });
+    }
+    Ok(out)
+}
+
+/// `[response]`: probes, limits and the model solved.
+fn validate_response(
+    raw: Option<ResponseFile>,
+    has_excitations: bool,
+    file: &Path,
+) -> Result<ResponseSettings, CaseError> {
+    let defaults = ResponseSettings {
+        probes: Vec::new(),
+        stress_limit: 1.0e8,
+        growth_rate_limit: 0.0,
+        model: ResponseModel::Full,
+    };
+    let Some(r) = raw else {
+        return Ok(defaults);
+    };
+    if !has_excitations {
+        return Err(invalid(
+            file,
+            "response",
+            "is given but there is no [[excitations]] to respond to",
+        ));
+    }
+    let mut probes = Vec::new();
+    for (i, md) in r.probes.unwrap_or_default().into_iter().enumerate() {
+        probes.push(non_negative(file, &format!("response.probes[{}]", i + 1), md)?);
+    }
+    let model = match r.model.as_deref() {
+        None | Some("full") => ResponseModel::Full,
+        Some("reduced") => ResponseModel::Reduced,
+        Some(other) => {
+            return Err(invalid(
+                file,
+                "response.model",
+                format!("must be \"full\" or \"reduced\", got \"{other}\""),
+            ))
+        }
+    };
+    Ok(ResponseSettings {
+        probes,
+        stress_limit: positive(
+            file,
+            "response.stress_limit",
+            r.stress_limit.unwrap_or(defaults.stress_limit),
+        )?,
+        growth_rate_limit: non_negative(
+            file,
+            "response.growth_rate_limit",
+            r.growth_rate_limit.unwrap_or(0.0),
+        )?,
+        model,
     })
 }
 

@@ -112,6 +112,13 @@ impl BandMatrix {
         self.half_bandwidth
     }
 
+    /// The stored band, row-major: row `i` holds columns `i - b ..= i + b` at offsets
+    /// `0 ..= 2b` (zeros outside the matrix). Two matrices of one shape store the same
+    /// entry at the same offset.
+    pub fn values(&self) -> &[f64] {
+        &self.data
+    }
+
     fn index(&self, i: usize, j: usize) -> Option<usize> {
         let b = self.half_bandwidth;
         if i >= self.n || j >= self.n || j + b < i || j > i + b {

@@ -205,7 +205,7 @@ impl Mesh {
         Ok(mesh)
     }
 
-    /// Every constraint, disk and support given at an MD sits on the string: a position
+    /// Every constraint, disk, support, excitation and probe given at an MD sits on the string: a position
     /// beyond the bit is an error, not snapped to the bit node.
     fn check_positions(&self, case: &Case) -> Result<(), MeshError> {
         let constraints = case.constraints.iter().flatten().enumerate();
@@ -222,6 +222,19 @@ impl Mesh {
                     .iter()
                     .enumerate()
                     .map(|(i, p)| (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)),
+            )
+            .chain(
+                case.excitations
+                    .iter()
+                    .enumerate()
+                    .map(|(i, x)| (format!("excitations[{}] '{}'.at", i + 1, x.name), x.at)),
+            )
+            .chain(
+                case.response
+                    .probes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &md)| (format!("response.probes[{}]", i + 1), ConstraintAt::Md(md))),
             );
         let length = self.string_length();
         // The bit's MD is a sum of element lengths: allow its rounding.

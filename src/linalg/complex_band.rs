@@ -1,0 +1,305 @@
+//! Complex band matrices in node order and their row-pivoted LU: the dynamic stiffness
+//! `−ω² M + iω C + K` of the forced response (MODEL.md §12) on the full model.
+//!
+//! The storage and the algorithm are those of the real [`BandLu`](super::band::BandLu):
+//! row `i` holds columns `i − kl ..= i + kl + ku` (room for the fill of partial
+//! pivoting inside the band), and each row's last possibly non-zero column is tracked so
+//! that the eliminations skip the zeros beyond it. The cost is `O(n kl (kl + 1))` complex
+//! multiply-adds when no row is exchanged, `O(n kl (2 kl + 1))` at worst.
+
+use super::band::{BandMatrix, FactorError};
+use faer::c64;
+
+/// A square complex matrix with `half_bandwidth` diagonals on each side of the main one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComplexBand {
+    n: usize,
+    half_bandwidth: usize,
+    /// Row-major: row `i` holds columns `i - b ..= i + b` at offsets `0 ..= 2b`.
+    data: Vec<c64>,
+}
+
+const ZERO: c64 = c64 { re: 0.0, im: 0.0 };
+
+/// `|re| + |im|`: the pivot size (as LAPACK's `zgbtrf` uses), cheaper than the modulus.
+fn size(z: c64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
+impl ComplexBand {
+    pub fn zeros(n: usize, half_bandwidth: usize) -> ComplexBand {
+        ComplexBand {
+            n,
+            half_bandwidth,
+            data: vec![ZERO; n * (2 * half_bandwidth + 1)],
+        }
+    }
+
+    /// `sum_k a_k R_k + i sum_k b_k I_k` for real band matrices of one shape: `real`
+    /// lists the `(R_k, a_k)`, `imaginary` the `(I_k, b_k)`.
+    pub fn combination(
+        real: &[(&BandMatrix, f64)],
+        imaginary: &[(&BandMatrix, f64)],
+    ) -> ComplexBand {
+        let Some((first, _)) = real.first().or(imaginary.first()) else {
+            return ComplexBand::zeros(0, 0);
+        };
+        let (n, b) = (first.size(), first.half_bandwidth());
+        let mut out = ComplexBand::zeros(n, b);
+        for (m, a) in real {
+            assert!(m.size() == n && m.half_bandwidth() == b, "band shapes differ");
+            if *a != 0.0 {
+                for (z, v) in out.data.iter_mut().zip(m.values()) {
+                    z.re += a * v;
+                }
+            }
+        }
+        for (m, a) in imaginary {
+            assert!(m.size() == n && m.half_bandwidth() == b, "band shapes differ");
+            if *a != 0.0 {
+                for (z, v) in out.data.iter_mut().zip(m.values()) {
+                    z.im += a * v;
+                }
+            }
+        }
+        out
+    }
+
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    fn index(&self, i: usize, j: usize) -> Option<usize> {
+        let b = self.half_bandwidth;
+        if i >= self.n || j >= self.n || j + b < i || j > i + b {
+            return None;
+        }
+        Some(i * (2 * b + 1) + (j + b - i))
+    }
+
+    /// Entry `(i, j)`; zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> c64 {
+        self.index(i, j).map_or(ZERO, |k| self.data[k])
+    }
+
+    /// Adds `value` at `(i, j)`. Panics outside the band (the callers build the band).
+    pub fn add(&mut self, i: usize, j: usize, value: c64) {
+        match self.index(i, j) {
+            Some(k) => self.data[k] += value,
+            None => panic!(
+                "entry ({i}, {j}) outside the band of half-width {}",
+                self.half_bandwidth
+            ),
+        }
+    }
+
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[c64]) -> Vec<c64> {
+        let b = self.half_bandwidth;
+        let w = 2 * b + 1;
+        (0..self.n)
+            .map(|i| {
+                let row = &self.data[i * w..(i + 1) * w];
+                let j0 = i.saturating_sub(b);
+                let j1 = (i + b).min(self.n.saturating_sub(1));
+                (j0..=j1).map(|j| row[j + b - i] * x[j]).sum()
+            })
+            .collect()
+    }
+
+    /// LU with partial pivoting (rows).
+    pub fn lu(&self) -> Result<ComplexBandLu, FactorError> {
+        let n = self.n;
+        let kl = self.half_bandwidth;
+        let ku = self.half_bandwidth;
+        let w = 2 * kl + ku + 1;
+        let bw = 2 * kl + 1;
+        let mut a = vec![ZERO; n * w];
+        for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
+            row[..bw].copy_from_slice(band);
+        }
+        let mut pivots = vec![0usize; n];
+        let mut multipliers = vec![ZERO; n * kl];
+        let mut row_end: Vec<usize> = (0..n).map(|i| (i + kl).min(n - 1)).collect();
+        let at = |i: usize, j: usize| i * w + (j + kl - i);
+        let scale = (0..n)
+            .map(|i| size(a[at(i, i)]))
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        for k in 0..n {
+            let last_row = (k + kl).min(n - 1);
+            let mut p = k;
+            let mut best = size(a[at(k, k)]);
+            for i in k + 1..=last_row {
+                let v = size(a[at(i, k)]);
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            pivots[k] = p;
+            if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
+                return Err(FactorError::Singular {
+                    row: k,
+                    pivot: best,
+                });
+            }
+            let last_col = (k + kl + ku).min(n - 1);
+            let len = last_col - k + 1;
+            if p != k {
+                let (head, tail) = a.split_at_mut(p * w);
+                let row_k = &mut head[k * w + kl..k * w + kl + len];
+                let off = k + kl - p;
+                let row_p = &mut tail[off..off + len];
+                row_k.swap_with_slice(row_p);
+                row_end.swap(k, p);
+            }
+            let end_k = row_end[k].max(k);
+            let used = end_k - k + 1;
+            let (head, tail) = a.split_at_mut((k + 1) * w);
+            let row_k = &head[k * w + kl..k * w + kl + used];
+            let inverse_pivot = row_k[0].inv();
+            for i in k + 1..=last_row {
+                let off = (i - k - 1) * w + (k + kl - i);
+                let row_i = &mut tail[off..off + used];
+                if row_end[i] < end_k {
+                    row_i[row_end[i] + 1 - k..].fill(ZERO);
+                }
+                let m = row_i[0] * inverse_pivot;
+                multipliers[k * kl + (i - k - 1)] = m;
+                row_i[0] = ZERO;
+                if m != ZERO {
+                    for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
+                        *x -= m * y;
+                    }
+                    row_end[i] = row_end[i].max(end_k);
+                }
+            }
+        }
+        Ok(ComplexBandLu {
+            n,
+            kl,
+            ku,
+            a,
+            pivots,
+            multipliers,
+            row_end,
+        })
+    }
+}
+
+/// Row-pivoted LU of a complex band matrix.
+#[derive(Debug, Clone)]
+pub struct ComplexBandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    a: Vec<c64>,
+    pivots: Vec<usize>,
+    multipliers: Vec<c64>,
+    row_end: Vec<usize>,
+}
+
+impl ComplexBandLu {
+    /// Solves `A x = rhs` in place.
+    pub fn solve_in_place(&self, x: &mut [c64]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let w = 2 * kl + ku + 1;
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                x.swap(k, p);
+            }
+            let xk = x[k];
+            let end = (k + kl).min(n - 1);
+            if xk != ZERO && end > k {
+                let multipliers = &self.multipliers[k * kl..k * kl + (end - k)];
+                for (xi, m) in x[k + 1..=end].iter_mut().zip(multipliers) {
+                    *xi -= m * xk;
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let end = self.row_end[k];
+            let row = &self.a[k * w + kl..k * w + kl + (end - k) + 1];
+            let mut s = x[k];
+            for (r, xj) in row[1..].iter().zip(&x[k + 1..=end]) {
+                s -= r * xj;
+            }
+            x[k] = s / row[0];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random complex band matrix.
+    fn sample(n: usize, b: usize, shift: f64) -> ComplexBand {
+        let mut a = ComplexBand::zeros(n, b);
+        let mut seed = 987654321u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for i in 0..n {
+            for j in i.saturating_sub(b)..=(i + b).min(n - 1) {
+                let v = c64::new(next(), next());
+                a.add(i, j, v);
+            }
+            a.add(i, i, c64::new(shift, 0.0));
+        }
+        a
+    }
+
+    fn residual(a: &ComplexBand, x: &[c64], rhs: &[c64]) -> f64 {
+        a.mul_vec(x)
+            .iter()
+            .zip(rhs)
+            .map(|(p, q)| (p - q).norm())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn lu_solves_a_complex_band_system_that_needs_pivoting() {
+        let mut a = sample(90, 5, 0.0);
+        // Zero diagonals force row exchanges everywhere.
+        for i in 0..90 {
+            let aii = a.get(i, i);
+            a.add(i, i, -aii);
+        }
+        let rhs: Vec<c64> = (0..90)
+            .map(|i| c64::new((i as f64 * 0.3).cos(), (i as f64 * 0.7).sin()))
+            .collect();
+        let f = a.lu().expect("factor");
+        let mut x = rhs.clone();
+        f.solve_in_place(&mut x);
+        assert!(residual(&a, &x, &rhs) < 1e-9, "{}", residual(&a, &x, &rhs));
+    }
+
+    #[test]
+    fn lu_of_a_dense_matrix_as_a_full_band_solves_it() {
+        // Half-bandwidth n - 1: a dense matrix (how the reduced response is solved).
+        let n = 12;
+        let a = sample(n, n - 1, 0.5);
+        let rhs: Vec<c64> = (0..n).map(|i| c64::new(1.0, i as f64)).collect();
+        let f = a.lu().expect("factor");
+        let mut x = rhs.clone();
+        f.solve_in_place(&mut x);
+        assert!(residual(&a, &x, &rhs) < 1e-10, "{}", residual(&a, &x, &rhs));
+    }
+
+    #[test]
+    fn a_singular_matrix_is_an_error() {
+        let mut a = ComplexBand::zeros(4, 1);
+        for i in 0..4 {
+            a.add(i, i, c64::new(1.0, 1.0));
+        }
+        let a33 = a.get(3, 3);
+        a.add(3, 3, -a33);
+        assert!(matches!(a.lu(), Err(FactorError::Singular { row: 3, .. })));
+    }
+}

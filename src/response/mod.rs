@@ -1,0 +1,185 @@
+//! The forced response (MODEL.md §12, docs/forced-response.md): the steady-state harmonic
+//! response to each excitation of the case at every speed of the sweep, the bending
+//! moment and stress along the string, and the speeds that are safe to drill at.
+//!
+//! - `load`: the complex load vector of an excitation;
+//! - `solve`: the dynamic stiffness `−ω² M + iω C(Ω) + K(Ω)` on the full banded model or
+//!   on the modal basis, factorized once per (speed, order);
+//! - `recover`: orbits, bending moments and stresses at the nodes;
+//! - `windows`: the summed stress, the safe speeds and their ranges.
+
+pub mod load;
+pub mod recover;
+pub mod solve;
+pub mod windows;
+
+use crate::campbell::{Campbell, ReducedSystem};
+use crate::case::{Excitation, ResponseModel};
+use crate::modal::basis::ModalBasis;
+use crate::modal::system::SystemMatrices;
+use crate::Model;
+use rayon::prelude::*;
+
+pub use recover::NodeAmplitudes;
+pub use windows::WorstStress;
+
+/// What can go wrong in the forced response.
+#[derive(Debug, thiserror::Error)]
+pub enum ResponseError {
+    #[error(
+        "forced response: the dynamic stiffness is singular at {speed_rpm} rpm for excitation \
+         '{excitation}' ({frequency_hz} Hz): an undamped resonance or a free rigid motion at \
+         that frequency; add damping or move the speed"
+    )]
+    Singular {
+        excitation: String,
+        speed_rpm: f64,
+        frequency_hz: f64,
+    },
+    #[error("forced response: cannot start {threads} worker threads: {message}")]
+    WorkerPool { threads: usize, message: String },
+}
+
+/// One excitation at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Harmonic {
+    /// `order × rpm / 60` (negative for a backward excitation).
+    pub frequency_hz: f64,
+    pub amplitudes: NodeAmplitudes,
+}
+
+/// The forced response over the sweep.
+#[derive(Debug, Clone)]
+pub struct Response {
+    pub model: ResponseModel,
+    pub speeds_rpm: Vec<f64>,
+    pub excitations: Vec<Excitation>,
+    /// `[speed][excitation]`.
+    pub harmonics: Vec<Vec<Harmonic>>,
+    /// The node of each probe of `[response] probes`.
+    pub probe_nodes: Vec<usize>,
+    /// Per speed: the largest over the nodes of the stress summed over the excitations.
+    pub summed_stress: Vec<f64>,
+    /// Per speed: the largest growth rate of the Campbell diagram (1/s; `None` without it).
+    pub growth_rate: Vec<Option<f64>>,
+    /// Per speed: summed stress below the limit and no mode growing faster than allowed.
+    pub safe: Vec<bool>,
+    /// Ranges `[from, to]` (rpm) of consecutive safe speeds of the sweep.
+    pub safe_windows: Vec<(f64, f64)>,
+    pub worst: Option<WorstStress>,
+    pub stress_limit: f64,
+    pub warnings: Vec<String>,
+}
+
+/// The forced response of the case's excitations at every speed of its sweep, on the
+/// model `how`, on `threads` workers (speeds in parallel; the result does not depend on
+/// the thread count). `campbell` gives the growth rates for the safe speeds.
+pub fn respond(
+    model: &Model,
+    system: &SystemMatrices,
+    basis: &ModalBasis,
+    reduced: &ReducedSystem,
+    campbell: Option<&Campbell>,
+    how: ResponseModel,
+    threads: usize,
+) -> Result<Response, ResponseError> {
+    let case = &model.case;
+    let excitations = case.excitations.clone();
+    let speeds_rpm = case.campbell.speeds_rpm.clone();
+    let warnings: Vec<String> = excitations
+        .iter()
+        .enumerate()
+        .filter_map(|(i, x)| load::constrained_warning(model, i, x))
+        .collect();
+    let recovery = recover::Recovery::new(model);
+    let extra = (how == ResponseModel::Reduced).then(|| solve::ReducedResponse::new(system, basis));
+    let reduced_pair = extra.as_ref().map(|e| (reduced, e));
+    // The distinct orders, each factorized once per speed.
+    let mut orders: Vec<f64> = Vec::new();
+    for x in &excitations {
+        if !orders.contains(&x.order) {
+            orders.push(x.order);
+        }
+    }
+    let at_speed = |rpm: f64| -> Result<Vec<Harmonic>, ResponseError> {
+        let speed = rpm * std::f64::consts::PI / 30.0;
+        let mut out: Vec<Option<Harmonic>> = vec![None; excitations.len()];
+        for &order in &orders {
+            let omega = order * speed;
+            let frequency_hz = order * rpm / 60.0;
+            let loads: Vec<(usize, Vec<faer::c64>)> = excitations
+                .iter()
+                .enumerate()
+                .filter(|(_, x)| x.order == order)
+                .map(|(i, x)| (i, load::load_vector(model, x, omega)))
+                .collect();
+            let any_load = loads
+                .iter()
+                .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
+            let factor = if any_load {
+                let f = solve::factorize(model, system, reduced_pair, speed, omega).map_err(
+                    |_| ResponseError::Singular {
+                        excitation: excitations[loads[0].0].name.clone(),
+                        speed_rpm: rpm,
+                        frequency_hz,
+                    },
+                )?;
+                Some(f)
+            } else {
+                None
+            };
+            for (i, f) in loads {
+                let x = match &factor {
+                    Some(lu) if f.iter().any(|z| z.re != 0.0 || z.im != 0.0) => lu.solve(&f),
+                    _ => f,
+                };
+                let amplitudes = recovery.amplitudes(model, &x, excitations[i].phase_deg);
+                out[i] = Some(Harmonic {
+                    frequency_hz,
+                    amplitudes,
+                });
+            }
+        }
+        Ok(out.into_iter().flatten().collect())
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| ResponseError::WorkerPool {
+            threads,
+            message: e.to_string(),
+        })?;
+    let harmonics = pool.install(|| {
+        speeds_rpm
+            .par_iter()
+            .map(|&rpm| at_speed(rpm))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let probe_nodes = case
+        .response
+        .probes
+        .iter()
+        .map(|&md| model.mesh.node_nearest(md))
+        .collect();
+    let mut response = Response {
+        model: how,
+        speeds_rpm,
+        excitations,
+        harmonics,
+        probe_nodes,
+        summed_stress: Vec::new(),
+        growth_rate: Vec::new(),
+        safe: Vec::new(),
+        safe_windows: Vec::new(),
+        worst: None,
+        stress_limit: case.response.stress_limit,
+        warnings,
+    };
+    windows::judge(
+        &mut response,
+        model,
+        campbell,
+        case.response.growth_rate_limit,
+    );
+    Ok(response)
+}

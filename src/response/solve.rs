@@ -1,0 +1,143 @@
+//! The steady-state harmonic equation at one speed and one excitation frequency
+//! (MODEL.md §12):
+//!
+//! `(−ω² M + iω (C_R + C_s + Ω (C_ac + C_fe) + √|ω| C_η1) + K1 + Ω² K_fe) x = F`,
+//! `C_R = c_M M_a + c_K (K_a + K_GF + K_GT)`, `ω = order Ω`,
+//!
+//! with the matrices of the Campbell diagram (§7–8), on the full banded model (complex
+//! band LU) or on the pseudo-modal basis (`x = Φ q`, a dense complex solve of the
+//! projected equation). The viscous damping `C_η(ω) = √|ω| C_η1` is taken at the
+//! excitation frequency; the reduced form projects the whole of `C_η1` (not only its
+//! diagonal), so that it converges to the full solve as the basis grows.
+
+use crate::campbell::ReducedSystem;
+use crate::linalg::band::{BandMatrix, FactorError};
+use crate::linalg::complex_band::{ComplexBand, ComplexBandLu};
+use crate::linalg::projection::RowBasis;
+use crate::modal::basis::ModalBasis;
+use crate::modal::system::SystemMatrices;
+use crate::Model;
+use faer::{c64, Mat};
+
+/// The dynamic stiffness at `(Ω, ω)` (rad/s) factorized once, for every excitation of
+/// that frequency.
+pub enum Factorized<'a> {
+    Full(ComplexBandLu),
+    Reduced {
+        lu: ComplexBandLu,
+        phi: &'a [Vec<f64>],
+    },
+}
+
+impl Factorized<'_> {
+    /// `x` on the free dofs for the load `f` on the free dofs.
+    pub fn solve(&self, f: &[c64]) -> Vec<c64> {
+        match self {
+            Factorized::Full(lu) => {
+                let mut x = f.to_vec();
+                lu.solve_in_place(&mut x);
+                x
+            }
+            Factorized::Reduced { lu, phi } => {
+                // q = (Φ^T D Φ)^-1 Φ^T f, x = Φ q.
+                let mut q: Vec<c64> = phi
+                    .iter()
+                    .map(|p| p.iter().zip(f).map(|(a, b)| b * a).sum())
+                    .collect();
+                lu.solve_in_place(&mut q);
+                let mut x = vec![c64::new(0.0, 0.0); f.len()];
+                for (qm, p) in q.iter().zip(phi.iter()) {
+                    for (xi, a) in x.iter_mut().zip(p) {
+                        *xi += qm * a;
+                    }
+                }
+                x
+            }
+        }
+    }
+}
+
+/// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
+pub fn full_dynamic_stiffness(
+    model: &Model,
+    system: &SystemMatrices,
+    speed: f64,
+    omega: f64,
+) -> ComplexBand {
+    let d = &model.case.damping;
+    let real: [(&BandMatrix, f64); 3] = [
+        (&system.stiffness, 1.0),
+        (&system.fluid_stiffness, speed * speed),
+        (&system.mass, -omega * omega),
+    ];
+    let imaginary: [(&BandMatrix, f64); 6] = [
+        (&system.structural_mass, omega * d.mass),
+        (&system.structural_stiffness, omega * d.stiffness),
+        (&system.support_damping, omega),
+        (&system.gyroscopic, omega * speed),
+        (&system.fluid_damping, omega * speed),
+        (&system.viscous_unit, omega * omega.abs().sqrt()),
+    ];
+    ComplexBand::combination(&real, &imaginary)
+}
+
+/// The reduced matrices the forced response needs besides [`ReducedSystem`]: the
+/// projected viscous damping at unit frequency and the basis itself.
+pub struct ReducedResponse {
+    pub viscous_unit: Mat<f64>,
+    pub phi: Vec<Vec<f64>>,
+}
+
+impl ReducedResponse {
+    pub fn new(system: &SystemMatrices, basis: &ModalBasis) -> ReducedResponse {
+        let n = basis.vectors.len();
+        let viscous_unit = if system.viscous_unit.max_abs() > 0.0 {
+            RowBasis::new(&basis.vectors).project(&system.viscous_unit)
+        } else {
+            Mat::zeros(n, n)
+        };
+        ReducedResponse {
+            viscous_unit,
+            phi: basis.vectors.clone(),
+        }
+    }
+
+    /// The reduced dynamic stiffness `Φ^T D(Ω, ω) Φ` (dense, as a full band).
+    pub fn dynamic_stiffness(&self, r: &ReducedSystem, speed: f64, omega: f64) -> ComplexBand {
+        let n = r.size();
+        let mut out = ComplexBand::zeros(n, n.saturating_sub(1));
+        let viscous = omega.abs().sqrt();
+        for i in 0..n {
+            for j in 0..n {
+                let k = r.stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
+                    - omega * omega * r.mass[(i, j)];
+                let c = r.rayleigh_mass * r.structural_mass[(i, j)]
+                    + r.rayleigh_stiffness * r.structural_stiffness[(i, j)]
+                    + r.support_damping[(i, j)]
+                    + speed * (r.gyroscopic[(i, j)] + r.fluid_damping[(i, j)])
+                    + viscous * self.viscous_unit[(i, j)];
+                out.add(i, j, c64::new(k, omega * c));
+            }
+        }
+        out
+    }
+}
+
+/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for.
+pub fn factorize<'a>(
+    model: &Model,
+    system: &SystemMatrices,
+    reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
+    speed: f64,
+    omega: f64,
+) -> Result<Factorized<'a>, FactorError> {
+    match reduced {
+        None => Ok(Factorized::Full(
+            full_dynamic_stiffness(model, system, speed, omega).lu()?,
+        )),
+        Some((r, extra)) => Ok(Factorized::Reduced {
+            lu: extra.dynamic_stiffness(r, speed, omega).lu()?,
+            phi: &extra.phi,
+        }),
+    }
+}
