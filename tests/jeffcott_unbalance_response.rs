@@ -35,7 +35,7 @@
 //! k = 3.07584e6 N/m (shear lowers it by 0.54 %), `ω_n = √(k/M)` = 392.16 rad/s = 3744.9 rpm.
 //! Speeds 0 to 7500 rpm by 250 and the critical speed itself.
 //!
-//! **Expected numbers.** `|Z|` grows from 3.6 µm at 1000 rpm to 1.25 mm at the critical
+//! **Expected numbers.** `|Z|` grows from 3.84 µm at 1000 rpm to 1.25 mm at the critical
 //! speed (`m e / (2 ζ M)`, phase −90°) and falls towards `m e / M` = 50 µm above it
 //! (evaluated in the test from the closed form at each speed).
 //!

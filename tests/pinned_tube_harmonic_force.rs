@@ -45,13 +45,17 @@
 //! **Expected numbers.** Printed by the test for each mesh (the closed form above is
 //! evaluated in the test, independently of the program).
 //!
-//! **Tolerances and why.** The cubic Hermite element's frequencies and shapes converge as
-//! h⁴ for displacements; the moment from `K_e x_e` leaves out the element's own inertia
-//! forces, an O(h²) error that the mean of the two elements meeting at the node reduces.
-//! Measured (printed): on 64 elements the amplitude agrees to better than 1e-6 and the
-//! moment to better than 2e-4 at every frequency; the test asserts 1e-5 and 1e-3 on 64
-//! elements and that each halving of h cuts the moment error by at least 3 (h²: 4) while
-//! the error is above 1e-9.
+//! **Tolerances and why.** The cubic Hermite element's displacements converge as h⁴;
+//! the moment from `K_e x_e` (MODEL.md §12) leaves out the element's own inertia forces,
+//! an O(h²) error. The moment error is measured against the static moment `F L/4`
+//! (2500 N·m), not against the local value, which passes near zero between resonances
+//! (24.8 N·m at 12.5 f₁). Measured (printed): amplitude error falls by 16 and moment error
+//! by 4 on each halving of h; on 64 elements they are at most 4.4e-6 and 4.3e-4 F L/4, on 128 elements 2.1e-7
+//! and 1.1e-4 F L/4.
+//! Asserted on 128 elements: amplitude 1e-6 relative, moment 2.5e-4 F L/4; and each
+//! halving of h divides the amplitude error by more than 12 and, from 32 elements on, the
+//! moment error by more than 3.5 (16 elements are pre-asymptotic at 6.5 f₁: ratio 2.9),
+//! while the finer error is above the rounding floor (1e-7 for the amplitude).
 
 use drillstring::case::{Case, ResponseModel};
 use drillstring::response;
@@ -167,33 +171,42 @@ fn errors(elements: usize) -> Vec<(f64, f64)> {
             let h = &r.harmonics[s][0].amplitudes;
             let (ew, em) = (h.lateral[node] / w - 1.0, h.bending_moment[node] / m - 1.0);
             println!(
-                "N = {elements:3}, f/f1 = {:5.2}: |w| = {w:.6e} m (error {ew:+.2e}), |M| = {m:.6e} N·m (error {em:+.2e})",
-                RATIOS[s]
+                "N = {elements:3}, f/f1 = {:5.2}: |w| = {w:.6e} m (error {ew:+.2e}), |M| = {m:.6e} N·m (error {em:+.2e}, {:.2e} F L/4)",
+                RATIOS[s],
+                (h.bending_moment[node] - m).abs() / (F * L / 4.0)
             );
-            (ew.abs(), em.abs())
+            // The moment error against the static moment F L / 4 (see the header).
+            let em_static = (h.bending_moment[node] - m).abs() / (F * L / 4.0);
+            (ew.abs(), em_static)
         })
         .collect()
 }
 
 #[test]
 fn mid_span_amplitude_and_moment_converge_to_the_exact_beam_solution() {
-    let meshes = [8, 16, 32, 64];
+    let meshes = [16, 32, 64, 128];
     let all: Vec<Vec<(f64, f64)>> = meshes.iter().map(|&n| errors(n)).collect();
     let fine = &all[meshes.len() - 1];
     for (k, &(ew, em)) in fine.iter().enumerate() {
-        assert!(ew < 1e-5, "f/f1 = {}: amplitude error {ew:e}", RATIOS[k]);
-        assert!(em < 1e-3, "f/f1 = {}: moment error {em:e}", RATIOS[k]);
+        assert!(ew < 1e-6, "f/f1 = {}: amplitude error {ew:e}", RATIOS[k]);
+        assert!(em < 2.5e-4, "f/f1 = {}: moment error {em:e} F L/4", RATIOS[k]);
     }
-    for pair in all.windows(2) {
+    for (j, pair) in all.windows(2).enumerate() {
         for (k, (coarse, finer)) in pair[0].iter().zip(&pair[1]).enumerate() {
-            if finer.1 > 1e-9 {
-                assert!(
-                    coarse.1 / finer.1 > 3.0,
-                    "f/f1 = {}: moment error {:e} -> {:e} on halving h",
-                    RATIOS[k],
-                    coarse.1,
-                    finer.1
-                );
+            println!(
+                "f/f1 = {:5.2}: error ratios on halving h: amplitude {:.2}, moment {:.2}",
+                RATIOS[k],
+                coarse.0 / finer.0,
+                coarse.1 / finer.1
+            );
+            // Below 1e-7 the amplitude error is at the rounding floor of the solve (5e-9 at
+            // 0.5 f1 on 128 elements).
+            if finer.0 > 1e-7 {
+                assert!(coarse.0 / finer.0 > 12.0, "f/f1 = {}: amplitude {:e} -> {:e}", RATIOS[k], coarse.0, finer.0);
+            }
+            // 16 elements are not yet in the asymptotic range at 6.5 f1 (ratio 2.9).
+            if finer.1 > 1e-9 && j > 0 {
+                assert!(coarse.1 / finer.1 > 3.5, "f/f1 = {}: moment {:e} -> {:e}", RATIOS[k], coarse.1, finer.1);
             }
         }
     }

@@ -6,6 +6,7 @@
 
 use crate::campbell::Campbell;
 use crate::modal::basis::ModalBasis;
+use crate::response::Response;
 use crate::statics::StaticSolution;
 use crate::Model;
 use std::fmt::{Display, Write as _};
@@ -280,4 +281,110 @@ mod tests {
         assert_eq!(&rows[0][0], "a \"quoted\", name\nwith a newline");
         assert_eq!(&rows[0][1], "-0.5");
     }
+}
+
+/// `response.csv`: for every speed and excitation, the largest amplitudes along the
+/// string (0-peak; lateral = major semi-axis of the orbit) and where the stress peaks.
+pub fn response(model: &Model, r: &Response) -> String {
+    let mut t = Table::new(&[
+        "speed_rpm",
+        "excitation",
+        "frequency_hz",
+        "max_lateral_m",
+        "max_bending_moment_nm",
+        "max_bending_stress_pa",
+        "md_of_max_stress",
+        "bit_axial_m",
+        "bit_torsional_rad",
+    ]);
+    let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    for (s, &rpm) in r.speeds_rpm.iter().enumerate() {
+        for (x, h) in r.excitations.iter().zip(&r.harmonics[s]) {
+            let a = &h.amplitudes;
+            let (node, stress) = a
+                .bending_stress
+                .iter()
+                .enumerate()
+                .fold((0, 0.0), |b, (k, &v)| if v > b.1 { (k, v) } else { b });
+            t.row::<dyn Display>(&[
+                &rpm,
+                &x.name,
+                &h.frequency_hz,
+                &largest(&a.lateral),
+                &largest(&a.bending_moment),
+                &stress,
+                &model.mesh.nodes[node].md,
+                &a.bit_axial,
+                &a.bit_torsional,
+            ]);
+        }
+    }
+    t.finish()
+}
+
+/// `response_probes.csv`: the amplitudes at each probe of `[response] probes`, every
+/// speed and excitation.
+pub fn response_probes(model: &Model, r: &Response) -> String {
+    let mut t = Table::new(&[
+        "speed_rpm",
+        "excitation",
+        "md",
+        "lateral_m",
+        "bending_moment_nm",
+        "bending_stress_pa",
+        "phase_deg",
+    ]);
+    for (s, &rpm) in r.speeds_rpm.iter().enumerate() {
+        for (x, h) in r.excitations.iter().zip(&r.harmonics[s]) {
+            let a = &h.amplitudes;
+            for &node in &r.probe_nodes {
+                t.row::<dyn Display>(&[
+                    &rpm,
+                    &x.name,
+                    &model.mesh.nodes[node].md,
+                    &a.lateral[node],
+                    &a.bending_moment[node],
+                    &a.bending_stress[node],
+                    &a.phase_deg[node],
+                ]);
+            }
+        }
+    }
+    t.finish()
+}
+
+/// `response_profile.csv`: every node's amplitudes for each excitation at the speed of
+/// the worst summed stress (`response_worst_stress_rpm` of `summary.json`).
+pub fn response_profile(model: &Model, r: &Response) -> String {
+    let mut t = Table::new(&[
+        "excitation",
+        "md",
+        "lateral_m",
+        "bending_moment_nm",
+        "bending_stress_pa",
+    ]);
+    if let Some(w) = r.worst {
+        for (x, h) in r.excitations.iter().zip(&r.harmonics[w.speed_index]) {
+            let a = &h.amplitudes;
+            for (k, n) in model.mesh.nodes.iter().enumerate() {
+                t.row::<dyn Display>(&[
+                    &x.name,
+                    &n.md,
+                    &a.lateral[k],
+                    &a.bending_moment[k],
+                    &a.bending_stress[k],
+                ]);
+            }
+        }
+    }
+    t.finish()
+}
+
+/// `safe_windows.csv`: the ranges of consecutive safe speeds of the sweep.
+pub fn safe_windows(r: &Response) -> String {
+    let mut t = Table::new(&["from_rpm", "to_rpm"]);
+    for (a, b) in &r.safe_windows {
+        t.row(&[a, b]);
+    }
+    t.finish()
 }

@@ -23,6 +23,8 @@ pub struct Summary {
     pub buckling: Option<BucklingSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub campbell: Option<CampbellSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub response: Option<ResponseSummary>,
     /// First speed (rpm) of an unstable range; `null` when the run is stable or has not
     /// reached the Campbell stage (written as soon as a basis exists).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -122,6 +124,40 @@ pub struct CampbellSummary {
     pub buckled_at_rest: bool,
 }
 
+/// The forced response (`docs/forced-response.md`).
+#[derive(Debug, Serialize)]
+pub struct ResponseSummary {
+    /// "full" or "reduced".
+    pub response_model: String,
+    pub response_excitations: usize,
+    /// Pa: the largest alternating bending stress of the sweep, the excitations' stresses
+    /// summed at each node; `null` without excitations.
+    pub response_worst_stress_pa: Option<f64>,
+    pub response_worst_stress_rpm: Option<f64>,
+    pub response_worst_stress_md: Option<f64>,
+    /// Pa: the limit of the safe speeds.
+    pub response_stress_limit_pa: f64,
+    /// `[from, to]` (rpm) of each safe window.
+    pub safe_windows_rpm: Vec<[f64; 2]>,
+}
+
+impl ResponseSummary {
+    pub fn new(r: &crate::response::Response) -> ResponseSummary {
+        ResponseSummary {
+            response_model: match r.model {
+                crate::case::ResponseModel::Full => "full".into(),
+                crate::case::ResponseModel::Reduced => "reduced".into(),
+            },
+            response_excitations: r.excitations.len(),
+            response_worst_stress_pa: r.worst.map(|w| w.stress_pa),
+            response_worst_stress_rpm: r.worst.map(|w| w.speed_rpm),
+            response_worst_stress_md: r.worst.map(|w| w.md),
+            response_stress_limit_pa: r.stress_limit,
+            safe_windows_rpm: r.safe_windows.iter().map(|&(a, b)| [a, b]).collect(),
+        }
+    }
+}
+
 impl Summary {
     /// The summary of the stages given (`None` for a stage not run).
     pub fn new(
@@ -167,6 +203,7 @@ impl Summary {
                 unstable_ranges: c.instabilities.len(),
                 buckled_at_rest: c.buckled_at_rest,
             }),
+            response: None,
             instability_onset_rpm: match (campbell, basis) {
                 (Some(c), _) => Some(c.instability_onset_rpm()),
                 (None, Some(_)) => Some(None),

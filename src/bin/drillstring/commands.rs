@@ -87,6 +87,7 @@ pub fn campbell(
     out.statics(section_md)?;
     out.modal()?;
     out.campbell(threads, mode_shapes, speed)?;
+    out.response(threads)?;
     out.finish()
 }
 
@@ -222,6 +223,19 @@ impl Outputs {
         Ok(())
     }
 
+    /// The forced response, when the case has excitations (after the Campbell diagram).
+    fn response(&mut self, threads: Option<usize>) -> Result<(), Error> {
+        if self.run.response(threads)?.is_none() {
+            return Ok(());
+        }
+        let (m, r) = (&self.run.model, done(&self.run.response, "forced response")?);
+        self.write("response.csv", &report::csv::response(m, r))?;
+        self.write("response_probes.csv", &report::csv::response_probes(m, r))?;
+        self.write("response_profile.csv", &report::csv::response_profile(m, r))?;
+        self.write("safe_windows.csv", &report::csv::safe_windows(r))?;
+        Ok(())
+    }
+
     fn finish(mut self) -> Result<(), Error> {
         self.run.lap("outputs");
         let r = &self.run;
@@ -232,6 +246,7 @@ impl Outputs {
             r.campbell.as_ref(),
         );
         s.buckling = r.buckling.as_ref().map(report::json::BucklingSummary::new);
+        s.response = r.response.as_ref().map(report::json::ResponseSummary::new);
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
         s.warnings = r.warnings.clone();
         self.write("summary.json", &s.to_json())?;

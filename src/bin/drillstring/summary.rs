@@ -266,6 +266,9 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
         }
     }
+    if let Some(r) = &run.response {
+        let _ = writeln!(s, "forced response: {}", response_line(r));
+    }
     for w in &run.warnings {
         let _ = writeln!(s, "warning: {w}");
     }
@@ -332,4 +335,37 @@ mod tests {
         assert_eq!(onset_text(101.5), "101.5");
         assert_eq!(onset_text(3.368513), "3.4");
     }
+}
+
+/// The worst stress and the safe windows of the forced response, in one line.
+pub fn response_line(r: &drillstring::response::Response) -> String {
+    let worst = match r.worst {
+        Some(w) => format!(
+            "worst alternating stress {:.1} MPa at {:.1} rpm, MD {:.1} m",
+            w.stress_pa / 1e6,
+            w.speed_rpm,
+            w.md
+        ),
+        None => "no excitation".into(),
+    };
+    let windows = if r.safe_windows.is_empty() {
+        "no safe speed".to_string()
+    } else {
+        first_of(
+            r.safe_windows
+                .iter()
+                .map(|(a, b)| format!("{a:.1}-{b:.1} rpm")),
+            6,
+            "windows",
+        )
+    };
+    format!(
+        "{} excitation(s), {} model; {worst}; safe below {:.1} MPa: {windows}",
+        r.excitations.len(),
+        match r.model {
+            drillstring::case::ResponseModel::Full => "full",
+            drillstring::case::ResponseModel::Reduced => "reduced",
+        },
+        r.stress_limit / 1e6
+    )
 }
