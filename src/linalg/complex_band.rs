@@ -93,6 +93,20 @@ impl ComplexBand {
         }
     }
 
+    /// `max_i sum_j (|Re A_ij| + |Im A_ij|)`: the infinity norm, up to a factor √2.
+    pub fn max_abs_row_sum(&self) -> f64 {
+        let w = 2 * self.half_bandwidth + 1;
+        self.data
+            .chunks_exact(w.max(1))
+            .map(|row| row.iter().map(|&z| size(z)).sum::<f64>())
+            .fold(0.0, f64::max)
+    }
+
+    /// `max_i (|Re x_i| + |Im x_i|)`.
+    pub fn max_abs(x: &[c64]) -> f64 {
+        x.iter().map(|&z| size(z)).fold(0.0, f64::max)
+    }
+
     /// `y = A x`.
     pub fn mul_vec(&self, x: &[c64]) -> Vec<c64> {
         let b = self.half_bandwidth;
@@ -109,6 +123,15 @@ impl ComplexBand {
 
     /// LU with partial pivoting (rows).
     pub fn lu(&self) -> Result<ComplexBandLu, FactorError> {
+        self.lu_with_threshold(1.0)
+    }
+
+    /// LU with threshold partial pivoting: row `k` stays the pivot row unless its
+    /// diagonal entry is below `threshold` times the largest entry of the column below it
+    /// (`threshold = 1`: plain partial pivoting). A threshold of 0.1 (as sparse LU codes
+    /// use) bounds each step's growth by 11 instead of 2 and exchanges far fewer rows,
+    /// each of which widens the band of `U`; the caller checks the residual.
+    pub fn lu_with_threshold(&self, threshold: f64) -> Result<ComplexBandLu, FactorError> {
         let n = self.n;
         let kl = self.half_bandwidth;
         let ku = self.half_bandwidth;
@@ -128,14 +151,19 @@ impl ComplexBand {
             .max(f64::MIN_POSITIVE);
         for k in 0..n {
             let last_row = (k + kl).min(n - 1);
+            let diagonal = size(a[at(k, k)]);
             let mut p = k;
-            let mut best = size(a[at(k, k)]);
+            let mut best = diagonal;
             for i in k + 1..=last_row {
                 let v = size(a[at(i, k)]);
                 if v > best {
                     best = v;
                     p = i;
                 }
+            }
+            if diagonal >= threshold * best && diagonal > 0.0 {
+                p = k;
+                best = diagonal;
             }
             pivots[k] = p;
             if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
@@ -201,6 +229,11 @@ pub struct ComplexBandLu {
 }
 
 impl ComplexBandLu {
+    /// How many rows were exchanged (each one widens the band of `U` it touches).
+    pub fn exchanges(&self) -> usize {
+        self.pivots.iter().enumerate().filter(|(k, p)| k != *p).count()
+    }
+
     /// Solves `A x = rhs` in place.
     pub fn solve_in_place(&self, x: &mut [c64]) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);

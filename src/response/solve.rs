@@ -19,10 +19,20 @@ use crate::modal::system::SystemMatrices;
 use crate::Model;
 use faer::{c64, Mat};
 
+/// Threshold of the partial pivoting of the full solve (see
+/// [`ComplexBand::lu_with_threshold`]): on the paper's S well it exchanges 0 or 1 rows of
+/// 10860 where plain partial pivoting exchanges 1500 to 6800.
+const PIVOT_THRESHOLD: f64 = 0.1;
+
 /// The dynamic stiffness at `(Ω, ω)` (rad/s) factorized once, for every excitation of
 /// that frequency.
 pub enum Factorized<'a> {
-    Full(ComplexBandLu),
+    /// The LU of `D` (threshold pivoting), and `D` and its norm for the residual check.
+    Full {
+        lu: ComplexBandLu,
+        matrix: ComplexBand,
+        norm: f64,
+    },
     Reduced {
         lu: ComplexBandLu,
         phi: &'a [Vec<f64>],
@@ -33,9 +43,26 @@ impl Factorized<'_> {
     /// `x` on the free dofs for the load `f` on the free dofs.
     pub fn solve(&self, f: &[c64]) -> Vec<c64> {
         match self {
-            Factorized::Full(lu) => {
+            Factorized::Full { lu, matrix, norm } => {
                 let mut x = f.to_vec();
                 lu.solve_in_place(&mut x);
+                // Iterative refinement while the normwise backward error
+                // `|r| / (|D| |x| + |f|)` is above 1e-13 (threshold pivoting trades a
+                // bounded growth of the factors for a narrow band): usually no step.
+                let size = ComplexBand::max_abs;
+                for _ in 0..2 {
+                    let mut r: Vec<c64> = matrix.mul_vec(&x);
+                    for (ri, fi) in r.iter_mut().zip(f) {
+                        *ri = fi - *ri;
+                    }
+                    if size(&r) <= 1e-13 * (norm * size(&x) + size(f)) {
+                        break;
+                    }
+                    lu.solve_in_place(&mut r);
+                    for (xi, di) in x.iter_mut().zip(&r) {
+                        *xi += di;
+                    }
+                }
                 x
             }
             Factorized::Reduced { lu, phi } => {
@@ -132,9 +159,14 @@ pub fn factorize<'a>(
     omega: f64,
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
-        None => Ok(Factorized::Full(
-            full_dynamic_stiffness(model, system, speed, omega).lu()?,
-        )),
+        None => {
+            let matrix = full_dynamic_stiffness(model, system, speed, omega);
+            Ok(Factorized::Full {
+                lu: matrix.lu_with_threshold(PIVOT_THRESHOLD)?,
+                norm: matrix.max_abs_row_sum(),
+                matrix,
+            })
+        }
         Some((r, extra)) => Ok(Factorized::Reduced {
             lu: extra.dynamic_stiffness(r, speed, omega).lu()?,
             phi: &extra.phi,
