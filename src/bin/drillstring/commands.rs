@@ -233,6 +233,16 @@ impl Outputs {
         self.write("response_probes.csv", &report::csv::response_probes(m, r))?;
         self.write("response_profile.csv", &report::csv::response_profile(m, r))?;
         self.write("safe_windows.csv", &report::csv::safe_windows(r))?;
+        if self.plots {
+            let (d, c) = (&self.dir, self.run.campbell.as_ref());
+            plot::response_vs_speed(m, r, c, &d.join("response.svg")).map_err(plot_err)?;
+            plot::stress_profile(m, r, &d.join("stress_profile.svg")).map_err(plot_err)?;
+            if let Some(c) = c {
+                plot::campbell_with_safe_windows(m, c, &r.safe_windows, &d.join("safe_windows.svg"))
+                    .map_err(plot_err)?;
+            }
+            self.run.lap("response_plots");
+        }
         Ok(())
     }
 

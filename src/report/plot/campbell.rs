@@ -99,6 +99,26 @@ fn onset_line<'c, 'b: 'c>(
 /// Fig. 10: frequency against speed for every track, the excitation lines
 /// `f = k rpm / 60` and the critical speeds at their crossings.
 pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), PlotError> {
+    campbell_figure(model, c, &[], path)
+}
+
+/// The Campbell diagram with the safe windows of the forced response shaded (speed
+/// ranges `[from, to]` in rpm; `docs/forced-response.md`).
+pub fn campbell_with_safe_windows(
+    model: &Model,
+    c: &Campbell,
+    windows: &[(f64, f64)],
+    path: &Path,
+) -> Result<(), PlotError> {
+    campbell_figure(model, c, windows, path)
+}
+
+fn campbell_figure(
+    model: &Model,
+    c: &Campbell,
+    windows: &[(f64, f64)],
+    path: &Path,
+) -> Result<(), PlotError> {
     let f_max = extent(
         c.speeds
             .iter()
@@ -111,6 +131,19 @@ pub fn campbell_diagram(model: &Model, c: &Campbell, path: &Path) -> Result<(), 
     let axes = Axes::new("", "rotation speed (rpm)", "frequency (Hz)", x, y);
     render(path, SIZE, &title, |area| {
         chart_with_side_legend(area, &axes, |chart, entries| {
+            if !windows.is_empty() {
+                let band = RGBColor(205, 240, 205);
+                // A window of one grid speed is drawn a little wide to be seen.
+                let min_width = 0.004 * (x.1 - x.0);
+                chart.draw_series(windows.iter().map(|&(a, b)| {
+                    let pad = 0.5 * (min_width - (b - a)).max(0.0);
+                    Rectangle::new([(a - pad, y.0), (b + pad, y.1)], band.filled())
+                }))?;
+                entries.push((
+                    format!("safe windows ({})", windows.len()),
+                    Sample::Band(band),
+                ));
+            }
             track_points(chart, c, |m| m.frequency_hz, entries)?;
             let style = C_BLACK.stroke_width(1);
             for &k in &model.case.campbell.excitation_orders {
