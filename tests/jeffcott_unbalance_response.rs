@@ -135,8 +135,12 @@ modes = 4
 }
 
 fn case(elements: usize) -> Case {
-    Case::from_str_in(&jeffcott(elements), Path::new("jeffcott.toml"), Path::new("."))
-        .expect("valid case")
+    Case::from_str_in(
+        &jeffcott(elements),
+        Path::new("jeffcott.toml"),
+        Path::new("."),
+    )
+    .expect("valid case")
 }
 
 #[test]
@@ -177,26 +181,51 @@ fn unbalance_amplitude_and_phase_match_the_jeffcott_rotor_through_resonance() {
             );
             worst.0 = worst.0.max(amp_err.abs());
             worst.1 = worst.1.max(phase_err.abs());
-            assert!(amp_err.abs() < 1e-5, "{rpm} rpm: amplitude {amp} vs {}", z.norm());
-            assert!(phase_err.abs() < 1e-5, "{rpm} rpm: phase {phase} vs {}", z.arg());
+            assert!(
+                amp_err.abs() < 1e-5,
+                "{rpm} rpm: amplitude {amp} vs {}",
+                z.norm()
+            );
+            assert!(
+                phase_err.abs() < 1e-5,
+                "{rpm} rpm: phase {phase} vs {}",
+                z.arg()
+            );
         }
-        println!("N = {elements}: worst relative amplitude error {:.1e}, phase {:.1e} rad", worst.0, worst.1);
+        println!(
+            "N = {elements}: worst relative amplitude error {:.1e}, phase {:.1e} rad",
+            worst.0, worst.1
+        );
         // The orbit is a forward circle: the axial and torsional amplitudes at the bit are 0.
-        assert!(r.harmonics.iter().all(|h| h[0].amplitudes.bit_axial < 1e-15));
+        assert!(r
+            .harmonics
+            .iter()
+            .all(|h| h[0].amplitudes.bit_axial < 1e-15));
     }
 }
 
 #[test]
 fn the_pipeline_runs_the_response_after_the_campbell_diagram() {
     let mut run = Run::new(case(10)).expect("model");
-    let r = run.response(Some(2)).expect("response").expect("excitations");
+    let r = run
+        .response(Some(2))
+        .expect("response")
+        .expect("excitations");
     // Below the limit of 1e8 Pa everywhere but near the critical speed.
     let worst = r.worst.expect("a worst stress");
     assert!((worst.speed_rpm - natural() * 30.0 / PI).abs() < 1e-6);
     assert!((worst.md - 0.5).abs() < 1e-12);
     // The same result as the stage called directly with one thread.
     let a = Analysis::new(case(10)).expect("analysis");
-    let one = response::respond(&a.model, &a.system, &a.basis, &a.reduced, None, ResponseModel::Full, 1)
-        .expect("response");
+    let one = response::respond(
+        &a.model,
+        &a.system,
+        &a.basis,
+        &a.reduced,
+        None,
+        ResponseModel::Full,
+        1,
+    )
+    .expect("response");
     assert_eq!(one.harmonics, r.harmonics);
 }

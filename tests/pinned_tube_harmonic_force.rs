@@ -158,8 +158,16 @@ modes = 4
 /// (amplitude error, moment error) at each tested frequency on `elements` elements.
 fn errors(elements: usize) -> Vec<(f64, f64)> {
     let a = Analysis::new(tube(elements)).expect("analysis");
-    let r = response::respond(&a.model, &a.system, &a.basis, &a.reduced, None, ResponseModel::Full, 2)
-        .expect("response");
+    let r = response::respond(
+        &a.model,
+        &a.system,
+        &a.basis,
+        &a.reduced,
+        None,
+        ResponseModel::Full,
+        2,
+    )
+    .expect("response");
     let node = r.probe_nodes[0];
     assert!((a.model.mesh.nodes[node].md - 5.0).abs() < 1e-12);
     r.speeds_rpm
@@ -189,7 +197,11 @@ fn mid_span_amplitude_and_moment_converge_to_the_exact_beam_solution() {
     let fine = &all[meshes.len() - 1];
     for (k, &(ew, em)) in fine.iter().enumerate() {
         assert!(ew < 1e-6, "f/f1 = {}: amplitude error {ew:e}", RATIOS[k]);
-        assert!(em < 2.5e-4, "f/f1 = {}: moment error {em:e} F L/4", RATIOS[k]);
+        assert!(
+            em < 2.5e-4,
+            "f/f1 = {}: moment error {em:e} F L/4",
+            RATIOS[k]
+        );
     }
     for (j, pair) in all.windows(2).enumerate() {
         for (k, (coarse, finer)) in pair[0].iter().zip(&pair[1]).enumerate() {
@@ -202,11 +214,23 @@ fn mid_span_amplitude_and_moment_converge_to_the_exact_beam_solution() {
             // Below 1e-7 the amplitude error is at the rounding floor of the solve (5e-9 at
             // 0.5 f1 on 128 elements).
             if finer.0 > 1e-7 {
-                assert!(coarse.0 / finer.0 > 12.0, "f/f1 = {}: amplitude {:e} -> {:e}", RATIOS[k], coarse.0, finer.0);
+                assert!(
+                    coarse.0 / finer.0 > 12.0,
+                    "f/f1 = {}: amplitude {:e} -> {:e}",
+                    RATIOS[k],
+                    coarse.0,
+                    finer.0
+                );
             }
             // 16 elements are not yet in the asymptotic range at 6.5 f1 (ratio 2.9).
             if finer.1 > 1e-9 && j > 0 {
-                assert!(coarse.1 / finer.1 > 3.5, "f/f1 = {}: moment {:e} -> {:e}", RATIOS[k], coarse.1, finer.1);
+                assert!(
+                    coarse.1 / finer.1 > 3.5,
+                    "f/f1 = {}: moment {:e} -> {:e}",
+                    RATIOS[k],
+                    coarse.1,
+                    finer.1
+                );
             }
         }
     }

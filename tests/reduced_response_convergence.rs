@@ -106,7 +106,8 @@ speeds_rpm = {{ from = 50.0, to = 300.0, step = 50.0 }}
 modes = {modes}
 "#
     );
-    Case::from_str_in(&text, Path::new("reduced_response.toml"), Path::new(".")).expect("valid case")
+    Case::from_str_in(&text, Path::new("reduced_response.toml"), Path::new("."))
+        .expect("valid case")
 }
 
 fn run(modes: usize, how: ResponseModel) -> Response {
@@ -118,11 +119,20 @@ fn run(modes: usize, how: ResponseModel) -> Response {
 /// solution's largest value, over speeds, excitations and nodes.
 fn difference(full: &Response, reduced: &Response) -> (f64, f64) {
     let mut out = (0.0f64, 0.0f64);
-    for (hf, hr) in full.harmonics.iter().flatten().zip(reduced.harmonics.iter().flatten()) {
+    for (hf, hr) in full
+        .harmonics
+        .iter()
+        .flatten()
+        .zip(reduced.harmonics.iter().flatten())
+    {
         let (f, r) = (&hf.amplitudes, &hr.amplitudes);
         let scale = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
         let diff = |a: &[f64], b: &[f64]| {
-            a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale(a)
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+                / scale(a)
         };
         out.0 = out.0.max(diff(&f.lateral, &r.lateral));
         out.1 = out.1.max(diff(&f.bending_stress, &r.bending_stress));
@@ -145,7 +155,10 @@ fn the_reduced_response_converges_to_the_full_one() {
         let d = difference(&full, &reduced);
         println!("| {n} | {:.2e} | {:.2e} |", d.0, d.1);
         if let Some(p) = previous {
-            assert!(d.0 < p.0 / 1.1 && d.1 < p.1 / 1.1, "{n} modes: {d:?} after {p:?}");
+            assert!(
+                d.0 < p.0 / 1.1 && d.1 < p.1 / 1.1,
+                "{n} modes: {d:?} after {p:?}"
+            );
         }
         previous = Some(d);
         last = d;

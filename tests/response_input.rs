@@ -60,9 +60,15 @@ fn a_valid_response_input_has_the_documented_defaults() {
     );
     let case = Case::from_str_in(&text, Path::new("resp.toml"), Path::new(".")).expect("valid");
     let (u, l) = (&case.excitations[0], &case.excitations[1]);
-    assert_eq!((u.kind, u.at, u.order, u.amplitude), (ExcitationKind::Unbalance, ConstraintAt::Md(45.0), 1.0, 0.05));
+    assert_eq!(
+        (u.kind, u.at, u.order, u.amplitude),
+        (ExcitationKind::Unbalance, ConstraintAt::Md(45.0), 1.0, 0.05)
+    );
     assert_eq!(u.name, "unbalance");
-    assert_eq!((l.kind, l.at, l.order, l.phase_deg), (ExcitationKind::Lateral, ConstraintAt::Bit, -3.0, 30.0));
+    assert_eq!(
+        (l.kind, l.at, l.order, l.phase_deg),
+        (ExcitationKind::Lateral, ConstraintAt::Bit, -3.0, 30.0)
+    );
     assert_eq!(case.response.stress_limit, 1e8);
     assert_eq!(case.response.growth_rate_limit, 0.0);
     assert_eq!(case.response.model, ResponseModel::Full);
@@ -71,9 +77,18 @@ fn a_valid_response_input_has_the_documented_defaults() {
 
 #[test]
 fn each_mistake_is_one_line_naming_the_key() {
-    assert_names("[[excitations]]\nkind = \"whirl\"\namplitude = 1.0", &["excitations[1].kind", "whirl"]);
-    assert_names("[[excitations]]\nkind = \"bit_axial\"", &["excitations[1].amplitude", "missing"]);
-    assert_names("[[excitations]]\nkind = \"unbalance\"", &["excitations[1].mass_eccentricity", "missing"]);
+    assert_names(
+        "[[excitations]]\nkind = \"whirl\"\namplitude = 1.0",
+        &["excitations[1].kind", "whirl"],
+    );
+    assert_names(
+        "[[excitations]]\nkind = \"bit_axial\"",
+        &["excitations[1].amplitude", "missing"],
+    );
+    assert_names(
+        "[[excitations]]\nkind = \"unbalance\"",
+        &["excitations[1].mass_eccentricity", "missing"],
+    );
     assert_names(
         "[[excitations]]\nkind = \"unbalance\"\namplitude = 3.0",
         &["excitations[1].amplitude", "mass_eccentricity"],
@@ -82,10 +97,22 @@ fn each_mistake_is_one_line_naming_the_key() {
         "[[excitations]]\nkind = \"bit_axial\"\namplitude = 3.0\nmass_eccentricity = 1.0",
         &["excitations[1].mass_eccentricity"],
     );
-    assert_names("[[excitations]]\nkind = \"bit_axial\"\namplitude = -3.0", &["excitations[1].amplitude", "positive"]);
-    assert_names("[[excitations]]\nkind = \"bit_lateral\"\norder = 0\namplitude = 3.0", &["excitations[1].order", "non-zero"]);
-    assert_names("[[excitations]]\nkind = \"bit_axial\"\norder = -1\namplitude = 3.0", &["excitations[1].order", "positive"]);
-    assert_names("[[excitations]]\nkind = \"bit_torsional\"\namplitude = 3.0\nat = \"middle\"", &["excitations[1].at", "middle"]);
+    assert_names(
+        "[[excitations]]\nkind = \"bit_axial\"\namplitude = -3.0",
+        &["excitations[1].amplitude", "positive"],
+    );
+    assert_names(
+        "[[excitations]]\nkind = \"bit_lateral\"\norder = 0\namplitude = 3.0",
+        &["excitations[1].order", "non-zero"],
+    );
+    assert_names(
+        "[[excitations]]\nkind = \"bit_axial\"\norder = -1\namplitude = 3.0",
+        &["excitations[1].order", "positive"],
+    );
+    assert_names(
+        "[[excitations]]\nkind = \"bit_torsional\"\namplitude = 3.0\nat = \"middle\"",
+        &["excitations[1].at", "middle"],
+    );
     assert_names(
         "[[excitations]]\nkind = \"bit_lateral\"\namplitude = 3.0\nat = 80.0",
         &["excitations[1] 'bit_lateral'.at", "beyond the string"],
@@ -94,12 +121,33 @@ fn each_mistake_is_one_line_naming_the_key() {
         "[[excitations]]\nname = \"a\"\nkind = \"bit_axial\"\namplitude = 3.0\n[[excitations]]\nname = \"a\"\nkind = \"bit_torsional\"\namplitude = 3.0",
         &["excitations[2].name", "two excitations"],
     );
-    assert_names("[[excitations]]\nkind = \"bit_axial\"\namplitude = 3.0\nfrequency = 2.0", &["frequency"]);
-    assert_names("[response]\nprobes = [1.0]", &["response", "no [[excitations]]"]);
+    assert_names(
+        "[[excitations]]\nkind = \"bit_axial\"\namplitude = 3.0\nfrequency = 2.0",
+        &["frequency"],
+    );
+    assert_names(
+        "[response]\nprobes = [1.0]",
+        &["response", "no [[excitations]]"],
+    );
     let one = "[[excitations]]\nkind = \"bit_axial\"\namplitude = 3.0\n";
-    assert_names(&format!("{one}[response]\nprobes = [70.0]"), &["response.probes[1]", "beyond the string"]);
-    assert_names(&format!("{one}[response]\nprobes = [-1.0]"), &["response.probes[1]"]);
-    assert_names(&format!("{one}[response]\nstress_limit = 0.0"), &["response.stress_limit", "positive"]);
-    assert_names(&format!("{one}[response]\ngrowth_rate_limit = -0.1"), &["response.growth_rate_limit"]);
-    assert_names(&format!("{one}[response]\nmodel = \"modal\""), &["response.model", "modal"]);
+    assert_names(
+        &format!("{one}[response]\nprobes = [70.0]"),
+        &["response.probes[1]", "beyond the string"],
+    );
+    assert_names(
+        &format!("{one}[response]\nprobes = [-1.0]"),
+        &["response.probes[1]"],
+    );
+    assert_names(
+        &format!("{one}[response]\nstress_limit = 0.0"),
+        &["response.stress_limit", "positive"],
+    );
+    assert_names(
+        &format!("{one}[response]\ngrowth_rate_limit = -0.1"),
+        &["response.growth_rate_limit"],
+    );
+    assert_names(
+        &format!("{one}[response]\nmodel = \"modal\""),
+        &["response.model", "modal"],
+    );
 }

@@ -72,7 +72,10 @@ fn exact(omega: f64) -> f64 {
 
 fn shaft(elements: usize) -> Case {
     let f1 = wave_speed() / (4.0 * L);
-    let speeds: Vec<String> = RATIOS.iter().map(|r| format!("{:?}", r * f1 * 60.0)).collect();
+    let speeds: Vec<String> = RATIOS
+        .iter()
+        .map(|r| format!("{:?}", r * f1 * 60.0))
+        .collect();
     let text = format!(
         r#"
 name = "torsional_rod_end_torque"
@@ -109,14 +112,26 @@ modes = 4
 "#,
         speeds.join(", ")
     );
-    Case::from_str_in(&text, Path::new("torsional_rod_end_torque.toml"), Path::new("."))
-        .expect("valid case")
+    Case::from_str_in(
+        &text,
+        Path::new("torsional_rod_end_torque.toml"),
+        Path::new("."),
+    )
+    .expect("valid case")
 }
 
 fn errors(elements: usize) -> Vec<f64> {
     let a = Analysis::new(shaft(elements)).expect("analysis");
-    let r = response::respond(&a.model, &a.system, &a.basis, &a.reduced, None, ResponseModel::Full, 2)
-        .expect("response");
+    let r = response::respond(
+        &a.model,
+        &a.system,
+        &a.basis,
+        &a.reduced,
+        None,
+        ResponseModel::Full,
+        2,
+    )
+    .expect("response");
     r.speeds_rpm
         .iter()
         .enumerate()
@@ -138,7 +153,11 @@ fn end_twist_converges_to_the_closed_form() {
     let meshes = [20, 40, 80, 160];
     let all: Vec<Vec<f64>> = meshes.iter().map(|&n| errors(n)).collect();
     for (k, e) in all[meshes.len() - 1].iter().enumerate() {
-        assert!(*e < 2e-3, "f/f1 = {}: error {e:e} on 160 elements", RATIOS[k]);
+        assert!(
+            *e < 2e-3,
+            "f/f1 = {}: error {e:e} on 160 elements",
+            RATIOS[k]
+        );
     }
     for pair in all.windows(2) {
         for (k, (coarse, fine)) in pair[0].iter().zip(&pair[1]).enumerate() {

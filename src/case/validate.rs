@@ -397,7 +397,11 @@ fn validate_excitations(
                 ),
             ));
         }
-        let phase_deg = finite(file, &format!("{key}.phase_deg"), x.phase_deg.unwrap_or(0.0))?;
+        let phase_deg = finite(
+            file,
+            &format!("{key}.phase_deg"),
+            x.phase_deg.unwrap_or(0.0),
+        )?;
         let at = match &x.at {
             Some(at) => node_at(file, &key, at)?,
             None => ConstraintAt::Bit,
@@ -455,7 +459,11 @@ fn validate_response(
     }
     let mut probes = Vec::new();
     for (i, md) in r.probes.unwrap_or_default().into_iter().enumerate() {
-        probes.push(non_negative(file, &format!("response.probes[{}]", i + 1), md)?);
+        probes.push(non_negative(
+            file,
+            &format!("response.probes[{}]", i + 1),
+            md,
+        )?);
     }
     let model = match r.model.as_deref() {
         None | Some("full") => ResponseModel::Full,

@@ -47,7 +47,10 @@ impl ComplexBand {
         let (n, b) = (first.size(), first.half_bandwidth());
         let mut out = ComplexBand::zeros(n, b);
         for (m, a) in real {
-            assert!(m.size() == n && m.half_bandwidth() == b, "band shapes differ");
+            assert!(
+                m.size() == n && m.half_bandwidth() == b,
+                "band shapes differ"
+            );
             if *a != 0.0 {
                 for (z, v) in out.data.iter_mut().zip(m.values()) {
                     z.re += a * v;
@@ -55,7 +58,10 @@ impl ComplexBand {
             }
         }
         for (m, a) in imaginary {
-            assert!(m.size() == n && m.half_bandwidth() == b, "band shapes differ");
+            assert!(
+                m.size() == n && m.half_bandwidth() == b,
+                "band shapes differ"
+            );
             if *a != 0.0 {
                 for (z, v) in out.data.iter_mut().zip(m.values()) {
                     z.im += a * v;
@@ -231,7 +237,11 @@ pub struct ComplexBandLu {
 impl ComplexBandLu {
     /// How many rows were exchanged (each one widens the band of `U` it touches).
     pub fn exchanges(&self) -> usize {
-        self.pivots.iter().enumerate().filter(|(k, p)| k != *p).count()
+        self.pivots
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| k != *p)
+            .count()
     }
 
     /// Solves `A x = rhs` in place.

@@ -209,33 +209,32 @@ impl Mesh {
     /// beyond the bit is an error, not snapped to the bit node.
     fn check_positions(&self, case: &Case) -> Result<(), MeshError> {
         let constraints = case.constraints.iter().flatten().enumerate();
-        let at = constraints
-            .map(|(i, c)| (format!("constraints[{}].at", i + 1), c.at))
-            .chain(
-                case.disks
-                    .iter()
-                    .enumerate()
-                    .map(|(i, d)| (format!("disks[{}] '{}'.at", i + 1, d.name), d.at)),
-            )
-            .chain(
-                case.supports
-                    .iter()
-                    .enumerate()
-                    .map(|(i, p)| (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)),
-            )
-            .chain(
-                case.excitations
-                    .iter()
-                    .enumerate()
-                    .map(|(i, x)| (format!("excitations[{}] '{}'.at", i + 1, x.name), x.at)),
-            )
-            .chain(
-                case.response
-                    .probes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &md)| (format!("response.probes[{}]", i + 1), ConstraintAt::Md(md))),
-            );
+        let at =
+            constraints
+                .map(|(i, c)| (format!("constraints[{}].at", i + 1), c.at))
+                .chain(
+                    case.disks
+                        .iter()
+                        .enumerate()
+                        .map(|(i, d)| (format!("disks[{}] '{}'.at", i + 1, d.name), d.at)),
+                )
+                .chain(
+                    case.supports
+                        .iter()
+                        .enumerate()
+                        .map(|(i, p)| (format!("supports[{}] '{}'.at", i + 1, p.name), p.at)),
+                )
+                .chain(
+                    case.excitations
+                        .iter()
+                        .enumerate()
+                        .map(|(i, x)| (format!("excitations[{}] '{}'.at", i + 1, x.name), x.at)),
+                )
+                .chain(
+                    case.response.probes.iter().enumerate().map(|(i, &md)| {
+                        (format!("response.probes[{}]", i + 1), ConstraintAt::Md(md))
+                    }),
+                );
         let length = self.string_length();
         // The bit's MD is a sum of element lengths: allow its rounding.
         let tolerance = 1e-9 * length.max(1.0);

@@ -48,7 +48,9 @@ fn growth_at(campbell: &Campbell, rpm: f64, limit: f64) -> Option<(f64, bool)> {
         .clone()
         .map(|m| m.growth_rate)
         .fold(f64::NEG_INFINITY, f64::max);
-    let unstable = modes.into_iter().any(|m| !m.stable() && m.growth_rate > limit);
+    let unstable = modes
+        .into_iter()
+        .any(|m| !m.stable() && m.growth_rate > limit);
     Some((if growth.is_finite() { growth } else { 0.0 }, unstable))
 }
 
@@ -63,10 +65,11 @@ pub fn judge(response: &mut Response, model: &Model, campbell: Option<&Campbell>
     for s in 0..n {
         let rpm = response.speeds_rpm[s];
         let total = summed_stress_at(response, s);
-        let (node, stress) = total
-            .iter()
-            .enumerate()
-            .fold((0, 0.0), |a, (k, &x)| if x > a.1 { (k, x) } else { a });
+        let (node, stress) =
+            total
+                .iter()
+                .enumerate()
+                .fold((0, 0.0), |a, (k, &x)| if x > a.1 { (k, x) } else { a });
         if worst.is_none_or(|w| stress > w.stress_pa) {
             worst = Some(WorstStress {
                 stress_pa: stress,

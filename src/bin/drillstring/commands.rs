@@ -228,7 +228,10 @@ impl Outputs {
         if self.run.response(threads)?.is_none() {
             return Ok(());
         }
-        let (m, r) = (&self.run.model, done(&self.run.response, "forced response")?);
+        let (m, r) = (
+            &self.run.model,
+            done(&self.run.response, "forced response")?,
+        );
         self.write("response.csv", &report::csv::response(m, r))?;
         self.write("response_probes.csv", &report::csv::response_probes(m, r))?;
         self.write("response_profile.csv", &report::csv::response_profile(m, r))?;
@@ -238,8 +241,13 @@ impl Outputs {
             plot::response_vs_speed(m, r, c, &d.join("response.svg")).map_err(plot_err)?;
             plot::stress_profile(m, r, &d.join("stress_profile.svg")).map_err(plot_err)?;
             if let Some(c) = c {
-                plot::campbell_with_safe_windows(m, c, &r.safe_windows, &d.join("safe_windows.svg"))
-                    .map_err(plot_err)?;
+                plot::campbell_with_safe_windows(
+                    m,
+                    c,
+                    &r.safe_windows,
+                    &d.join("safe_windows.svg"),
+                )
+                .map_err(plot_err)?;
             }
             self.run.lap("response_plots");
         }

@@ -323,20 +323,6 @@ fn onset_text(rpm: f64) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::onset_text;
-
-    #[test]
-    fn an_onset_near_rest_keeps_its_digits() {
-        assert_eq!(onset_text(0.017927), "0.0179");
-        assert_eq!(onset_text(0.5), "0.500");
-        assert_eq!(onset_text(0.0), "0.0");
-        assert_eq!(onset_text(101.5), "101.5");
-        assert_eq!(onset_text(3.368513), "3.4");
-    }
-}
-
 /// The worst stress and the safe windows of the forced response, in one line.
 pub fn response_line(r: &drillstring::response::Response) -> String {
     let worst = match r.worst {
@@ -368,4 +354,18 @@ pub fn response_line(r: &drillstring::response::Response) -> String {
         },
         r.stress_limit / 1e6
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::onset_text;
+
+    #[test]
+    fn an_onset_near_rest_keeps_its_digits() {
+        assert_eq!(onset_text(0.017927), "0.0179");
+        assert_eq!(onset_text(0.5), "0.500");
+        assert_eq!(onset_text(0.0), "0.0");
+        assert_eq!(onset_text(101.5), "101.5");
+        assert_eq!(onset_text(3.368513), "3.4");
+    }
 }
