@@ -92,6 +92,7 @@ pub fn respond(
         .filter_map(|(i, x)| load::constrained_warning(model, i, x))
         .collect();
     let recovery = recover::Recovery::new(model);
+    let full = solve::FullMatrices::new(model, system);
     let extra = (how == ResponseModel::Reduced).then(|| solve::ReducedResponse::new(system, basis));
     let reduced_pair = extra.as_ref().map(|e| (reduced, e));
     // The distinct orders, each factorized once per speed.
@@ -118,7 +119,7 @@ pub fn respond(
                 .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
             let factor = if any_load {
                 let f =
-                    solve::factorize(model, system, reduced_pair, speed, omega).map_err(|_| {
+                    solve::factorize(&full, reduced_pair, speed, omega).map_err(|_| {
                         ResponseError::Singular {
                             excitation: excitations[loads[0].0].name.clone(),
                             speed_rpm: rpm,

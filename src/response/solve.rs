@@ -84,28 +84,66 @@ impl Factorized<'_> {
     }
 }
 
-/// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
-pub fn full_dynamic_stiffness(
-    model: &Model,
-    system: &SystemMatrices,
-    speed: f64,
-    omega: f64,
-) -> ComplexBand {
-    let d = &model.case.damping;
-    let real: [(&BandMatrix, f64); 3] = [
-        (&system.stiffness, 1.0),
-        (&system.fluid_stiffness, speed * speed),
-        (&system.mass, -omega * omega),
-    ];
-    let imaginary: [(&BandMatrix, f64); 6] = [
-        (&system.structural_mass, omega * d.mass),
-        (&system.structural_stiffness, omega * d.stiffness),
-        (&system.support_damping, omega),
-        (&system.gyroscopic, omega * speed),
-        (&system.fluid_damping, omega * speed),
-        (&system.viscous_unit, omega * omega.abs().sqrt()),
-    ];
-    ComplexBand::combination(&real, &imaginary)
+/// The full model's matrices grouped by how they scale with `(Ω, ω)`, combined once:
+/// `D = K1 + Ω² K_fe − ω² M + i (ω C_0 + ω Ω C_1 + ω √|ω| C_η1)`, with the constant
+/// damping `C_0 = c_M M_a + c_K (K_a + K_GF + K_GT) + C_s` and `C_1 = C_ac + C_fe`. A zero
+/// matrix (no fluid, no damper) is left out of the per-speed sums.
+pub struct FullMatrices<'a> {
+    stiffness: &'a BandMatrix,
+    fluid_stiffness: Option<&'a BandMatrix>,
+    mass: &'a BandMatrix,
+    constant_damping: Option<BandMatrix>,
+    speed_damping: Option<BandMatrix>,
+    viscous_unit: Option<&'a BandMatrix>,
+}
+
+fn nonzero(a: &BandMatrix) -> Option<&BandMatrix> {
+    (a.max_abs() > 0.0).then_some(a)
+}
+
+/// `sum_k c_k A_k` of the non-zero terms, `None` when all are zero.
+fn sum(terms: &[(&BandMatrix, f64)]) -> Option<BandMatrix> {
+    let mut out: Option<BandMatrix> = None;
+    for &(a, c) in terms {
+        if c == 0.0 || a.max_abs() == 0.0 {
+            continue;
+        }
+        out = Some(match out {
+            None => a.plus_scaled(a, c - 1.0), // c A
+            Some(o) => o.plus_scaled(a, c),
+        });
+    }
+    out
+}
+
+impl<'a> FullMatrices<'a> {
+    pub fn new(model: &Model, system: &'a SystemMatrices) -> FullMatrices<'a> {
+        let d = &model.case.damping;
+        FullMatrices {
+            stiffness: &system.stiffness,
+            fluid_stiffness: nonzero(&system.fluid_stiffness),
+            mass: &system.mass,
+            constant_damping: sum(&[
+                (&system.structural_mass, d.mass),
+                (&system.structural_stiffness, d.stiffness),
+                (&system.support_damping, 1.0),
+            ]),
+            speed_damping: sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]),
+            viscous_unit: nonzero(&system.viscous_unit),
+        }
+    }
+
+    /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
+    pub fn dynamic_stiffness(&self, speed: f64, omega: f64) -> ComplexBand {
+        let mut real: Vec<(&BandMatrix, f64)> =
+            vec![(self.stiffness, 1.0), (self.mass, -omega * omega)];
+        real.extend(self.fluid_stiffness.map(|k| (k, speed * speed)));
+        let mut imaginary: Vec<(&BandMatrix, f64)> = Vec::new();
+        imaginary.extend(self.constant_damping.as_ref().map(|c| (c, omega)));
+        imaginary.extend(self.speed_damping.as_ref().map(|c| (c, omega * speed)));
+        imaginary.extend(self.viscous_unit.map(|c| (c, omega * omega.abs().sqrt())));
+        ComplexBand::combination(&real, &imaginary)
+    }
 }
 
 /// The reduced matrices the forced response needs besides [`ReducedSystem`]: the
@@ -152,15 +190,14 @@ impl ReducedResponse {
 
 /// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for.
 pub fn factorize<'a>(
-    model: &Model,
-    system: &SystemMatrices,
+    full: &FullMatrices,
     reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
     speed: f64,
     omega: f64,
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
-            let matrix = full_dynamic_stiffness(model, system, speed, omega);
+            let matrix = full.dynamic_stiffness(speed, omega);
             Ok(Factorized::Full {
                 lu: matrix.lu_with_threshold(PIVOT_THRESHOLD)?,
                 norm: matrix.max_abs_row_sum(),
