@@ -25,6 +25,7 @@ pub mod campbell;
 pub mod case;
 pub mod fe;
 pub mod linalg;
+pub mod map;
 pub mod modal;
 pub mod model;
 pub mod parallel;

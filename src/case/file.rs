@@ -23,6 +23,7 @@ pub(super) struct CaseFile {
     pub(super) campbell: Option<CampbellFile>,
     pub(super) excitations: Option<Vec<ExcitationFile>>,
     pub(super) response: Option<ResponseFile>,
+    pub(super) map: Option<MapFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -232,4 +233,11 @@ pub(super) struct ResponseFile {
     pub(super) stress_limit: Option<f64>,
     pub(super) growth_rate_limit: Option<f64>,
     pub(super) model: Option<String>,
+}
+
+/// `[map]`: the WOB values of `drillstring map`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MapFile {
+    pub(super) wob: Vec<f64>,
 }

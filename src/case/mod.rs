@@ -314,6 +314,8 @@ pub struct Case {
     /// The harmonic excitations of the forced response (none: no response is run).
     pub excitations: Vec<Excitation>,
     pub response: ResponseSettings,
+    /// `[map] wob`: the WOB values (N) of an operating map (empty: none given).
+    pub map_wob: Vec<f64>,
 }
 
 impl Case {

@@ -294,6 +294,18 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
     let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
     let excitations = validate_excitations(raw.excitations.as_deref().unwrap_or(&[]), file)?;
     let response = validate_response(raw.response, !excitations.is_empty(), file)?;
+    let map_wob = match raw.map {
+        None => Vec::new(),
+        Some(m) => {
+            if m.wob.is_empty() {
+                return Err(invalid(file, "map.wob", "is an empty list"));
+            }
+            for (i, w) in m.wob.iter().enumerate() {
+                non_negative(file, &format!("map.wob[{}]", i + 1), *w)?;
+            }
+            m.wob
+        }
+    };
 
     Ok(Case {
         name: raw.name,
@@ -312,6 +324,7 @@ pub(super) fn validate(raw: CaseFile, file: &Path, dir: &Path) -> Result<Case, C
         campbell,
         excitations,
         response,
+        map_wob,
     })
 }
 

@@ -360,6 +360,31 @@ pub fn safe_windows(r: &Response) -> String {
     t.finish()
 }
 
+/// `map.csv`: the operating map, WOB by WOB, speed by speed (`drillstring map`).
+pub fn map(rows: &[crate::map::MapRow]) -> String {
+    let mut t = Table::new(&[
+        "wob",
+        "speed_rpm",
+        "max_growth_rate",
+        "unstable",
+        "max_bending_stress_pa",
+        "near_critical",
+        "safe",
+    ]);
+    for r in rows {
+        t.row::<dyn Display>(&[
+            &r.wob,
+            &r.speed_rpm,
+            &r.max_growth_rate,
+            &u8::from(r.unstable),
+            &r.max_bending_stress_pa,
+            &u8::from(r.near_critical),
+            &u8::from(r.safe),
+        ]);
+    }
+    t.finish()
+}
+
 #[cfg(test)]
 mod tests {
     use super::Table;

@@ -91,6 +91,39 @@ pub fn campbell(
     out.finish()
 }
 
+/// `map`: the operating map over `[map] wob` (map.csv).
+pub fn map(common: &Common, threads: Option<usize>) -> Result<(), Error> {
+    let mut case = Case::from_file(&common.case)?;
+    if let Some(modes) = common.modes {
+        if modes == 0 {
+            return Err(Error::Input("--modes must be at least 1".into()));
+        }
+        case.campbell.modes = modes;
+    }
+    if threads == Some(0) {
+        return Err(Error::Input("--threads must be at least 1".into()));
+    }
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let clock = std::time::Instant::now();
+    let rows = drillstring::map::operating_map(&case, threads)?;
+    let dir = common
+        .output
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&case.name));
+    report::create_dir(&dir).map_err(io)?;
+    report::write_file(&dir, "map.csv", &report::csv::map(&rows)).map_err(io)?;
+    let safe = rows.iter().filter(|r| r.safe).count();
+    println!(
+        "map: {} WOB values x {} speeds, {safe} safe points; {:.3} s; files in {}",
+        case.map_wob.len(),
+        case.campbell.speeds_rpm.len(),
+        clock.elapsed().as_secs_f64(),
+        dir.display()
+    );
+    Ok(())
+}
+
 /// A run of the pipeline and the files written from it.
 struct Outputs {
     run: Run,

@@ -82,6 +82,15 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Operating map: for each WOB of `[map] wob`, statics, basis, Campbell and forced
+    /// response; map.csv.
+    Map {
+        #[command(flatten)]
+        common: Common,
+        /// Worker threads, one WOB each (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -99,6 +108,7 @@ fn main() -> ExitCode {
             speed,
             threads,
         } => commands::campbell(&common, section_md, threads, &mode_shapes, speed),
+        Command::Map { common, threads } => commands::map(&common, threads),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,95 @@
+//! The operating map (`drillstring map`): for each WOB of `[map] wob` the whole pipeline
+//! again (statics with buckling, basis, Campbell diagram, forced response), and at every
+//! speed what decides whether to drill there. The WOB values run in parallel, one worker
+//! each, every stage inside on one thread: a point is computed exactly as the single run
+//! of the case with that WOB, whatever the number of threads.
+
+use crate::case::Case;
+use crate::pipeline::Run;
+use crate::Error;
+use rayon::prelude::*;
+
+/// Separation margin of `near_critical`: a speed within 10 % of a critical speed.
+pub const CRITICAL_MARGIN: f64 = 0.10;
+
+/// One speed of one WOB.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    pub wob: f64,
+    pub speed_rpm: f64,
+    /// Largest growth rate of the non-rigid modes (1/s).
+    pub max_growth_rate: f64,
+    /// A mode is unstable beyond `[response] growth_rate_limit`.
+    pub unstable: bool,
+    /// Largest summed alternating bending stress (Pa; 0 without excitations).
+    pub max_bending_stress_pa: f64,
+    /// Within [`CRITICAL_MARGIN`] of a critical speed of that WOB's Campbell diagram.
+    pub near_critical: bool,
+    /// The forced response's safe speed (stress below the limit, no growing mode).
+    pub safe: bool,
+}
+
+/// The rows of one WOB: the pipeline run on the case with `loads.wob = wob`.
+pub fn map_point(case: &Case, wob: f64) -> Result<Vec<MapRow>, Error> {
+    let mut case = case.clone();
+    case.loads.wob = wob;
+    let mut run = Run::new(case)?;
+    run.campbell(Some(1), &|_, _| {})?;
+    run.response(Some(1))?;
+    let c = run.campbell.as_ref().ok_or(Error::Stage("Campbell diagram"))?;
+    let limit = run.model.case.response.growth_rate_limit;
+    let near = |rpm: f64| {
+        c.critical_speeds
+            .iter()
+            .any(|s| (rpm - s.speed_rpm).abs() <= CRITICAL_MARGIN * s.speed_rpm)
+    };
+    Ok(c
+        .speeds
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let modes = s.modes.iter().filter(|m| !m.rigid);
+            let growth = modes.clone().map(|m| m.growth_rate).fold(f64::NEG_INFINITY, f64::max);
+            let unstable = modes
+                .into_iter()
+                .any(|m| !m.stable() && m.growth_rate > limit);
+            let (stress, safe) = match &run.response {
+                Some(r) => (r.summed_stress[i], r.safe[i]),
+                None => (0.0, !unstable),
+            };
+            MapRow {
+                wob,
+                speed_rpm: s.speed_rpm,
+                max_growth_rate: if growth.is_finite() { growth } else { 0.0 },
+                unstable,
+                max_bending_stress_pa: stress,
+                near_critical: near(s.speed_rpm),
+                safe,
+            }
+        })
+        .collect())
+}
+
+/// The map of every WOB of `[map] wob`, WOB by WOB in the order given, on `threads`
+/// workers.
+pub fn operating_map(case: &Case, threads: usize) -> Result<Vec<MapRow>, Error> {
+    if case.map_wob.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: map.wob: the case has no [map] wob list",
+            case.file.display()
+        )));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| Error::Input(format!("map: cannot start {threads} threads: {e}")))?;
+    let points = pool.install(|| {
+        case.map_wob
+            .par_iter()
+            .map(|&wob| {
+                map_point(case, wob).map_err(|e| Error::Input(format!("map: WOB {wob} N: {e}")))
+            })
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    Ok(points.into_iter().flatten().collect())
+}
