@@ -78,13 +78,20 @@ fn every_map_point_equals_the_single_run_with_that_wob() {
     let case = case();
     let rows = map::operating_map(&case, 2).expect("map");
     assert_eq!(rows.len(), 3 * 61);
-    assert_eq!(map::operating_map(&case, 1).expect("map on one thread"), rows);
+    assert_eq!(
+        map::operating_map(&case, 1).expect("map on one thread"),
+        rows
+    );
     let mut worst_rpm = Vec::new();
     for (k, &wob) in case.map_wob.iter().enumerate() {
         let mut single = case.clone();
         single.loads.wob = wob;
         let mut run = Run::new(single).expect("model");
-        let r = run.response(None).expect("response").expect("excitations").clone();
+        let r = run
+            .response(None)
+            .expect("response")
+            .expect("excitations")
+            .clone();
         let c = run.campbell.as_ref().expect("campbell");
         let point: &[MapRow] = &rows[61 * k..61 * (k + 1)];
         for (i, row) in point.iter().enumerate() {
@@ -96,8 +103,14 @@ fn every_map_point_equals_the_single_run_with_that_wob() {
             assert_eq!(row.speed_rpm, c.speeds[i].speed_rpm);
         }
         let w = r.worst.expect("worst");
-        println!("WOB {wob:8.0} N: worst stress {:.3e} Pa at {} rpm", w.stress_pa, w.speed_rpm);
+        println!(
+            "WOB {wob:8.0} N: worst stress {:.3e} Pa at {} rpm",
+            w.stress_pa, w.speed_rpm
+        );
         worst_rpm.push(w.speed_rpm);
     }
-    assert!(worst_rpm[0] > worst_rpm[1] && worst_rpm[1] > worst_rpm[2], "{worst_rpm:?}");
+    assert!(
+        worst_rpm[0] > worst_rpm[1] && worst_rpm[1] > worst_rpm[2],
+        "{worst_rpm:?}"
+    );
 }

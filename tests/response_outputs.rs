@@ -83,8 +83,15 @@ fn the_campbell_command_writes_the_response_files_and_the_windows_follow_the_str
         OsStr::new("2"),
     ]);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("forced response: 1 excitation(s), full model"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("forced response: 1 excitation(s), full model"),
+        "{stdout}"
+    );
     let read = |name: &str| std::fs::read_to_string(out_dir.join(name)).expect(name);
     let headers = [
         ("response.csv", "speed_rpm,excitation,frequency_hz,max_lateral_m,max_bending_moment_nm,max_bending_stress_pa,md_of_max_stress,bit_axial_m,bit_torsional_rad"),
@@ -96,7 +103,10 @@ fn the_campbell_command_writes_the_response_files_and_the_windows_follow_the_str
         let text = read(name);
         assert_eq!(text.lines().next(), Some(header), "{name}");
         let lower = text.to_ascii_lowercase();
-        assert!(!lower.contains("nan") && !lower.contains("inf"), "{name}: {text}");
+        assert!(
+            !lower.contains("nan") && !lower.contains("inf"),
+            "{name}: {text}"
+        );
     }
     for svg in ["response.svg", "stress_profile.svg", "safe_windows.svg"] {
         assert!(out_dir.join(svg).exists(), "{svg}");
@@ -123,14 +133,27 @@ fn the_campbell_command_writes_the_response_files_and_the_windows_follow_the_str
         .map(|r| (r[0].parse().unwrap(), r[1].parse().unwrap()))
         .collect();
     assert_eq!(windows, expected);
-    assert_eq!(windows.len(), 2, "one window on each side of the critical speed: {windows:?}");
-    assert!(windows[0].1 < 3745.0 && windows[1].0 > 3745.0, "{windows:?}");
+    assert_eq!(
+        windows.len(),
+        2,
+        "one window on each side of the critical speed: {windows:?}"
+    );
+    assert!(
+        windows[0].1 < 3745.0 && windows[1].0 > 3745.0,
+        "{windows:?}"
+    );
     // summary.json: the worst stress is at mid-span near the critical speed.
     let summary: serde_json::Value = serde_json::from_str(&read("summary.json")).expect("json");
     assert_eq!(summary["response_model"], "full");
-    assert_eq!(summary["safe_windows_rpm"].as_array().map(|a| a.len()), Some(2));
+    assert_eq!(
+        summary["safe_windows_rpm"].as_array().map(|a| a.len()),
+        Some(2)
+    );
     let md = summary["response_worst_stress_md"].as_f64().expect("md");
     let rpm = summary["response_worst_stress_rpm"].as_f64().expect("rpm");
-    assert!((md - 0.5).abs() < 1e-12 && (rpm - 3750.0).abs() < 1e-9, "{md} {rpm}");
+    assert!(
+        (md - 0.5).abs() < 1e-12 && (rpm - 3750.0).abs() < 1e-9,
+        "{md} {rpm}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -36,20 +36,25 @@ pub fn map_point(case: &Case, wob: f64) -> Result<Vec<MapRow>, Error> {
     let mut run = Run::new(case)?;
     run.campbell(Some(1), &|_, _| {})?;
     run.response(Some(1))?;
-    let c = run.campbell.as_ref().ok_or(Error::Stage("Campbell diagram"))?;
+    let c = run
+        .campbell
+        .as_ref()
+        .ok_or(Error::Stage("Campbell diagram"))?;
     let limit = run.model.case.response.growth_rate_limit;
     let near = |rpm: f64| {
         c.critical_speeds
             .iter()
             .any(|s| (rpm - s.speed_rpm).abs() <= CRITICAL_MARGIN * s.speed_rpm)
     };
-    Ok(c
-        .speeds
+    Ok(c.speeds
         .iter()
         .enumerate()
         .map(|(i, s)| {
             let modes = s.modes.iter().filter(|m| !m.rigid);
-            let growth = modes.clone().map(|m| m.growth_rate).fold(f64::NEG_INFINITY, f64::max);
+            let growth = modes
+                .clone()
+                .map(|m| m.growth_rate)
+                .fold(f64::NEG_INFINITY, f64::max);
             let unstable = modes
                 .into_iter()
                 .any(|m| !m.stable() && m.growth_rate > limit);

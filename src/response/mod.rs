@@ -118,14 +118,13 @@ pub fn respond(
                 .iter()
                 .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
             let factor = if any_load {
-                let f =
-                    solve::factorize(&full, reduced_pair, speed, omega).map_err(|_| {
-                        ResponseError::Singular {
-                            excitation: excitations[loads[0].0].name.clone(),
-                            speed_rpm: rpm,
-                            frequency_hz,
-                        }
-                    })?;
+                let f = solve::factorize(&full, reduced_pair, speed, omega).map_err(|_| {
+                    ResponseError::Singular {
+                        excitation: excitations[loads[0].0].name.clone(),
+                        speed_rpm: rpm,
+                        frequency_hz,
+                    }
+                })?;
                 Some(f)
             } else {
                 None
