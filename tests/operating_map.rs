@@ -76,12 +76,13 @@ fn case() -> Case {
 #[test]
 fn every_map_point_equals_the_single_run_with_that_wob() {
     let case = case();
-    let rows = map::operating_map(&case, 2).expect("map");
-    assert_eq!(rows.len(), 3 * 61);
+    let whole = map::operating_map(&case, 2).expect("map");
     assert_eq!(
         map::operating_map(&case, 1).expect("map on one thread"),
-        rows
+        whole
     );
+    let rows = &whole.rows;
+    assert_eq!(rows.len(), 3 * 61);
     let mut worst_rpm = Vec::new();
     for (k, &wob) in case.map_wob.iter().enumerate() {
         let mut single = case.clone();
@@ -102,6 +103,14 @@ fn every_map_point_equals_the_single_run_with_that_wob() {
             assert_eq!(Some(row.max_growth_rate), r.growth_rate[i]);
             assert_eq!(row.speed_rpm, c.speeds[i].speed_rpm);
         }
+        let critical: Vec<f64> = whole
+            .critical_speeds
+            .iter()
+            .filter(|c| c.0 == wob)
+            .map(|c| c.1)
+            .collect();
+        let single_critical: Vec<f64> = c.critical_speeds.iter().map(|s| s.speed_rpm).collect();
+        assert_eq!(critical, single_critical);
         let w = r.worst.expect("worst");
         println!(
             "WOB {wob:8.0} N: worst stress {:.3e} Pa at {} rpm",

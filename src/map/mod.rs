@@ -29,8 +29,17 @@ pub struct MapRow {
     pub safe: bool,
 }
 
-/// The rows of one WOB: the pipeline run on the case with `loads.wob = wob`.
-pub fn map_point(case: &Case, wob: f64) -> Result<Vec<MapRow>, Error> {
+/// The operating map: its rows, WOB by WOB and speed by speed, and the critical speeds
+/// (rpm) of each WOB's Campbell diagram, as `(wob, speed_rpm)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperatingMap {
+    pub rows: Vec<MapRow>,
+    pub critical_speeds: Vec<(f64, f64)>,
+}
+
+/// The rows of one WOB: the pipeline run on the case with `loads.wob = wob`, and that
+/// run's critical speeds (rpm).
+pub fn map_point(case: &Case, wob: f64) -> Result<(Vec<MapRow>, Vec<f64>), Error> {
     let mut case = case.clone();
     case.loads.wob = wob;
     let mut run = Run::new(case)?;
@@ -46,7 +55,8 @@ pub fn map_point(case: &Case, wob: f64) -> Result<Vec<MapRow>, Error> {
             .iter()
             .any(|s| (rpm - s.speed_rpm).abs() <= CRITICAL_MARGIN * s.speed_rpm)
     };
-    Ok(c.speeds
+    let rows = c
+        .speeds
         .iter()
         .enumerate()
         .map(|(i, s)| {
@@ -72,12 +82,16 @@ pub fn map_point(case: &Case, wob: f64) -> Result<Vec<MapRow>, Error> {
                 safe,
             }
         })
-        .collect())
+        .collect();
+    Ok((
+        rows,
+        c.critical_speeds.iter().map(|s| s.speed_rpm).collect(),
+    ))
 }
 
 /// The map of every WOB of `[map] wob`, WOB by WOB in the order given, on `threads`
 /// workers.
-pub fn operating_map(case: &Case, threads: usize) -> Result<Vec<MapRow>, Error> {
+pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, Error> {
     if case.map_wob.is_empty() {
         return Err(Error::Input(format!(
             "{}: map.wob: the case has no [map] wob list",
@@ -96,5 +110,14 @@ pub fn operating_map(case: &Case, threads: usize) -> Result<Vec<MapRow>, Error> 
             })
             .collect::<Result<Vec<_>, _>>()
     })?;
-    Ok(points.into_iter().flatten().collect())
+    let mut map = OperatingMap {
+        rows: Vec::new(),
+        critical_speeds: Vec::new(),
+    };
+    for (&wob, (rows, critical)) in case.map_wob.iter().zip(points) {
+        map.rows.extend(rows);
+        map.critical_speeds
+            .extend(critical.into_iter().map(|rpm| (wob, rpm)));
+    }
+    Ok(map)
 }

@@ -106,13 +106,17 @@ pub fn map(common: &Common, threads: Option<usize>) -> Result<(), Error> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let clock = std::time::Instant::now();
-    let rows = drillstring::map::operating_map(&case, threads)?;
+    let map = drillstring::map::operating_map(&case, threads)?;
+    let rows = &map.rows;
     let dir = common
         .output
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&case.name));
     report::create_dir(&dir).map_err(io)?;
-    report::write_file(&dir, "map.csv", &report::csv::map(&rows)).map_err(io)?;
+    report::write_file(&dir, "map.csv", &report::csv::map(rows)).map_err(io)?;
+    if !common.no_plots {
+        plot::operating_map(&case, &map, &dir.join("map.svg")).map_err(plot_err)?;
+    }
     let safe = rows.iter().filter(|r| r.safe).count();
     println!(
         "map: {} WOB values x {} speeds, {safe} safe points; {:.3} s; files in {}",

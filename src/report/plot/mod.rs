@@ -1,17 +1,19 @@
 //! SVG plots for reports (plotters), one SVG file a figure: the well trajectory (Fig. 5,
 //! `well`), the static equilibrium (Figs. 6–9, `statics`), the Campbell diagram and
 //! growth rates (Fig. 10, `campbell`), mode shapes and orbits (Figs. 11–12, `modes`), the
-//! forced response (`response`),
+//! forced response (`response`) and the operating map (`map`),
 //! all drawn with the toolkit in `chart`.
 
 mod campbell;
 mod chart;
+mod map;
 mod modes;
 mod response;
 mod statics;
 mod well;
 
 pub use campbell::{campbell_diagram, campbell_with_safe_windows, growth_rates};
+pub use map::operating_map;
 pub use modes::{mode_shapes, orbits, ModeShape};
 pub use response::{response_vs_speed, stress_profile};
 pub use statics::{axial_force_and_torque, contact_forces, cross_section, static_displacements};
