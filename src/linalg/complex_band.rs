@@ -138,18 +138,40 @@ impl ComplexBand {
     /// use) bounds each step's growth by 11 instead of 2 and exchanges far fewer rows,
     /// each of which widens the band of `U`; the caller checks the residual.
     pub fn lu_with_threshold(&self, threshold: f64) -> Result<ComplexBandLu, FactorError> {
+        self.lu_in(threshold, None)
+    }
+
+    /// [`ComplexBand::lu_with_threshold`] in the storage of a previous factorization
+    /// `spare` of the same shape, if given (no allocation). Its fill columns are not
+    /// cleared: a row's columns past its last non-zero one are zeroed when an exchange
+    /// first pushes the edge there, as in the real band LU, so the result is the same.
+    pub fn lu_in(
+        &self,
+        threshold: f64,
+        spare: Option<ComplexBandLu>,
+    ) -> Result<ComplexBandLu, FactorError> {
         let n = self.n;
         let kl = self.half_bandwidth;
         let ku = self.half_bandwidth;
         let w = 2 * kl + ku + 1;
         let bw = 2 * kl + 1;
-        let mut a = vec![ZERO; n * w];
+        let (mut a, mut pivots, mut multipliers, mut row_end) = match spare {
+            Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
+                (lu.a, lu.pivots, lu.multipliers, lu.row_end)
+            }
+            _ => (
+                vec![ZERO; n * w],
+                vec![0usize; n],
+                vec![ZERO; n * kl],
+                vec![0usize; n],
+            ),
+        };
         for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
             row[..bw].copy_from_slice(band);
         }
-        let mut pivots = vec![0usize; n];
-        let mut multipliers = vec![ZERO; n * kl];
-        let mut row_end: Vec<usize> = (0..n).map(|i| (i + kl).min(n - 1)).collect();
+        for (i, end) in row_end.iter_mut().enumerate() {
+            *end = (i + kl).min(n - 1);
+        }
         let at = |i: usize, j: usize| i * w + (j + kl - i);
         let scale = (0..n)
             .map(|i| size(a[at(i, i)]))
@@ -333,6 +355,28 @@ mod tests {
         let mut x = rhs.clone();
         f.solve_in_place(&mut x);
         assert!(residual(&a, &x, &rhs) < 1e-10, "{}", residual(&a, &x, &rhs));
+    }
+
+    #[test]
+    fn a_factorization_in_reused_storage_gives_the_same_solution() {
+        let mut a = sample(60, 3, 0.0);
+        for i in 0..60 {
+            let aii = a.get(i, i);
+            a.add(i, i, -aii);
+        }
+        let rhs: Vec<c64> = (0..60).map(|i| c64::new(0.5, (i as f64).sin())).collect();
+        let first = a.lu().expect("factor");
+        let mut x1 = rhs.clone();
+        first.solve_in_place(&mut x1);
+        // Another matrix in the same storage, then the first one again.
+        let other = sample(60, 3, 2.0)
+            .lu_in(1.0, Some(first))
+            .expect("factor other");
+        let again = a.lu_in(1.0, Some(other)).expect("factor again");
+        let mut x2 = rhs.clone();
+        again.solve_in_place(&mut x2);
+        assert!(residual(&a, &x1, &rhs) < 1e-9);
+        assert_eq!(x1, x2);
     }
 
     #[test]

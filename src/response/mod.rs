@@ -15,6 +15,7 @@ pub mod windows;
 
 use crate::campbell::{Campbell, ReducedSystem};
 use crate::case::{Excitation, ResponseModel};
+use crate::linalg::complex_band::ComplexBandLu;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::Model;
@@ -102,7 +103,9 @@ pub fn respond(
             orders.push(x.order);
         }
     }
-    let at_speed = |rpm: f64| -> Result<Vec<Harmonic>, ResponseError> {
+    // Each worker keeps its last factorization's storage for the next one (`spare`).
+    type Spare = Option<ComplexBandLu>;
+    let at_speed = |rpm: f64, spare: &mut Spare| -> Result<Vec<Harmonic>, ResponseError> {
         let speed = rpm * std::f64::consts::PI / 30.0;
         let mut out: Vec<Option<Harmonic>> = vec![None; excitations.len()];
         for &order in &orders {
@@ -118,13 +121,13 @@ pub fn respond(
                 .iter()
                 .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
             let factor = if any_load {
-                let f = solve::factorize(&full, reduced_pair, speed, omega).map_err(|_| {
-                    ResponseError::Singular {
+                let f = solve::factorize(&full, reduced_pair, speed, omega, spare.take()).map_err(
+                    |_| ResponseError::Singular {
                         excitation: excitations[loads[0].0].name.clone(),
                         speed_rpm: rpm,
                         frequency_hz,
-                    }
-                })?;
+                    },
+                )?;
                 Some(f)
             } else {
                 None
@@ -140,6 +143,9 @@ pub fn respond(
                     amplitudes,
                 });
             }
+            if let Some(f) = factor {
+                *spare = Some(f.into_storage());
+            }
         }
         Ok(out.into_iter().flatten().collect())
     };
@@ -153,7 +159,7 @@ pub fn respond(
     let harmonics = pool.install(|| {
         speeds_rpm
             .par_iter()
-            .map(|&rpm| at_speed(rpm))
+            .map_init(|| None, |spare, &rpm| at_speed(rpm, spare))
             .collect::<Result<Vec<_>, _>>()
     })?;
     let probe_nodes = case

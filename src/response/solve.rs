@@ -40,6 +40,13 @@ pub enum Factorized<'a> {
 }
 
 impl Factorized<'_> {
+    /// The LU's storage, for the next factorization of the same worker.
+    pub fn into_storage(self) -> ComplexBandLu {
+        match self {
+            Factorized::Full { lu, .. } | Factorized::Reduced { lu, .. } => lu,
+        }
+    }
+
     /// `x` on the free dofs for the load `f` on the free dofs.
     pub fn solve(&self, f: &[c64]) -> Vec<c64> {
         match self {
@@ -194,18 +201,19 @@ pub fn factorize<'a>(
     reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
     speed: f64,
     omega: f64,
+    spare: Option<ComplexBandLu>,
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
             let matrix = full.dynamic_stiffness(speed, omega);
             Ok(Factorized::Full {
-                lu: matrix.lu_with_threshold(PIVOT_THRESHOLD)?,
+                lu: matrix.lu_in(PIVOT_THRESHOLD, spare)?,
                 norm: matrix.max_abs_row_sum(),
                 matrix,
             })
         }
         Some((r, extra)) => Ok(Factorized::Reduced {
-            lu: extra.dynamic_stiffness(r, speed, omega).lu()?,
+            lu: extra.dynamic_stiffness(r, speed, omega).lu_in(1.0, spare)?,
             phi: &extra.phi,
         }),
     }
