@@ -25,11 +25,13 @@ pub mod campbell;
 pub mod case;
 pub mod fe;
 pub mod linalg;
+pub mod map;
 pub mod modal;
 pub mod model;
 pub mod parallel;
 pub mod pipeline;
 pub mod report;
+pub mod response;
 pub mod statics;
 pub mod torque_drag;
 
@@ -47,6 +49,8 @@ pub enum Error {
     Static(#[from] statics::StaticError),
     #[error(transparent)]
     Modal(#[from] linalg::sym_eigen::ModalError),
+    #[error(transparent)]
+    Response(#[from] response::ResponseError),
     #[error("{0}")]
     Output(String),
     /// A command-line option that does not fit the case.

@@ -22,6 +22,9 @@ pub(super) struct CaseFile {
     pub(super) statics: Option<StaticFile>,
     pub(super) campbell: Option<CampbellFile>,
     pub(super) td: Option<TdFile>,
+    pub(super) excitations: Option<Vec<ExcitationFile>>,
+    pub(super) response: Option<ResponseFile>,
+    pub(super) map: Option<MapFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -224,4 +227,34 @@ pub(super) struct TdFile {
     pub(super) hook_load_readings: Option<String>,
     pub(super) readings_operation: Option<String>,
     pub(super) stiff_step: Option<f64>,
+}
+
+/// `[[excitations]]`: a harmonic force or torque of the forced response.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ExcitationFile {
+    pub(super) name: Option<String>,
+    pub(super) kind: String,
+    pub(super) at: Option<AtFile>,
+    pub(super) order: Option<f64>,
+    pub(super) amplitude: Option<f64>,
+    pub(super) mass_eccentricity: Option<f64>,
+    pub(super) phase_deg: Option<f64>,
+}
+
+/// `[response]`: what the forced response writes and how it judges a speed.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ResponseFile {
+    pub(super) probes: Option<Vec<f64>>,
+    pub(super) stress_limit: Option<f64>,
+    pub(super) growth_rate_limit: Option<f64>,
+    pub(super) model: Option<String>,
+}
+
+/// `[map]`: the WOB values of `drillstring map`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MapFile {
+    pub(super) wob: Vec<f64>,
 }

@@ -135,6 +135,7 @@ impl Outputs {
         }
         if command == Command::Campbell {
             self.campbell(progress)?;
+            self.response()?;
         }
         Ok(())
     }
@@ -408,6 +409,44 @@ impl Outputs {
         Ok(())
     }
 
+    /// The forced response, when the case has excitations (after the Campbell diagram).
+    fn response(&mut self) -> Result<(), Error> {
+        if self.run.response(self.options.threads)?.is_none() {
+            return Ok(());
+        }
+        let (m, r) = (
+            &self.run.model,
+            done(&self.run.response, "forced response")?,
+        );
+        let tables = [
+            ("response.csv", super::csv::response(m, r)),
+            ("response_probes.csv", super::csv::response_probes(m, r)),
+            ("response_profile.csv", super::csv::response_profile(m, r)),
+            ("safe_windows.csv", super::csv::safe_windows(r)),
+        ];
+        if let Some(d) = self.plot_dir() {
+            let c = self.run.campbell.as_ref();
+            plot::response_vs_speed(m, r, c, &d.join("response.svg")).map_err(plot_err)?;
+            plot::stress_profile(m, r, &d.join("stress_profile.svg")).map_err(plot_err)?;
+            if let Some(c) = c {
+                plot::campbell_with_safe_windows(
+                    m,
+                    c,
+                    &r.safe_windows,
+                    &d.join("safe_windows.svg"),
+                )
+                .map_err(plot_err)?;
+            }
+            self.drawn
+                .extend(["response.svg", "stress_profile.svg", "safe_windows.svg"]);
+        }
+        for (name, text) in tables {
+            self.add(name, text)?;
+        }
+        self.run.lap("response_plots");
+        Ok(())
+    }
+
     /// `summary.json`, the last file.
     pub fn finish(&mut self) -> Result<(), Error> {
         self.run.lap("outputs");
@@ -419,6 +458,7 @@ impl Outputs {
             r.campbell.as_ref(),
         );
         s.buckling = r.buckling.as_ref().map(super::json::BucklingSummary::new);
+        s.response = r.response.as_ref().map(super::json::ResponseSummary::new);
         s.td_operations = r
             .torque_drag
             .as_deref()

@@ -112,6 +112,15 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Operating map: for each WOB of `[map] wob`, statics, basis, Campbell and forced
+    /// response; map.csv.
+    Map {
+        #[command(flatten)]
+        common: Common,
+        /// Worker threads, one WOB each (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -135,6 +144,7 @@ fn main() -> ExitCode {
             section_md,
             threads,
         } => commands::report(&common, section_md, threads),
+        Command::Map { common, threads } => commands::map(&common, threads),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

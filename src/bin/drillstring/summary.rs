@@ -299,6 +299,9 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
         }
     }
+    if let Some(r) = &run.response {
+        let _ = writeln!(s, "forced response: {}", response_line(r));
+    }
     for w in &run.warnings {
         let _ = writeln!(s, "warning: {w}");
     }
@@ -416,6 +419,39 @@ pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> Strin
         );
     }
     s
+}
+
+/// The worst stress and the safe windows of the forced response, in one line.
+pub fn response_line(r: &drillstring::response::Response) -> String {
+    let worst = match r.worst {
+        Some(w) => format!(
+            "worst alternating stress {:.1} MPa at {:.1} rpm, MD {:.1} m",
+            w.stress_pa / 1e6,
+            w.speed_rpm,
+            w.md
+        ),
+        None => "no excitation".into(),
+    };
+    let windows = if r.safe_windows.is_empty() {
+        "no safe speed".to_string()
+    } else {
+        first_of(
+            r.safe_windows
+                .iter()
+                .map(|(a, b)| format!("{a:.1}-{b:.1} rpm")),
+            6,
+            "windows",
+        )
+    };
+    format!(
+        "{} excitation(s), {} model; {worst}; safe below {:.1} MPa: {windows}",
+        r.excitations.len(),
+        match r.model {
+            drillstring::case::ResponseModel::Full => "full",
+            drillstring::case::ResponseModel::Reduced => "reduced",
+        },
+        r.stress_limit / 1e6
+    )
 }
 
 #[cfg(test)]

@@ -1,0 +1,220 @@
+//! The steady-state harmonic equation at one speed and one excitation frequency
+//! (MODEL.md §12):
+//!
+//! `(−ω² M + iω (C_R + C_s + Ω (C_ac + C_fe) + √|ω| C_η1) + K1 + Ω² K_fe) x = F`,
+//! `C_R = c_M M_a + c_K (K_a + K_GF + K_GT)`, `ω = order Ω`,
+//!
+//! with the matrices of the Campbell diagram (§7–8), on the full banded model (complex
+//! band LU) or on the pseudo-modal basis (`x = Φ q`, a dense complex solve of the
+//! projected equation). The viscous damping `C_η(ω) = √|ω| C_η1` is taken at the
+//! excitation frequency; the reduced form projects the whole of `C_η1` (not only its
+//! diagonal), so that it converges to the full solve as the basis grows.
+
+use crate::campbell::ReducedSystem;
+use crate::linalg::band::{BandMatrix, FactorError};
+use crate::linalg::complex_band::{ComplexBand, ComplexBandLu};
+use crate::linalg::projection::RowBasis;
+use crate::modal::basis::ModalBasis;
+use crate::modal::system::SystemMatrices;
+use crate::Model;
+use faer::{c64, Mat};
+
+/// Threshold of the partial pivoting of the full solve (see
+/// [`ComplexBand::lu_with_threshold`]): on the paper's S well it exchanges 0 or 1 rows of
+/// 10860 where plain partial pivoting exchanges 1500 to 6800.
+const PIVOT_THRESHOLD: f64 = 0.1;
+
+/// The dynamic stiffness at `(Ω, ω)` (rad/s) factorized once, for every excitation of
+/// that frequency.
+pub enum Factorized<'a> {
+    /// The LU of `D` (threshold pivoting), and `D` and its norm for the residual check.
+    Full {
+        lu: ComplexBandLu,
+        matrix: ComplexBand,
+        norm: f64,
+    },
+    Reduced {
+        lu: ComplexBandLu,
+        phi: &'a [Vec<f64>],
+    },
+}
+
+impl Factorized<'_> {
+    /// The LU's storage, for the next factorization of the same worker.
+    pub fn into_storage(self) -> ComplexBandLu {
+        match self {
+            Factorized::Full { lu, .. } | Factorized::Reduced { lu, .. } => lu,
+        }
+    }
+
+    /// `x` on the free dofs for the load `f` on the free dofs.
+    pub fn solve(&self, f: &[c64]) -> Vec<c64> {
+        match self {
+            Factorized::Full { lu, matrix, norm } => {
+                let mut x = f.to_vec();
+                lu.solve_in_place(&mut x);
+                // Iterative refinement while the normwise backward error
+                // `|r| / (|D| |x| + |f|)` is above 1e-13 (threshold pivoting trades a
+                // bounded growth of the factors for a narrow band): usually no step.
+                let size = ComplexBand::max_abs;
+                for _ in 0..2 {
+                    let mut r: Vec<c64> = matrix.mul_vec(&x);
+                    for (ri, fi) in r.iter_mut().zip(f) {
+                        *ri = fi - *ri;
+                    }
+                    if size(&r) <= 1e-13 * (norm * size(&x) + size(f)) {
+                        break;
+                    }
+                    lu.solve_in_place(&mut r);
+                    for (xi, di) in x.iter_mut().zip(&r) {
+                        *xi += di;
+                    }
+                }
+                x
+            }
+            Factorized::Reduced { lu, phi } => {
+                // q = (Φ^T D Φ)^-1 Φ^T f, x = Φ q.
+                let mut q: Vec<c64> = phi
+                    .iter()
+                    .map(|p| p.iter().zip(f).map(|(a, b)| b * a).sum())
+                    .collect();
+                lu.solve_in_place(&mut q);
+                let mut x = vec![c64::new(0.0, 0.0); f.len()];
+                for (qm, p) in q.iter().zip(phi.iter()) {
+                    for (xi, a) in x.iter_mut().zip(p) {
+                        *xi += qm * a;
+                    }
+                }
+                x
+            }
+        }
+    }
+}
+
+/// The full model's matrices grouped by how they scale with `(Ω, ω)`, combined once:
+/// `D = K1 + Ω² K_fe − ω² M + i (ω C_0 + ω Ω C_1 + ω √|ω| C_η1)`, with the constant
+/// damping `C_0 = c_M M_a + c_K (K_a + K_GF + K_GT) + C_s` and `C_1 = C_ac + C_fe`. A zero
+/// matrix (no fluid, no damper) is left out of the per-speed sums.
+pub struct FullMatrices<'a> {
+    stiffness: &'a BandMatrix,
+    fluid_stiffness: Option<&'a BandMatrix>,
+    mass: &'a BandMatrix,
+    constant_damping: Option<BandMatrix>,
+    speed_damping: Option<BandMatrix>,
+    viscous_unit: Option<&'a BandMatrix>,
+}
+
+fn nonzero(a: &BandMatrix) -> Option<&BandMatrix> {
+    (a.max_abs() > 0.0).then_some(a)
+}
+
+/// `sum_k c_k A_k` of the non-zero terms, `None` when all are zero.
+fn sum(terms: &[(&BandMatrix, f64)]) -> Option<BandMatrix> {
+    let mut out: Option<BandMatrix> = None;
+    for &(a, c) in terms {
+        if c == 0.0 || a.max_abs() == 0.0 {
+            continue;
+        }
+        out = Some(match out {
+            None => a.plus_scaled(a, c - 1.0), // c A
+            Some(o) => o.plus_scaled(a, c),
+        });
+    }
+    out
+}
+
+impl<'a> FullMatrices<'a> {
+    pub fn new(model: &Model, system: &'a SystemMatrices) -> FullMatrices<'a> {
+        let d = &model.case.damping;
+        FullMatrices {
+            stiffness: &system.stiffness,
+            fluid_stiffness: nonzero(&system.fluid_stiffness),
+            mass: &system.mass,
+            constant_damping: sum(&[
+                (&system.structural_mass, d.mass),
+                (&system.structural_stiffness, d.stiffness),
+                (&system.support_damping, 1.0),
+            ]),
+            speed_damping: sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]),
+            viscous_unit: nonzero(&system.viscous_unit),
+        }
+    }
+
+    /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
+    pub fn dynamic_stiffness(&self, speed: f64, omega: f64) -> ComplexBand {
+        let mut real: Vec<(&BandMatrix, f64)> =
+            vec![(self.stiffness, 1.0), (self.mass, -omega * omega)];
+        real.extend(self.fluid_stiffness.map(|k| (k, speed * speed)));
+        let mut imaginary: Vec<(&BandMatrix, f64)> = Vec::new();
+        imaginary.extend(self.constant_damping.as_ref().map(|c| (c, omega)));
+        imaginary.extend(self.speed_damping.as_ref().map(|c| (c, omega * speed)));
+        imaginary.extend(self.viscous_unit.map(|c| (c, omega * omega.abs().sqrt())));
+        ComplexBand::combination(&real, &imaginary)
+    }
+}
+
+/// The reduced matrices the forced response needs besides [`ReducedSystem`]: the
+/// projected viscous damping at unit frequency and the basis itself.
+pub struct ReducedResponse {
+    pub viscous_unit: Mat<f64>,
+    pub phi: Vec<Vec<f64>>,
+}
+
+impl ReducedResponse {
+    pub fn new(system: &SystemMatrices, basis: &ModalBasis) -> ReducedResponse {
+        let n = basis.vectors.len();
+        let viscous_unit = if system.viscous_unit.max_abs() > 0.0 {
+            RowBasis::new(&basis.vectors).project(&system.viscous_unit)
+        } else {
+            Mat::zeros(n, n)
+        };
+        ReducedResponse {
+            viscous_unit,
+            phi: basis.vectors.clone(),
+        }
+    }
+
+    /// The reduced dynamic stiffness `Φ^T D(Ω, ω) Φ` (dense, as a full band).
+    pub fn dynamic_stiffness(&self, r: &ReducedSystem, speed: f64, omega: f64) -> ComplexBand {
+        let n = r.size();
+        let mut out = ComplexBand::zeros(n, n.saturating_sub(1));
+        let viscous = omega.abs().sqrt();
+        for i in 0..n {
+            for j in 0..n {
+                let k = r.stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
+                    - omega * omega * r.mass[(i, j)];
+                let c = r.rayleigh_mass * r.structural_mass[(i, j)]
+                    + r.rayleigh_stiffness * r.structural_stiffness[(i, j)]
+                    + r.support_damping[(i, j)]
+                    + speed * (r.gyroscopic[(i, j)] + r.fluid_damping[(i, j)])
+                    + viscous * self.viscous_unit[(i, j)];
+                out.add(i, j, c64::new(k, omega * c));
+            }
+        }
+        out
+    }
+}
+
+/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for.
+pub fn factorize<'a>(
+    full: &FullMatrices,
+    reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
+    speed: f64,
+    omega: f64,
+    spare: Option<ComplexBandLu>,
+) -> Result<Factorized<'a>, FactorError> {
+    match reduced {
+        None => {
+            let matrix = full.dynamic_stiffness(speed, omega);
+            Ok(Factorized::Full {
+                lu: matrix.lu_in(PIVOT_THRESHOLD, spare)?,
+                norm: matrix.max_abs_row_sum(),
+                matrix,
+            })
+        }
+        Some((r, extra)) => Ok(Factorized::Reduced {
+            lu: extra.dynamic_stiffness(r, speed, omega).lu_in(1.0, spare)?,
+            phi: &extra.phi,
+        }),
+    }
+}
