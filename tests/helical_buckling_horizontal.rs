@@ -17,7 +17,10 @@
 //!
 //! **What is checked.** The straight equilibrium is unstable; the statics finds the stable
 //! buckled one in contact (MODEL.md §12, `statics::buckled`): every node of the middle on
-//! the wall, and a helix. The solved string turns one way over long stretches and the
+//! the wall, and a helix; `buckled_ranges` from the solved shape is one range over the
+//! pipe, and the element states read from the geometry are helical over at least 80 % of
+//! the middle, and not where the helix changes hand (there the force alone would say
+//! helical). The solved string turns one way over long stretches and the
 //! other way over others (both hands are equilibria; the turn reverses where a stretch
 //! meets the next): the check is on the longest stretch of one hand between 20 m and
 //! 180 m, trimmed by half a pitch at each end, over a whole number of pitches.
@@ -91,6 +94,31 @@ fn helix_pitch_and_contact_force_against_lubinski_and_mitchell() {
     );
     let b = run.buckling.clone().expect("buckling stage");
     assert!(b.buckled && !b.buckled_ranges.is_empty());
+    // One buckled range from the geometry, over (nearly) the whole pipe: the helix comes
+    // back to the low side once a turn, which does not end it.
+    assert_eq!(b.buckled_ranges.len(), 1, "{:?}", b.buckled_ranges);
+    let (top, bottom) = b.buckled_ranges[0];
+    assert!(top < 10.0 && bottom > 190.0, "{top}-{bottom} m");
+    // The states read from the solved geometry: helical along the middle but where the
+    // helix changes hand (a few metres at each of two places).
+    let middle: Vec<_> = b
+        .elements
+        .iter()
+        .filter(|e| e.md_top >= 20.0 && e.md_bottom <= 180.0)
+        .collect();
+    let helical = middle
+        .iter()
+        .filter(|e| e.state == drillstring::buckling::criteria::State::Helical)
+        .count();
+    assert!(
+        helical * 10 >= middle.len() * 8,
+        "{helical} of {} elements helical",
+        middle.len()
+    );
+    // Where the hand changes the angle swings back: not helical there, although the
+    // closed-form criterion on the force (2 F_h everywhere) says helical: the states are
+    // the geometry's.
+    assert!(helical < middle.len(), "every element helical");
     let critical = b
         .critical
         .value

@@ -42,10 +42,14 @@ pub struct Buckling {
 /// The buckling stage on the static solution `statics` of `model`.
 pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
     let critical = critical::critical_wob(model, statics);
-    let elements = states::element_states(model, statics);
+    let mut elements = states::element_states(model, statics);
     let stability = &statics.stability;
     let buckled_ranges = match &stability.departure {
-        Some(departure) => states::ranges_of_buckled_shape(model, departure),
+        Some(departure) => {
+            let ranges = states::ranges_of_buckled_shape(model, statics, departure);
+            states::states_from_geometry(model, statics, &ranges, &mut elements);
+            ranges
+        }
         None => states::ranges_past_sinusoidal(&elements),
     };
     let unstable = stability.is_unstable();

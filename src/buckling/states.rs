@@ -111,19 +111,100 @@ const DEPARTED: f64 = 0.5;
 
 /// MD ranges (top, bottom) of the elements whose two nodes the buckled solution moved
 /// away from the straight equilibrium (`departure`: per node, a fraction of the
-/// clearance), gaps under [`RANGE_GAP`] merged.
-pub fn ranges_of_buckled_shape(model: &Model, departure: &[f64]) -> Vec<(f64, f64)> {
+/// clearance). A gap shorter than [`RANGE_GAP`] or than the local helical pitch
+/// `2π sqrt(2 EI / |F|)` of a compressed element does not end a range: a helix or a snake
+/// on the low side of an inclined hole comes back past where the straight string lay once
+/// a turn or a wave.
+pub fn ranges_of_buckled_shape(
+    model: &Model,
+    statics: &StaticSolution,
+    departure: &[f64],
+) -> Vec<(f64, f64)> {
     let mut ranges: Vec<(f64, f64)> = Vec::new();
-    for el in &model.mesh.elements {
+    for (e, el) in model.mesh.elements.iter().enumerate() {
         let moved = |k: usize| departure.get(k).is_some_and(|&d| d > DEPARTED);
         if !(moved(el.top) && moved(el.bottom)) {
             continue;
         }
+        let compression = -statics.axial_force[e];
+        let pitch = if compression > 0.0 {
+            let ei = el.section.young_modulus * el.section.inertia;
+            2.0 * std::f64::consts::PI * (2.0 * ei / compression).sqrt()
+        } else {
+            0.0
+        };
         let (top, bottom) = (el.md_top, el.md_bottom);
         match ranges.last_mut() {
-            Some(last) if top - last.1 < RANGE_GAP => last.1 = bottom,
+            Some(last) if top - last.1 < RANGE_GAP.max(pitch) => last.1 = bottom,
             _ => ranges.push((top, bottom)),
         }
     }
     ranges
+}
+
+/// The state of the elements of a solved buckled shape, read from the geometry (the
+/// buckling issue: "from the solved geometry where the string is buckled"): in each range
+/// of `ranges`, an element whose contact angle `atan2(v, u)` turns, over a window of one
+/// local helical pitch `p = 2π sqrt(2 EI / |F|)` (Lubinski) centred on it, at a rate of at
+/// least half a turn a pitch is `helical`; one that does not (the angle swings back and
+/// forth, a snake on the wall) is `sinusoidal`. Elements outside the ranges keep their
+/// state from the force.
+pub fn states_from_geometry(
+    model: &Model,
+    statics: &StaticSolution,
+    ranges: &[(f64, f64)],
+    elements: &mut [ElementState],
+) {
+    let mesh = &model.mesh;
+    let d = &statics.displacements;
+    for &(top, bottom) in ranges {
+        // The nodes of the range and their unwrapped contact angle.
+        let nodes: Vec<usize> = (0..mesh.nodes.len())
+            .filter(|&k| mesh.nodes[k].md >= top && mesh.nodes[k].md <= bottom)
+            .collect();
+        if nodes.len() < 3 {
+            continue;
+        }
+        let mut angle: Vec<f64> = Vec::with_capacity(nodes.len());
+        for &k in &nodes {
+            let raw = d[6 * k + 1].atan2(d[6 * k]);
+            let next = match angle.last() {
+                Some(&last) => {
+                    last + (raw - last + std::f64::consts::PI)
+                        .rem_euclid(2.0 * std::f64::consts::PI)
+                        - std::f64::consts::PI
+                }
+                None => raw,
+            };
+            angle.push(next);
+        }
+        let md: Vec<f64> = nodes.iter().map(|&k| mesh.nodes[k].md).collect();
+        for state in elements
+            .iter_mut()
+            .filter(|s| s.md_top >= top && s.md_bottom <= bottom)
+        {
+            let el = &mesh.elements[state.element];
+            let ei = el.section.young_modulus * el.section.inertia;
+            let compression = (-state.axial_force).max(f64::MIN_POSITIVE);
+            let pitch = 2.0 * std::f64::consts::PI * (2.0 * ei / compression).sqrt();
+            let middle = 0.5 * (state.md_top + state.md_bottom);
+            let window: Vec<usize> = (0..nodes.len())
+                .filter(|&i| (md[i] - middle).abs() <= 0.5 * pitch)
+                .collect();
+            let (Some(&first), Some(&last)) = (window.first(), window.last()) else {
+                continue;
+            };
+            let length = md[last] - md[first];
+            let rate = if length > 0.0 {
+                (angle[last] - angle[first]).abs() / length
+            } else {
+                0.0
+            };
+            state.state = if rate * pitch >= std::f64::consts::PI {
+                State::Helical
+            } else {
+                State::Sinusoidal
+            };
+        }
+    }
 }
