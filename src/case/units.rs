@@ -1034,6 +1034,9 @@ impl Pass<'_> {
                     self.units.system.name()
                 ),
             )),
+            // In SI a bare number reads the same whatever the sibling says: the validation
+            // names a missing or unknown `kind` itself.
+            (Some(BySibling(..)), Some(_)) if self.si => Ok(()),
             (Some(BySibling(sibling, map)), Some(x)) => Err(key_error(
                 key,
                 format!(
