@@ -18,6 +18,19 @@
 //! independent program); the hook load of `summary.json` as the report formats it
 //! (kN to 0.1).
 //!
+//! The oilfield paper case (`cases/paper_s_well_oilfield.toml`, `[units] system =
+//! "oilfield"`, force in klbf, torque in kft.lbf) shows its numbers in those units: the
+//! hook load of `summary.json` (SI, N) over the exact klbf, 1000 lbf = 4448.2216152605 N
+//! (NIST SP 811, 2008, B.8), to 0.01 klbf (the report's 0.1 kN resolution, no coarser:
+//! `UnitSystem::decimals`), and no "kN" anywhere on the page.
+//!
+//! The paper case with excitations (`cases/paper_s_well_response.toml`) shows the worst
+//! summed stress of `summary.json` (`response_worst_stress_pa`, its rpm and MD) as the
+//! report writes them (MPa to 0.1, rpm to 0.1, m to 0.1), the stress limit, and the three
+//! figures of the forced response (response.svg, stress_profile.svg, safe_windows.svg)
+//! inline: each file's `<svg>` element is on the page, byte for byte after its opening
+//! `<svg` (where the report adds `role` and `aria-label`).
+//!
 //! A second case whose static solve fails (a string held by nothing under gravity) must
 //! still leave a report, with the error and the later stages "not computed", and exit 1;
 //! written into the folder of an earlier successful run, it shows none of that run's
@@ -201,9 +214,9 @@ fn the_report_is_self_contained_and_escapes_user_text() {
     assert!(hook > 0.0);
     let text = format!("{:.1}\u{a0}kN", hook / 1e3);
     assert!(html.contains(&text), "no hook load {text}");
-    // The forced-response place, marked.
+    // The forced-response section, marked: this case has no excitations.
     assert!(html.contains("id=\"forced-response\""));
-    assert!(html.contains("Not computed: this run has no forced-response stage."));
+    assert!(html.contains("Not computed: the case has no excitations"));
     cleanup(&out_dir);
 }
 
@@ -228,6 +241,99 @@ fn a_failed_stage_still_leaves_a_report() {
     assert!(html.contains("unheld &lt;string&gt;"));
     assert!(html.contains("<h2>Static equilibrium</h2>\n<p>Not computed.</p>"));
     assert!(html.contains("<h2>Modal basis</h2>\n<p>Not computed.</p>"));
+    cleanup(&out_dir);
+}
+
+/// Runs `report` on a case file of `cases/`; (report text, summary.json, output dir).
+fn report_of_case(file: &str, label: &str) -> (String, serde_json::Value, std::path::PathBuf) {
+    let out_dir = common::temp_dir(label).join("out");
+    let out = common::run_drillstring(["report", file, "-o", &out_dir.to_string_lossy()]);
+    assert!(
+        out.status.success(),
+        "report {file} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(out_dir.join("report.html")).expect("report.html");
+    let summary = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json parses");
+    (html, summary, out_dir)
+}
+
+#[test]
+fn an_oilfield_case_is_reported_in_its_units() {
+    let (html, summary, out_dir) = report_of_case("cases/paper_s_well_oilfield.toml", "oilfield");
+    assert_self_contained(&html);
+    let hook = summary["hook_load"].as_f64().expect("hook_load (N)");
+    assert!(hook > 0.0);
+    let text = format!("{:.2}\u{a0}klbf", hook / 4448.2216152605);
+    let row = format!("<th scope=\"row\">Hook load</th><td>{text}</td>");
+    assert!(html.contains(&row), "no key-results row {row}");
+    assert!(
+        !html.contains("kN"),
+        "an SI force unit in an oilfield report"
+    );
+    // Depths in ft, diameters in in, the mud in ppg.
+    assert!(html.contains("\u{a0}ft"));
+    assert!(html.contains("8.500\u{a0}in"), "the 8 1/2 in hole");
+    assert!(html.contains("\u{a0}ppg"));
+    assert!(html.contains("\u{a0}kft.lbf"));
+    cleanup(&out_dir);
+}
+
+#[test]
+fn the_forced_response_is_reported_with_its_figures() {
+    let (html, summary, out_dir) = report_of_case("cases/paper_s_well_response.toml", "response");
+    assert_self_contained(&html);
+    let stress = summary["response_worst_stress_pa"]
+        .as_f64()
+        .expect("worst stress (Pa)");
+    let rpm = summary["response_worst_stress_rpm"].as_f64().expect("rpm");
+    let md = summary["response_worst_stress_md"].as_f64().expect("md");
+    assert!(stress > 0.0);
+    let worst = format!(
+        "{:.1}\u{a0}MPa at {rpm:.1}\u{a0}rpm, MD {md:.1}\u{a0}m",
+        stress / 1e6
+    );
+    assert!(html.contains(&worst), "no worst stress {worst}");
+    let limit = summary["response_stress_limit_pa"].as_f64().expect("limit");
+    let limit = format!(
+        "<th scope=\"row\">Stress limit</th><td>{:.1}\u{a0}MPa</td>",
+        limit / 1e6
+    );
+    assert!(html.contains(&limit), "no {limit}");
+    for name in ["bha unbalance", "bit bounce", "bit torque"] {
+        assert!(
+            html.contains(&format!("<td>{name}</td>")),
+            "no excitation {name}"
+        );
+    }
+    // The safe windows of summary.json, each a row.
+    let windows = summary["safe_windows_rpm"].as_array().expect("windows");
+    for w in windows {
+        let (a, b) = (w[0].as_f64().expect("from"), w[1].as_f64().expect("to"));
+        let row = format!("<td>{a:.1}\u{a0}rpm</td><td>{b:.1}\u{a0}rpm</td>");
+        assert!(html.contains(&row), "no safe window {row}");
+    }
+    if windows.is_empty() {
+        assert!(html.contains("None: no speed of the sweep is safe."));
+    }
+    // The three figures, inline in the forced-response section.
+    let section = &html[html.find("id=\"forced-response\"").expect("section")..];
+    let section = &section[..section.find("</section>").expect("section end")];
+    for file in ["response.svg", "stress_profile.svg", "safe_windows.svg"] {
+        let svg = std::fs::read_to_string(out_dir.join(file)).expect("figure written");
+        let start = svg.find("<svg").expect("an svg element") + "<svg".len();
+        let end = svg.rfind("</svg>").expect("closed");
+        assert!(
+            section.contains(&svg[start..end]),
+            "{file} is not inline in the forced-response section"
+        );
+    }
+    assert_eq!(section.matches("<svg ").count(), 3);
+    // The seven figures of the other sections as well.
+    assert_eq!(html.matches("<svg ").count(), 10);
     cleanup(&out_dir);
 }
 

@@ -148,7 +148,7 @@ impl Outputs {
         reproduce: super::html::Reproduce,
     ) -> Result<Option<PathBuf>, Error> {
         use super::html::{self, Figure, Place};
-        const FIGURES: [(Place, &str, &str); 7] = [
+        const FIGURES: [(Place, &str, &str); 10] = [
             (Place::Well, "well_trajectory.svg", "Well trajectory: plan view, vertical section and 3D view, with the section bottoms (paper Fig. 5)."),
             (Place::Statics, "static_displacements.svg", "Static displacements against MD: lateral u, v with the clearance, radial against the clearance, axial w (paper Fig. 6)."),
             (Place::Statics, "contact_forces.svg", "Normal contact force, friction force and friction torque at the nodes (paper Fig. 7)."),
@@ -156,6 +156,9 @@ impl Outputs {
             (Place::Statics, "axial_force_torque.svg", "Axial force and torque along the string, with friction (solid) and without (dashed) (paper Fig. 9)."),
             (Place::Campbell, "campbell.svg", "Campbell diagram: frequency of every track against speed, the excitation lines and the critical speeds (paper Fig. 10)."),
             (Place::Campbell, "growth_rate.svg", "Growth rate of every track against speed; positive is unstable."),
+            (Place::Response, "response.svg", "Forced response against speed: the largest alternating bending stress of each excitation and their sum (log scale), the stress limit dashed, the critical speeds in grey."),
+            (Place::Response, "stress_profile.svg", "Bending stress and orbit semi-axis along the string, per excitation and summed, at the speed of the worst summed stress."),
+            (Place::Response, "safe_windows.svg", "Campbell diagram with the safe speed windows of the forced response shaded."),
         ];
         let Some(dir) = &self.dir else {
             return Ok(None);
@@ -183,6 +186,7 @@ impl Outputs {
             buckling: r.buckling.as_ref(),
             basis: r.basis.as_ref(),
             campbell: r.campbell.as_ref(),
+            response: r.response.as_ref(),
             warnings: &r.warnings,
             failure,
             figures,
@@ -428,6 +432,12 @@ impl Outputs {
             let c = self.run.campbell.as_ref();
             plot::response_vs_speed(m, r, c, &d.join("response.svg")).map_err(plot_err)?;
             plot::stress_profile(m, r, &d.join("stress_profile.svg")).map_err(plot_err)?;
+            self.drawn.push("response.svg");
+            // The stress profile is drawn at the worst speed: none without one.
+            if r.worst.is_some() {
+                self.drawn.push("stress_profile.svg");
+            }
+            // Without a Campbell diagram there is no safe-windows figure to inline.
             if let Some(c) = c {
                 plot::campbell_with_safe_windows(
                     m,
@@ -436,9 +446,8 @@ impl Outputs {
                     &d.join("safe_windows.svg"),
                 )
                 .map_err(plot_err)?;
+                self.drawn.push("safe_windows.svg");
             }
-            self.drawn
-                .extend(["response.svg", "stress_profile.svg", "safe_windows.svg"]);
         }
         for (name, text) in tables {
             self.add(name, text)?;

@@ -8,6 +8,7 @@ use crate::Model;
 
 /// The case section, with the well figure(s) already inlined in `figures`.
 pub fn section(model: &Model, figures: &str) -> String {
+    let u = &model.case.units;
     let case = &model.case;
     let mesh = &model.mesh;
     let bit = &mesh.nodes[mesh.bit_node];
@@ -29,27 +30,27 @@ pub fn section(model: &Model, figures: &str) -> String {
             format!(
                 "{} stations to MD {}, largest inclination {max_inc:.1}°",
                 case.stations.len(),
-                quantity(Quantity::Depth, model.well.survey_end_md())
+                quantity(u, Quantity::Depth, model.well.survey_end_md())
             ),
         ),
         (
             "Largest dogleg severity on the string",
-            quantity(Quantity::DoglegSeverity, max_dls),
+            quantity(u, Quantity::DoglegSeverity, max_dls),
         ),
         (
             "String",
             format!(
                 "{} long, BHA {}",
-                quantity(Quantity::Length, mesh.string_length()),
-                quantity(Quantity::Length, case.bha_length())
+                quantity(u, Quantity::Length, mesh.string_length()),
+                quantity(u, Quantity::Length, case.bha_length())
             ),
         ),
         (
             "Bit",
             format!(
                 "MD {}, TVD {}",
-                quantity(Quantity::Depth, bit.md),
-                quantity(Quantity::Depth, bit.position[2])
+                quantity(u, Quantity::Depth, bit.md),
+                quantity(u, Quantity::Depth, bit.position[2])
             ),
         ),
         (
@@ -66,9 +67,9 @@ pub fn section(model: &Model, figures: &str) -> String {
             "Loads at the bit",
             format!(
                 "WOB {}, TOB {}, gravity {}",
-                quantity(Quantity::Force, case.loads.wob),
-                quantity(Quantity::Torque, case.loads.tob),
-                quantity(Quantity::Acceleration, case.loads.gravity)
+                quantity(u, Quantity::Force, case.loads.wob),
+                quantity(u, Quantity::Torque, case.loads.tob),
+                quantity(u, Quantity::Acceleration, case.loads.gravity)
             ),
         ),
         (
@@ -76,9 +77,9 @@ pub fn section(model: &Model, figures: &str) -> String {
             match &case.fluid {
                 Some(f) => format!(
                     "density {}, friction factor {}, kinematic viscosity {}",
-                    quantity(Quantity::Density, f.density),
+                    quantity(u, Quantity::Density, f.density),
                     f.friction_factor,
-                    quantity(Quantity::Viscosity, f.kinematic_viscosity)
+                    quantity(u, Quantity::Viscosity, f.kinematic_viscosity)
                 ),
                 None => "none".into(),
             },
@@ -87,9 +88,9 @@ pub fn section(model: &Model, figures: &str) -> String {
             "Contact",
             if case.contact.enabled {
                 format!(
-                    "stiffness {}, regularization {:e} 1/m",
-                    quantity(Quantity::Stiffness, case.contact.stiffness),
-                    case.contact.regularization
+                    "stiffness {}, regularization {}",
+                    quantity(u, Quantity::Stiffness, case.contact.stiffness),
+                    quantity(u, Quantity::InverseLength, case.contact.regularization)
                 )
             } else {
                 "off".into()
@@ -140,6 +141,7 @@ fn on_off(b: bool) -> &'static str {
 }
 
 fn campbell_settings(model: &Model) -> String {
+    let u = &model.case.units;
     let c = &model.case.campbell;
     let (lo, hi) = c
         .speeds_rpm
@@ -151,8 +153,8 @@ fn campbell_settings(model: &Model) -> String {
     format!(
         "{} speeds from {} to {}, {} basis modes, excitation orders {}",
         c.speeds_rpm.len(),
-        quantity(Quantity::Speed, lo),
-        quantity(Quantity::Speed, hi),
+        quantity(u, Quantity::Speed, lo),
+        quantity(u, Quantity::Speed, hi),
         c.modes,
         if orders.is_empty() {
             "none".into()
@@ -163,13 +165,14 @@ fn campbell_settings(model: &Model) -> String {
 }
 
 fn constraints(model: &Model) -> String {
+    let u = &model.case.units;
     let fixed: Vec<String> = (0..model.mesh.nodes.len())
         .filter_map(|k| {
             let names = model.dofs.constrained_names(k);
             (!names.is_empty()).then(|| {
                 format!(
                     "node {k} (MD {}): {}",
-                    quantity(Quantity::Depth, model.mesh.nodes[k].md),
+                    quantity(u, Quantity::Depth, model.mesh.nodes[k].md),
                     names.join(" ")
                 )
             })
@@ -185,6 +188,7 @@ fn constraints(model: &Model) -> String {
 /// Each well section with its depth range, diameter, friction and the clearance of the
 /// nodes in it.
 fn sections_table(model: &Model) -> Table {
+    let u = &model.case.units;
     let mut t = Table::new(
         "data",
         &[
@@ -208,17 +212,17 @@ fn sections_table(model: &Model) -> Table {
             });
         t.row(vec![
             sec.name.clone(),
-            quantity(Quantity::Depth, top),
-            quantity(Quantity::Depth, sec.bottom_md),
-            quantity(Quantity::Diameter, sec.diameter),
+            quantity(u, Quantity::Depth, top),
+            quantity(u, Quantity::Depth, sec.bottom_md),
+            quantity(u, Quantity::Diameter, sec.diameter),
             format!("{:.2}", sec.friction),
             if n == 0 {
                 "no node of the string".into()
             } else {
                 format!(
                     "{} to {}",
-                    quantity(Quantity::Diameter, lo),
-                    quantity(Quantity::Diameter, hi)
+                    quantity(u, Quantity::Diameter, lo),
+                    quantity(u, Quantity::Diameter, hi)
                 )
             },
         ]);
@@ -229,6 +233,7 @@ fn sections_table(model: &Model) -> Table {
 
 /// The components as the case lists them, with the drill pipe's joints as meshed.
 fn string_table(model: &Model) -> Table {
+    let u = &model.case.units;
     let mut t = Table::new(
         "data",
         &[
@@ -258,7 +263,7 @@ fn string_table(model: &Model) -> Table {
                 format!(
                     "{} joints (the top one cut to {})",
                     whole + 1.0,
-                    quantity(Quantity::Length, top)
+                    quantity(u, Quantity::Length, top)
                 )
             } else {
                 format!("{whole} joints")
@@ -270,17 +275,17 @@ fn string_table(model: &Model) -> Table {
             c.kind.label().into(),
             c.name.clone(),
             count,
-            quantity(Quantity::Length, c.length),
-            quantity(Quantity::Diameter, c.od),
-            quantity(Quantity::Diameter, c.id),
+            quantity(u, Quantity::Length, c.length),
+            quantity(u, Quantity::Diameter, c.od),
+            quantity(u, Quantity::Diameter, c.id),
             elements.to_string(),
             c.material.name.clone(),
             match &c.tool_joint {
                 Some(j) => format!(
                     "{} long, OD {}, ID {}",
-                    quantity(Quantity::Length, j.length),
-                    quantity(Quantity::Diameter, j.od),
-                    quantity(Quantity::Diameter, j.id)
+                    quantity(u, Quantity::Length, j.length),
+                    quantity(u, Quantity::Diameter, j.od),
+                    quantity(u, Quantity::Diameter, j.id)
                 ),
                 None => "none".into(),
             },
@@ -291,12 +296,13 @@ fn string_table(model: &Model) -> Table {
 
 /// Lumped disks and supports, one row each.
 fn parts_table(model: &Model) -> Table {
+    let u = &model.case.units;
     let mut t = Table::new("data", &["Part", "Name", "At", "Properties"]);
     let at = |a: ConstraintAt| {
         let node = model.mesh.node_at(a);
         format!(
             "node {node}, MD {}",
-            quantity(Quantity::Depth, model.mesh.nodes[node].md)
+            quantity(u, Quantity::Depth, model.mesh.nodes[node].md)
         )
     };
     for d in &model.case.disks {
@@ -306,9 +312,9 @@ fn parts_table(model: &Model) -> Table {
             at(d.at),
             format!(
                 "mass {}, Ip {}, Id {}",
-                quantity(Quantity::Mass, d.mass),
-                quantity(Quantity::Inertia, d.polar_inertia),
-                quantity(Quantity::Inertia, d.diametral_inertia)
+                quantity(u, Quantity::Mass, d.mass),
+                quantity(u, Quantity::Inertia, d.polar_inertia),
+                quantity(u, Quantity::Inertia, d.diametral_inertia)
             ),
         ]);
     }
@@ -319,13 +325,13 @@ fn parts_table(model: &Model) -> Table {
             p.name.clone(),
             at(p.at),
             format!(
-                "kxx {}, kxy {}, kyx {}, kyy {}, axial {}, torsional {:e} N·m/rad",
-                quantity(Quantity::Stiffness, k[0][0]),
-                quantity(Quantity::Stiffness, k[0][1]),
-                quantity(Quantity::Stiffness, k[1][0]),
-                quantity(Quantity::Stiffness, k[1][1]),
-                quantity(Quantity::Stiffness, p.axial_stiffness),
-                p.torsional_stiffness
+                "kxx {}, kxy {}, kyx {}, kyy {}, axial {}, torsional {}",
+                quantity(u, Quantity::Stiffness, k[0][0]),
+                quantity(u, Quantity::Stiffness, k[0][1]),
+                quantity(u, Quantity::Stiffness, k[1][0]),
+                quantity(u, Quantity::Stiffness, k[1][1]),
+                quantity(u, Quantity::Stiffness, p.axial_stiffness),
+                quantity(u, Quantity::TorsionalStiffness, p.torsional_stiffness)
             ),
         ]);
     }

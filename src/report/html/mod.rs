@@ -4,9 +4,11 @@
 //! (`docs/report.md`).
 //!
 //! - `markup`: escaping of user text, tables;
-//! - `format`: the one function that writes a dimensional number ([`quantity`]);
+//! - `format`: the one function that writes a dimensional number ([`quantity`]), in the
+//!   case's units;
 //! - `case`: the case section (well, sections, string);
-//! - `results`: the sections of the stages (statics, buckling, modal basis, Campbell);
+//! - `results`: the sections of the stages (statics, buckling, modal basis, Campbell,
+//!   forced response);
 //! - `notes`: the model's notes and departures from the paper, in short;
 //! - `sha256`: the hash of the input files (reproduce section).
 
@@ -25,6 +27,7 @@ use super::OutputError;
 use crate::buckling::Buckling;
 use crate::campbell::Campbell;
 use crate::modal::basis::ModalBasis;
+use crate::response::Response;
 use crate::statics::StaticSolution;
 use crate::Model;
 use markup::{facts, para};
@@ -37,6 +40,7 @@ pub enum Place {
     Well,
     Statics,
     Campbell,
+    Response,
 }
 
 /// A figure as the plot code wrote it (the text of an SVG file).
@@ -105,6 +109,8 @@ pub struct Report<'a> {
     pub buckling: Option<&'a Buckling>,
     pub basis: Option<&'a ModalBasis>,
     pub campbell: Option<&'a Campbell>,
+    /// The forced response (`None`: the case has no excitations, or it did not run).
+    pub response: Option<&'a Response>,
     pub warnings: &'a [String],
     /// The error that stopped the run before its last stage, if one did.
     pub failure: Option<String>,
@@ -150,14 +156,19 @@ impl Report<'_> {
             self.statics,
             &self.figures_of(Place::Statics),
         ));
-        s.push_str(&results::buckling(self.buckling));
-        s.push_str(&results::modal_basis(self.basis));
+        let u = &self.model.case.units;
+        s.push_str(&results::buckling(u, self.buckling));
+        s.push_str(&results::modal_basis(u, self.basis));
         s.push_str(&results::campbell(
             self.model,
             self.campbell,
             &self.figures_of(Place::Campbell),
         ));
-        s.push_str(&forced_response());
+        s.push_str(&results::forced_response(
+            self.model,
+            self.response,
+            &self.figures_of(Place::Response),
+        ));
         s.push_str(&self.warnings_section());
         s.push_str(&notes::section());
         s.push_str(&self.reproduce_section());
@@ -179,14 +190,15 @@ impl Report<'_> {
 
     /// The headline numbers, first on the page.
     fn key_results(&self) -> String {
+        let u = &self.model.case.units;
         let not = || "not computed".to_string();
         let mut rows: Vec<(&str, String)> = Vec::new();
         match self.statics {
             Some(st) => {
-                rows.push(("Hook load", quantity(Quantity::Force, st.hook_load)));
+                rows.push(("Hook load", quantity(u, Quantity::Force, st.hook_load)));
                 rows.push((
                     "Surface torque",
-                    quantity(Quantity::Torque, st.surface_torque),
+                    quantity(u, Quantity::Torque, st.surface_torque),
                 ));
             }
             None => {
@@ -196,7 +208,8 @@ impl Report<'_> {
         }
         rows.push((
             "Critical WOB",
-            self.buckling.map_or_else(not, results::critical_wob_text),
+            self.buckling
+                .map_or_else(not, |b| results::critical_wob_text(u, b)),
         ));
         rows.push((
             "Static equilibrium",
@@ -211,7 +224,7 @@ impl Report<'_> {
                     .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))))
                     .map_or_else(
                         || "none in the speed range".to_string(),
-                        |v| quantity(Quantity::Speed, v),
+                        |v| quantity(u, Quantity::Speed, v),
                     ),
                 results::onset_text(self.model, c),
             ),
@@ -281,17 +294,6 @@ fn contents() -> String {
     }
     s.push_str("</ol>\n</nav>\n");
     s
-}
-
-/// Forced response and safe speed windows: the place is kept for the stage that will
-/// compute them (issue 17, item 4). Until a run has that stage, it says so.
-// FORCED RESPONSE: when `pipeline::Run` gets the stage, pass its result in `Report` and
-// render its tables and figure here instead of "not computed".
-fn forced_response() -> String {
-    format!(
-        "<section id=\"forced-response\">\n<h2>Forced response and safe windows</h2>\n{}</section>\n",
-        para("Not computed: this run has no forced-response stage.")
-    )
 }
 
 /// A figure's SVG inline, scaled to the page width, with its caption. Only the `<svg>`

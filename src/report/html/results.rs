@@ -6,8 +6,11 @@ use super::markup::{escape, facts, para, Table};
 use crate::buckling::criteria::State;
 use crate::buckling::Buckling;
 use crate::campbell::Campbell;
+use crate::case::units::UnitSystem;
+use crate::case::{ExcitationKind, ResponseModel};
 use crate::modal::basis::ModalBasis;
 use crate::model::dofs::Kind;
+use crate::response::Response;
 use crate::statics::StaticSolution;
 use crate::Model;
 
@@ -29,6 +32,7 @@ fn kind_name(k: Kind) -> &'static str {
 
 /// The static equilibrium: headline numbers, the contacts section by section, figures.
 pub fn statics(model: &Model, st: Option<&StaticSolution>, figures: &str) -> String {
+    let u = &model.case.units;
     let title = "Static equilibrium";
     let Some(st) = st else {
         return not_computed("statics", title);
@@ -40,12 +44,16 @@ pub fn statics(model: &Model, st: Option<&StaticSolution>, figures: &str) -> Str
     } else {
         "without friction"
     };
-    let stages: Vec<String> = st.lambda_stages.iter().map(|l| format!("{l:e}")).collect();
+    let stages: Vec<String> = st
+        .lambda_stages
+        .iter()
+        .map(|&l| quantity(u, Quantity::InverseLength, l))
+        .collect();
     let rows = vec![
-        ("Hook load", quantity(Quantity::Force, st.hook_load)),
+        ("Hook load", quantity(u, Quantity::Force, st.hook_load)),
         (
             "Surface torque",
-            quantity(Quantity::Torque, st.surface_torque),
+            quantity(u, Quantity::Torque, st.surface_torque),
         ),
         ("Solution", solution.to_string()),
         (
@@ -55,14 +63,14 @@ pub fn statics(model: &Model, st: Option<&StaticSolution>, figures: &str) -> Str
                 st.iterations, st.residual
             ),
         ),
-        ("Contact-law stages (lambda, 1/m)", stages.join(", ")),
+        ("Contact-law stages (lambda)", stages.join(", ")),
         (
             "Nodes in contact",
             format!("{} of {}", st.contact_count(), model.mesh.nodes.len()),
         ),
         (
             "Largest penetration",
-            quantity(Quantity::Penetration, st.max_penetration),
+            quantity(u, Quantity::Penetration, st.max_penetration),
         ),
     ];
     let mut s = open("statics", title);
@@ -76,6 +84,7 @@ pub fn statics(model: &Model, st: Option<&StaticSolution>, figures: &str) -> Str
 
 /// For each well section: nodes, nodes in contact, the largest contact force and where.
 fn contact_table(model: &Model, st: &StaticSolution) -> Table {
+    let u = &model.case.units;
     let mut t = Table::new(
         "data",
         &[
@@ -107,8 +116,8 @@ fn contact_table(model: &Model, st: &StaticSolution) -> Table {
         }
         let (force, md) = match largest {
             Some((f, md)) => (
-                quantity(Quantity::SmallForce, f),
-                quantity(Quantity::Depth, md),
+                quantity(u, Quantity::SmallForce, f),
+                quantity(u, Quantity::Depth, md),
             ),
             None => ("none".into(), "".into()),
         };
@@ -118,16 +127,16 @@ fn contact_table(model: &Model, st: &StaticSolution) -> Table {
             touching.to_string(),
             force,
             md,
-            quantity(Quantity::SmallForce, sum),
+            quantity(u, Quantity::SmallForce, sum),
         ]);
     }
     t
 }
 
 /// The critical WOB as one phrase.
-pub fn critical_wob_text(b: &Buckling) -> String {
+pub fn critical_wob_text(u: &UnitSystem, b: &Buckling) -> String {
     match (b.critical.value, &b.critical.reason) {
-        (Some(v), _) => quantity(Quantity::Force, v),
+        (Some(v), _) => quantity(u, Quantity::Force, v),
         (None, Some(reason)) => format!("none ({reason})"),
         (None, None) => "none".into(),
     }
@@ -145,19 +154,19 @@ pub fn stability_text(b: &Buckling) -> &'static str {
 }
 
 /// Buckling: the critical WOB, the stability of the equilibrium, the buckled ranges.
-pub fn buckling(b: Option<&Buckling>) -> String {
+pub fn buckling(u: &UnitSystem, b: Option<&Buckling>) -> String {
     let title = "Buckling";
     let Some(b) = b else {
         return not_computed("buckling", title);
     };
     let count = |state: State| b.elements.iter().filter(|e| e.state == state).count();
     let rows = vec![
-        ("Critical WOB", critical_wob_text(b)),
+        ("Critical WOB", critical_wob_text(u, b)),
         (
             "First buckling mode largest near",
             b.critical.mode_md.map_or_else(
                 || "not determined".into(),
-                |md| format!("MD {}", quantity(Quantity::Depth, md)),
+                |md| format!("MD {}", quantity(u, Quantity::Depth, md)),
             ),
         ),
         ("Static equilibrium", stability_text(b).into()),
@@ -189,9 +198,9 @@ pub fn buckling(b: Option<&Buckling>) -> String {
         let mut t = Table::new("data", &["From MD", "To MD", "Length"]);
         for &(top, bottom) in &b.buckled_ranges {
             t.row(vec![
-                quantity(Quantity::Depth, top),
-                quantity(Quantity::Depth, bottom),
-                quantity(Quantity::Length, bottom - top),
+                quantity(u, Quantity::Depth, top),
+                quantity(u, Quantity::Depth, bottom),
+                quantity(u, Quantity::Length, bottom - top),
             ]);
         }
         s.push_str(&t.html());
@@ -201,7 +210,7 @@ pub fn buckling(b: Option<&Buckling>) -> String {
 }
 
 /// The modal basis at rest: one row a mode, the rigid-body modes first (as `modes.csv`).
-pub fn modal_basis(basis: Option<&ModalBasis>) -> String {
+pub fn modal_basis(u: &UnitSystem, basis: Option<&ModalBasis>) -> String {
     let title = "Modal basis";
     let Some(b) = basis else {
         return not_computed("modal-basis", title);
@@ -255,7 +264,7 @@ pub fn modal_basis(basis: Option<&ModalBasis>) -> String {
     for (m, (f, k, r)) in rigid_modes.chain(others).enumerate() {
         t.row(vec![
             (m + 1).to_string(),
-            quantity(Quantity::Frequency, f),
+            quantity(u, Quantity::Frequency, f),
             kind_name(k.kind).into(),
             format!("{:.3}", k.n_f),
             format!("{:.3}", k.n_t),
@@ -272,10 +281,11 @@ pub fn modal_basis(basis: Option<&ModalBasis>) -> String {
 
 /// The stability of the run over its speed range, as one phrase.
 pub fn onset_text(model: &Model, c: &Campbell) -> String {
+    let u = &model.case.units;
     match c.instability_onset_rpm() {
         Some(onset) => format!(
             "UNSTABLE from {} ({} unstable ranges)",
-            quantity(Quantity::Speed, onset),
+            quantity(u, Quantity::Speed, onset),
             c.instabilities.len()
         ),
         None => {
@@ -287,8 +297,8 @@ pub fn onset_text(model: &Model, c: &Campbell) -> String {
                 });
             format!(
                 "stable from {} to {}",
-                quantity(Quantity::Speed, lo),
-                quantity(Quantity::Speed, hi)
+                quantity(u, Quantity::Speed, lo),
+                quantity(u, Quantity::Speed, hi)
             )
         }
     }
@@ -296,6 +306,7 @@ pub fn onset_text(model: &Model, c: &Campbell) -> String {
 
 /// The Campbell diagram: its figures, the critical speeds, the instability ranges.
 pub fn campbell(model: &Model, c: Option<&Campbell>, figures: &str) -> String {
+    let u = &model.case.units;
     let title = "Campbell diagram, critical speeds, stability";
     let Some(c) = c else {
         return not_computed("campbell", title);
@@ -326,8 +337,8 @@ pub fn campbell(model: &Model, c: Option<&Campbell>, figures: &str) -> String {
         let mut t = Table::new("data", &["Speed", "Frequency", "Kind", "Track", "Order"]);
         for x in &c.critical_speeds {
             t.row(vec![
-                quantity(Quantity::Speed, x.speed_rpm),
-                quantity(Quantity::Frequency, x.frequency_hz),
+                quantity(u, Quantity::Speed, x.speed_rpm),
+                quantity(u, Quantity::Frequency, x.frequency_hz),
                 kind_name(x.kind).into(),
                 x.track.to_string(),
                 x.order.to_string(),
@@ -342,8 +353,8 @@ pub fn campbell(model: &Model, c: Option<&Campbell>, figures: &str) -> String {
         let mut t = Table::new("data", &["From", "To", "Kind", "Track", "Onset"]);
         for r in &c.instabilities {
             t.row(vec![
-                quantity(Quantity::Speed, r.from_rpm),
-                quantity(Quantity::Speed, r.to_rpm),
+                quantity(u, Quantity::Speed, r.from_rpm),
+                quantity(u, Quantity::Speed, r.to_rpm),
                 kind_name(r.kind).into(),
                 r.track.to_string(),
                 if r.onset_refined {
@@ -356,6 +367,102 @@ pub fn campbell(model: &Model, c: Option<&Campbell>, figures: &str) -> String {
         }
         s.push_str(&t.html());
     }
+    s.push_str("</section>\n");
+    s
+}
+
+/// The forced response and safe windows: the excitations, the worst summed stress, the
+/// stress limit, the safe speed ranges, its figures. Not computed when the case has no
+/// excitations, or when the run stopped before this stage.
+pub fn forced_response(model: &Model, r: Option<&Response>, figures: &str) -> String {
+    let u = &model.case.units;
+    let (id, title) = ("forced-response", "Forced response and safe windows");
+    let Some(r) = r else {
+        let why = if model.case.excitations.is_empty() {
+            "Not computed: the case has no excitations ([[excitations]], docs/forced-response.md)."
+        } else {
+            "Not computed."
+        };
+        return format!("{}{}</section>\n", open(id, title), para(why));
+    };
+    let safe = r.safe.iter().filter(|&&s| s).count();
+    let rows = vec![
+        (
+            "Model",
+            match r.model {
+                ResponseModel::Full => "full banded model",
+                ResponseModel::Reduced => "pseudo-modal basis (reduced)",
+            }
+            .to_string(),
+        ),
+        (
+            "Worst alternating bending stress",
+            match r.worst {
+                Some(w) => format!(
+                    "{} at {}, MD {} (the excitations' stresses summed at each node)",
+                    quantity(u, Quantity::Stress, w.stress_pa),
+                    quantity(u, Quantity::Speed, w.speed_rpm),
+                    quantity(u, Quantity::Depth, w.md)
+                ),
+                None => "none (no excitation)".into(),
+            },
+        ),
+        (
+            "Stress limit",
+            quantity(u, Quantity::Stress, r.stress_limit),
+        ),
+        (
+            "Safe speeds",
+            format!("{safe} of the {} speeds of the sweep", r.speeds_rpm.len()),
+        ),
+    ];
+    let mut s = open(id, title);
+    s.push_str(&facts(&rows));
+    s.push_str("<h3>Excitations</h3>\n");
+    let mut t = Table::new("data", &["Name", "Kind", "At", "Order", "Amplitude"]);
+    for x in &r.excitations {
+        let node = model.mesh.node_at(x.at);
+        let amplitude = match x.kind {
+            ExcitationKind::Unbalance => {
+                format!(
+                    "m e = {}",
+                    quantity(u, Quantity::MassEccentricity, x.amplitude)
+                )
+            }
+            ExcitationKind::Lateral | ExcitationKind::Axial => {
+                quantity(u, Quantity::SmallForce, x.amplitude)
+            }
+            ExcitationKind::Torsional => quantity(u, Quantity::Torque, x.amplitude),
+        };
+        t.row(vec![
+            x.name.clone(),
+            x.kind.label().into(),
+            format!(
+                "node {node}, MD {}",
+                quantity(u, Quantity::Depth, model.mesh.nodes[node].md)
+            ),
+            format!("{}", x.order),
+            amplitude,
+        ]);
+    }
+    s.push_str(&t.html());
+    s.push_str(&format!(
+        "<h3>Safe windows (summed stress below {}, no mode growing faster than allowed)</h3>\n",
+        quantity(u, Quantity::Stress, r.stress_limit)
+    ));
+    if r.safe_windows.is_empty() {
+        s.push_str(&para("None: no speed of the sweep is safe."));
+    } else {
+        let mut t = Table::new("data", &["From", "To"]);
+        for &(from, to) in &r.safe_windows {
+            t.row(vec![
+                quantity(u, Quantity::Speed, from),
+                quantity(u, Quantity::Speed, to),
+            ]);
+        }
+        s.push_str(&t.html());
+    }
+    s.push_str(figures);
     s.push_str("</section>\n");
     s
 }
