@@ -224,24 +224,7 @@ pub(super) fn validate(
                 let key = "campbell.speeds_rpm";
                 non_negative(file, &format!("{key}.from"), from)?;
                 positive(file, &format!("{key}.step"), step)?;
-                if !(to.is_finite() && to >= from) {
-                    return Err(invalid(
-                        file,
-                        format!("{key}.to"),
-                        format!("must be >= from ({from}), got {to}"),
-                    ));
-                }
-                let n = ((to - from) / step + 1e-9).floor() as usize;
-                if n > 100_000 {
-                    return Err(invalid(file, key, "more than 100000 speeds"));
-                }
-                let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
-                if let Some(&last) = v.last() {
-                    if to - last > 1e-9 * step.max(1.0) {
-                        v.push(to);
-                    }
-                }
-                v
+                range_values(file, key, (from, to, step), 100_000, "speeds")?
             }
             Some(SpeedsFile::List(list)) => {
                 if list.is_empty() {
@@ -996,6 +979,36 @@ fn validate_statics(raw: Option<StaticFile>, file: &Path) -> Result<StaticSettin
     })
 }
 
+/// The values of a `{ from, to, step }` range (`from` and `step` already checked): `from`,
+/// `from + step`, ... up to `to`, and `to` itself when the steps miss it; at most
+/// `limit` + 1 of them (`what`: what they are, for the message).
+fn range_values(
+    file: &Path,
+    key: &str,
+    (from, to, step): (f64, f64, f64),
+    limit: usize,
+    what: &str,
+) -> Result<Vec<f64>, CaseError> {
+    if !(to.is_finite() && to >= from) {
+        return Err(invalid(
+            file,
+            format!("{key}.to"),
+            format!("must be >= from ({from}), got {to}"),
+        ));
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize;
+    if n > limit {
+        return Err(invalid(file, key, format!("more than {limit} {what}")));
+    }
+    let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
+    if let Some(&last) = v.last() {
+        if to - last > 1e-9 * step.max(1.0) {
+            v.push(to);
+        }
+    }
+    Ok(v)
+}
+
 /// `[td]`: the broomstick plot's bit depths and friction factors, and the rig readings.
 fn validate_td(raw: Option<TdFile>, file: &Path, dir: &Path) -> Result<TdSettings, CaseError> {
     let Some(t) = raw else {
@@ -1013,24 +1026,13 @@ fn validate_td(raw: Option<TdFile>, file: &Path, dir: &Path) -> Result<TdSetting
             let key = "td.bit_depths";
             positive(file, &format!("{key}.from"), from)?;
             positive(file, &format!("{key}.step"), step)?;
-            if !(to.is_finite() && to >= from) {
-                return Err(invalid(
-                    file,
-                    format!("{key}.to"),
-                    format!("must be >= from ({from}), got {to}"),
-                ));
-            }
-            let n = ((to - from) / step + 1e-9).floor() as usize;
-            if n > 10_000 {
-                return Err(invalid(file, key, "more than 10000 bit depths"));
-            }
-            let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
-            if let Some(&last) = v.last() {
-                if to - last > 1e-9 * step.max(1.0) {
-                    v.push(to);
-                }
-            }
-            Some(v)
+            Some(range_values(
+                file,
+                key,
+                (from, to, step),
+                10_000,
+                "bit depths",
+            )?)
         }
     };
     let friction_factors = t
