@@ -16,7 +16,7 @@
 //! a zero eigenvalue, which the test for "no longer indefinite" allows for (a negative
 //! eigenvalue smaller than `NEUTRAL` of the tangent's largest entry counts as zero).
 
-use super::newton::{newton, Converged, Stiffness};
+use super::newton::{bounded_fraction, lateral_bounds, newton, Converged, Stiffness};
 use super::problem::{ContactState, Problem};
 use super::stiffness::StaticStiffness;
 use super::tangent::{self, StaticTangent};
@@ -42,10 +42,6 @@ const KICK: f64 = 0.1;
 /// A negative eigenvalue of the tangent above `-NEUTRAL` times its largest entry is the
 /// neutral turn of a helix about the axis of a vertical hole, not an instability.
 const NEUTRAL: f64 = 1e-13;
-
-/// Largest lateral step of a node in one step of the search, as a fraction of its
-/// clearance (as in Newton).
-const STEP_BOUND: f64 = 0.5;
 
 /// The contact laws of the descent, as fractions of the case's regularization: the
 /// smooth start's first, the case's last.
@@ -233,7 +229,7 @@ impl Search<'_> {
         iterations: &mut usize,
     ) -> Result<Vec<f64>, NotFound> {
         let problem = self.problem;
-        let (mesh, dofs) = (problem.mesh, problem.dofs);
+        let dofs = problem.dofs;
         let n = dofs.free_count();
         let mut d = start.to_vec();
         if let Some(mode) = mode {
@@ -245,16 +241,14 @@ impl Search<'_> {
         let mut terms = Vec::new();
         let mut lu_storage = None;
         let mut last_sigma: f64 = 0.0;
+        let lateral = lateral_bounds(problem);
         for step_count in 0..MAX_STEPS {
             let full = dofs.expand(&d);
             problem.contacts_into(&self.law, &full, &mut state);
             (self.stiffness.at)(&d, &mut k);
             problem.residual_into(&k, &d, &state, &mut r);
             let relative = Problem::norm(&r) / problem.load_norm;
-            let axial = self.static_stiffness.axial_forces(mesh, &full);
-            let k_t =
-                StaticTangent::new(problem, self.elastic, self.geometric.clone(), &state.nodes)
-                    .at(&axial);
+            let k_t = self.tangent(&full, &state);
             let neutral = NEUTRAL * k_t.max_abs();
             let lowest = match tangent::inertia(&k_t) {
                 Some(0) => None,
@@ -293,18 +287,7 @@ impl Search<'_> {
             let mut step: Vec<f64> = r.iter().map(|x| -x).collect();
             lu.solve_in_place(&mut step);
             lu_storage = Some(lu);
-            let alpha = self.step_bound(&step);
-            if std::env::var("DS_DEBUG").is_ok() {
-                let snorm = Problem::norm(&step);
-                let lat = (0..mesh.nodes.len())
-                    .filter_map(|k| {
-                        Some(d[dofs.free_index[6 * k]?].hypot(d[dofs.free_index[6 * k + 1]?]))
-                    })
-                    .fold(0.0f64, f64::max);
-                eprintln!(
-                    "   alpha {alpha:.3e} step {snorm:.3e} max lateral {lat:.3e} sigma {sigma:.3e}"
-                );
-            }
+            let alpha = bounded_fraction(&lateral, &step);
             for (x, s) in d.iter_mut().zip(&step) {
                 *x += alpha * s;
             }
@@ -325,10 +308,20 @@ impl Search<'_> {
         let problem = self.problem;
         let full = problem.dofs.expand(d);
         let state = problem.contacts(&self.law, &full);
-        let axial = self.static_stiffness.axial_forces(problem.mesh, &full);
-        let k_t = StaticTangent::new(problem, self.elastic, self.geometric.clone(), &state.nodes)
-            .at(&axial);
-        tangent::inertia(&k_t).is_some_and(|c| c > 0)
+        tangent::inertia(&self.tangent(&full, &state)).is_some_and(|c| c > 0)
+    }
+
+    /// The symmetric tangent `K_a + K_GF(F0) + K_b` at the full displacements `full`, whose
+    /// contacts are `state`.
+    fn tangent(&self, full: &[f64], state: &ContactState) -> BandMatrix {
+        let axial = self.static_stiffness.axial_forces(self.problem.mesh, full);
+        StaticTangent::new(
+            self.problem,
+            self.elastic,
+            self.geometric.clone(),
+            &state.nodes,
+        )
+        .at(&axial)
     }
 
     /// Adds `mode`, scaled so that the node it moves most moves by [`KICK`] of its
@@ -356,26 +349,5 @@ impl Search<'_> {
             *x += scale * m;
         }
         Ok(())
-    }
-
-    /// The fraction of `step` that keeps every node's lateral step within
-    /// [`STEP_BOUND`] of its clearance.
-    fn step_bound(&self, step: &[f64]) -> f64 {
-        let (mesh, dofs) = (self.problem.mesh, self.problem.dofs);
-        let mut alpha: f64 = 1.0;
-        for (node, nd) in mesh.nodes.iter().enumerate() {
-            if !self.problem.candidates[node] {
-                continue;
-            }
-            if let (Some(iu), Some(iv)) = (dofs.free_index[6 * node], dofs.free_index[6 * node + 1])
-            {
-                let s = step[iu].hypot(step[iv]);
-                let bound = STEP_BOUND * nd.clearance.max(2e-3);
-                if s > bound {
-                    alpha = alpha.min(bound / s);
-                }
-            }
-        }
-        alpha
     }
 }

@@ -100,14 +100,7 @@ pub(super) fn newton(
 ) -> Result<Converged, NewtonFailure> {
     let dofs = problem.dofs;
     let mesh = problem.mesh;
-    // Lateral dofs of contact candidates, with the step they may take in one iteration.
-    let lateral: Vec<(usize, usize, f64)> = (0..mesh.nodes.len())
-        .filter(|&k| problem.candidates[k])
-        .filter_map(|k| {
-            let (iu, iv) = (dofs.free_index[6 * k]?, dofs.free_index[6 * k + 1]?);
-            Some((iu, iv, STEP_BOUND * mesh.nodes[k].clearance.max(2e-3)))
-        })
-        .collect();
+    let lateral = lateral_bounds(problem);
     let mut last_step = f64::INFINITY;
     let mut relative = f64::INFINITY;
     let mut floor = 0.0;
@@ -163,14 +156,7 @@ pub(super) fn newton(
         let mut step: Vec<f64> = r.iter().map(|x| -x).collect();
         lu.solve_in_place(&mut step);
         lu_storage = Some(lu);
-        // Bound the lateral step.
-        let mut alpha: f64 = 1.0;
-        for &(iu, iv, bound) in &lateral {
-            let s = (step[iu].powi(2) + step[iv].powi(2)).sqrt();
-            if s > bound {
-                alpha = alpha.min(bound / s);
-            }
-        }
+        let alpha = bounded_fraction(&lateral, &step);
         // Non-monotone backtracking line search on |R| (Grippo et al.): a step is
         // accepted against the largest of the last few residuals, so that nodes entering
         // or leaving contact do not force tiny steps one at a time. Each trial's residual
@@ -239,6 +225,31 @@ pub(super) fn newton(
         floor,
         worst: problem.worst_nodes(&r),
     })
+}
+
+/// The lateral dofs `(u, v)` of every contact candidate, with the step a node may take in
+/// one iteration ([`STEP_BOUND`] of its clearance).
+pub(super) fn lateral_bounds(problem: &Problem) -> Vec<(usize, usize, f64)> {
+    let (mesh, dofs) = (problem.mesh, problem.dofs);
+    (0..mesh.nodes.len())
+        .filter(|&k| problem.candidates[k])
+        .filter_map(|k| {
+            let (iu, iv) = (dofs.free_index[6 * k]?, dofs.free_index[6 * k + 1]?);
+            Some((iu, iv, STEP_BOUND * mesh.nodes[k].clearance.max(2e-3)))
+        })
+        .collect()
+}
+
+/// The fraction of `step` that keeps every node's lateral step within its bound.
+pub(super) fn bounded_fraction(lateral: &[(usize, usize, f64)], step: &[f64]) -> f64 {
+    let mut alpha: f64 = 1.0;
+    for &(iu, iv, bound) in lateral {
+        let s = (step[iu].powi(2) + step[iv].powi(2)).sqrt();
+        if s > bound {
+            alpha = alpha.min(bound / s);
+        }
+    }
+    alpha
 }
 
 /// `full` (zeros on the constrained dofs, which are never written) from free-dof values.
