@@ -31,8 +31,10 @@
 //! binary, `robustness_child`) under `catch_unwind`, through `pipeline::Run` (statics,
 //! modal, Campbell on 1 thread):
 //! - *no panic*;
-//! - *no hang*: at most 10 s a case (the largest cases take about 1 s in release; 10 s is
-//!   a solver looping, not a slow machine); a case still running after 60 s is killed (20 s in the CI sample);
+//! - *no hang*: at most 10 s a case: the user's run of it (statics, basis, Campbell on
+//!   the case's grid), without the suite's second Campbell run on the halved grid (listed
+//!   among the stages); most take well under 1 s, 10 s is a solver looping, not a slow
+//!   machine; a case still running after 60 s (both runs) is killed (20 s in the CI sample);
 //! - *one-line error*: a failure is an `Error` whose message is one line (no newline)
 //!   naming its cause (not the internal "stage has not run");
 //! - *solved*: a valid case does not end in a solver failure (Newton, eigensolver, Sturm

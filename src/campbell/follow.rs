@@ -56,7 +56,7 @@ const PATH_MIN_STEP_RPM: f64 = 1e-4;
 /// most `max_step` rpm, each halved until the mode at its end has an NC2O of at least
 /// [`PATH_NC2O`] with the one at its start and doubled again after a step taken. Stops at
 /// the first step whose end satisfies `stop`, and returns that step's two ends (start,
-/// end), or `None` when `to` is reached first.
+/// end), or the mode at `to` when it is reached first.
 pub(super) fn follow_path(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -64,7 +64,7 @@ pub(super) fn follow_path(
     to: f64,
     max_step: f64,
     stop: &dyn Fn(&Mode) -> bool,
-) -> Result<Option<PathStep>, ModalError> {
+) -> Result<PathEnd, ModalError> {
     let direction = if to >= from { 1.0 } else { -1.0 };
     let max_step = max_step.max(PATH_MIN_STEP_RPM);
     let mut here = (from, reference.clone());
@@ -89,16 +89,24 @@ pub(super) fn follow_path(
             _ => follow_by_full_solve(reduced, energy, &here.1, next_speed)?,
         };
         if stop(&next) {
-            return Ok(Some((here, (next_speed, next))));
+            return Ok(PathEnd::Stopped((here, (next_speed, next))));
         }
         here = (next_speed, next);
         step = (2.0 * taken).min(max_step);
     }
-    Ok(None)
+    Ok(PathEnd::Reached(here))
 }
 
 /// One step of a followed path: the speed and mode at its start and at its end.
 pub(super) type PathStep = ((f64, Mode), (f64, Mode));
+
+/// How a followed path ended.
+pub(super) enum PathEnd {
+    /// At the step whose end satisfies the stop condition.
+    Stopped(PathStep),
+    /// At the far speed, with the mode there.
+    Reached((f64, Mode)),
+}
 
 /// The root near `reference.root` at `speed` by two-sided inverse iteration on the
 /// companion matrix, shifted at the reference root, from the reference's own left and
@@ -328,10 +336,12 @@ pub(super) mod tests {
         assert!(reference.root.im.abs() < 1e-12 && reference.root.re > -1.0);
         FULL_SOLVES.with(|n| n.set(0));
         let complex = |m: &Mode| m.frequency_hz > 0.05;
-        let ((_, before), (speed, after)) =
+        let PathEnd::Stopped(((_, before), (speed, after))) =
             follow_path(&reduced, &energy, (20.0, reference), 40.0, 1.0, &complex)
                 .expect("follows")
-                .expect("the pair turns complex before 40 rpm");
+        else {
+            panic!("the pair turns complex before 40 rpm");
+        };
         assert!(speed > 30.0 && speed <= 40.0, "{speed}");
         assert!(!complex(&before));
         let exact = solve_speed(&reduced, &energy, speed).expect("solves").modes[0].root;

@@ -7,9 +7,11 @@ use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 
-use super::follow::{follow, follow_path};
+use super::follow::{follow, follow_path, PathEnd};
 use super::workers::on_workers;
-use super::{CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution};
+use super::{
+    nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
+};
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
 /// the Illinois variant of regula falsi, following one mode.
@@ -91,6 +93,11 @@ struct Run {
     to_end: bool,
     /// Seen on the grid (not a window found inside one grid interval).
     on_grid: bool,
+    /// The stable grid speeds just below `first` and just above `last`, with the track's
+    /// mode there: the part of those intervals outside the range is searched for a window
+    /// of its own once the range's ends are refined.
+    before: Option<(f64, Mode)>,
+    after: Option<(f64, Mode)>,
 }
 
 /// Why a grid interval where a track is stable at both ends is searched for an unstable
@@ -111,6 +118,16 @@ impl Suspicion {
             Suspicion::GrowthPeak => -mode.instability_margin(),
         }
     }
+}
+
+/// Whether a root whose frequency is `ma` at `sa` and `mb` at `sb` (rpm) may pass through
+/// f = 0 between them: its frequency is smaller than its change over the interval, or
+/// than the interval itself in Hz (a whirl pair splits by about the speed, so a backward
+/// whirl can fall by that much and rise again between two speeds where it looks level:
+/// robustness seeds 129, 169, 395).
+fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode)) -> bool {
+    let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
+    fa.min(fb) < (fb - fa).abs().max((sb - sa).abs() / 60.0)
 }
 
 /// Sub-steps looked at inside a grid interval where a track's frequency may pass through
@@ -219,6 +236,10 @@ pub fn analyse(
                     from_start: i == 0,
                     to_end: j + 1 == speeds.len(),
                     on_grid: true,
+                    before: (i > 0 && !speeds[i - 1].modes[t].rigid)
+                        .then(|| (speeds[i - 1].speed_rpm, speeds[i - 1].modes[t].clone())),
+                    after: (j + 1 < speeds.len() && !speeds[j + 1].modes[t].rigid)
+                        .then(|| (speeds[j + 1].speed_rpm, speeds[j + 1].modes[t].clone())),
                 });
                 i = j + 1;
                 continue;
@@ -238,9 +259,7 @@ pub fn analyse(
                     }
                 };
                 if ma.rigid || mb.rigid {
-                } else if ma.frequency_hz.min(mb.frequency_hz)
-                    < (mb.frequency_hz - ma.frequency_hz).abs()
-                {
+                } else if may_pass_zero((sa, ma), (sb, mb)) {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
                 } else if peak {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
@@ -264,6 +283,8 @@ pub fn analyse(
                     from_start: false,
                     to_end: false,
                     on_grid: false,
+                    before: None,
+                    after: None,
                 });
             }
         }
@@ -288,33 +309,71 @@ pub fn analyse(
             })
             .collect();
         // Follow every unstable run to both ends of its range.
-        let ranges: Vec<Result<(InstabilityRange, bool), ModalError>> = runs
-            .par_iter()
-            .map(|run| {
-                let onset = if run.from_start {
-                    None
-                } else {
-                    stability_end(reduced, energy, &run.first, lowest)?
+        let follow_run = |run: &Run| -> Result<(InstabilityRange, bool, Vec<Run>), ModalError> {
+            let onset = if run.from_start {
+                None
+            } else {
+                stability_end(reduced, energy, &run.first, lowest)?
+            };
+            let end = if run.to_end {
+                None
+            } else {
+                stability_end(reduced, energy, &run.last, highest)?
+            };
+            // Between the stable grid speed next to the run and the refined end, another
+            // window (a backward whirl through f = 0 just below an onset: seed 395).
+            let mut windows = Vec::new();
+            let sides = [
+                (run.before.as_ref(), onset.as_ref()),
+                (end.as_ref(), run.after.as_ref()),
+            ];
+            for (low, high) in sides {
+                let (Some((sa, ma)), Some((sb, mb))) = (low, high) else {
+                    continue;
                 };
-                let end = if run.to_end {
-                    None
-                } else {
-                    stability_end(reduced, energy, &run.last, highest)?
-                };
-                let kind = match &onset {
-                    Some((_, mode)) => mode.kind.kind,
-                    None => last.modes[run.track].kind.kind,
-                };
-                let range = InstabilityRange {
-                    track: run.track,
-                    kind,
-                    from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
-                    to_rpm: end.map_or(highest, |e| e.0),
-                    onset_refined: onset.is_some(),
-                };
-                Ok((range, run.on_grid))
-            })
-            .collect();
+                if sb > sa && may_pass_zero((*sa, ma), (*sb, mb)) {
+                    let found =
+                        unstable_inside(reduced, energy, (*sa, ma), *sb, Suspicion::ZeroFrequency)?;
+                    if let Some(seed) = found {
+                        windows.push(Run {
+                            track: run.track,
+                            first: seed.clone(),
+                            last: seed,
+                            from_start: false,
+                            to_end: false,
+                            on_grid: false,
+                            before: None,
+                            after: None,
+                        });
+                    }
+                }
+            }
+            let kind = match &onset {
+                Some((_, mode)) => mode.kind.kind,
+                None => last.modes[run.track].kind.kind,
+            };
+            let range = InstabilityRange {
+                track: run.track,
+                kind,
+                from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
+                to_rpm: end.map_or(highest, |e| e.0),
+                onset_refined: onset.is_some(),
+            };
+            Ok((range, run.on_grid, windows))
+        };
+        let mut ranges: Vec<(InstabilityRange, bool)> = Vec::new();
+        let mut windows: Vec<Run> = Vec::new();
+        for r in runs.par_iter().map(follow_run).collect::<Vec<_>>() {
+            let (range, on_grid, found) = r?;
+            ranges.push((range, on_grid));
+            windows.extend(found);
+        }
+        // The windows found beside a range are followed to their own ends (their own
+        // neighbourhood is not searched again).
+        for r in windows.par_iter().map(follow_run).collect::<Vec<_>>() {
+            let (range, on_grid, _) = r?;
+            ranges.push((range, on_grid));
+        }
         Ok::<_, ModalError>((refined, ranges))
     })?;
     for (b, r) in brackets.iter().zip(refined) {
@@ -327,7 +386,7 @@ pub fn analyse(
             kind: mode.kind.kind,
         });
     }
-    let mut found = ranges.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut found = ranges;
     found.sort_by(|(a, _), (b, _)| {
         a.track
             .cmp(&b.track)
@@ -389,35 +448,42 @@ fn stability_end(
     let mut start = seed.clone();
     let mut step = STABILITY_PATH_STEP_RPM;
     let mut previous = f64::INFINITY;
+    // While a step is followed again finer, the far end of that step.
+    let mut refollowing: Option<f64> = None;
     let (unstable, stable) = loop {
-        let Some((unstable, stable)) = follow_path(
-            reduced,
-            energy,
-            (start.0, &start.1),
-            limit,
-            step,
-            &is_stable,
-        )?
-        else {
-            return Ok(None);
-        };
+        let to = refollowing.unwrap_or(limit);
+        let (unstable, stable) =
+            match follow_path(reduced, energy, (start.0, &start.1), to, step, &is_stable)? {
+                PathEnd::Stopped(found) => found,
+                // The root was unstable over the whole step followed again (the stable
+                // mode at its end was the other root of a real pair): on from there at
+                // the usual step (seed 302 followed the 450 rpm left in 1e-4 rpm steps).
+                PathEnd::Reached(end) if refollowing.is_some() => {
+                    start = end;
+                    step = STABILITY_PATH_STEP_RPM;
+                    previous = f64::INFINITY;
+                    refollowing = None;
+                    continue;
+                }
+                PathEnd::Reached(_) => return Ok(None),
+            };
         // A root whose frequency is smaller than its change over the last step, or than
         // the step itself (in Hz: the whirl pair splits by about the speed), may have
         // passed through f = 0 inside it (a backward whirl turning into a divergence, the
         // onset just beyond), and the stable mode at the far end may be the other root of
         // the pair. Follow that step again, finer.
-        let (fu, fs) = (unstable.1.frequency_hz, stable.1.frequency_hz);
         let taken = (stable.0 - unstable.0).abs();
         // Only while the steps shrink: `follow_path` has a smallest step of its own, and
         // a step it cannot cut any more ends the refinement (it looped forever on a case
         // whose smallest step sat a rounding above ZERO_FREQUENCY_MIN_STEP_RPM).
         let shrinking = taken < 0.5 * previous;
         previous = taken;
-        if fu.min(fs) < (fu - fs).abs().max(taken / 60.0)
+        if may_pass_zero((unstable.0, &unstable.1), (stable.0, &stable.1))
             && taken > ZERO_FREQUENCY_MIN_STEP_RPM
             && shrinking
         {
             step = taken / ZERO_FREQUENCY_SUBSTEPS as f64;
+            refollowing = Some(stable.0);
             start = unstable;
             continue;
         }
@@ -453,13 +519,32 @@ fn unstable_inside(
     sb: f64,
     why: Suspicion,
 ) -> Result<Option<(f64, Mode)>, ModalError> {
+    // An unstable root at `x`: the mode followed, or, where it is the stable one of a
+    // pair of real roots (inside a divergence window both roots of the pair are real, and
+    // inverse iteration may land on the negative one), its unstable partner.
+    let unstable_at = |x: f64, mode: &Mode| -> Result<Option<(f64, Mode)>, ModalError> {
+        if !mode.stable() {
+            return Ok(Some((x, mode.clone())));
+        }
+        if mode.frequency_hz != 0.0 {
+            return Ok(None);
+        }
+        let partner = solve_speed(reduced, energy, x)?
+            .modes
+            .into_iter()
+            .filter(|m| m.frequency_hz == 0.0 && !m.stable() && !m.rigid)
+            .map(|m| (nc2o(mode, &m), m))
+            .filter(|(n, _)| *n > 0.5)
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(partner.map(|(_, m)| (x, m)))
+    };
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
         let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
         let mode = follow(reduced, energy, &previous.1, s)?;
-        if !mode.stable() {
-            return Ok(Some((s, mode)));
+        if let Some(found) = unstable_at(s, &mode)? {
+            return Ok(Some(found));
         }
         samples.push((s, mode));
     }
@@ -482,31 +567,33 @@ fn unstable_inside(
     let mut mc = follow(reduced, energy, &best.1, c)?;
     let mut md = follow(reduced, energy, &best.1, d)?;
     for (x, mode) in [(c, &mc), (d, &md)] {
+        if let Some(found) = unstable_at(x, mode)? {
+            return Ok(Some(found));
+        }
         if key(mode) < key(&best.1) {
             best = (x, mode.clone());
         }
     }
     for _ in 0..16 {
-        if !best.1.stable() {
-            break;
-        }
-        if key(&mc) < key(&md) {
+        let (x, mode) = if key(&mc) < key(&md) {
             x1 = d;
             (d, md) = (c, mc);
             c = x1 - golden * (x1 - x0);
             mc = follow(reduced, energy, &best.1, c)?;
-            if key(&mc) < key(&best.1) {
-                best = (c, mc.clone());
-            }
+            (c, &mc)
         } else {
             x0 = c;
             (c, mc) = (d, md);
             d = x0 + golden * (x1 - x0);
             md = follow(reduced, energy, &best.1, d)?;
-            if key(&md) < key(&best.1) {
-                best = (d, md.clone());
-            }
+            (d, &md)
+        };
+        if let Some(found) = unstable_at(x, mode)? {
+            return Ok(Some(found));
+        }
+        if key(mode) < key(&best.1) {
+            best = (x, mode.clone());
         }
     }
-    Ok((!best.1.stable()).then_some(best))
+    Ok(None)
 }

@@ -203,7 +203,8 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
             result.error = v["error"].as_str().map(str::to_string);
             result.stages = v["stages"].as_str().unwrap_or("").to_string();
             if let Some(seconds) = v["seconds"].as_f64() {
-                // The case's own time, without the child's start.
+                // The case's own time, without the child's start and the halved-grid
+                // run of the grid check.
                 result.seconds = seconds;
             }
             for f in v["failures"].as_array().into_iter().flatten() {
@@ -254,9 +255,9 @@ pub fn child(seed: u64) {
     let outcome = std::panic::catch_unwind(|| judge(seed, &case.toml));
     let seconds = clock.elapsed().as_secs_f64();
     let value = match outcome {
-        Ok((error, failures, stages)) => serde_json::json!({
+        Ok((error, failures, stages, check_seconds)) => serde_json::json!({
             "error": error,
-            "seconds": seconds,
+            "seconds": seconds - check_seconds,
             "stages": stages,
             "failures": failures
                 .iter()
@@ -293,7 +294,9 @@ fn first_line(s: &str) -> String {
 }
 
 /// The pipeline and every check; returns the error message (if any) and the failures.
-fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
+/// The case's error, the failed checks, the stages' times, and the seconds spent on the
+/// halved-grid run (a check the suite adds: not counted in the case's time).
+fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     let mut failures = Vec::new();
     let file = format!("robust_seed_{seed}.toml");
     let mut run = match pipeline(&file, toml) {
@@ -312,13 +315,13 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
                     message: message.clone(),
                 });
             }
-            return (Some(message), failures, String::new());
+            return (Some(message), failures, String::new(), 0.0);
         }
     };
     let mut fail = |check: Check, message: String| failures.push(Failure { check, message });
     let (Some(st), Some(basis), Some(c)) = (&run.statics, &run.basis, &run.campbell) else {
         fail(Check::Solved, "a stage returned no result".into());
-        return (None, failures, String::new());
+        return (None, failures, String::new(), 0.0);
     };
     let case = &run.model.case;
 
@@ -484,7 +487,7 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
         .map(|(name, s)| format!("{name} {s:.2}"))
         .collect();
     let (Some(basis), Some(reduced)) = (&run.basis, &run.reduced) else {
-        return (None, failures, stages.join(", "));
+        return (None, failures, stages.join(", "), 0.0);
     };
     let clock = Instant::now();
     match campbell::campbell(&run.model, reduced, basis, 1, &|_, _| {}) {
@@ -511,8 +514,9 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
             message: format!("the Campbell sweep on the halved grid failed: {e}"),
         }),
     }
-    stages.push(format!("halved grid {:.2}", clock.elapsed().as_secs_f64()));
-    (None, failures, stages.join(", "))
+    let halved_seconds = clock.elapsed().as_secs_f64();
+    stages.push(format!("halved grid {halved_seconds:.2}"));
+    (None, failures, stages.join(", "), halved_seconds)
 }
 
 fn describe_onset(onset: Option<f64>, c: &Campbell) -> String {
