@@ -5,7 +5,7 @@
 
 use crate::buckling::{self, Buckling};
 use crate::campbell::{self, Campbell, Mode, ReducedSystem};
-use crate::case::Case;
+use crate::case::{Case, Warning};
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::response::{self, Response};
@@ -32,8 +32,9 @@ pub struct Run {
     pub campbell: Option<Campbell>,
     /// The forced response to the case's excitations (none: not run or no excitation).
     pub response: Option<Response>,
-    /// What the user should know that is not an error (one line each).
-    pub warnings: Vec<String>,
+    /// What the user should know that is not an error (one line each, its quantities
+    /// typed: shown in the case's units, `Warning::show`).
+    pub warnings: Vec<Warning>,
     /// Seconds spent in each stage, in the order run.
     pub timings: Vec<(&'static str, f64)>,
     clock: Instant,
@@ -101,10 +102,13 @@ impl Run {
             case.statics.friction = !case.statics.friction;
             match statics::solve(&case, &self.model.mesh, &self.model.dofs) {
                 Ok(other) => self.friction_comparison = Some(other),
-                Err(e) => self.warnings.push(format!(
-                    "the comparison static solve with friction {} failed: {e}",
-                    if friction { "off" } else { "on" }
-                )),
+                Err(e) => self.warnings.push(
+                    format!(
+                        "the comparison static solve with friction {} failed: {e}",
+                        if friction { "off" } else { "on" }
+                    )
+                    .into(),
+                ),
             }
         }
         Ok(self.friction_comparison.as_ref())
@@ -131,7 +135,7 @@ impl Run {
             for op in &result {
                 if let Err(e) = &op.stiff {
                     self.warnings
-                        .push(format!("torque and drag, {}: {e}", op.operation.name()));
+                        .push(format!("torque and drag, {}: {e}", op.operation.name()).into());
                 }
             }
             self.torque_drag = Some(result);
@@ -171,10 +175,13 @@ impl Run {
             self.lap("reduction");
             let elastic = basis.elastic_count();
             if elastic > basis.requested {
-                self.warnings.push(format!(
-                    "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
-                    basis.requested, elastic
-                ));
+                self.warnings.push(
+                    format!(
+                        "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
+                        basis.requested, elastic
+                    )
+                    .into(),
+                );
             }
             if basis.eigenvalues.iter().any(|&l| l < 0.0) {
                 self.warnings.push(

@@ -48,7 +48,7 @@ fn buckled_string_is_flagged_and_has_no_critical_speed_at_rest() {
     assert!(run
         .warnings
         .iter()
-        .any(|w| w.starts_with("BUCKLED") && w.contains("critical WOB")));
+        .any(|w| w.si().starts_with("BUCKLED") && w.si().contains("critical WOB")));
     // Against the wall: the tool joints touch it, and the pipe body between them bows out
     // at least as far: the nodes of the drill pipe below 1000 m (well past the neutral
     // point, about 900 m up from the bit here) at least 95 % of the tool joints'

@@ -104,13 +104,13 @@ impl NativeResult {
         self.files.clone()
     }
 
-    /// Warnings of the run (also in `summary.json`).
+    /// Warnings of the run, in SI (as in `summary.json`).
     fn warnings(&self) -> PyResult<Vec<String>> {
         let out = self
             .outputs
             .lock()
             .map_err(|_| PyRuntimeError::new_err("the run is poisoned"))?;
-        Ok(out.run.warnings.clone())
+        Ok(out.run.warnings.iter().map(|w| w.si()).collect())
     }
 
     /// Writes the files into `dir` (created if needed), and the SVG figures when `plots`;

@@ -12,6 +12,8 @@ pub mod states;
 pub use critical::CriticalWob;
 pub use states::ElementState;
 
+use crate::case::units::Quantity::{Depth, Force};
+use crate::case::Warning;
 use crate::statics::StaticSolution;
 use crate::Model;
 
@@ -35,8 +37,8 @@ pub struct Buckling {
     /// MD ranges (top, bottom) of the buckled shape when solved, else of the elements past
     /// the sinusoidal critical force.
     pub buckled_ranges: Vec<(f64, f64)>,
-    /// One line each: what the user should know.
-    pub warnings: Vec<String>,
+    /// One line each: what the user should know (shown in the case's units).
+    pub warnings: Vec<Warning>,
 }
 
 /// The buckling stage on the static solution `statics` of `model`.
@@ -55,21 +57,30 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
     let unstable = stability.is_unstable();
     let mut warnings = Vec::new();
     let critical_text = match critical.value {
-        Some(v) => format!(" (critical WOB {:.1} kN)", v / 1e3),
-        None => String::new(),
+        Some(v) => Warning::new(" (critical WOB ").value(Force, v, 1).text(")"),
+        None => Warning::default(),
+    };
+    // The first four MD ranges, "1200.0-1350.0 m, ...".
+    let md_list = || {
+        let ranges = buckled_ranges
+            .iter()
+            .take(4)
+            .map(|r| Warning::default().range(Depth, r.0, r.1, 1));
+        Warning::default().join(ranges, ", ")
     };
     if stability.buckled {
-        let md = |r: &(f64, f64)| format!("{:.1}-{:.1} m", r.0, r.1);
-        let list: Vec<String> = buckled_ranges.iter().take(4).map(md).collect();
-        warnings.push(format!(
-            "BUCKLED: the straight equilibrium is unstable{critical_text}; the statics solved the buckled string in contact with the wall, MD {} (buckled_ranges)",
-            list.join(", ")
-        ));
+        warnings.push(
+            Warning::new("BUCKLED: the straight equilibrium is unstable")
+                .then(critical_text.clone())
+                .text("; the statics solved the buckled string in contact with the wall, MD ")
+                .then(md_list())
+                .text(" (buckled_ranges)"),
+        );
         if stability.friction_fraction < 1.0 {
             warnings.push(format!(
                 "the buckled equilibrium holds with only {:.0} % of the friction coefficients (no static equilibrium was found with more: the circumferential friction of a rotating string turns a helix about the hole, and a vertical hole does not hold it; the string would whirl): its contact friction, torque and drag are those of that fraction",
                 100.0 * stability.friction_fraction
-            ));
+            ).into());
         }
     }
     if unstable {
@@ -79,12 +90,18 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
         };
         let at = stability
             .unstable_md
-            .map(|md| format!(", its lowest mode largest near MD {md:.1} m"))
+            .map(|md| Warning::new(", its lowest mode largest near MD ").value(Depth, md, 1))
             .unwrap_or_default();
-        warnings.push(format!(
-            "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b{at}){critical_text}: the string is past buckling, and {why}; the statics and the Campbell diagram are those of this unstable equilibrium",
-            stability.negative.unwrap_or(0)
-        ));
+        warnings.push(
+            Warning::new(format!(
+                "BUCKLED: the static equilibrium found is unstable ({} negative eigenvalue(s) of the tangent K_a + K_GF + K_b",
+                stability.negative.unwrap_or(0)
+            ))
+            .then(at)
+            .text(")")
+            .then(critical_text)
+            .text(format!(": the string is past buckling, and {why}; the statics and the Campbell diagram are those of this unstable equilibrium")),
+        );
     } else if stability.negative.is_none() {
         warnings.push("the stability of the static equilibrium could not be judged: the LDLᵀ of its tangent is not trusted".into());
     }
@@ -97,17 +114,18 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
         .filter(|e| e.state == criteria::State::Sinusoidal)
         .count();
     if helical + sinusoidal > 0 {
-        let md = |r: &(f64, f64)| format!("{:.1}-{:.1} m", r.0, r.1);
-        let list: Vec<String> = buckled_ranges.iter().take(4).map(md).collect();
         let more = if buckled_ranges.len() > 4 {
             ", ..."
         } else {
             ""
         };
-        warnings.push(format!(
-            "compression above the closed-form critical force in {sinusoidal} element(s) (sinusoidal) and {helical} (helical), MD {}{more} (buckling.csv)",
-            list.join(", ")
-        ));
+        warnings.push(
+            Warning::new(format!(
+                "compression above the closed-form critical force in {sinusoidal} element(s) (sinusoidal) and {helical} (helical), MD "
+            ))
+            .then(md_list())
+            .text(format!("{more} (buckling.csv)")),
+        );
     }
     Buckling {
         critical,

@@ -8,12 +8,16 @@
 //! - `validate`: the checks turning them into the structs below;
 //! - `survey`: the stations, from an inline table or a CSV file;
 //! - `units`: the `[units]` table and values with their unit, converted to SI on the
-//!   parsed tree before `file` reads it.
+//!   parsed tree before `file` reads it;
+//! - `warning`: a warning with typed quantities, shown in a unit system.
 
 mod file;
 mod survey;
 pub mod units;
 mod validate;
+pub mod warning;
+
+pub use warning::Warning;
 
 use std::path::{Path, PathBuf};
 

@@ -643,6 +643,44 @@ impl UnitSystem {
     pub fn column(&self, name: &str, q: Quantity) -> String {
         format!("{name} [{}]", self.label(q))
     }
+
+    /// The unit a message or a figure shows `q` in: the case's unit, except that plain
+    /// SI shows forces in kN, torques in kN.m and stresses in MPa (a WOB read in N has
+    /// too many digits).
+    pub fn display(&self, q: Quantity) -> Unit {
+        let si_scale = |name: &str| Unit::parse(name).ok();
+        let scaled = match q {
+            Quantity::Force if self.is_si() => si_scale("kN"),
+            Quantity::Torque if self.is_si() => si_scale("kN.m"),
+            Quantity::Pressure if self.is_si() => si_scale("MPa"),
+            _ => None,
+        };
+        scaled.unwrap_or_else(|| self.unit(q))
+    }
+
+    /// Decimals to show `q` in its [`display`](Self::display) unit at a resolution no
+    /// coarser than `si_decimals` decimals give in the SI display unit (m, kN, kN.m,
+    /// ...): 1 decimal of kN is 2 of klbf, 1 decimal of m is 1 of ft.
+    pub fn display_decimals(&self, q: Quantity, si_decimals: i32) -> usize {
+        let si = UnitSystem::default().display(q).factor;
+        let ratio = self.display(q).factor / si;
+        let shift = if ratio.is_finite() && ratio > 0.0 {
+            (ratio.log10() - 1e-9).ceil() as i32
+        } else {
+            0
+        };
+        (si_decimals + shift).clamp(0, 12) as usize
+    }
+
+    /// An internal value in the display unit with its symbol, at the resolution of
+    /// `si_decimals` decimals in the SI display unit: `display_fixed(Force, 44482.2, 1)`
+    /// is `"44.5 kN"` in SI and `"10.00 klbf"` in oilfield.
+    pub fn display_fixed(&self, q: Quantity, value: f64, si_decimals: i32) -> String {
+        let d = self.display_decimals(q, si_decimals);
+        let unit = self.display(q);
+        let shown = value * q.internal().factor / unit.factor + 0.0;
+        format!("{shown:.d$} {}", unit.name)
+    }
 }
 
 /// A value and its unit, displayed as `"11.03 klbf"` (the precision applies to the value).

@@ -138,7 +138,7 @@ impl BroomstickSummary {
             bit_depths: depths.len(),
             stiff_solves: b.stiff_solves,
             stiff_seconds: b.stiff_seconds,
-            stiff_failures: b.failures.clone(),
+            stiff_failures: b.failures.iter().map(|w| w.si()).collect(),
             fitted_friction_factor: b.fit.as_ref().map(|f| f.friction_factor),
             fit_operation: b.fit.as_ref().map(|f| f.operation.name().to_string()),
             fit_rms: b.fit.as_ref().map(|f| f.rms),

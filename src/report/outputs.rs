@@ -477,7 +477,16 @@ impl Outputs {
             .as_ref()
             .map(|b| super::json::BroomstickSummary::new(b, &r.model));
         s.timings_s = r.timings.iter().map(|&(k, v)| (k.to_string(), v)).collect();
-        s.warnings = r.warnings.clone();
+        // SI (the contract) unless the case's units were asked for.
+        let units = &r.model.case.units;
+        s.warnings = r
+            .warnings
+            .iter()
+            .map(|w| match self.options.case_units {
+                true => w.show(units),
+                false => w.si(),
+            })
+            .collect();
         let text = s.to_json();
         self.add("summary.json", text)
     }

@@ -6,7 +6,8 @@
 //! backward). An unbalance is such a force with `A = m e ω²`. The axial force and the
 //! torque at the bit act like the WOB and the TOB: `F_w = −A e^{iφ}`, `F_rz = −A e^{iφ}`.
 
-use crate::case::{Excitation, ExcitationKind, DOF_NAMES};
+use crate::case::units::Quantity;
+use crate::case::{Excitation, ExcitationKind, Warning, DOF_NAMES};
 use crate::Model;
 use faer::c64;
 
@@ -43,7 +44,7 @@ pub fn load_vector(model: &Model, x: &Excitation, omega: f64) -> Vec<c64> {
 
 /// A warning when some loaded dofs of an excitation are constrained: that part of the
 /// load goes into the constraint and drives nothing.
-pub fn constrained_warning(model: &Model, index: usize, x: &Excitation) -> Option<String> {
+pub fn constrained_warning(model: &Model, index: usize, x: &Excitation) -> Option<Warning> {
     let (node, loads) = nodal_load(model, x, 1.0);
     let held: Vec<&str> = loads
         .iter()
@@ -51,14 +52,17 @@ pub fn constrained_warning(model: &Model, index: usize, x: &Excitation) -> Optio
         .map(|(dof, _)| DOF_NAMES[*dof])
         .collect();
     (!held.is_empty()).then(|| {
-        format!(
-            "excitations[{}] '{}': dof {} of node {node} (MD {:.2} m) {} constrained: that part \
-             of the load goes into the constraint and drives no response",
+        Warning::new(format!(
+            "excitations[{}] '{}': dof {} of node {node} (MD ",
             index + 1,
             x.name,
             held.join(", "),
-            model.mesh.nodes[node].md,
+        ))
+        .value(Quantity::Depth, model.mesh.nodes[node].md, 2)
+        .text(format!(
+            ") {} constrained: that part of the load goes into the constraint and drives no \
+             response",
             if held.len() == 1 { "is" } else { "are" }
-        )
+        ))
     })
 }

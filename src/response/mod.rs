@@ -69,7 +69,8 @@ pub struct Response {
     pub safe_windows: Vec<(f64, f64)>,
     pub worst: Option<WorstStress>,
     pub stress_limit: f64,
-    pub warnings: Vec<String>,
+    /// Shown in the case's units.
+    pub warnings: Vec<crate::case::Warning>,
 }
 
 /// The forced response of the case's excitations at every speed of its sweep, on the
@@ -87,7 +88,7 @@ pub fn respond(
     let case = &model.case;
     let excitations = case.excitations.clone();
     let speeds_rpm = case.campbell.speeds_rpm.clone();
-    let warnings: Vec<String> = excitations
+    let warnings: Vec<crate::case::Warning> = excitations
         .iter()
         .enumerate()
         .filter_map(|(i, x)| load::constrained_warning(model, i, x))

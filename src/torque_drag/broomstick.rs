@@ -6,7 +6,8 @@
 //! fitted by least squares on the friction factor.
 
 use super::soft_string;
-use crate::case::{Case, Component, ComponentKind, Operation};
+use crate::case::units::Quantity::Depth;
+use crate::case::{Case, Component, ComponentKind, Operation, Warning};
 use crate::statics;
 use crate::Model;
 
@@ -49,8 +50,8 @@ pub struct Broomstick {
     /// in the friction factor between the computed ones (`None` without readings, for an
     /// operation not on the plot, or with fewer than two factors).
     pub stiff_fit: Option<Fit>,
-    /// Stiff-string solves that failed (one line each).
-    pub failures: Vec<String>,
+    /// Stiff-string solves that failed (one line each, shown in the case's units).
+    pub failures: Vec<Warning>,
     /// Wall-clock seconds of the stiff-string solves, and how many.
     pub stiff_seconds: f64,
     pub stiff_solves: usize,
@@ -186,15 +187,21 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
     for (i, &depth) in depths.iter().enumerate() {
         for &mu in &case.td.friction_factors {
             let Some(short) = shortened(case, depth, mu) else {
-                failures.push(format!(
-                    "bit depth {depth} m: shorter than the BHA, skipped"
-                ));
+                failures.push(
+                    Warning::new("bit depth ")
+                        .value(Depth, depth, 1)
+                        .text(": shorter than the BHA, skipped"),
+                );
                 break;
             };
             let m = match Model::new(short) {
                 Ok(m) => m,
                 Err(e) => {
-                    failures.push(format!("bit depth {depth} m: {e}"));
+                    failures.push(
+                        Warning::new("bit depth ")
+                            .value(Depth, depth, 1)
+                            .text(format!(": {e}")),
+                    );
                     continue;
                 }
             };
@@ -210,10 +217,11 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
                     match r {
                         Ok(st) => Some(st.hook_load),
                         Err(e) => {
-                            failures.push(format!(
-                                "bit depth {bit_md:.1} m, mu {mu}, {}: {e}",
-                                op.name()
-                            ));
+                            failures.push(
+                                Warning::new("bit depth ")
+                                    .value(Depth, bit_md, 1)
+                                    .text(format!(", mu {mu}, {}: {e}", op.name())),
+                            );
                             None
                         }
                     }

@@ -142,7 +142,7 @@ fn execute(common: &Common, command: Command, mut options: Options) -> Result<()
     if let Some(b) = &out.broomstick {
         // Before the closing "time ...; files in ..." line.
         let cut = text.trim_end().rfind('\n').map(|i| i + 1).unwrap_or(0);
-        text.insert_str(cut, &summary::broomstick(b));
+        text.insert_str(cut, &summary::broomstick(b, &out.run.model.case.units));
     }
     print!("{text}");
     Ok(())

@@ -154,20 +154,38 @@ pub fn check(model: &Model) -> String {
         let node = mesh.node_at(d.at);
         let _ = writeln!(
             s,
-            "disk       '{}' at node {node} (MD {:.3} m): m {:.4} kg, Ip {:.4e} kg m2, Id {:.4e} kg m2",
-            d.name, mesh.nodes[node].md, d.mass, d.polar_inertia, d.diametral_inertia
+            "disk       '{}' at node {node} (MD {}): m {:.4}, Ip {:.4e}, Id {:.4e}",
+            d.name,
+            depth(mesh.nodes[node].md, 3),
+            u.show(Quantity::Mass, d.mass),
+            u.show(Quantity::Inertia, d.polar_inertia),
+            u.show(Quantity::Inertia, d.diametral_inertia)
         );
     }
     for p in &model.case.supports {
         let node = mesh.node_at(p.at);
         let k = p.lateral_stiffness;
         let c = p.lateral_damping;
+        let (ks, cs) = (u.scale(Quantity::Stiffness), u.scale(Quantity::Damping));
         let _ = writeln!(
             s,
-            "support    '{}' at node {node} (MD {:.3} m): k [{:e} {:e}; {:e} {:e}] N/m, kzz {:e} N/m, ktorsion {:e} N.m/rad, c [{:e} {:e}; {:e} {:e}] N.s/m, czz {:e}, ctorsion {:e}",
-            p.name, mesh.nodes[node].md, k[0][0], k[0][1], k[1][0], k[1][1], p.axial_stiffness,
-            p.torsional_stiffness, c[0][0], c[0][1], c[1][0], c[1][1], p.axial_damping,
-            p.torsional_damping
+            "support    '{}' at node {node} (MD {}): k [{:e} {:e}; {:e} {:e}] {}, kzz {:e}, ktorsion {:e}, c [{:e} {:e}; {:e} {:e}] {}, czz {:e}, ctorsion {:e}",
+            p.name,
+            depth(mesh.nodes[node].md, 3),
+            k[0][0] * ks,
+            k[0][1] * ks,
+            k[1][0] * ks,
+            k[1][1] * ks,
+            u.label(Quantity::Stiffness),
+            u.show(Quantity::Stiffness, p.axial_stiffness),
+            u.show(Quantity::TorsionalStiffness, p.torsional_stiffness),
+            c[0][0] * cs,
+            c[0][1] * cs,
+            c[1][0] * cs,
+            c[1][1] * cs,
+            u.label(Quantity::Damping),
+            u.show(Quantity::Damping, p.axial_damping),
+            u.show(Quantity::TorsionalDamping, p.torsional_damping)
         );
     }
     s
@@ -215,20 +233,21 @@ pub fn run(run: &Run, dir: &Path) -> String {
     }
     if let Some(ops) = &run.torque_drag {
         for op in ops {
+            let u = &m.case.units;
             let stiff = match &op.stiff {
                 Ok(st) => format!(
-                    "hook load {:.1} kN, surface torque {:.2} kN.m",
-                    st.hook_load / 1e3 + 0.0,
-                    st.surface_torque / 1e3 + 0.0
+                    "hook load {}, surface torque {}",
+                    force(u, st.hook_load),
+                    torque(u, st.surface_torque)
                 ),
                 Err(_) => "stiff string failed (see warnings)".to_string(),
             };
             let _ = writeln!(
                 s,
-                "td {:<24} {stiff}; soft string {:.1} kN, {:.2} kN.m",
+                "td {:<24} {stiff}; soft string {}, {}",
                 op.operation.name(),
-                op.soft.hook_load / 1e3 + 0.0,
-                op.soft.surface_torque / 1e3 + 0.0
+                force(u, op.soft.hook_load),
+                torque(u, op.soft.surface_torque)
             );
         }
     }
@@ -300,10 +319,10 @@ pub fn run(run: &Run, dir: &Path) -> String {
         }
     }
     if let Some(r) = &run.response {
-        let _ = writeln!(s, "forced response: {}", response_line(r));
+        let _ = writeln!(s, "forced response: {}", response_line(r, &m.case.units));
     }
     for w in &run.warnings {
-        let _ = writeln!(s, "warning: {w}");
+        let _ = writeln!(s, "warning: {}", w.show(&run.model.case.units));
     }
     let _ = writeln!(s, "time {:.3} s; files in {}", run.elapsed(), dir.display());
     s
@@ -380,18 +399,19 @@ fn onset_text(rpm: f64) -> String {
     }
 }
 
-/// The broomstick lines: its size, the stiff solves' cost and the fitted friction factor.
-pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> String {
+/// The broomstick lines: its size, the stiff solves' cost and the fitted friction factor,
+/// in the case's units `u`.
+pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick, u: &UnitSystem) -> String {
     let mut s = String::new();
     let mut depths: Vec<f64> = b.points.iter().map(|p| p.bit_md).collect();
     depths.sort_by(f64::total_cmp);
     depths.dedup();
     let _ = writeln!(
         s,
-        "broomstick: {} bit depths ({:.0} to {:.0} m), {} stiff-string solves in {:.1} s{}",
+        "broomstick: {} bit depths ({} to {}), {} stiff-string solves in {:.1} s{}",
         depths.len(),
-        depths.first().copied().unwrap_or(0.0),
-        depths.last().copied().unwrap_or(0.0),
+        u.display_fixed(Quantity::Depth, depths.first().copied().unwrap_or(0.0), 0),
+        u.display_fixed(Quantity::Depth, depths.last().copied().unwrap_or(0.0), 0),
         b.stiff_solves,
         b.stiff_seconds,
         if b.failures.is_empty() {
@@ -403,32 +423,33 @@ pub fn broomstick(b: &drillstring::torque_drag::broomstick::Broomstick) -> Strin
     if let Some(f) = &b.fit {
         let _ = writeln!(
             s,
-            "friction factor fitted to {} {} readings: {:.3} (soft string, RMS misfit {:.1} kN)",
+            "friction factor fitted to {} {} readings: {:.3} (soft string, RMS misfit {})",
             f.readings,
             f.operation.name(),
             f.friction_factor,
-            f.rms / 1e3
+            force(u, f.rms)
         );
     }
     if let Some(f) = &b.stiff_fit {
         let _ = writeln!(
             s,
-            "friction factor fitted on the stiff string: {:.3} (interpolated between the computed curves, RMS misfit {:.1} kN)",
+            "friction factor fitted on the stiff string: {:.3} (interpolated between the computed curves, RMS misfit {})",
             f.friction_factor,
-            f.rms / 1e3
+            force(u, f.rms)
         );
     }
     s
 }
 
-/// The worst stress and the safe windows of the forced response, in one line.
-pub fn response_line(r: &drillstring::response::Response) -> String {
+/// The worst stress and the safe windows of the forced response, in one line, in the
+/// case's units `u` (MPa and m in SI).
+pub fn response_line(r: &drillstring::response::Response, u: &UnitSystem) -> String {
     let worst = match r.worst {
         Some(w) => format!(
-            "worst alternating stress {:.1} MPa at {:.1} rpm, MD {:.1} m",
-            w.stress_pa / 1e6,
+            "worst alternating stress {} at {:.1} rpm, MD {}",
+            u.display_fixed(Quantity::Pressure, w.stress_pa, 1),
             w.speed_rpm,
-            w.md
+            u.display_fixed(Quantity::Depth, w.md, 1)
         ),
         None => "no excitation".into(),
     };
@@ -444,13 +465,13 @@ pub fn response_line(r: &drillstring::response::Response) -> String {
         )
     };
     format!(
-        "{} excitation(s), {} model; {worst}; safe below {:.1} MPa: {windows}",
+        "{} excitation(s), {} model; {worst}; safe below {}: {windows}",
         r.excitations.len(),
         match r.model {
             drillstring::case::ResponseModel::Full => "full",
             drillstring::case::ResponseModel::Reduced => "reduced",
         },
-        r.stress_limit / 1e6
+        u.display_fixed(Quantity::Pressure, r.stress_limit, 1)
     )
 }
 

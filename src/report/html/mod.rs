@@ -111,7 +111,8 @@ pub struct Report<'a> {
     pub campbell: Option<&'a Campbell>,
     /// The forced response (`None`: the case has no excitations, or it did not run).
     pub response: Option<&'a Response>,
-    pub warnings: &'a [String],
+    /// Shown in the case's units.
+    pub warnings: &'a [crate::case::Warning],
     /// The error that stopped the run before its last stage, if one did.
     pub failure: Option<String>,
     /// The figures, in the order they are shown in their section; none when the run was
@@ -246,7 +247,8 @@ impl Report<'_> {
         } else {
             s.push_str("<ul class=\"warnings\">\n");
             for w in self.warnings {
-                let _ = writeln!(s, "<li>{}</li>", escape(w));
+                let text = w.show(&self.model.case.units);
+                let _ = writeln!(s, "<li>{}</li>", escape(&text));
             }
             s.push_str("</ul>\n");
         }

@@ -5,7 +5,7 @@
 //! estimates.
 
 use super::PlotError;
-use crate::case::units::Quantity;
+use crate::case::units::{Quantity, UnitSystem};
 use crate::Model;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -532,14 +532,16 @@ pub(super) fn md_panels(
 }
 
 /// The factor and unit of a plotted quantity in the case's units (`[units]`); in SI,
-/// forces and torques in kN and kN.m, the figures' scale.
+/// forces, torques and stresses in kN, kN.m and MPa, the figures' scale
+/// (`UnitSystem::display`).
 pub(super) fn plot_unit(model: &Model, q: Quantity) -> (f64, String) {
-    let u = &model.case.units;
-    match q {
-        Quantity::Force if u.is_si() => (1e-3, "kN".into()),
-        Quantity::Torque if u.is_si() => (1e-3, "kN.m".into()),
-        _ => (u.scale(q), u.label(q)),
-    }
+    units_scale(&model.case.units, q)
+}
+
+/// [`plot_unit`] for a figure drawn from a case alone.
+pub(super) fn units_scale(units: &UnitSystem, q: Quantity) -> (f64, String) {
+    let unit = units.display(q);
+    (q.internal().factor / unit.factor, unit.name)
 }
 
 /// Points with their y values multiplied by `scale`.

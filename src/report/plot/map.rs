@@ -1,9 +1,12 @@
 //! The operating map (`drillstring map`): a WOB × rpm chart, one cell a (WOB, speed)
 //! point coloured by what decides it (safe; too much stress; a growing mode), the
-//! critical speeds of each WOB drawn on it.
+//! critical speeds of each WOB drawn on it. WOB in the case's force unit (kN in SI).
 
-use super::chart::{chart_with_side_legend, extent, padded, render, Axes, Sample, C_BLACK, SIZE};
+use super::chart::{
+    chart_with_side_legend, extent, padded, render, units_scale, Axes, Sample, C_BLACK, SIZE,
+};
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::case::Case;
 use crate::map::OperatingMap;
 use plotters::prelude::*;
@@ -33,7 +36,8 @@ fn half_steps(all: &[f64], v: f64) -> (f64, f64) {
 /// The WOB × rpm map: safe cells green, cells over the stress limit orange, cells with a
 /// growing mode red; black dots at the critical speeds of each WOB.
 pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(), PlotError> {
-    let mut wobs: Vec<f64> = case.map_wob.iter().map(|w| w / 1e3).collect();
+    let (fs, fl) = units_scale(&case.units, Quantity::Force);
+    let mut wobs: Vec<f64> = case.map_wob.iter().map(|w| w * fs).collect();
     wobs.sort_by(f64::total_cmp);
     wobs.dedup();
     let speeds = &case.campbell.speeds_rpm;
@@ -43,11 +47,12 @@ pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(),
     let (_, d_hi) = half_steps(&wobs, hi);
     let y = (lo - d_lo, hi + d_hi);
     let title = format!("Operating map ({})", case.name);
-    let axes = Axes::new("", "rotation speed (rpm)", "weight on bit (kN)", x, y);
+    let y_desc = format!("weight on bit ({fl})");
+    let axes = Axes::new("", "rotation speed (rpm)", &y_desc, x, y);
     render(path, SIZE, &title, |area| {
         chart_with_side_legend(area, &axes, |chart, entries| {
             chart.draw_series(map.rows.iter().map(|r| {
-                let (wob, rpm) = (r.wob / 1e3, r.speed_rpm);
+                let (wob, rpm) = (r.wob * fs, r.speed_rpm);
                 let (w0, w1) = half_steps(&wobs, wob);
                 let (s0, s1) = half_steps(speeds, rpm);
                 let color = if r.safe {
@@ -66,7 +71,7 @@ pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(),
                 map.critical_speeds
                     .iter()
                     .filter(|(_, rpm)| *rpm >= x.0 && *rpm <= x.1)
-                    .map(|&(wob, rpm)| Circle::new((rpm, wob / 1e3), 3, C_BLACK.filled())),
+                    .map(|&(wob, rpm)| Circle::new((rpm, wob * fs), 3, C_BLACK.filled())),
             )?;
             if !map.critical_speeds.is_empty() {
                 entries.push(("critical speeds".into(), Sample::Dot(C_BLACK, 3)));

@@ -2,13 +2,15 @@
 //! bending stress of each excitation and their sum, on a log scale, with the stress limit
 //! and the critical speeds), and the stress and orbit along the string at the speed of
 //! the worst stress. The safe windows on the Campbell diagram are in `campbell.rs`.
+//! Stresses, amplitudes and MD in the case's units (SI: Pa on the log scale, MPa, mm, m).
 
 use super::chart::{
-    chart_with_side_legend, draw_curves, extent, md_panels, padded, render, Axes, Curve, Sample,
-    C_BLACK, C_BLUE, C_GREEN, C_GREY, C_MAGENTA, C_ORANGE, C_RED, SIZE, TALL,
+    chart_with_side_legend, draw_curves, extent, md_panels, padded, plot_unit, render, Axes, Curve,
+    Sample, C_BLACK, C_BLUE, C_GREEN, C_GREY, C_MAGENTA, C_ORANGE, C_RED, SIZE, TALL,
 };
 use super::PlotError;
 use crate::campbell::Campbell;
+use crate::case::units::Quantity;
 use crate::response::{windows, Response};
 use crate::Model;
 use plotters::prelude::*;
@@ -16,7 +18,8 @@ use std::path::Path;
 
 const COLORS: [RGBColor; 5] = [C_BLUE, C_RED, C_GREEN, C_ORANGE, C_MAGENTA];
 
-/// `log10` of a stress, with zero drawn at the bottom of the chart (1 Pa).
+/// `log10` of a stress already in the figure's unit, with zero drawn at the bottom of
+/// the chart (1 of that unit: 1 Pa in SI, 1 psi in oilfield).
 fn log_stress(x: f64) -> f64 {
     x.max(1.0).log10()
 }
@@ -29,6 +32,13 @@ pub fn response_vs_speed(
     campbell: Option<&Campbell>,
     path: &Path,
 ) -> Result<(), PlotError> {
+    // The log scale in the case's pressure unit (Pa in SI, psi in oilfield).
+    let units = &model.case.units;
+    let (ps, pl) = (
+        units.scale(Quantity::Pressure),
+        units.label(Quantity::Pressure),
+    );
+    let log_stress = |x: f64| log_stress(x * ps);
     let largest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
     let mut curves: Vec<Curve> = r
         .excitations
@@ -63,13 +73,8 @@ pub fn response_vs_speed(
         .chain(std::iter::once(log_stress(r.stress_limit)));
     let y = padded(extent(ys), 0.06);
     let title = format!("Forced response: bending stress ({})", model.case.name);
-    let axes = Axes::new(
-        "",
-        "rotation speed (rpm)",
-        "log10 of the largest alternating bending stress (Pa)",
-        x,
-        y,
-    );
+    let y_desc = format!("log10 of the largest alternating bending stress ({pl})");
+    let axes = Axes::new("", "rotation speed (rpm)", &y_desc, x, y);
     render(path, SIZE, &title, |area| {
         chart_with_side_legend(area, &axes, |chart, entries| {
             if let Some(c) = campbell {
@@ -98,7 +103,10 @@ pub fn response_vs_speed(
                 style,
             ))?;
             entries.push((
-                format!("limit {:.0} MPa", r.stress_limit / 1e6),
+                format!(
+                    "limit {}",
+                    units.display_fixed(Quantity::Pressure, r.stress_limit, 0)
+                ),
                 Sample::Line(style, true),
             ));
             draw_curves(chart, &curves)?;
@@ -124,6 +132,15 @@ pub fn stress_profile(model: &Model, r: &Response, path: &Path) -> Result<(), Pl
         md.iter().zip(v).map(|(&m, &x)| (m, x * scale)).collect()
     };
     let harmonics = &r.harmonics[w.speed_index];
+    // Stress in MPa in SI, else the case's pressure unit; the orbit in mm in SI, else
+    // the case's diameter unit.
+    let units = &model.case.units;
+    let (ss, sl) = plot_unit(model, Quantity::Pressure);
+    let (ls, ll) = if units.is_si() {
+        (1e3, "mm".to_string())
+    } else {
+        plot_unit(model, Quantity::Diameter)
+    };
     let mut stress: Vec<Curve> = r
         .excitations
         .iter()
@@ -133,7 +150,7 @@ pub fn stress_profile(model: &Model, r: &Response, path: &Path) -> Result<(), Pl
             Curve::new(
                 x.name.clone(),
                 COLORS[i % COLORS.len()],
-                along(&h.amplitudes.bending_stress, 1e-6),
+                along(&h.amplitudes.bending_stress, ss),
             )
         })
         .collect();
@@ -141,7 +158,7 @@ pub fn stress_profile(model: &Model, r: &Response, path: &Path) -> Result<(), Pl
         Curve::new(
             "summed",
             C_BLACK,
-            along(&windows::summed_stress_at(r, w.speed_index), 1e-6),
+            along(&windows::summed_stress_at(r, w.speed_index), ss),
         )
         .width(1),
     );
@@ -154,7 +171,7 @@ pub fn stress_profile(model: &Model, r: &Response, path: &Path) -> Result<(), Pl
             Curve::new(
                 x.name.clone(),
                 COLORS[i % COLORS.len()],
-                along(&h.amplitudes.lateral, 1e3),
+                along(&h.amplitudes.lateral, ls),
             )
         })
         .collect();
@@ -169,16 +186,16 @@ pub fn stress_profile(model: &Model, r: &Response, path: &Path) -> Result<(), Pl
             vec![
                 (
                     format!(
-                        "alternating bending stress, worst {:.1} MPa at MD {:.1} m",
-                        w.stress_pa / 1e6,
-                        w.md
+                        "alternating bending stress, worst {} at MD {}",
+                        units.display_fixed(Quantity::Pressure, w.stress_pa, 1),
+                        units.display_fixed(Quantity::Depth, w.md, 1)
                     ),
-                    "stress (MPa)".into(),
+                    format!("stress ({sl})"),
                     stress,
                 ),
                 (
                     "lateral amplitude (orbit's major semi-axis)".into(),
-                    "amplitude (mm)".into(),
+                    format!("amplitude ({ll})"),
                     lateral,
                 ),
             ],

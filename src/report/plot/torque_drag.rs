@@ -1,12 +1,14 @@
 //! Torque and drag figures (docs/torque-drag.md): tension and torque against MD per
 //! operation, stiff string solid and soft string dashed, with the buckling limits and
-//! the pipe's yield limits; and the broomstick plot, hook load against bit depth.
+//! the pipe's yield limits; and the broomstick plot, hook load against bit depth. Forces,
+//! torques and depths in the case's units (kN, kN.m and m in SI).
 
 use super::chart::{
-    chart, curves_range, draw_curves, md_panels, padded, render, Axes, Curve, C_BLACK, C_BLUE,
-    C_CYAN, C_GREEN, C_GREY, C_MAGENTA, C_ORANGE, C_RED, SIZE, TALL,
+    chart, curves_range, draw_curves, md_panels, padded, plot_unit, render, Axes, Curve, C_BLACK,
+    C_BLUE, C_CYAN, C_GREEN, C_GREY, C_MAGENTA, C_ORANGE, C_RED, SIZE, TALL,
 };
 use super::PlotError;
+use crate::case::units::Quantity;
 use crate::torque_drag::broomstick::{Broomstick, OPERATIONS};
 use crate::torque_drag::{limits, OperationTd};
 use crate::Model;
@@ -34,6 +36,8 @@ pub fn torque_drag_profiles(
     let series = |v: &[f64], scale: f64| -> Vec<(f64, f64)> {
         mid.iter().zip(v).map(|(&m, &x)| (m, x * scale)).collect()
     };
+    let (fs, fl) = plot_unit(model, Quantity::Force);
+    let (ts, tl) = plot_unit(model, Quantity::Torque);
     let mut force = Vec::new();
     let mut torque = Vec::new();
     for (k, op) in ops.iter().enumerate() {
@@ -43,9 +47,9 @@ pub fn torque_drag_profiles(
         let twisted = op.soft.element_torque.iter().any(|&t| t != 0.0);
         match &op.stiff {
             Ok(s) => {
-                force.push(Curve::new(name, color, series(&s.axial_force, 1e-3)));
+                force.push(Curve::new(name, color, series(&s.axial_force, fs)));
                 if twisted {
-                    torque.push(Curve::new(name, color, series(&s.torque, 1e-3)));
+                    torque.push(Curve::new(name, color, series(&s.torque, ts)));
                 }
             }
             Err(_) => {
@@ -56,9 +60,9 @@ pub fn torque_drag_profiles(
                 ));
             }
         }
-        force.push(Curve::new("", color, series(&op.soft.element_tension, 1e-3)).dashed());
+        force.push(Curve::new("", color, series(&op.soft.element_tension, fs)).dashed());
         if twisted {
-            torque.push(Curve::new("", color, series(&op.soft.element_torque, 1e-3)).dashed());
+            torque.push(Curve::new("", color, series(&op.soft.element_torque, ts)).dashed());
         }
     }
     // The limits of the pipe bodies only: a tool joint's own limits (larger OD, smaller
@@ -76,7 +80,7 @@ pub fn torque_drag_profiles(
             b.elements
                 .iter()
                 .filter(|e| f(e).is_finite() && body(e.element))
-                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * 1e-3))
+                .map(|e| (0.5 * (e.md_top + e.md_bottom), -f(e) * fs))
                 .collect()
         };
         force.push(Curve::new("sinusoidal limit", C_ORANGE, limit(|e| e.f_sinusoidal)).width(1));
@@ -107,10 +111,10 @@ pub fn torque_drag_profiles(
             else {
                 continue;
             };
-            tension_limit.push((mid[e], limits::tension_yield(&el.section, ym, tq[e]) * 1e-3));
+            tension_limit.push((mid[e], limits::tension_yield(&el.section, ym, tq[e]) * fs));
             torsion_limit.push((
                 mid[e],
-                limits::torsional_yield(&el.section, ym, axial[e]) * 1e-3,
+                limits::torsional_yield(&el.section, ym, axial[e]) * ts,
             ));
         }
         if !tension_limit.is_empty() {
@@ -143,12 +147,12 @@ pub fn torque_drag_profiles(
             vec![
                 (
                     "(a) Axial force (tension positive)".into(),
-                    "axial force (kN)".into(),
+                    format!("axial force ({fl})"),
                     force,
                 ),
                 (
                     "(b) Torque (resisting the rotation)".into(),
-                    "torque (kN.m)".into(),
+                    format!("torque ({tl})"),
                     torque,
                 ),
             ],
@@ -161,6 +165,8 @@ pub fn torque_drag_profiles(
 /// depths); the rig readings as dots.
 pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), PlotError> {
     let factors = &model.case.td.friction_factors;
+    let (fs, fl) = plot_unit(model, Quantity::Force);
+    let (ds, dl) = plot_unit(model, Quantity::Depth);
     let mut curves = Vec::new();
     for (k, op) in OPERATIONS.iter().enumerate() {
         let base = OP_COLORS[k];
@@ -180,7 +186,7 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
                     .filter_map(|p| {
                         let h = if stiff { p.stiff? } else { p.soft };
                         // Depth down: the chart plots -y (`Axes::y_down`).
-                        Some((h * 1e-3, -p.bit_md))
+                        Some((h * fs, -p.bit_md * ds))
                     })
                     .collect()
             };
@@ -194,7 +200,7 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
         .td
         .hook_load_readings
         .iter()
-        .map(|&(md, h)| (h * 1e-3, -md))
+        .map(|&(md, h)| (h * fs, -md * ds))
         .collect();
     let ((x0, x1), (y0, _)) = curves_range(&curves);
     let deepest = readings.iter().map(|r| -r.1).fold(-y0, f64::max);
@@ -215,13 +221,14 @@ pub fn broomstick(model: &Model, b: &Broomstick, path: &Path) -> Result<(), Plot
         ),
         None => format!("Broomstick plot ({})", model.case.name),
     };
+    let (x_desc, y_desc) = (format!("hook load ({fl})"), format!("bit MD ({dl})"));
     render(path, SIZE, &title, |area| {
         let axes = Axes {
             y_down: true,
             ..Axes::new(
                 "stiff string solid, soft string dashed",
-                "hook load (kN)",
-                "bit MD (m)",
+                &x_desc,
+                &y_desc,
                 x,
                 y,
             )
