@@ -55,6 +55,7 @@
 //!   the frequency of mode 1 by 7e-9 and of mode 2 by 2.3e-8. The statics too: each group
 //!   of inputs (survey, sections, components, loads) moved by an ulp moves the hook load
 //!   by 4e-11 to 2.4e-10; all at once by up to 9.5e-10 (the controls).
+//!
 //! So two SI cases an ulp apart already differ by 5.6e-9 in mode 1 and 8.7e-9 in the
 //! lowest critical speed: the field-unit copies, inside that spread, are as close to the
 //! SI case as the arithmetic allows. The differences and the controls are printed
@@ -189,10 +190,13 @@ fn ulp_copy(c: &Case, seed: u64) -> Case {
     out
 }
 
+/// Results with their names.
+type Named = Vec<(String, f64)>;
+
 /// The results compared, named: static ones (hook load, surface torque, the largest
 /// axial force and torque difference along the string), then the basis frequencies and
 /// the critical speeds.
-fn results(a: &Analysis, c: &Campbell) -> (Vec<(String, f64)>, Vec<(String, f64)>) {
+fn results(a: &Analysis, c: &Campbell) -> (Named, Named) {
     let s = &a.statics;
     let fmax = s.axial_force.iter().fold(0.0f64, |m, f| m.max(f.abs()));
     let tmax = s.torque.iter().fold(0.0f64, |m, t| m.max(t.abs()));
@@ -232,7 +236,7 @@ fn field_unit_copies_of_the_paper_s_well_give_the_si_results() {
         let control = Analysis::new(ulp_copy(&si_case, seed)).expect("control");
         let c = control.campbell(2).expect("control Campbell");
         let (statics, dynamic) = results(&control, &c);
-        let names = |v: &[(String, f64)]| v.iter().map(|r| r.0.clone()).collect::<Vec<_>>();
+        let names = |v: &Named| v.iter().map(|r| r.0.clone()).collect::<Vec<_>>();
         assert_eq!(
             names(&dynamic),
             names(&si_dynamic),
