@@ -68,7 +68,10 @@ fn onset(file: &str, grid: &str, case_step: f64, step: f64) -> f64 {
 }
 
 fn same_on_every_grid(file: &str, grid: &str, steps: &[f64], within: (f64, f64)) {
-    let found: Vec<f64> = steps.iter().map(|&s| onset(file, grid, steps[0], s)).collect();
+    let found: Vec<f64> = steps
+        .iter()
+        .map(|&s| onset(file, grid, steps[0], s))
+        .collect();
     let finest = found[found.len() - 1];
     for o in &found {
         assert!((o - finest).abs() < 1e-3, "onsets {found:?}");

@@ -35,6 +35,12 @@ impl CriticalWob {
 /// The critical WOB of `model` around its static solution.
 pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
     let stability = &statics.stability;
+    if !stability.straight_found {
+        return CriticalWob::none(
+            "Newton found no straight equilibrium to judge it on (the string is past buckling)"
+                .into(),
+        );
+    }
     let Some(unit) = &stability.unit_wob_axial_force else {
         return CriticalWob::none(if stability.tangent.bit_axial.is_none() {
             "the bit is held axially: a WOB loads nothing".into()

@@ -70,11 +70,15 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
     };
     if stability.buckled {
         warnings.push(
-            Warning::new("BUCKLED: the straight equilibrium is unstable")
-                .then(critical_text.clone())
-                .text("; the statics solved the buckled string in contact with the wall, MD ")
-                .then(md_list())
-                .text(" (buckled_ranges)"),
+            Warning::new(if stability.straight_found {
+                "BUCKLED: the straight equilibrium is unstable"
+            } else {
+                "BUCKLED: Newton found no straight equilibrium (past buckling)"
+            })
+            .then(critical_text.clone())
+            .text("; the statics solved the buckled string in contact with the wall, MD ")
+            .then(md_list())
+            .text(" (buckled_ranges)"),
         );
         if stability.friction_fraction < 1.0 {
             warnings.push(format!(

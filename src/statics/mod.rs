@@ -123,6 +123,9 @@ pub struct Stability {
     pub unit_wob_axial_force: Option<Vec<f64>>,
     /// The tangent of the straight equilibrium (for the critical WOB, `crate::buckling`).
     pub tangent: std::sync::Arc<StaticTangent>,
+    /// Newton found the straight equilibrium (false: it did not converge past buckling,
+    /// and the buckled search ran from Newton's start; `tangent` is then the start's).
+    pub straight_found: bool,
 }
 
 impl Stability {
@@ -260,6 +263,10 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         singular: &singular,
     };
     let mut iterations = 0;
+    // Past buckling Newton may find no straight equilibrium at all (robustness seed 226: a
+    // horizontal well at 1.2 times its critical WOB stalls at 3e-4). Then the start is
+    // judged instead: where its tangent is unstable, the buckled search below runs from
+    // it, and the Newton failure stands only if that search fails too.
     let (
         Converged {
             displacements: d_final,
@@ -267,7 +274,20 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
             floor: residual_floor,
         },
         stages,
-    ) = solver.equilibrium(d, &mut iterations)?;
+        straight_failure,
+    ) = match solver.equilibrium(d.clone(), &mut iterations) {
+        Ok((converged, stages)) => (converged, stages, None),
+        Err(e @ StaticError::NotConverged { .. }) if case.contact.enabled => (
+            Converged {
+                displacements: d,
+                residual: f64::NAN,
+                floor: f64::NAN,
+            },
+            Vec::new(),
+            Some(e),
+        ),
+        Err(e) => return Err(e),
+    };
     check_grounds(&grounds, &d_final, &free_motions, dofs, mesh, load_norm)?;
 
     // Stability (MODEL.md §12): the inertia of the symmetric tangent at the equilibrium.
@@ -339,6 +359,12 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
             }
         }
     }
+    let straight_found = straight_failure.is_none();
+    if let Some(failure) = straight_failure {
+        if !buckled || search_failure.is_some() {
+            return Err(failure);
+        }
+    }
     // A search that ended on an unstable equilibrium leaves it, not the straight one: the
     // result is then that, flagged unstable.
     let unstable_md = lowest
@@ -366,6 +392,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         unstable_md,
         unit_wob_axial_force,
         tangent: straight_tangent,
+        straight_found,
     };
     let (axial_force, torque) = element_forces(mesh, coupling, &full);
     let (hook_load, surface_torque) = top_reaction(
