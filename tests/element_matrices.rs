@@ -77,6 +77,7 @@ fn steel() -> Material {
         poisson_ratio: 0.3,
         shear_factor: Some(0.9),
         yield_strength: None,
+        endurance_limit: None,
     }
 }
 

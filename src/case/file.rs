@@ -52,6 +52,7 @@ pub(super) struct MaterialFile {
     pub(super) poisson_ratio: f64,
     pub(super) shear_factor: Option<f64>,
     pub(super) yield_strength: Option<f64>,
+    pub(super) endurance_limit: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

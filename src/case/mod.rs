@@ -79,6 +79,10 @@ pub struct Material {
     /// Minimum yield strength (Pa), for the tension and torsion limits of the
     /// torque-and-drag figure (API RP 7G); `None` when the case does not give it.
     pub yield_strength: Option<f64>,
+    /// Endurance (fatigue) limit of the alternating bending stress (Pa): the default limit
+    /// of the forced response's safe speeds for the elements of this material; `None`
+    /// when the case does not give it.
+    pub endurance_limit: Option<f64>,
 }
 
 impl Material {
@@ -500,8 +504,13 @@ pub enum ResponseModel {
 pub struct ResponseSettings {
     /// MDs (m) whose amplitudes are written at every speed.
     pub probes: Vec<f64>,
-    /// Pa: the summed alternating bending stress a safe speed stays below.
+    /// Pa: the summed alternating bending stress a safe speed stays below: the explicit
+    /// `[response] stress_limit`, else the fallback 1e8 for the elements whose material
+    /// has no `endurance_limit` (`response::windows::node_limits`).
     pub stress_limit: f64,
+    /// Whether `stress_limit` was written in the case (it then applies to every element,
+    /// whatever the materials' endurance limits).
+    pub stress_limit_given: bool,
     /// 1/s: the growth rate a safe speed stays at or below.
     pub growth_rate_limit: f64,
     pub model: ResponseModel,

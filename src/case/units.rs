@@ -710,6 +710,7 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("materials.*.poisson_ratio", Plain),
     ("materials.*.shear_factor", Plain),
     ("materials.*.yield_strength", Q(Quantity::Pressure)),
+    ("materials.*.endurance_limit", Q(Quantity::Pressure)),
     ("fluid.density", Q(Quantity::Density)),
     ("fluid.friction_factor", Plain),
     ("fluid.kinematic_viscosity", Q(Quantity::KinematicViscosity)),

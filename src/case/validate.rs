@@ -431,6 +431,7 @@ fn validate_response(
     let defaults = ResponseSettings {
         probes: Vec::new(),
         stress_limit: 1.0e8,
+        stress_limit_given: false,
         growth_rate_limit: 0.0,
         model: ResponseModel::Full,
     };
@@ -470,6 +471,7 @@ fn validate_response(
             "response.stress_limit",
             r.stress_limit.unwrap_or(defaults.stress_limit),
         )?,
+        stress_limit_given: r.stress_limit.is_some(),
         growth_rate_limit: non_negative(
             file,
             "response.growth_rate_limit",
@@ -743,6 +745,10 @@ fn validate_materials(
             yield_strength: m
                 .yield_strength
                 .map(|y| positive(file, &format!("{key}.yield_strength"), y))
+                .transpose()?,
+            endurance_limit: m
+                .endurance_limit
+                .map(|y| positive(file, &format!("{key}.endurance_limit"), y))
                 .transpose()?,
         };
         if !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5) {

@@ -448,6 +448,7 @@ mod tests {
             poisson_ratio: 0.3,
             shear_factor: Some(0.9),
             yield_strength: None,
+            endurance_limit: None,
         }
     }
 

@@ -63,12 +63,18 @@ pub struct Response {
     pub summed_stress: Vec<f64>,
     /// Per speed: the largest growth rate of the Campbell diagram (1/s; `None` without it).
     pub growth_rate: Vec<Option<f64>>,
+    /// Per speed: the largest over the nodes of the summed stress over the node's limit.
+    pub stress_ratio: Vec<f64>,
     /// Per speed: summed stress below the limit and no mode growing faster than allowed.
     pub safe: Vec<bool>,
     /// Ranges `[from, to]` (rpm) of consecutive safe speeds of the sweep.
     pub safe_windows: Vec<(f64, f64)>,
     pub worst: Option<WorstStress>,
+    /// Pa: the smallest of `node_limits` (the one limit of the plots and the summary;
+    /// `[response] stress_limit` when the case gives it).
     pub stress_limit: f64,
+    /// Pa: the stress limit at every node (`windows::node_limits`).
+    pub node_limits: Vec<f64>,
     pub warnings: Vec<String>,
 }
 
@@ -168,6 +174,13 @@ pub fn respond(
         .iter()
         .map(|&md| model.mesh.node_nearest(md))
         .collect();
+    let node_limits = windows::node_limits(model);
+    // The one limit shown (plots, summary): the smallest along the string.
+    let stress_limit = node_limits
+        .iter()
+        .copied()
+        .reduce(f64::min)
+        .unwrap_or(case.response.stress_limit);
     let mut response = Response {
         model: how,
         speeds_rpm,
@@ -176,10 +189,12 @@ pub fn respond(
         probe_nodes,
         summed_stress: Vec::new(),
         growth_rate: Vec::new(),
+        stress_ratio: Vec::new(),
         safe: Vec::new(),
         safe_windows: Vec::new(),
         worst: None,
-        stress_limit: case.response.stress_limit,
+        stress_limit,
+        node_limits,
         warnings,
     };
     windows::judge(

@@ -2,7 +2,11 @@
 //! each node (their amplitudes added: the peak they reach together when their phases
 //! meet, an upper bound for excitations of different frequencies) stays below the limit
 //! everywhere, and no mode of the Campbell diagram grows faster than
-//! `[response] growth_rate_limit`. A safe window is a run of consecutive safe speeds of
+//! `[response] growth_rate_limit`. The limit is each node's own (`node_limits`): the
+//! explicit `[response] stress_limit` everywhere when the case gives it, else the
+//! `endurance_limit` of the material of the elements meeting at the node (the smaller of
+//! the two), else 1e8 Pa; the speed is judged on the largest ratio stress / limit along
+//! the string. A safe window is a run of consecutive safe speeds of
 //! the sweep, from its first to its last speed.
 
 use super::Response;
@@ -18,6 +22,35 @@ pub struct WorstStress {
     pub md: f64,
     pub speed_index: usize,
     pub node: usize,
+}
+
+/// The stress limit (Pa) at every node: `[response] stress_limit` when the case gives it;
+/// otherwise the smaller `endurance_limit` of the materials of the (one or two) elements
+/// meeting at the node, an element whose material has none taking the fallback 1e8 Pa.
+pub fn node_limits(model: &Model) -> Vec<f64> {
+    let settings = &model.case.response;
+    let nodes = model.mesh.nodes.len();
+    if settings.stress_limit_given {
+        return vec![settings.stress_limit; nodes];
+    }
+    let mut limits = vec![f64::INFINITY; nodes];
+    for e in &model.mesh.elements {
+        let limit = model
+            .case
+            .components
+            .get(e.component)
+            .and_then(|c| c.material.endurance_limit)
+            .unwrap_or(settings.stress_limit);
+        for n in [e.top, e.bottom] {
+            limits[n] = limits[n].min(limit);
+        }
+    }
+    for l in &mut limits {
+        if !l.is_finite() {
+            *l = settings.stress_limit;
+        }
+    }
+    limits
 }
 
 /// The stress summed over the excitations at every node, at speed index `s`.
@@ -61,6 +94,7 @@ pub fn judge(response: &mut Response, model: &Model, campbell: Option<&Campbell>
     response.summed_stress.clear();
     response.growth_rate.clear();
     response.safe.clear();
+    response.stress_ratio.clear();
     let mut worst: Option<WorstStress> = None;
     for s in 0..n {
         let rpm = response.speeds_rpm[s];
@@ -79,13 +113,17 @@ pub fn judge(response: &mut Response, model: &Model, campbell: Option<&Campbell>
                 node,
             });
         }
+        let ratio = total
+            .iter()
+            .zip(&response.node_limits)
+            .map(|(&x, &l)| x / l)
+            .fold(0.0, f64::max);
+        response.stress_ratio.push(ratio);
         let growth = campbell.and_then(|c| growth_at(c, rpm, limit));
         response.summed_stress.push(stress);
         response.growth_rate.push(growth.map(|g| g.0));
         let unstable = growth.is_some_and(|g| g.1);
-        response
-            .safe
-            .push(stress < response.stress_limit && !unstable);
+        response.safe.push(ratio < 1.0 && !unstable);
     }
     let mut windows = Vec::new();
     let mut start: Option<usize> = None;

@@ -47,6 +47,7 @@ mod tests {
             poisson_ratio: 0.3,
             shear_factor: None,
             yield_strength: None,
+            endurance_limit: None,
         };
         let s = BeamSection::new(5.0 * inch, 4.276 * inch, &steel);
         let ym = 75_000.0 * 6894.757;
