@@ -53,6 +53,14 @@ pub enum Error {
     Response(#[from] response::ResponseError),
     #[error("{0}")]
     Output(String),
+    /// A knot of speed-dependent loads whose statics or modal basis failed.
+    #[error("speed-dependent loads, knot {rpm} rpm (WOB {wob} N, TOB {tob} N.m): {message}")]
+    LoadKnot {
+        rpm: f64,
+        wob: f64,
+        tob: f64,
+        message: String,
+    },
     /// A command-line option that does not fit the case.
     #[error("{0}")]
     Input(String),

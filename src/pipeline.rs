@@ -6,12 +6,33 @@
 use crate::buckling::{self, Buckling};
 use crate::campbell::{self, Campbell, Mode, ReducedSystem};
 use crate::case::Case;
+use crate::modal;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::response::{self, Response};
 use crate::statics::{self, StaticSolution};
 use crate::{Error, Model};
 use std::time::Instant;
+
+/// A knot of speed-dependent loads and what its statics give (docs/speed-dependent-loads.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KnotStatics {
+    pub rpm: f64,
+    /// N.
+    pub wob: f64,
+    /// N·m.
+    pub tob: f64,
+    /// N.
+    pub hook_load: f64,
+    /// N·m.
+    pub surface_torque: f64,
+    /// N: the largest normal contact force of the string.
+    pub max_contact_force: f64,
+    /// Past buckling: solved buckled in contact, or the equilibrium found is unstable.
+    pub buckled: bool,
+    /// Index of the knot's load among the distinct ones (0: the run's own statics).
+    pub distinct: usize,
+}
 
 /// A case's results, stage by stage (`None` for a stage not run yet).
 #[derive(Debug)]
@@ -32,6 +53,12 @@ pub struct Run {
     pub campbell: Option<Campbell>,
     /// The forced response to the case's excitations (none: not run or no excitation).
     pub response: Option<Response>,
+    /// Speed-dependent loads: each knot's loads and static results (`loads.csv`; empty
+    /// without `wob` / `tob` tables or before [`Run::load_knots`]).
+    pub load_knots: Vec<KnotStatics>,
+    /// The static solutions of the distinct knot loads after the first (the first is
+    /// `statics`): `knot_solutions[i - 1]` for distinct load `i`.
+    knot_solutions: Vec<StaticSolution>,
     /// What the user should know that is not an error (one line each).
     pub warnings: Vec<String>,
     /// Seconds spent in each stage, in the order run.
@@ -55,6 +82,8 @@ impl Run {
             reduced: None,
             campbell: None,
             response: None,
+            load_knots: Vec::new(),
+            knot_solutions: Vec::new(),
             warnings: Vec::new(),
             timings: Vec::new(),
             clock,
@@ -151,6 +180,63 @@ impl Run {
         })
     }
 
+    /// Speed-dependent loads: the statics of every distinct knot load (the first is the
+    /// run's own, `Case::loads` being the first knot's) and each knot's results. Nothing
+    /// without `wob` / `tob` tables.
+    pub fn load_knots(&mut self) -> Result<&[KnotStatics], Error> {
+        let Some(speed_loads) = self.model.case.speed_loads.clone() else {
+            return Ok(&[]);
+        };
+        if !self.load_knots.is_empty() {
+            return Ok(&self.load_knots);
+        }
+        self.statics()?;
+        let (distinct, index) = speed_loads.distinct_loads();
+        self.knot_solutions.clear();
+        for (i, &(wob, tob)) in distinct.iter().enumerate().skip(1) {
+            let mut case = self.model.case.clone();
+            case.loads.wob = wob;
+            case.loads.tob = tob;
+            let st = statics::solve(&case, &self.model.mesh, &self.model.dofs).map_err(|e| {
+                let k = index.iter().position(|&d| d == i).unwrap_or(0);
+                Error::LoadKnot {
+                    rpm: speed_loads.knots[k].rpm,
+                    wob,
+                    tob,
+                    message: e.to_string(),
+                }
+            })?;
+            self.knot_solutions.push(st);
+        }
+        let first = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
+        let mut knots = Vec::new();
+        for (k, knot) in speed_loads.knots.iter().enumerate() {
+            let d = index[k];
+            let st = if d == 0 {
+                first
+            } else {
+                &self.knot_solutions[d - 1]
+            };
+            knots.push(KnotStatics {
+                rpm: knot.rpm,
+                wob: knot.wob,
+                tob: knot.tob,
+                hook_load: st.hook_load,
+                surface_torque: st.surface_torque,
+                max_contact_force: st
+                    .contacts
+                    .iter()
+                    .map(|c| c.normal_force)
+                    .fold(0.0, f64::max),
+                buckled: st.stability.buckled || st.stability.is_unstable(),
+                distinct: d,
+            });
+        }
+        self.lap("load_knots");
+        self.load_knots = knots;
+        Ok(&self.load_knots)
+    }
+
     /// The prestressed system matrices, the modal basis and the reduced system
     /// (MODEL.md §7–§8, Eq. 17–18).
     pub fn modal(&mut self) -> Result<&ModalBasis, Error> {
@@ -162,6 +248,16 @@ impl Run {
                 )));
             }
             self.statics()?;
+            if self
+                .model
+                .case
+                .speed_loads
+                .as_ref()
+                .is_some_and(|s| s.varies())
+            {
+                return self.modal_with_load_knots();
+            }
+            self.load_knots()?;
             let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
             let system = SystemMatrices::new(&self.model, st);
             self.lap("assembly");
@@ -169,30 +265,103 @@ impl Run {
             self.lap("modal_basis");
             let reduced = ReducedSystem::new(&self.model, &system, &basis);
             self.lap("reduction");
-            let elastic = basis.elastic_count();
-            if elastic > basis.requested {
-                self.warnings.push(format!(
-                    "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
-                    basis.requested, elastic
-                ));
-            }
-            if basis.eigenvalues.iter().any(|&l| l < 0.0) {
-                self.warnings.push(
-                    "the symmetric part of K1 has a negative eigenvalue (a warning only: \
-                     buckling is judged on the full non-symmetric system at rest)"
-                        .into(),
-                );
-            }
-            if campbell::buckled_at_rest(&reduced)? {
-                self.warnings.push(
-                    "BUCKLED: the prestressed string has a real non-negative root at rest".into(),
-                );
-            }
+            self.modal_checks(&basis, &reduced, false)?;
             self.system = Some(system);
             self.basis = Some(basis);
             self.reduced = Some(reduced);
         }
         self.basis.as_ref().ok_or(Error::Stage("modal basis"))
+    }
+
+    /// The modal stage with speed-dependent loads (docs/speed-dependent-loads.md): at
+    /// each distinct knot load its statics, system matrices and basis; the common basis
+    /// of them all (`modal::common_basis`); the reduction on it, with each knot's reduced
+    /// stiffness for `ReducedSystem::at_speed` to interpolate.
+    fn modal_with_load_knots(&mut self) -> Result<&ModalBasis, Error> {
+        self.load_knots()?;
+        let Some(speed_loads) = self.model.case.speed_loads.clone() else {
+            return Err(Error::Stage("load knots"));
+        };
+        let (distinct, index) = speed_loads.distinct_loads();
+        let first = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
+        let solutions: Vec<&StaticSolution> = std::iter::once(first)
+            .chain(self.knot_solutions.iter())
+            .collect();
+        let knot_error = |d: usize, message: String| {
+            let k = index.iter().position(|&i| i == d).unwrap_or(0);
+            Error::LoadKnot {
+                rpm: speed_loads.knots[k].rpm,
+                wob: distinct[d].0,
+                tob: distinct[d].1,
+                message,
+            }
+        };
+        let systems: Vec<SystemMatrices> = solutions
+            .iter()
+            .map(|st| SystemMatrices::new(&self.model, st))
+            .collect();
+        self.lap("assembly");
+        let mut bases = Vec::new();
+        for (d, system) in systems.iter().enumerate() {
+            let b =
+                ModalBasis::new(&self.model, system).map_err(|e| knot_error(d, e.to_string()))?;
+            if !b.rigid_modes.is_empty() || b.rigid.iter().any(|&r| r) {
+                return Err(knot_error(
+                    d,
+                    "the constraints leave a rigid-body motion free: speed-dependent loads \
+                     need a string held against rigid motions (docs/speed-dependent-loads.md)"
+                        .into(),
+                ));
+            }
+            bases.push(b);
+        }
+        let refs: Vec<&ModalBasis> = bases.iter().collect();
+        let basis = modal::common_basis::common_basis(&self.model, &systems[0], &refs)
+            .map_err(|e| knot_error(0, e))?;
+        self.lap("modal_basis");
+        let system_refs: Vec<&SystemMatrices> = systems.iter().collect();
+        let reduced = ReducedSystem::new(&self.model, &systems[0], &basis).with_load_knots(
+            &basis,
+            speed_loads.knot_rpm(),
+            &system_refs,
+            &index,
+        );
+        self.lap("reduction");
+        self.modal_checks(&basis, &reduced, true)?;
+        self.system = systems.into_iter().next();
+        self.basis = Some(basis);
+        self.reduced = Some(reduced);
+        self.basis.as_ref().ok_or(Error::Stage("modal basis"))
+    }
+
+    /// The warnings of a modal basis and its reduction (`common`: the common basis of
+    /// load knots, wider than asked by construction).
+    fn modal_checks(
+        &mut self,
+        basis: &ModalBasis,
+        reduced: &ReducedSystem,
+        common: bool,
+    ) -> Result<(), Error> {
+        let elastic = basis.elastic_count();
+        if elastic > basis.requested && !common {
+            self.warnings.push(format!(
+                "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
+                basis.requested, elastic
+            ));
+        }
+        if basis.eigenvalues.iter().any(|&l| l < 0.0) {
+            self.warnings.push(
+                "the symmetric part of K1 has a negative eigenvalue (a warning only: \
+                 buckling is judged on the full non-symmetric system at rest)"
+                    .into(),
+            );
+        }
+        if campbell::buckled_at_rest(reduced)? {
+            self.warnings.push(
+                "BUCKLED: the prestressed string has a real non-negative root at rest".into(),
+            );
+        }
+        Ok(())
     }
 
     /// The Campbell diagram over the case's speeds on `threads` workers (default: every
@@ -280,6 +449,15 @@ impl Run {
             return Err(Error::Input(format!(
                 "mode shape: the speed must be a finite number of rpm >= 0, got {speed_rpm}"
             )));
+        }
+        let knots = self.model.case.speed_loads.as_ref().map(|s| &s.knots);
+        if let Some((first, last)) = knots.and_then(|k| Some((k.first()?.rpm, k.last()?.rpm))) {
+            if speed_rpm < first || speed_rpm > last {
+                return Err(Error::Input(format!(
+                    "mode shape: --speed {speed_rpm} rpm lies outside the load tables' {first} \
+                     to {last} rpm (loads.wob / loads.tob are not extrapolated)"
+                )));
+            }
         }
         let mode = campbell::mode_at(reduced, &basis.energy, c, track, speed_rpm)?;
         let shape = campbell::physical_shape(&self.model, basis, &mode);

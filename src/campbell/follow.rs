@@ -307,6 +307,7 @@ pub(super) mod tests {
             rigid_root_floor: 0.0,
             rayleigh_mass: 0.0,
             rayleigh_stiffness: 0.0,
+            load_knots: None,
         };
         let energy = EnergySplit {
             mass: [one.clone(), zero.clone(), zero.clone()],

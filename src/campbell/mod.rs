@@ -15,7 +15,7 @@ mod track;
 mod workers;
 
 pub use follow::mode_at;
-pub use reduce::{buckled_at_rest, physical_shape, ReducedSystem};
+pub use reduce::{buckled_at_rest, physical_shape, LoadKnots, ReducedSystem};
 pub use refine::analyse;
 pub use sweep::{solve_speed, sweep, Mode, SpeedSolution, STABILITY_TOLERANCE};
 pub use track::{assign, nc2o, nc2o_matrix, track_on};

@@ -1,5 +1,6 @@
 //! The reduction of Eq. 19: every Omega-independent matrix projected once on the modal
-//! basis, the speed-dependent `c(Omega)` and `k(Omega)` formed from them, and the way
+//! basis, the speed-dependent `c(Omega)` and `k(Omega)` formed from them (with
+//! speed-dependent loads, the stiffness interpolated between the load knots), and the way
 //! back from reduced coordinates to a physical shape.
 
 use crate::linalg::band::BandMatrix;
@@ -33,6 +34,21 @@ pub struct ReducedSystem {
     pub rigid_root_floor: f64,
     pub rayleigh_mass: f64,
     pub rayleigh_stiffness: f64,
+    /// Speed-dependent loads: the knots' reduced stiffnesses, interpolated in
+    /// [`ReducedSystem::at_speed`] (`None`: the one `stiffness` above at every speed).
+    pub load_knots: Option<LoadKnots>,
+}
+
+/// The load knots of speed-dependent WOB / TOB (docs/speed-dependent-loads.md): at each
+/// knot the reduced `K1` and `K_a + K_GF + K_GT` of that knot's statics, projected on the
+/// common basis. Between knots both are interpolated linearly in rpm with the loads' own
+/// hat weights; the other reduced matrices do not depend on the statics.
+#[derive(Debug, Clone)]
+pub struct LoadKnots {
+    /// rpm of the knots, strictly increasing.
+    pub rpm: Vec<f64>,
+    pub stiffness: Vec<Mat<f64>>,
+    pub structural_stiffness: Vec<Mat<f64>>,
 }
 
 impl ReducedSystem {
@@ -81,7 +97,82 @@ impl ReducedSystem {
                     .min(1e6),
             rayleigh_mass: model.case.damping.mass,
             rayleigh_stiffness: model.case.damping.stiffness,
+            load_knots: None,
         }
+    }
+
+    /// The same reduction with speed-dependent loads: knot `k` at `rpm[k]` has the
+    /// system matrices `systems[index[k]]` (a load repeated at several knots is projected
+    /// once), all projected on `basis` (the basis this system was reduced on).
+    pub fn with_load_knots(
+        mut self,
+        basis: &ModalBasis,
+        rpm: Vec<f64>,
+        systems: &[&SystemMatrices],
+        index: &[usize],
+    ) -> ReducedSystem {
+        let rows = RowBasis::new(&basis.vectors);
+        let size = basis.vectors.len();
+        let projected: Vec<(Mat<f64>, Mat<f64>)> = systems
+            .iter()
+            .map(|s| {
+                let structural = if self.rayleigh_stiffness != 0.0 {
+                    rows.project(&s.structural_stiffness)
+                } else {
+                    Mat::zeros(size, size)
+                };
+                (rows.project(&s.stiffness), structural)
+            })
+            .collect();
+        let pick = |k: usize| &projected[index[k]];
+        self.load_knots = Some(LoadKnots {
+            stiffness: (0..rpm.len()).map(|k| pick(k).0.clone()).collect(),
+            structural_stiffness: (0..rpm.len()).map(|k| pick(k).1.clone()).collect(),
+            rpm,
+        });
+        self
+    }
+
+    /// The reduced `K1` and `K_a + K_GF + K_GT` at `omega` rad/s: the one pair without
+    /// load knots; with them, `(1 − t) K_lo + t K_hi` between the knots holding the speed.
+    /// Outside the knots (only the at-rest buckling check asks there, and rounding at the
+    /// end knots: the sweep is validated inside the tables), the end knot's.
+    fn stiffness_at(
+        &self,
+        omega: f64,
+    ) -> (
+        std::borrow::Cow<'_, Mat<f64>>,
+        std::borrow::Cow<'_, Mat<f64>>,
+    ) {
+        use std::borrow::Cow;
+        let Some(knots) = &self.load_knots else {
+            return (
+                Cow::Borrowed(&self.stiffness),
+                Cow::Borrowed(&self.structural_stiffness),
+            );
+        };
+        let rpm = omega * 30.0 / std::f64::consts::PI;
+        let last = knots.rpm.len().saturating_sub(1);
+        let (lo, hi, t) = match crate::case::hat_weights(&knots.rpm, rpm) {
+            Some(w) => w,
+            None if knots.rpm.first().is_some_and(|&f| rpm < f) => (0, 0, 0.0),
+            None => (last, last, 0.0),
+        };
+        if t == 0.0 {
+            return (
+                Cow::Borrowed(&knots.stiffness[lo]),
+                Cow::Borrowed(&knots.structural_stiffness[lo]),
+            );
+        }
+        let blend = |m: &[Mat<f64>]| {
+            Mat::from_fn(m[lo].nrows(), m[lo].ncols(), |i, j| {
+                (1.0 - t) * m[lo][(i, j)] + t * m[hi][(i, j)]
+            })
+        };
+        (
+            Cow::Owned(blend(&knots.stiffness)),
+            Cow::Owned(blend(&knots.structural_stiffness)),
+        )
     }
 
     pub fn size(&self) -> usize {
@@ -91,15 +182,16 @@ impl ReducedSystem {
     /// `c(Omega)` and `k(Omega)` at `omega` rad/s.
     pub fn at_speed(&self, omega: f64) -> (Mat<f64>, Mat<f64>) {
         let n = self.size();
+        let (stiffness, structural_stiffness) = self.stiffness_at(omega);
         let c = Mat::from_fn(n, n, |i, j| {
             self.rayleigh_mass * self.structural_mass[(i, j)]
-                + self.rayleigh_stiffness * self.structural_stiffness[(i, j)]
+                + self.rayleigh_stiffness * structural_stiffness[(i, j)]
                 + self.support_damping[(i, j)]
                 + omega * (self.gyroscopic[(i, j)] + self.fluid_damping[(i, j)])
                 + if i == j { self.viscous[i] } else { 0.0 }
         });
         let k = Mat::from_fn(n, n, |i, j| {
-            self.stiffness[(i, j)] + omega * omega * self.fluid_stiffness[(i, j)]
+            stiffness[(i, j)] + omega * omega * self.fluid_stiffness[(i, j)]
         });
         (c, k)
     }

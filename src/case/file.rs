@@ -82,8 +82,10 @@ pub(super) struct DampingFile {
 #[serde(deny_unknown_fields)]
 pub(super) struct LoadsFile {
     pub(super) gravity: Option<f64>,
-    pub(super) wob: Option<f64>,
-    pub(super) tob: Option<f64>,
+    /// A number, or a table against rpm `{ rpm = [...], value = [...] }` (read by
+    /// `validate::load_of` for messages naming the key).
+    pub(super) wob: Option<toml::Value>,
+    pub(super) tob: Option<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]

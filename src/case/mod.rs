@@ -127,6 +127,101 @@ pub struct Loads {
     pub tob: f64,
 }
 
+/// A bit load against rotary speed (`wob` or `tob` written as
+/// `{ rpm = [...], value = [...] }`; docs/speed-dependent-loads.md): piecewise linear
+/// between its points, defined from its first to its last rpm only (no extrapolation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadTable {
+    /// rpm, strictly increasing, >= 0.
+    pub rpm: Vec<f64>,
+    /// N or N·m, >= 0.
+    pub value: Vec<f64>,
+}
+
+impl LoadTable {
+    /// First and last rpm of the table.
+    pub fn range(&self) -> (f64, f64) {
+        (
+            self.rpm.first().copied().unwrap_or(0.0),
+            self.rpm.last().copied().unwrap_or(0.0),
+        )
+    }
+
+    /// The load at `rpm` (linear between the points; `None` outside the table).
+    pub fn at(&self, rpm: f64) -> Option<f64> {
+        let (lo, hi, t) = hat_weights(&self.rpm, rpm)?;
+        Some((1.0 - t) * self.value[lo] + t * self.value[hi])
+    }
+}
+
+/// The interval of the increasing `knots` holding `x` and the weight of its upper end:
+/// `x = (1 − t) knots[lo] + t knots[hi]`, `t` = 0 exactly at a knot (`lo = hi` there).
+/// `None` outside `[first, last]`.
+pub fn hat_weights(knots: &[f64], x: f64) -> Option<(usize, usize, f64)> {
+    let (&first, &last) = (knots.first()?, knots.last()?);
+    if !(x >= first && x <= last) {
+        return None;
+    }
+    if let Some(k) = knots.iter().position(|&r| r == x) {
+        return Some((k, k, 0.0));
+    }
+    let hi = knots.iter().position(|&r| r > x)?;
+    let lo = hi.checked_sub(1)?;
+    Some((lo, hi, (x - knots[lo]) / (knots[hi] - knots[lo])))
+}
+
+/// A knot of the speed-dependent loads: the statics, prestress and basis are solved
+/// with these loads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadKnot {
+    pub rpm: f64,
+    /// N.
+    pub wob: f64,
+    /// N·m.
+    pub tob: f64,
+}
+
+/// Speed-dependent WOB and TOB (issue 15 item 5, docs/speed-dependent-loads.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedLoads {
+    /// The tables as written (`None`: that load is the constant of `Loads`).
+    pub wob: Option<LoadTable>,
+    pub tob: Option<LoadTable>,
+    /// The union of the tables' rpm within the range where both are defined, with the
+    /// loads there; the first knot's loads are `Case::loads` (the static outputs').
+    pub knots: Vec<LoadKnot>,
+}
+
+impl SpeedLoads {
+    /// rpm of the knots.
+    pub fn knot_rpm(&self) -> Vec<f64> {
+        self.knots.iter().map(|k| k.rpm).collect()
+    }
+
+    /// The distinct (wob, tob) pairs of the knots in order of first appearance, and the
+    /// index of each knot's pair (a load repeated at two knots is solved once).
+    pub fn distinct_loads(&self) -> (Vec<(f64, f64)>, Vec<usize>) {
+        let mut loads: Vec<(f64, f64)> = Vec::new();
+        let index = self
+            .knots
+            .iter()
+            .map(|k| match loads.iter().position(|&l| l == (k.wob, k.tob)) {
+                Some(i) => i,
+                None => {
+                    loads.push((k.wob, k.tob));
+                    loads.len() - 1
+                }
+            })
+            .collect();
+        (loads, index)
+    }
+
+    /// Whether the loads change with speed (more than one distinct pair).
+    pub fn varies(&self) -> bool {
+        self.distinct_loads().0.len() > 1
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ComponentKind {
     Bit,
@@ -382,7 +477,10 @@ pub struct Case {
     pub fluid: Option<Fluid>,
     pub contact: ContactSettings,
     pub damping: Damping,
+    /// WOB and TOB: the constants, or the first knot's of `speed_loads`.
     pub loads: Loads,
+    /// `wob` / `tob` tables against rpm (`None`: constant loads).
+    pub speed_loads: Option<SpeedLoads>,
     pub components: Vec<Component>,
     /// `None` = the paper's defaults (top clamped, bit u = v = 0); `Some(empty)` = none.
     pub constraints: Option<Vec<Constraint>>,

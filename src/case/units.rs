@@ -721,6 +721,11 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("loads.gravity", Q(Quantity::Acceleration)),
     ("loads.wob", Q(Quantity::Force)),
     ("loads.tob", Q(Quantity::Torque)),
+    // Speed-dependent loads: `{ rpm = [...], value = [...] }`.
+    ("loads.wob.rpm[]", Q(Quantity::Speed)),
+    ("loads.wob.value[]", Q(Quantity::Force)),
+    ("loads.tob.rpm[]", Q(Quantity::Speed)),
+    ("loads.tob.value[]", Q(Quantity::Torque)),
     ("string[].count", Plain),
     ("string[].length", Q(Quantity::Depth)),
     ("string[].od", Q(Quantity::Diameter)),

@@ -10,8 +10,8 @@ use super::units::UnitSystem;
 use super::{
     disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
     Constraint, ConstraintAt, ContactSettings, Damping, Disk, Excitation, ExcitationKind, Fluid,
-    Loads, Material, Operation, ResponseModel, ResponseSettings, Section, StaticSettings, Support,
-    TdSettings, ToolJoint, DOF_NAMES,
+    LoadKnot, LoadTable, Loads, Material, Operation, ResponseModel, ResponseSettings, Section,
+    SpeedLoads, StaticSettings, Support, TdSettings, ToolJoint, DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -119,12 +119,16 @@ pub(super) fn validate(
             stiffness: non_negative(file, "damping.stiffness", d.stiffness.unwrap_or(0.0))?,
         },
     };
-    let loads = match raw.loads {
-        None => Loads {
-            gravity: 9.81,
-            wob: 0.0,
-            tob: 0.0,
-        },
+    let (loads, wob_table, tob_table) = match raw.loads {
+        None => (
+            Loads {
+                gravity: 9.81,
+                wob: 0.0,
+                tob: 0.0,
+            },
+            None,
+            None,
+        ),
         Some(l) => {
             let gravity = l.gravity.unwrap_or(9.81);
             if !gravity.is_finite() {
@@ -137,9 +141,9 @@ pub(super) fn validate(
                     format!("must be zero or positive (it acts downhole), got {gravity}"),
                 ));
             }
-            let wob = non_negative(file, "loads.wob", l.wob.unwrap_or(0.0))?;
-            let tob = non_negative(file, "loads.tob", l.tob.unwrap_or(0.0))?;
-            Loads { gravity, wob, tob }
+            let (wob, wob_table) = load_of(file, "loads.wob", l.wob)?;
+            let (tob, tob_table) = load_of(file, "loads.tob", l.tob)?;
+            (Loads { gravity, wob, tob }, wob_table, tob_table)
         }
     };
     let components = validate_components(&raw.string, &materials, file)?;
@@ -262,6 +266,19 @@ pub(super) fn validate(
         }
     };
 
+    let mut loads = loads;
+    let speed_loads = speed_loads(
+        file,
+        [
+            ("loads.wob", wob_table, loads.wob),
+            ("loads.tob", tob_table, loads.tob),
+        ],
+        &campbell.speeds_rpm,
+    )?;
+    if let Some(first) = speed_loads.as_ref().and_then(|s| s.knots.first()) {
+        loads.wob = first.wob;
+        loads.tob = first.tob;
+    }
     let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
     let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
     let excitations = validate_excitations(raw.excitations.as_deref().unwrap_or(&[]), file)?;
@@ -279,6 +296,26 @@ pub(super) fn validate(
         }
     };
 
+    if let Some(s) = &speed_loads {
+        if !excitations.is_empty() && s.varies() {
+            return Err(invalid(
+                file,
+                "excitations",
+                "the forced response does not take speed-dependent loads.wob / loads.tob yet \
+                 (docs/speed-dependent-loads.md): give constant loads, or run the Campbell \
+                 diagram without [[excitations]]",
+            ));
+        }
+        if !map_wob.is_empty() {
+            return Err(invalid(
+                file,
+                "map.wob",
+                "sets the WOB of each map point: it cannot be combined with a loads.wob / \
+                 loads.tob table against rpm",
+            ));
+        }
+    }
+
     Ok(Case {
         name: raw.name,
         file: file.to_path_buf(),
@@ -288,6 +325,7 @@ pub(super) fn validate(
         contact,
         damping,
         loads,
+        speed_loads,
         components,
         constraints,
         disks,
@@ -300,6 +338,144 @@ pub(super) fn validate(
         response,
         map_wob,
     })
+}
+
+/// `loads.wob` / `loads.tob`: a number (>= 0), or a table against rpm
+/// `{ rpm = [...], value = [...] }` (at least two points, rpm strictly increasing and
+/// >= 0, values >= 0, all finite). Returns the constant (0 for a table) and the table.
+fn load_of(
+    file: &Path,
+    key: &str,
+    value: Option<toml::Value>,
+) -> Result<(f64, Option<LoadTable>), CaseError> {
+    let number = |v: &toml::Value, at: &str| match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(invalid(file, at, format!("{other} is not a number"))),
+    };
+    let table = match value {
+        None => return Ok((0.0, None)),
+        Some(toml::Value::Table(t)) => t,
+        Some(v @ (toml::Value::Float(_) | toml::Value::Integer(_))) => {
+            return Ok((non_negative(file, key, number(&v, key)?)?, None))
+        }
+        Some(other) => {
+            return Err(invalid(
+                file,
+                key,
+                format!(
+                    "must be a number or a table {{ rpm = [...], value = [...] }}, got {other}"
+                ),
+            ))
+        }
+    };
+    if let Some(k) = table.keys().find(|k| *k != "rpm" && *k != "value") {
+        return Err(invalid(
+            file,
+            format!("{key}.{k}"),
+            "unknown key in a load table (expected rpm and value)",
+        ));
+    }
+    let list = |name: &str| -> Result<Vec<f64>, CaseError> {
+        let at = format!("{key}.{name}");
+        match table.get(name) {
+            None => Err(invalid(
+                file,
+                &at,
+                "is missing (a load table has rpm and value)",
+            )),
+            Some(toml::Value::Array(items)) => items
+                .iter()
+                .enumerate()
+                .map(|(i, x)| {
+                    let at = format!("{at}[{}]", i + 1);
+                    non_negative(file, &at, number(x, &at)?)
+                })
+                .collect(),
+            Some(other) => Err(invalid(
+                file,
+                &at,
+                format!("must be a list of numbers, got {other}"),
+            )),
+        }
+    };
+    let (rpm, value) = (list("rpm")?, list("value")?);
+    if rpm.len() != value.len() {
+        return Err(invalid(
+            file,
+            format!("{key}.value"),
+            format!(
+                "has {} values for {} rpm: give one value per rpm",
+                value.len(),
+                rpm.len()
+            ),
+        ));
+    }
+    if rpm.len() < 2 {
+        return Err(invalid(
+            file,
+            format!("{key}.rpm"),
+            "a load table needs at least two points (a constant load is a bare number)",
+        ));
+    }
+    for w in rpm.windows(2) {
+        if w[1] <= w[0] {
+            return Err(invalid(
+                file,
+                format!("{key}.rpm"),
+                format!("must increase strictly: {} after {}", w[1], w[0]),
+            ));
+        }
+    }
+    Ok((0.0, Some(LoadTable { rpm, value })))
+}
+
+/// The knots of the speed-dependent loads (`None` when both are constants): the union of
+/// the tables' rpm where both are defined, every speed of the sweep inside each table.
+fn speed_loads(
+    file: &Path,
+    loads: [(&str, Option<LoadTable>, f64); 2],
+    speeds_rpm: &[f64],
+) -> Result<Option<SpeedLoads>, CaseError> {
+    if loads.iter().all(|l| l.1.is_none()) {
+        return Ok(None);
+    }
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let mut rpm: Vec<f64> = Vec::new();
+    for (key, table, _) in &loads {
+        let Some(t) = table else { continue };
+        let (first, last) = t.range();
+        if let Some(s) = speeds_rpm.iter().find(|&&s| s < first || s > last) {
+            return Err(invalid(
+                file,
+                format!("{key}.rpm"),
+                format!(
+                    "the sweep's speed {s} rpm lies outside the table's {first} to {last} rpm \
+                     (a load is not extrapolated): extend the table or [campbell] speeds_rpm"
+                ),
+            ));
+        }
+        lo = lo.max(first);
+        hi = hi.min(last);
+        rpm.extend_from_slice(&t.rpm);
+    }
+    rpm.retain(|&r| r >= lo && r <= hi);
+    rpm.sort_by(f64::total_cmp);
+    rpm.dedup();
+    let value = |(_, table, constant): &(&str, Option<LoadTable>, f64), r: f64| match table {
+        Some(t) => t.at(r).unwrap_or(*constant),
+        None => *constant,
+    };
+    let knots = rpm
+        .iter()
+        .map(|&r| LoadKnot {
+            rpm: r,
+            wob: value(&loads[0], r),
+            tob: value(&loads[1], r),
+        })
+        .collect();
+    let [(_, wob, _), (_, tob, _)] = loads;
+    Ok(Some(SpeedLoads { wob, tob, knots }))
 }
 
 /// `[[excitations]]`: kind, amplitude (or `m e`), order, phase and position.

@@ -2,5 +2,6 @@
 //! (MODEL.md §7, §9).
 
 pub mod basis;
+pub mod common_basis;
 pub mod kind;
 pub mod system;

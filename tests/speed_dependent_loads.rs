@@ -1,0 +1,357 @@
+//! # Speed-dependent WOB and TOB: a pinned–pinned column whose compression grows with rpm
+//!
+//! **Reference.** The axially loaded simply supported beam (S. S. Rao, *Vibration of
+//! Continuous Systems*, 2nd ed., Wiley 2019, §11.10; Timoshenko, Young & Weaver,
+//! *Vibration Problems in Engineering*, 4th ed., §5.11): `EI w'''' + P w'' + ρS w_tt = 0`
+//! with pinned ends keeps the modes `sin(nπz/L)` for every P and
+//! `f_1(P) = f_1(0) sqrt(1 − P/P_E)`, `P_E = π² EI / L²` (Euler's load). With the model's
+//! Timoshenko beam and `K_GF` on the slope (Engesser), as derived in
+//! `tests/pinned_column_under_compression.rs`:
+//! `f_1(P) / f_1(0) = sqrt(1 − (P/P_E)(1 + s))`, `s = EI k² / (β G S)`, `k = π/L`.
+//!
+//! **Goal.** Issue 15 item 5 (docs/speed-dependent-loads.md): `wob` as a table against
+//! rpm. The statics, prestress and basis are solved at each knot; the Campbell diagram is
+//! reduced on the common basis and the reduced stiffness interpolated between knots with
+//! the load's hat weights. Here the WOB goes linearly from 0 at 0 rpm to 0.5 P_E at
+//! 100 rpm (two knots), so at speed Ω the load is `P(Ω) = 0.5 P_E · rpm / 100`.
+//!
+//! **Sketch** (as `tests/pinned_column_under_compression.rs`): a straight vertical steel
+//! tube, OD 0.127 m, ID 0.1086 m, L = 20 m, 40 elements; top u, v, w, rz held, bottom u, v
+//! held; gravity 0, no fluid, no contact, TOB 0, no damping.
+//!
+//! **Parameters.** E = 2.1e11 Pa, ρ = 7860 kg/m³, ν = 0.3, β = 0.9; EI = 1.24780e6 N m²,
+//! P_E = 30 788.1 N, s = 1.2440e-4; f_1(0) = 0.847967 Hz (Euler–Bernoulli). Speeds 0 to
+//! 100 rpm by 12.5.
+//!
+//! **Expected numbers.** At 0 rpm (knot 1, P = 0) f = f_1(0); at 100 rpm (knot 2,
+//! P = 0.5 P_E) f / f_1(0) = sqrt(1 − 0.5 (1 + s)) = 0.707063; between, at P(Ω), e.g.
+//! 50 rpm: P = 0.25 P_E, ratio sqrt(1 − 0.25 (1 + s)) = 0.866007.
+//!
+//! **Interpolation error (derived in docs/speed-dependent-loads.md).** The string stays
+//! straight, so `K1(P) = K_a + P K_G1` is exactly linear in P, and P is linear in rpm
+//! between the knots: the interpolated reduced stiffness is the projection of `K1(P(Ω))`
+//! itself. What remains is the Ritz error of the common basis (the two knots' modes; the
+//! exact discrete mode at P(Ω) differs from them only in the rotation/displacement mix of
+//! the discrete shapes, a second-order effect in the Rayleigh quotient). Against the closed
+//! form, what is left is the mesh error of the cubic shapes (h⁴, `πh/L` = 0.079; 1e-5 in
+//! `tests/pinned_column_under_compression.rs`), growing with P: measured 5.1e-8 at
+//! 0.5 P_E, 3e-9 at 0.0625 P_E; bound 1e-6. Against a constant-load run at P(Ω) (its own
+//! statics and basis, same mesh: the mesh error cancels), what is left is the Ritz error
+//! and rounding: measured 4e-12 at every speed; bound 1e-9 (an interpolation of the
+//! stiffness not linear in P, or hat weights off by one knot, would be 1e-3 and more).
+//!
+//! **Gyroscopic split.** The tube's own rotary inertia splits the pair into forward and
+//! backward whirl by about `Ω (kr)² ~ 1e-4` of f; the mean of the two copies cancels it
+//! to first order (second order: ~1e-8), so the mean is compared.
+//!
+//! **Other checks.** A table whose values are all equal gives exactly (bitwise) the
+//! constant-load Campbell diagram and critical speeds; the Campbell output is the same
+//! bytes on 1 and 2 threads; every bad table is one line naming its key.
+
+mod common;
+
+use common::{StraightPipe, PINNED_ENDS};
+use drillstring::case::Case;
+use drillstring::Run;
+use std::f64::consts::PI;
+use std::path::Path;
+
+const LENGTH: f64 = 20.0;
+const OD: f64 = 0.127;
+const ID: f64 = 0.1086;
+const YOUNG: f64 = 2.1e11;
+const POISSON: f64 = 0.3;
+const SHEAR_FACTOR: f64 = 0.9;
+const TOP_RPM: f64 = 100.0;
+
+fn euler_load() -> f64 {
+    PI * PI * YOUNG * common::tube_inertia(OD, ID) / (LENGTH * LENGTH)
+}
+
+/// s = EI k² / (β G S).
+fn shear_term() -> f64 {
+    let k = PI / LENGTH;
+    let g = YOUNG / (2.0 * (1.0 + POISSON));
+    YOUNG * common::tube_inertia(OD, ID) * k * k / (SHEAR_FACTOR * g * common::tube_area(OD, ID))
+}
+
+/// The closed-form ratio f_1(P) / f_1(0).
+fn ratio(p: f64) -> f64 {
+    (1.0 - p / euler_load() * (1.0 + shear_term())).sqrt()
+}
+
+fn case_text(loads: &str, extra: &str) -> String {
+    StraightPipe {
+        name: "speed_dependent_loads",
+        length: LENGTH,
+        hole: 10.0,
+        od: OD,
+        id: ID,
+        elements: 40,
+        density: 7860.0,
+        young_modulus: YOUNG,
+        poisson_ratio: POISSON,
+        shear_factor: SHEAR_FACTOR,
+        constraints: PINNED_ENDS,
+        loads,
+        extra: &format!(
+            "[campbell]\nmodes = 4\nspeeds_rpm = {{ from = 0.0, to = {TOP_RPM}, step = 12.5 }}\n{extra}"
+        ),
+    }
+    .toml()
+}
+
+fn parse(text: &str) -> Result<Case, String> {
+    Case::from_str_in(text, Path::new("loads.toml"), Path::new(".")).map_err(|e| e.to_string())
+}
+
+fn run(text: &str, threads: usize) -> Run {
+    let mut run = Run::new(parse(text).expect("valid case")).expect("model");
+    run.campbell(Some(threads), &|_, _| {}).expect("campbell");
+    run
+}
+
+/// Mean frequency of the two lowest modes (the first whirling pair) at each speed.
+fn first_pair(run: &Run) -> Vec<(f64, f64)> {
+    let c = run.campbell.as_ref().expect("campbell");
+    c.speeds
+        .iter()
+        .map(|s| {
+            let mut f: Vec<f64> = s.modes.iter().map(|m| m.frequency_hz).collect();
+            f.sort_by(f64::total_cmp);
+            (s.speed_rpm, 0.5 * (f[0] + f[1]))
+        })
+        .collect()
+}
+
+#[test]
+fn the_frequency_follows_the_euler_load_at_and_between_the_knots() {
+    let pe = euler_load();
+    let table = format!(
+        "wob = {{ rpm = [0.0, {TOP_RPM}], value = [0.0, {:e}] }}\ntob = 0.0",
+        0.5 * pe
+    );
+    let r = run(&case_text(&table, ""), 2);
+    let knots = &r.load_knots;
+    assert_eq!(knots.len(), 2);
+    assert_eq!((knots[0].rpm, knots[0].wob), (0.0, 0.0));
+    assert_eq!((knots[1].rpm, knots[1].wob), (TOP_RPM, 0.5 * pe));
+    // The knots' statics: the hook load is the axial force at the top, -WOB.
+    assert!(knots[0].hook_load.abs() < 1e-9 * pe);
+    assert!(
+        (knots[1].hook_load + 0.5 * pe).abs() < 1e-9 * pe,
+        "{}",
+        knots[1].hook_load
+    );
+    let pairs = first_pair(&r);
+    let f0 = pairs[0].1;
+    let eb = PI / (2.0 * LENGTH * LENGTH)
+        * (YOUNG * common::tube_inertia(OD, ID) / (7860.0 * common::tube_area(OD, ID))).sqrt();
+    assert!(
+        (f0 / eb - 1.0).abs() < 1e-3,
+        "f1(0) {f0} vs Euler-Bernoulli {eb}"
+    );
+    let mut worst = (0.0f64, 0.0f64);
+    for &(rpm, f) in &pairs {
+        let p = 0.5 * pe * rpm / TOP_RPM;
+        // An independent run: the constant load P(Ω), its own statics and basis.
+        let constant = run(&case_text(&format!("wob = {p:e}\ntob = 0.0"), ""), 2);
+        let fc = first_pair(&constant)
+            .into_iter()
+            .find(|x| x.0 == rpm)
+            .expect("same speed")
+            .1;
+        let e_closed = f / f0 / ratio(p) - 1.0;
+        let e_constant = f / fc - 1.0;
+        println!(
+            "{rpm:6.1} rpm: P/P_E = {:.4}, f = {f:.7} Hz, f/f0 = {:.7}, closed form {:.7} \
+             ({e_closed:+.2e}); constant-load run {fc:.7} Hz ({e_constant:+.2e})",
+            p / pe,
+            f / f0,
+            ratio(p)
+        );
+        worst.0 = worst.0.max(e_closed.abs());
+        worst.1 = worst.1.max(e_constant.abs());
+        assert!(e_closed.abs() < 1e-6, "{rpm} rpm: {e_closed:e}");
+        assert!(e_constant.abs() < 1e-9, "{rpm} rpm: {e_constant:e}");
+    }
+    println!(
+        "worst error against the closed form {:.2e}, against the constant-load runs {:.2e}",
+        worst.0, worst.1
+    );
+}
+
+#[test]
+fn a_table_of_equal_values_is_exactly_the_constant_load() {
+    let wob = 0.3 * euler_load();
+    let constant = run(&case_text(&format!("wob = {wob:e}\ntob = 500.0"), ""), 2);
+    let table = run(
+        &case_text(
+            &format!(
+                "wob = {{ rpm = [0.0, 40.0, {TOP_RPM}], value = [{wob:e}, {wob:e}, {wob:e}] }}\n\
+                 tob = {{ rpm = [0.0, 200.0], value = [500.0, 500.0] }}"
+            ),
+            "",
+        ),
+        2,
+    );
+    assert_eq!(table.load_knots.len(), 3);
+    let (a, b) = (
+        constant.campbell.as_ref().expect("campbell"),
+        table.campbell.as_ref().expect("campbell"),
+    );
+    assert_eq!(
+        drillstring::report::csv::campbell(a),
+        drillstring::report::csv::campbell(b)
+    );
+    assert_eq!(
+        drillstring::report::csv::critical_speeds(a),
+        drillstring::report::csv::critical_speeds(b)
+    );
+    assert!(!a.critical_speeds.is_empty());
+}
+
+#[test]
+fn the_campbell_output_is_the_same_on_one_and_two_threads() {
+    let pe = euler_load();
+    let table = format!(
+        "wob = {{ rpm = [0.0, 50.0, {TOP_RPM}], value = [0.0, {:e}, {:e}] }}\n\
+         tob = {{ rpm = [0.0, {TOP_RPM}], value = [0.0, 800.0] }}",
+        0.4 * pe,
+        0.2 * pe
+    );
+    let one = run(&case_text(&table, ""), 1);
+    let two = run(&case_text(&table, ""), 2);
+    let text = |r: &Run| drillstring::report::csv::campbell(r.campbell.as_ref().expect("campbell"));
+    assert_eq!(text(&one), text(&two));
+    assert_eq!(one.load_knots, two.load_knots);
+}
+
+fn assert_refused(loads: &str, extra: &str, words: &[&str]) {
+    let message = match parse(&case_text(loads, extra)) {
+        Err(e) => e,
+        Ok(_) => panic!("accepted: {loads} {extra}"),
+    };
+    assert!(message.starts_with("loads.toml: "), "{message}");
+    assert!(!message.contains('\n'), "one line: {message}");
+    for w in words {
+        assert!(message.contains(w), "'{w}' not in: {message}");
+    }
+}
+
+#[test]
+fn every_bad_table_is_one_line_naming_its_key() {
+    let ok = "rpm = [0.0, 100.0], value = [1.0, 2.0]";
+    assert!(parse(&case_text(&format!("wob = {{ {ok} }}"), "")).is_ok());
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0] }",
+        "",
+        &["loads.wob.value", "1 values for 2 rpm"],
+    );
+    assert_refused(
+        "tob = { rpm = [0.0, 100.0, 100.0], value = [1.0, 2.0, 3.0] }",
+        "",
+        &["loads.tob.rpm", "increase"],
+    );
+    assert_refused(
+        "tob = { rpm = [100.0, 0.0], value = [1.0, 2.0] }",
+        "",
+        &["loads.tob.rpm", "increase"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0, nan] }",
+        "",
+        &["loads.wob.value[2]"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, inf], value = [1.0, 2.0] }",
+        "",
+        &["loads.wob.rpm[2]"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0, -2.0] }",
+        "",
+        &["loads.wob.value[2]"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0], value = [1.0] }",
+        "",
+        &["loads.wob.rpm", "two points"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0] }",
+        "",
+        &["loads.wob.value", "missing"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0, 2.0], step = 1 }",
+        "",
+        &["loads.wob.step"],
+    );
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0, \"x\"] }",
+        "",
+        &["loads.wob.value[2]"],
+    );
+    assert_refused("wob = \"heavy\"", "", &["loads.wob"]);
+    // The sweep (0 to 100 rpm) outside a table.
+    assert_refused(
+        "wob = { rpm = [0.0, 80.0], value = [1.0, 2.0] }",
+        "",
+        &["loads.wob.rpm", "87.5 rpm", "outside"],
+    );
+    assert_refused(
+        "tob = { rpm = [10.0, 200.0], value = [1.0, 2.0] }",
+        "",
+        &["loads.tob.rpm", "0 rpm", "outside"],
+    );
+    // Units: a force where a torque is due, a length where a speed is due.
+    assert_refused(
+        "tob = { rpm = [0.0, 100.0], value = [\"1 kN\", \"2 kN\"] }",
+        "",
+        &["loads.tob.value[1]"],
+    );
+    assert_refused(
+        "wob = { rpm = [\"0 m\", \"100 m\"], value = [1.0, 2.0] }",
+        "",
+        &["loads.wob.rpm[1]"],
+    );
+    // Combinations not supported (docs/speed-dependent-loads.md).
+    assert_refused(
+        "wob = { rpm = [0.0, 100.0], value = [1.0, 2.0] }",
+        "[[excitations]]\nkind = \"bit_axial\"\namplitude = 100.0",
+        &["excitations", "speed-dependent"],
+    );
+    assert_refused(
+        &format!("wob = {{ {ok} }}"),
+        "[map]\nwob = [1.0, 2.0]",
+        &["map.wob"],
+    );
+}
+
+#[test]
+fn a_table_with_units_is_converted() {
+    let case = parse(&case_text(
+        "wob = { rpm = [0.0, 100.0], value = [\"1 kN\", \"2 kN\"] }\n\
+         tob = { rpm = [0.0, 100.0], value = [\"1 kN.m\", \"3 kN.m\"] }",
+        "",
+    ))
+    .expect("valid");
+    let s = case.speed_loads.expect("tables");
+    assert_eq!(s.knot_rpm(), vec![0.0, 100.0]);
+    assert_eq!((s.knots[1].wob, s.knots[1].tob), (2000.0, 3000.0));
+    assert_eq!((case.loads.wob, case.loads.tob), (1000.0, 1000.0));
+    // The union of two tables' rpm where both are defined, and the loads there.
+    let case = parse(&case_text(
+        "wob = { rpm = [0.0, 50.0, 150.0], value = [0.0, 100.0, 300.0] }\n\
+         tob = { rpm = [0.0, 100.0, 120.0], value = [10.0, 20.0, 40.0] }",
+        "",
+    ))
+    .expect("valid");
+    let s = case.speed_loads.expect("tables");
+    assert_eq!(s.knot_rpm(), vec![0.0, 50.0, 100.0, 120.0]);
+    let wob: Vec<f64> = s.knots.iter().map(|k| k.wob).collect();
+    let tob: Vec<f64> = s.knots.iter().map(|k| k.tob).collect();
+    assert_eq!(wob, vec![0.0, 100.0, 200.0, 240.0]);
+    assert_eq!(tob, vec![10.0, 15.0, 20.0, 40.0]);
+}
