@@ -232,6 +232,38 @@ impl Run {
                 distinct: d,
             });
         }
+        // Between two knots the stiffness is interpolated linearly in the load: exact for
+        // the prestress of an unchanged static shape, not where contacts come or go.
+        let solution = |d: usize| {
+            if d == 0 {
+                first
+            } else {
+                &self.knot_solutions[d - 1]
+            }
+        };
+        for pair in knots.windows(2) {
+            let (a, b) = (solution(pair[0].distinct), solution(pair[1].distinct));
+            let changed = a
+                .contacts
+                .iter()
+                .zip(&b.contacts)
+                .filter(|(x, y)| (x.gap > 0.0) != (y.gap > 0.0))
+                .count();
+            if changed > 0 || a.stability.buckled != b.stability.buckled {
+                self.warnings.push(format!(
+                    "speed-dependent loads: between the knots {} and {} rpm {changed} node(s) \
+                     come into or out of contact{}: the stiffness interpolated between them is \
+                     not exact there; add knots in between (docs/speed-dependent-loads.md)",
+                    pair[0].rpm,
+                    pair[1].rpm,
+                    if a.stability.buckled != b.stability.buckled {
+                        " and the buckled state changes"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+        }
         self.lap("load_knots");
         self.load_knots = knots;
         Ok(&self.load_knots)

@@ -134,6 +134,12 @@ fn the_frequency_follows_the_euler_load_at_and_between_the_knots() {
     let r = run(&case_text(&table, ""), 2);
     let knots = &r.load_knots;
     assert_eq!(knots.len(), 2);
+    // A straight string: no contact, nothing to warn about.
+    assert!(
+        r.warnings.iter().all(|w| !w.starts_with("speed-dependent")),
+        "{:?}",
+        r.warnings
+    );
     assert_eq!((knots[0].rpm, knots[0].wob), (0.0, 0.0));
     assert_eq!((knots[1].rpm, knots[1].wob), (TOP_RPM, 0.5 * pe));
     // The knots' statics: the hook load is the axial force at the top, -WOB.
@@ -354,4 +360,113 @@ fn a_table_with_units_is_converted() {
     let tob: Vec<f64> = s.knots.iter().map(|k| k.tob).collect();
     assert_eq!(wob, vec![0.0, 100.0, 200.0, 240.0]);
     assert_eq!(tob, vec![10.0, 15.0, 20.0, 40.0]);
+}
+
+/// The interpolation error where the static shape changes between knots (contacts,
+/// curvature): `cases/paper_s_well_speed_loads.toml` (knots 0, 300, 600 rpm). At the
+/// middle of each interval the interpolated reduced `K1` is compared with the projection,
+/// on the same common basis, of `K1` of the statics solved at the interpolated loads
+/// themselves: the matrices, and the ten lowest frequencies of `sym(k) q = w² m q` (the
+/// basis pencil at rest; `m` = I, the basis being M-orthonormal). Asserted: at a knot
+/// both are the same solve (difference below rounding, 1e-9 on a frequency of 0.02 Hz
+/// through a square root); between knots the contact set changes (2 nodes between 0 and
+/// 300 rpm, 1 between 300 and 600), and the run warns about both intervals. The error
+/// between knots is measured, not bounded: it is the one limit of the method
+/// (docs/speed-dependent-loads.md gives the numbers: 1.7 at 150 rpm, where one of the
+/// lowest pairs stiffens by a wall contact that half a contact stiffness misrepresents).
+#[test]
+fn between_knots_on_the_s_well_the_interpolation_error_is_measured() {
+    use drillstring::linalg::projection::RowBasis;
+    use drillstring::modal::system::SystemMatrices;
+    use faer::{Mat, Side};
+    let case = Case::from_file(Path::new("cases/paper_s_well_speed_loads.toml")).expect("case");
+    let speed_loads = case.speed_loads.clone().expect("tables");
+    let mut r = Run::new(case).expect("model");
+    r.modal().expect("modal");
+    let warned: Vec<&String> = r
+        .warnings
+        .iter()
+        .filter(|w| w.starts_with("speed-dependent loads: between the knots"))
+        .collect();
+    println!("{warned:#?}");
+    assert_eq!(warned.len(), 2);
+    assert!(warned[0].contains("0 and 300 rpm") && warned[1].contains("300 and 600 rpm"));
+    let (basis, reduced) = (
+        r.basis.as_ref().expect("basis"),
+        r.reduced.as_ref().expect("reduced"),
+    );
+    let rows = RowBasis::new(&basis.vectors);
+    let lowest = |k: &Mat<f64>| -> Vec<f64> {
+        let n = k.nrows();
+        let sym = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
+        let eig = sym.self_adjoint_eigen(Side::Lower).expect("eigen");
+        (0..10)
+            .map(|j| eig.S()[j].abs().sqrt() / (2.0 * PI))
+            .collect()
+    };
+    let knot_frequencies: Vec<Vec<f64>> = speed_loads
+        .knots
+        .iter()
+        .map(|k| {
+            let omega = k.rpm * PI / 30.0;
+            let (_, stiffness) = reduced.at_speed(omega);
+            lowest(&Mat::<f64>::from_fn(
+                stiffness.nrows(),
+                stiffness.ncols(),
+                |i, j| stiffness[(i, j)] - omega * omega * reduced.fluid_stiffness[(i, j)],
+            ))
+        })
+        .collect();
+    for (rpm, interval) in [(300.0, 1), (150.0, 0), (450.0, 1)] {
+        let (wob, tob) = (
+            speed_loads
+                .wob
+                .as_ref()
+                .and_then(|t| t.at(rpm))
+                .expect("wob"),
+            speed_loads
+                .tob
+                .as_ref()
+                .and_then(|t| t.at(rpm))
+                .expect("tob"),
+        );
+        let mut at_load = r.model.case.clone();
+        at_load.loads.wob = wob;
+        at_load.loads.tob = tob;
+        let st =
+            drillstring::statics::solve(&at_load, &r.model.mesh, &r.model.dofs).expect("statics");
+        let exact_k = rows.project(&SystemMatrices::new(&r.model, &st).stiffness);
+        // k(Ω) less the fluid's Ω² K_fe: the interpolated K1.
+        let omega = rpm * PI / 30.0;
+        let (_, k) = reduced.at_speed(omega);
+        let k = Mat::<f64>::from_fn(k.nrows(), k.ncols(), |i, j| {
+            k[(i, j)] - omega * omega * reduced.fluid_stiffness[(i, j)]
+        });
+        let diff = (&k - &exact_k).norm_l2() / exact_k.norm_l2();
+        let (fi, fe) = (lowest(&k), lowest(&exact_k));
+        let error = fi
+            .iter()
+            .zip(&fe)
+            .map(|(a, b)| (a / b - 1.0).abs())
+            .fold(0.0, f64::max);
+        let change = knot_frequencies[interval]
+            .iter()
+            .zip(&knot_frequencies[interval + 1])
+            .map(|(a, b)| (a / b - 1.0).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{rpm} rpm (WOB {wob} N, TOB {tob} N.m): |k_interp - k_exact| / |k_exact| = \
+             {diff:.2e}; ten lowest frequencies at rest {:.5?} Hz, worst error {error:.2e} \
+             (change across the interval {change:.2e})",
+            fe
+        );
+        println!(
+            "    interpolated {fi:.5?} Hz; knots {:.5?} and {:.5?} Hz",
+            knot_frequencies[interval],
+            knot_frequencies[interval + 1]
+        );
+        if rpm == 300.0 {
+            assert!(diff < 1e-12 && error < 1e-9, "a knot: {diff:e} {error:e}");
+        }
+    }
 }

@@ -123,6 +123,32 @@ pub fn static_nodes(model: &Model, st: &StaticSolution) -> String {
     t.finish()
 }
 
+/// `loads.csv`: speed-dependent loads, one row a knot: its loads and its statics
+/// (docs/speed-dependent-loads.md).
+pub fn loads(knots: &[crate::pipeline::KnotStatics]) -> String {
+    let mut t = Table::new(&[
+        "speed_rpm",
+        "wob",
+        "tob",
+        "hook_load",
+        "surface_torque",
+        "max_contact_force",
+        "buckled",
+    ]);
+    for k in knots {
+        t.row::<dyn Display>(&[
+            &k.rpm,
+            &k.wob,
+            &k.tob,
+            &k.hook_load,
+            &k.surface_torque,
+            &k.max_contact_force,
+            &k.buckled,
+        ]);
+    }
+    t.finish()
+}
+
 /// `static_elements.csv`: axial force (tension +) and torque of every element.
 pub fn static_elements(model: &Model, st: &StaticSolution) -> String {
     let mut t = Table::new(&["element", "md_top", "md_bottom", "axial_force", "torque"]);

@@ -25,6 +25,8 @@ pub struct Summary {
     pub campbell: Option<CampbellSummary>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub response: Option<ResponseSummary>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub load_knots: Option<LoadKnotsSummary>,
     /// First speed (rpm) of an unstable range; `null` when the run is stable or has not
     /// reached the Campbell stage (written as soon as a basis exists).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -207,6 +209,29 @@ pub struct CampbellSummary {
     pub buckled_at_rest: bool,
 }
 
+/// Speed-dependent loads (`docs/speed-dependent-loads.md`, `loads.csv`).
+#[derive(Debug, Serialize)]
+pub struct LoadKnotsSummary {
+    /// Knots of the load tables (rows of `loads.csv`).
+    pub load_knots: usize,
+    /// Distinct (WOB, TOB) among them: the static solves and bases made.
+    pub load_knots_distinct: usize,
+    /// `[first, last]` rpm of the knots.
+    pub load_knots_speed_rpm: [f64; 2],
+}
+
+impl LoadKnotsSummary {
+    /// `None` without knots (constant loads, or not solved).
+    pub fn new(knots: &[crate::pipeline::KnotStatics]) -> Option<LoadKnotsSummary> {
+        let (first, last) = (knots.first()?, knots.last()?);
+        Some(LoadKnotsSummary {
+            load_knots: knots.len(),
+            load_knots_distinct: knots.iter().map(|k| k.distinct).max().map_or(0, |d| d + 1),
+            load_knots_speed_rpm: [first.rpm, last.rpm],
+        })
+    }
+}
+
 /// The forced response (`docs/forced-response.md`).
 #[derive(Debug, Serialize)]
 pub struct ResponseSummary {
@@ -288,6 +313,7 @@ impl Summary {
                 buckled_at_rest: c.buckled_at_rest,
             }),
             response: None,
+            load_knots: None,
             instability_onset_rpm: match (campbell, basis) {
                 (Some(c), _) => Some(c.instability_onset_rpm()),
                 (None, Some(_)) => Some(None),

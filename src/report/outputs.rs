@@ -270,6 +270,10 @@ impl Outputs {
         for (name, text) in tables {
             self.add(name, text)?;
         }
+        if self.run.model.case.speed_loads.is_some() {
+            let text = super::csv::loads(self.run.load_knots()?);
+            self.add("loads.csv", text)?;
+        }
         if self.run.model.case.statics.operations.len() > 1 {
             self.torque_drag(false)?;
         }
@@ -468,6 +472,7 @@ impl Outputs {
         );
         s.buckling = r.buckling.as_ref().map(super::json::BucklingSummary::new);
         s.response = r.response.as_ref().map(super::json::ResponseSummary::new);
+        s.load_knots = super::json::LoadKnotsSummary::new(&r.load_knots);
         s.td_operations = r
             .torque_drag
             .as_deref()

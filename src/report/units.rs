@@ -40,6 +40,11 @@ pub const COLUMNS: &[(&str, &str, Quantity)] = &[
     ("from_rpm", "from", Quantity::Speed),
     ("to_rpm", "to", Quantity::Speed),
     ("growth_rate", "growth_rate", Quantity::Rate),
+    // loads.csv
+    ("wob", "wob", Quantity::Force),
+    ("tob", "tob", Quantity::Torque),
+    ("max_contact_force", "max_contact_force", Quantity::Force),
+    ("load_knots_speed_rpm", "load_knots_speed", Quantity::Speed),
     // summary.json
     ("hook_load", "hook_load", Quantity::Force),
     ("surface_torque", "surface_torque", Quantity::Torque),
@@ -101,6 +106,8 @@ pub const PURE: &[&str] = &[
     "tracks",
     "speeds",
     "critical_speeds",
+    "load_knots",
+    "load_knots_distinct",
     "timings_s",
     "warnings",
 ];
