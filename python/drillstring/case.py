@@ -54,11 +54,16 @@ def _merge(data: dict, changes: Mapping, prefix: str, flat: dict) -> None:
         path = key.split(".")
         if isinstance(value, Mapping):
             node: Any = data
-            for part in path:
+            for i, part in enumerate(path):
+                parent = node
                 if isinstance(node, list):
                     node = node[int(part)]
                 else:
                     node = node.setdefault(part, {})
+                if i == len(path) - 1 and isinstance(parent, dict) and not isinstance(node, (dict, list)):
+                    # A table where the case has a number: it replaces it (a load table
+                    # against rpm for a constant `wob`, docs/speed-dependent-loads.md).
+                    parent[part] = node = {}
             if not isinstance(node, dict):
                 raise KeyError(f"{dotted}: is not a table in the case")
             _merge(node, value, dotted + ".", flat)
