@@ -338,12 +338,13 @@ impl Run {
             let b =
                 ModalBasis::new(&self.model, system).map_err(|e| knot_error(d, e.to_string()))?;
             if !b.rigid_modes.is_empty() || b.rigid.iter().any(|&r| r) {
-                return Err(knot_error(
-                    d,
-                    "the constraints leave a rigid-body motion free: speed-dependent loads \
-                     need a string held against rigid motions (docs/speed-dependent-loads.md)"
-                        .into(),
-                ));
+                return Err(Error::Input(format!(
+                    "{}: loads.wob / loads.tob: the constraints leave a rigid-body motion \
+                     free, and speed-dependent loads need a string held against rigid motions \
+                     (docs/speed-dependent-loads.md): give constant loads or constrain the \
+                     string",
+                    self.model.case.file.display()
+                )));
             }
             bases.push(b);
         }

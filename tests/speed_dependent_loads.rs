@@ -470,3 +470,62 @@ fn between_knots_on_the_s_well_the_interpolation_error_is_measured() {
         }
     }
 }
+
+/// `loads.csv` and the summary keys, from the `static` command on: one row a knot, the
+/// hook load of the pinned column being −WOB (the axial force at the top of a weightless
+/// straight column) and the torque TOB.
+#[test]
+fn loads_csv_lists_every_knot_with_its_statics() {
+    use drillstring::report::outputs::{Command, Options, Outputs};
+    let pe = euler_load();
+    let table = format!(
+        "wob = {{ rpm = [0.0, 50.0, {TOP_RPM}], value = [0.0, {:e}, {:e}] }}\n\
+         tob = {{ rpm = [0.0, {TOP_RPM}], value = [0.0, 800.0] }}",
+        0.4 * pe,
+        0.2 * pe
+    );
+    let run = Run::new(parse(&case_text(&table, "")).expect("valid")).expect("model");
+    let out = Outputs::execute(run, Command::Static, Options::default(), None, &|_, _| {})
+        .expect("static");
+    let text = out.file("loads.csv").expect("loads.csv");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("speed_rpm,wob,tob,hook_load,surface_torque,max_contact_force,buckled")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .take(6)
+                .map(|x| x.parse::<f64>().expect("number"))
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 3);
+    for (row, (rpm, wob, tob)) in rows.iter().zip([
+        (0.0, 0.0, 0.0),
+        (50.0, 0.4 * pe, 400.0),
+        (TOP_RPM, 0.2 * pe, 800.0),
+    ]) {
+        assert_eq!((row[0], row[1], row[2]), (rpm, wob, tob));
+        assert!(
+            (row[3] + wob).abs() < 1e-9 * pe,
+            "hook load {} for WOB {wob}",
+            row[3]
+        );
+        assert!(
+            (row[4] - tob).abs() < 1e-9 * 800.0,
+            "surface torque {} for TOB {tob}",
+            row[4]
+        );
+        assert_eq!(row[5], 0.0);
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(out.file("summary.json").expect("summary")).expect("json");
+    assert_eq!(summary["load_knots"], 3);
+    assert_eq!(summary["load_knots_distinct"], 3);
+    assert_eq!(
+        summary["load_knots_speed_rpm"],
+        serde_json::json!([0.0, 100.0])
+    );
+}

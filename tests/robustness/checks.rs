@@ -555,7 +555,11 @@ fn pipeline(file: &str, toml: &str) -> Result<Run, Error> {
 fn is_solver_failure(e: &Error) -> bool {
     match e {
         Error::Static(StaticError::Unheld { .. }) => false,
-        Error::Static(_) | Error::Modal(_) | Error::Response(_) | Error::Stage(_) => true,
+        Error::Static(_)
+        | Error::Modal(_)
+        | Error::Response(_)
+        | Error::Stage(_)
+        | Error::LoadKnot { .. } => true,
         Error::Case(_) | Error::Mesh(_) | Error::Output(_) | Error::Input(_) => false,
     }
 }
