@@ -59,6 +59,9 @@ pub struct Run {
     /// The static solutions of the distinct knot loads after the first (the first is
     /// `statics`): `knot_solutions[i - 1]` for distinct load `i`.
     knot_solutions: Vec<StaticSolution>,
+    /// The system matrices of the distinct knot loads after the first (the first is
+    /// `system`), kept for the forced response.
+    knot_systems: Vec<SystemMatrices>,
     /// What the user should know that is not an error (one line each).
     pub warnings: Vec<String>,
     /// Seconds spent in each stage, in the order run.
@@ -84,6 +87,7 @@ impl Run {
             response: None,
             load_knots: Vec::new(),
             knot_solutions: Vec::new(),
+            knot_systems: Vec::new(),
             warnings: Vec::new(),
             timings: Vec::new(),
             clock,
@@ -361,7 +365,9 @@ impl Run {
         );
         self.lap("reduction");
         self.modal_checks(&basis, &reduced, true)?;
-        self.system = systems.into_iter().next();
+        let mut systems = systems.into_iter();
+        self.system = systems.next();
+        self.knot_systems = systems.collect();
         self.basis = Some(basis);
         self.reduced = Some(reduced);
         self.basis.as_ref().ok_or(Error::Stage("modal basis"))
@@ -444,9 +450,33 @@ impl Run {
             };
             let threads = threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            let r = response::respond(
+            // Speed-dependent loads: each knot's full stiffness, by distinct load.
+            let knots = match (&self.model.case.speed_loads, &reduced.load_knots) {
+                (Some(s), Some(_)) => {
+                    let (_, index) = s.distinct_loads();
+                    let pick = |d: usize| {
+                        if d == 0 {
+                            system
+                        } else {
+                            &self.knot_systems[d - 1]
+                        }
+                    };
+                    Some(response::solve::FullKnots {
+                        rpm: s.knot_rpm(),
+                        stiffness: index.iter().map(|&d| &pick(d).stiffness).collect(),
+                        structural_stiffness: index
+                            .iter()
+                            .map(|&d| &pick(d).structural_stiffness)
+                            .collect(),
+                        rayleigh_stiffness: self.model.case.damping.stiffness,
+                    })
+                }
+                _ => None,
+            };
+            let r = response::respond_with_knots(
                 &self.model,
                 system,
+                knots,
                 basis,
                 reduced,
                 self.campbell.as_ref(),

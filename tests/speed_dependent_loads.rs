@@ -44,6 +44,12 @@
 //! backward whirl by about `Ω (kr)² ~ 1e-4` of f; the mean of the two copies cancels it
 //! to first order (second order: ~1e-8), so the mean is compared.
 //!
+//! **Forced response.** With `[[excitations]]` the full banded model at each speed takes
+//! the stiffness interpolated between the knots' full `K1` (the load interpolation in the
+//! full matrices): an unbalance at mid-span, with mass damping, is compared at every speed
+//! with a constant-load run at P(Ω) (its own statics): 1e-9 (the same linear-in-P
+//! argument; measured 1.3e-11 at worst), through the resonance that the rising load moves.
+//!
 //! **Other checks.** A table whose values are all equal gives exactly (bitwise) the
 //! constant-load Campbell diagram and critical speeds; the Campbell output is the same
 //! bytes on 1 and 2 threads; every bad table is one line naming its key.
@@ -322,12 +328,7 @@ fn every_bad_table_is_one_line_naming_its_key() {
         "",
         &["loads.wob.rpm[1]"],
     );
-    // Combinations not supported (docs/speed-dependent-loads.md).
-    assert_refused(
-        "wob = { rpm = [0.0, 100.0], value = [1.0, 2.0] }",
-        "[[excitations]]\nkind = \"bit_axial\"\namplitude = 100.0",
-        &["excitations", "speed-dependent"],
-    );
+    // The map sets the WOB itself (docs/speed-dependent-loads.md).
     assert_refused(
         &format!("wob = {{ {ok} }}"),
         "[map]\nwob = [1.0, 2.0]",
@@ -528,4 +529,49 @@ fn loads_csv_lists_every_knot_with_its_statics() {
         summary["load_knots_speed_rpm"],
         serde_json::json!([0.0, 100.0])
     );
+}
+
+/// The forced response with a WOB table: at every speed the full model's response equals
+/// that of a constant-load run at the speed's own load (see the header).
+#[test]
+fn the_forced_response_takes_each_speed_own_load() {
+    let pe = euler_load();
+    let excitation = "[damping]\nmass = 0.05\n[[excitations]]\nkind = \"unbalance\"\nat = 10.0\n\
+                      mass_eccentricity = 0.01\n[response]\nprobes = [10.0]";
+    let table = format!(
+        "wob = {{ rpm = [0.0, {TOP_RPM}], value = [0.0, {:e}] }}\ntob = 0.0",
+        0.5 * pe
+    );
+    let mut r = Run::new(parse(&case_text(&table, excitation)).expect("valid")).expect("model");
+    let response = r
+        .response(Some(2))
+        .expect("response")
+        .expect("excitations")
+        .clone();
+    let probe = response.probe_nodes[0];
+    let mut worst = 0.0f64;
+    for (s, &rpm) in response.speeds_rpm.iter().enumerate() {
+        if rpm == 0.0 {
+            continue;
+        }
+        let p = 0.5 * pe * rpm / TOP_RPM;
+        let constant = case_text(&format!("wob = {p:e}\ntob = 0.0"), excitation).replace(
+            &format!("speeds_rpm = {{ from = 0.0, to = {TOP_RPM}, step = 12.5 }}"),
+            &format!("speeds_rpm = [{rpm:?}]"),
+        );
+        let mut c = Run::new(parse(&constant).expect("valid")).expect("model");
+        let expected = c.response(Some(2)).expect("response").expect("excitations");
+        let (a, b) = (
+            response.harmonics[s][0].amplitudes.lateral[probe],
+            expected.harmonics[0][0].amplitudes.lateral[probe],
+        );
+        let e = a / b - 1.0;
+        println!(
+            "{rpm:6.1} rpm: P/P_E = {:.4}, orbit {a:.6e} m, constant-load run {b:.6e} m ({e:+.1e})",
+            p / pe
+        );
+        worst = worst.max(e.abs());
+        assert!(e.abs() < 1e-9, "{rpm} rpm: {a} vs {b}");
+    }
+    println!("worst {worst:.1e}");
 }

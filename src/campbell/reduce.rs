@@ -137,7 +137,7 @@ impl ReducedSystem {
     /// load knots; with them, `(1 − t) K_lo + t K_hi` between the knots holding the speed.
     /// Outside the knots (only the at-rest buckling check asks there, and rounding at the
     /// end knots: the sweep is validated inside the tables), the end knot's.
-    fn stiffness_at(
+    pub fn stiffness_at(
         &self,
         omega: f64,
     ) -> (
@@ -152,12 +152,7 @@ impl ReducedSystem {
             );
         };
         let rpm = omega * 30.0 / std::f64::consts::PI;
-        let last = knots.rpm.len().saturating_sub(1);
-        let (lo, hi, t) = match crate::case::hat_weights(&knots.rpm, rpm) {
-            Some(w) => w,
-            None if knots.rpm.first().is_some_and(|&f| rpm < f) => (0, 0, 0.0),
-            None => (last, last, 0.0),
-        };
+        let (lo, hi, t) = crate::case::knot_weights(&knots.rpm, rpm);
         if t == 0.0 {
             return (
                 Cow::Borrowed(&knots.stiffness[lo]),

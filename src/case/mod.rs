@@ -170,6 +170,17 @@ pub fn hat_weights(knots: &[f64], x: f64) -> Option<(usize, usize, f64)> {
     Some((lo, hi, (x - knots[lo]) / (knots[hi] - knots[lo])))
 }
 
+/// [`hat_weights`] at `x`, or the end knot's `(k, k, 0)` outside (for rounding at the end
+/// knots and the at-rest checks: user speeds are validated inside the tables).
+pub fn knot_weights(knots: &[f64], x: f64) -> (usize, usize, f64) {
+    let last = knots.len().saturating_sub(1);
+    match hat_weights(knots, x) {
+        Some(w) => w,
+        None if knots.first().is_some_and(|&f| x < f) => (0, 0, 0.0),
+        None => (last, last, 0.0),
+    }
+}
+
 /// A knot of the speed-dependent loads: the statics, prestress and basis are solved
 /// with these loads.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -296,24 +296,13 @@ pub(super) fn validate(
         }
     };
 
-    if let Some(s) = &speed_loads {
-        if !excitations.is_empty() && s.varies() {
-            return Err(invalid(
-                file,
-                "excitations",
-                "the forced response does not take speed-dependent loads.wob / loads.tob yet \
-                 (docs/speed-dependent-loads.md): give constant loads, or run the Campbell \
-                 diagram without [[excitations]]",
-            ));
-        }
-        if !map_wob.is_empty() {
-            return Err(invalid(
-                file,
-                "map.wob",
-                "sets the WOB of each map point: it cannot be combined with a loads.wob / \
+    if speed_loads.is_some() && !map_wob.is_empty() {
+        return Err(invalid(
+            file,
+            "map.wob",
+            "sets the WOB of each map point: it cannot be combined with a loads.wob / \
                  loads.tob table against rpm",
-            ));
-        }
+        ));
     }
 
     Ok(Case {

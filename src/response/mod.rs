@@ -90,6 +90,23 @@ pub fn respond(
     how: ResponseModel,
     threads: usize,
 ) -> Result<Response, ResponseError> {
+    respond_with_knots(model, system, None, basis, reduced, campbell, how, threads)
+}
+
+/// [`respond`] with speed-dependent loads: the full model's stiffness of each speed
+/// interpolated between the load knots' (`knots`; `system` is the first knot's). The
+/// reduced model takes its knots from `reduced` itself.
+#[allow(clippy::too_many_arguments)]
+pub fn respond_with_knots(
+    model: &Model,
+    system: &SystemMatrices,
+    knots: Option<solve::FullKnots>,
+    basis: &ModalBasis,
+    reduced: &ReducedSystem,
+    campbell: Option<&Campbell>,
+    how: ResponseModel,
+    threads: usize,
+) -> Result<Response, ResponseError> {
     let case = &model.case;
     let excitations = case.excitations.clone();
     let speeds_rpm = case.campbell.speeds_rpm.clone();
@@ -99,7 +116,10 @@ pub fn respond(
         .filter_map(|(i, x)| load::constrained_warning(model, i, x))
         .collect();
     let recovery = recover::Recovery::new(model);
-    let full = solve::FullMatrices::new(model, system);
+    let full = match knots {
+        None => solve::FullMatrices::new(model, system),
+        Some(k) => solve::FullMatrices::with_knots(model, system, k),
+    };
     let extra = (how == ResponseModel::Reduced).then(|| solve::ReducedResponse::new(system, basis));
     let reduced_pair = extra.as_ref().map(|e| (reduced, e));
     // The distinct orders, each factorized once per speed.

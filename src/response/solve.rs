@@ -97,11 +97,25 @@ impl Factorized<'_> {
 /// matrix (no fluid, no damper) is left out of the per-speed sums.
 pub struct FullMatrices<'a> {
     stiffness: &'a BandMatrix,
+    /// Speed-dependent loads: `K1` and `c_K KS` interpolated between the knots.
+    knots: Option<FullKnots<'a>>,
     fluid_stiffness: Option<&'a BandMatrix>,
     mass: &'a BandMatrix,
     constant_damping: Option<BandMatrix>,
     speed_damping: Option<BandMatrix>,
     viscous_unit: Option<&'a BandMatrix>,
+}
+
+/// Speed-dependent loads (docs/speed-dependent-loads.md): each knot's `K1` and
+/// `K_a + K_GF + K_GT` on the full model; at a speed between knots both are the linear
+/// interpolation of the knots' with the loads' hat weights.
+pub struct FullKnots<'a> {
+    /// rpm of the knots, strictly increasing.
+    pub rpm: Vec<f64>,
+    pub stiffness: Vec<&'a BandMatrix>,
+    pub structural_stiffness: Vec<&'a BandMatrix>,
+    /// `c_K`.
+    pub rayleigh_stiffness: f64,
 }
 
 fn nonzero(a: &BandMatrix) -> Option<&BandMatrix> {
@@ -128,6 +142,7 @@ impl<'a> FullMatrices<'a> {
         let d = &model.case.damping;
         FullMatrices {
             stiffness: &system.stiffness,
+            knots: None,
             fluid_stiffness: nonzero(&system.fluid_stiffness),
             mass: &system.mass,
             constant_damping: sum(&[
@@ -140,12 +155,48 @@ impl<'a> FullMatrices<'a> {
         }
     }
 
+    /// The same with speed-dependent loads: `system` is the first knot's (its mass,
+    /// gyroscopic, fluid and support terms do not depend on the loads); the stiffness and
+    /// the Rayleigh `c_K` term come from `knots` at each speed.
+    pub fn with_knots(
+        model: &Model,
+        system: &'a SystemMatrices,
+        knots: FullKnots<'a>,
+    ) -> FullMatrices<'a> {
+        let d = &model.case.damping;
+        FullMatrices {
+            constant_damping: sum(&[
+                (&system.structural_mass, d.mass),
+                (&system.support_damping, 1.0),
+            ]),
+            knots: Some(knots),
+            ..FullMatrices::new(model, system)
+        }
+    }
+
     /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
     pub fn dynamic_stiffness(&self, speed: f64, omega: f64) -> ComplexBand {
-        let mut real: Vec<(&BandMatrix, f64)> =
-            vec![(self.stiffness, 1.0), (self.mass, -omega * omega)];
-        real.extend(self.fluid_stiffness.map(|k| (k, speed * speed)));
+        let mut real: Vec<(&BandMatrix, f64)> = vec![(self.mass, -omega * omega)];
         let mut imaginary: Vec<(&BandMatrix, f64)> = Vec::new();
+        match &self.knots {
+            None => real.insert(0, (self.stiffness, 1.0)),
+            Some(k) => {
+                let rpm = speed * 30.0 / std::f64::consts::PI;
+                let (lo, hi, t) = crate::case::knot_weights(&k.rpm, rpm);
+                let mut weights = vec![(lo, 1.0 - t)];
+                if t != 0.0 {
+                    weights.push((hi, t));
+                }
+                for &(i, w) in &weights {
+                    real.insert(real.len() - 1, (k.stiffness[i], w));
+                    if k.rayleigh_stiffness != 0.0 {
+                        imaginary
+                            .push((k.structural_stiffness[i], omega * k.rayleigh_stiffness * w));
+                    }
+                }
+            }
+        }
+        real.extend(self.fluid_stiffness.map(|k| (k, speed * speed)));
         imaginary.extend(self.constant_damping.as_ref().map(|c| (c, omega)));
         imaginary.extend(self.speed_damping.as_ref().map(|c| (c, omega * speed)));
         imaginary.extend(self.viscous_unit.map(|c| (c, omega * omega.abs().sqrt())));
@@ -179,12 +230,14 @@ impl ReducedResponse {
         let n = r.size();
         let mut out = ComplexBand::zeros(n, n.saturating_sub(1));
         let viscous = omega.abs().sqrt();
+        // With speed-dependent loads, the knots' interpolated stiffness at this speed.
+        let (stiffness, structural_stiffness) = r.stiffness_at(speed);
         for i in 0..n {
             for j in 0..n {
-                let k = r.stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
+                let k = stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
                     - omega * omega * r.mass[(i, j)];
                 let c = r.rayleigh_mass * r.structural_mass[(i, j)]
-                    + r.rayleigh_stiffness * r.structural_stiffness[(i, j)]
+                    + r.rayleigh_stiffness * structural_stiffness[(i, j)]
                     + r.support_damping[(i, j)]
                     + speed * (r.gyroscopic[(i, j)] + r.fluid_damping[(i, j)])
                     + viscous * self.viscous_unit[(i, j)];
