@@ -213,6 +213,18 @@ pub fn run(run: &Run, dir: &Path) -> String {
     if let Some(b) = &run.buckling {
         let _ = writeln!(s, "buckling: {}", buckling_line(b, &m.case.units));
     }
+    if let (Some(first), Some(last)) = (run.load_knots.first(), run.load_knots.last()) {
+        // Speed-dependent loads: the static line above is the first knot's.
+        let distinct = run.load_knots.iter().map(|k| k.distinct).max().unwrap_or(0) + 1;
+        let _ = writeln!(
+            s,
+            "speed-dependent loads: {} knots from {} to {} rpm, {distinct} static solve(s) (the static results above are at {} rpm; loads.csv)",
+            run.load_knots.len(),
+            first.rpm,
+            last.rpm,
+            first.rpm
+        );
+    }
     if let Some(ops) = &run.torque_drag {
         for op in ops {
             let stiff = match &op.stiff {
