@@ -49,6 +49,8 @@
 //! full matrices): an unbalance at mid-span, with mass damping, is compared at every speed
 //! with a constant-load run at P(Ω) (its own statics): 1e-9 (the same linear-in-P
 //! argument; measured 1.3e-11 at worst), through the resonance that the rising load moves.
+//! The reduced response on the common basis converges to it as the basis grows: 1.3e-2
+//! to 5.8e-2 with 4 modes a knot, 1.6e-4 to 2.7e-3 with 12 (asserted: under a fifth).
 //!
 //! **Other checks.** A table whose values are all equal gives exactly (bitwise) the
 //! constant-load Campbell diagram and critical speeds; the Campbell output is the same
@@ -574,4 +576,37 @@ fn the_forced_response_takes_each_speed_own_load() {
         assert!(e.abs() < 1e-9, "{rpm} rpm: {a} vs {b}");
     }
     println!("worst {worst:.1e}");
+    // The reduced model on the common basis, with the interpolated reduced stiffness,
+    // converges to the full one as the basis grows: its error at every speed with 12
+    // modes a knot is under a fifth of that with 4 (the truncated modes are those the
+    // mid-span unbalance drives next, n = 3, 5, ...; docs/forced-response.md's
+    // convergence table shows the same order for a constant load).
+    let reduced_error = |modes: usize| -> Vec<f64> {
+        let text = case_text(&table, &format!("{excitation}\nmodel = \"reduced\""))
+            .replace("modes = 4", &format!("modes = {modes}"));
+        let mut rr = Run::new(parse(&text).expect("valid")).expect("model");
+        let reduced = rr
+            .response(Some(2))
+            .expect("response")
+            .expect("excitations");
+        (1..reduced.speeds_rpm.len())
+            .map(|s| {
+                reduced.harmonics[s][0].amplitudes.lateral[probe]
+                    / response.harmonics[s][0].amplitudes.lateral[probe]
+                    - 1.0
+            })
+            .collect()
+    };
+    let (coarse, fine) = (reduced_error(4), reduced_error(12));
+    for (s, (a, b)) in coarse.iter().zip(&fine).enumerate() {
+        println!(
+            "{:6.1} rpm: reduced against full, 4 modes a knot {a:+.1e}, 12 modes {b:+.1e}",
+            response.speeds_rpm[s + 1]
+        );
+        assert!(
+            b.abs() < 0.2 * a.abs(),
+            "{} rpm: {a:e} then {b:e}",
+            response.speeds_rpm[s + 1]
+        );
+    }
 }
