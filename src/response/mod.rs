@@ -80,7 +80,9 @@ pub struct Response {
 
 /// The forced response of the case's excitations at every speed of its sweep, on the
 /// model `how`, on `threads` workers (speeds in parallel; the result does not depend on
-/// the thread count). `campbell` gives the growth rates for the safe speeds.
+/// the thread count). `campbell` gives the growth rates for the safe speeds. With
+/// speed-dependent loads the full model needs the knots' matrices:
+/// [`respond_with_knots`] (what `Run::response` calls).
 pub fn respond(
     model: &Model,
     system: &SystemMatrices,
