@@ -610,3 +610,40 @@ fn the_forced_response_takes_each_speed_own_load() {
         );
     }
 }
+
+/// `[map] wob` with a TOB table against rpm: each map point is the single run with that
+/// (constant) WOB and the TOB table, to the bit (the map's own reference,
+/// `tests/operating_map.rs`).
+#[test]
+fn a_map_with_a_tob_table_is_the_single_runs_at_each_wob() {
+    let pe = euler_load();
+    let tob = format!("tob = {{ rpm = [0.0, {TOP_RPM}], value = [0.0, 2000.0] }}");
+    let wobs = [0.0, 0.3 * pe];
+    let map_case = parse(&case_text(
+        &tob,
+        &format!("[map]\nwob = [{:e}, {:e}]", wobs[0], wobs[1]),
+    ))
+    .expect("valid");
+    let map = drillstring::map::operating_map(&map_case, 2).expect("map");
+    for &wob in &wobs {
+        let single = run(&case_text(&format!("wob = {wob:e}\n{tob}"), ""), 2);
+        let c = single.campbell.as_ref().expect("campbell");
+        let rows: Vec<_> = map.rows.iter().filter(|r| r.wob == wob).collect();
+        assert_eq!(rows.len(), c.speeds.len());
+        for (row, speed) in rows.iter().zip(&c.speeds) {
+            let growth = speed
+                .modes
+                .iter()
+                .filter(|m| !m.rigid)
+                .map(|m| m.growth_rate)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(row.speed_rpm, speed.speed_rpm);
+            assert_eq!(
+                row.max_growth_rate, growth,
+                "WOB {wob} at {} rpm",
+                row.speed_rpm
+            );
+        }
+        assert_eq!(single.load_knots.len(), 2);
+    }
+}

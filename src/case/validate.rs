@@ -296,12 +296,12 @@ pub(super) fn validate(
         }
     };
 
-    if speed_loads.is_some() && !map_wob.is_empty() {
+    if speed_loads.as_ref().is_some_and(|s| s.wob.is_some()) && !map_wob.is_empty() {
         return Err(invalid(
             file,
             "map.wob",
-            "sets the WOB of each map point: it cannot be combined with a loads.wob / \
-                 loads.tob table against rpm",
+            "sets the WOB of each map point: it cannot be combined with a loads.wob table \
+             against rpm (a loads.tob table is fine)",
         ));
     }
 

@@ -42,6 +42,12 @@ pub struct OperatingMap {
 pub fn map_point(case: &Case, wob: f64) -> Result<(Vec<MapRow>, Vec<f64>), Error> {
     let mut case = case.clone();
     case.loads.wob = wob;
+    // A TOB table against rpm (a WOB table is refused with [map]): every knot at this WOB.
+    if let Some(s) = case.speed_loads.as_mut() {
+        for k in &mut s.knots {
+            k.wob = wob;
+        }
+    }
     let mut run = Run::new(case)?;
     run.campbell(Some(1), &|_, _| {})?;
     run.response(Some(1))?;
