@@ -330,6 +330,18 @@ fn every_bad_table_is_one_line_naming_its_key() {
         "",
         &["loads.wob.rpm[1]"],
     );
+    // Too many coordinates for the common basis: 501 distinct loads × 4 modes.
+    let rpm: Vec<String> = (0..=500).map(|k| format!("{:?}", 0.2 * k as f64)).collect();
+    let value: Vec<String> = (0..=500).map(|k| format!("{:?}", k as f64)).collect();
+    assert_refused(
+        &format!(
+            "wob = {{ rpm = [{}], value = [{}] }}",
+            rpm.join(", "),
+            value.join(", ")
+        ),
+        "",
+        &["loads", "2004 coordinates"],
+    );
     // The map sets the WOB itself (docs/speed-dependent-loads.md).
     assert_refused(
         &format!("wob = {{ {ok} }}"),

@@ -275,6 +275,22 @@ pub(super) fn validate(
         ],
         &campbell.speeds_rpm,
     )?;
+    if let Some(s) = &speed_loads {
+        // The common basis has up to (distinct loads) × modes coordinates.
+        let size = s.distinct_loads().0.len() * campbell.modes;
+        if size > 2000 {
+            return Err(invalid(
+                file,
+                "loads",
+                format!(
+                    "{} distinct knot loads × {} modes = {size} coordinates of the common \
+                     basis, more than the 2000 this program reduces to: fewer knots or modes",
+                    s.distinct_loads().0.len(),
+                    campbell.modes
+                ),
+            ));
+        }
+    }
     if let Some(first) = speed_loads.as_ref().and_then(|s| s.knots.first()) {
         loads.wob = first.wob;
         loads.tob = first.tob;
