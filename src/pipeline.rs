@@ -284,24 +284,45 @@ impl Run {
                 )));
             }
             self.statics()?;
-            if self
+            self.load_knots()?;
+            let speed_dependent = self
                 .model
                 .case
                 .speed_loads
                 .as_ref()
-                .is_some_and(|s| s.varies())
-            {
-                return self.modal_with_load_knots();
+                .is_some_and(|s| s.varies());
+            let (system, basis, reduced) = if speed_dependent {
+                self.modal_with_load_knots()?
+            } else {
+                let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
+                let system = SystemMatrices::new(&self.model, st);
+                self.lap("assembly");
+                let basis = ModalBasis::new(&self.model, &system)?;
+                self.lap("modal_basis");
+                let reduced = ReducedSystem::new(&self.model, &system, &basis);
+                self.lap("reduction");
+                (system, basis, reduced)
+            };
+            let elastic = basis.elastic_count();
+            // The common basis of load knots is wider than asked by construction.
+            if elastic > basis.requested && !speed_dependent {
+                self.warnings.push(format!(
+                    "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
+                    basis.requested, elastic
+                ));
             }
-            self.load_knots()?;
-            let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
-            let system = SystemMatrices::new(&self.model, st);
-            self.lap("assembly");
-            let basis = ModalBasis::new(&self.model, &system)?;
-            self.lap("modal_basis");
-            let reduced = ReducedSystem::new(&self.model, &system, &basis);
-            self.lap("reduction");
-            self.modal_checks(&basis, &reduced, false)?;
+            if basis.eigenvalues.iter().any(|&l| l < 0.0) {
+                self.warnings.push(
+                    "the symmetric part of K1 has a negative eigenvalue (a warning only: \
+                     buckling is judged on the full non-symmetric system at rest)"
+                        .into(),
+                );
+            }
+            if campbell::buckled_at_rest(&reduced)? {
+                self.warnings.push(
+                    "BUCKLED: the prestressed string has a real non-negative root at rest".into(),
+                );
+            }
             self.system = Some(system);
             self.basis = Some(basis);
             self.reduced = Some(reduced);
@@ -312,9 +333,12 @@ impl Run {
     /// The modal stage with speed-dependent loads (docs/speed-dependent-loads.md): at
     /// each distinct knot load its statics, system matrices and basis; the common basis
     /// of them all (`modal::common_basis`); the reduction on it, with each knot's reduced
-    /// stiffness for `ReducedSystem::at_speed` to interpolate.
-    fn modal_with_load_knots(&mut self) -> Result<&ModalBasis, Error> {
-        self.load_knots()?;
+    /// stiffness for `ReducedSystem::at_speed` to interpolate. Returns the first knot's
+    /// system matrices, the common basis and the reduction; keeps the other knots'
+    /// matrices for the forced response.
+    fn modal_with_load_knots(
+        &mut self,
+    ) -> Result<(SystemMatrices, ModalBasis, ReducedSystem), Error> {
         let Some(speed_loads) = self.model.case.speed_loads.clone() else {
             return Err(Error::Stage("load knots"));
         };
@@ -364,43 +388,10 @@ impl Run {
             &index,
         );
         self.lap("reduction");
-        self.modal_checks(&basis, &reduced, true)?;
         let mut systems = systems.into_iter();
-        self.system = systems.next();
+        let system = systems.next().ok_or(Error::Stage("load knots"))?;
         self.knot_systems = systems.collect();
-        self.basis = Some(basis);
-        self.reduced = Some(reduced);
-        self.basis.as_ref().ok_or(Error::Stage("modal basis"))
-    }
-
-    /// The warnings of a modal basis and its reduction (`common`: the common basis of
-    /// load knots, wider than asked by construction).
-    fn modal_checks(
-        &mut self,
-        basis: &ModalBasis,
-        reduced: &ReducedSystem,
-        common: bool,
-    ) -> Result<(), Error> {
-        let elastic = basis.elastic_count();
-        if elastic > basis.requested && !common {
-            self.warnings.push(format!(
-                "basis widened from {} to {} modes to keep both copies of a double eigenvalue",
-                basis.requested, elastic
-            ));
-        }
-        if basis.eigenvalues.iter().any(|&l| l < 0.0) {
-            self.warnings.push(
-                "the symmetric part of K1 has a negative eigenvalue (a warning only: \
-                 buckling is judged on the full non-symmetric system at rest)"
-                    .into(),
-            );
-        }
-        if campbell::buckled_at_rest(reduced)? {
-            self.warnings.push(
-                "BUCKLED: the prestressed string has a real non-negative root at rest".into(),
-            );
-        }
-        Ok(())
+        Ok((system, basis, reduced))
     }
 
     /// The Campbell diagram over the case's speeds on `threads` workers (default: every
