@@ -362,6 +362,15 @@ fn a_table_with_units_is_converted() {
     assert_eq!(s.knot_rpm(), vec![0.0, 100.0]);
     assert_eq!((s.knots[1].wob, s.knots[1].tob), (2000.0, 3000.0));
     assert_eq!((case.loads.wob, case.loads.tob), (1000.0, 1000.0));
+    // Bare numbers in the case's system: metric forces in kN, torques in kN.m.
+    let case = parse(&case_text(
+        "wob = { rpm = [0.0, 100.0], value = [10.0, 20.0] }\n\
+         tob = { rpm = [0.0, 100.0], value = [1.5, 3.0] }",
+        "[units]\nsystem = \"metric\"",
+    ))
+    .expect("valid");
+    let s = case.speed_loads.expect("tables");
+    assert_eq!((s.knots[1].wob, s.knots[1].tob), (20000.0, 3000.0));
     // The union of two tables' rpm where both are defined, and the loads there.
     let case = parse(&case_text(
         "wob = { rpm = [0.0, 50.0, 150.0], value = [0.0, 100.0, 300.0] }\n\
