@@ -54,6 +54,17 @@ def test_replace_result_matches_the_edited_file(case, root, tmp_path):
     assert a == b
 
 
+def test_replace_takes_a_load_table_against_rpm(case):
+    """A table where the case has a number replaces it (docs/speed-dependent-loads.md)."""
+    table = {"rpm": [0.0, 600.0], "value": [60e3, 40e3]}
+    changed = case.replace({"loads": {"wob": table}})
+    assert changed.to_dict()["loads"]["wob"] == table
+    assert changed.params == {"loads.wob.rpm": [0.0, 600.0], "loads.wob.value": [60e3, 40e3]}
+    lines = drillstring.run(changed, "static").files["loads.csv"].splitlines()
+    assert lines[0] == "speed_rpm,wob,tob,hook_load,surface_torque,max_contact_force,buckled"
+    assert [line.split(",")[:2] for line in lines[1:]] == [["0", "60000"], ["600", "40000"]]
+
+
 def test_gil_is_released_while_rust_runs(case):
     done = threading.Event()
 
