@@ -63,22 +63,47 @@ pub struct Response {
     pub summed_stress: Vec<f64>,
     /// Per speed: the largest growth rate of the Campbell diagram (1/s; `None` without it).
     pub growth_rate: Vec<Option<f64>>,
+    /// Per speed: the largest over the nodes of the summed stress over the node's limit.
+    pub stress_ratio: Vec<f64>,
     /// Per speed: summed stress below the limit and no mode growing faster than allowed.
     pub safe: Vec<bool>,
     /// Ranges `[from, to]` (rpm) of consecutive safe speeds of the sweep.
     pub safe_windows: Vec<(f64, f64)>,
     pub worst: Option<WorstStress>,
+    /// Pa: the smallest of `node_limits` (the one limit of the plots and the summary;
+    /// `[response] stress_limit` when the case gives it).
     pub stress_limit: f64,
+    /// Pa: the stress limit at every node (`windows::node_limits`).
+    pub node_limits: Vec<f64>,
     /// Shown in the case's units.
     pub warnings: Vec<crate::case::Warning>,
 }
 
 /// The forced response of the case's excitations at every speed of its sweep, on the
 /// model `how`, on `threads` workers (speeds in parallel; the result does not depend on
-/// the thread count). `campbell` gives the growth rates for the safe speeds.
+/// the thread count). `campbell` gives the growth rates for the safe speeds. With
+/// speed-dependent loads the full model needs the knots' matrices:
+/// [`respond_with_knots`] (what `Run::response` calls).
 pub fn respond(
     model: &Model,
     system: &SystemMatrices,
+    basis: &ModalBasis,
+    reduced: &ReducedSystem,
+    campbell: Option<&Campbell>,
+    how: ResponseModel,
+    threads: usize,
+) -> Result<Response, ResponseError> {
+    respond_with_knots(model, system, None, basis, reduced, campbell, how, threads)
+}
+
+/// [`respond`] with speed-dependent loads: the full model's stiffness of each speed
+/// interpolated between the load knots' (`knots`; `system` is the first knot's). The
+/// reduced model takes its knots from `reduced` itself.
+#[allow(clippy::too_many_arguments)]
+pub fn respond_with_knots(
+    model: &Model,
+    system: &SystemMatrices,
+    knots: Option<solve::FullKnots>,
     basis: &ModalBasis,
     reduced: &ReducedSystem,
     campbell: Option<&Campbell>,
@@ -94,7 +119,10 @@ pub fn respond(
         .filter_map(|(i, x)| load::constrained_warning(model, i, x))
         .collect();
     let recovery = recover::Recovery::new(model);
-    let full = solve::FullMatrices::new(model, system);
+    let full = match knots {
+        None => solve::FullMatrices::new(model, system),
+        Some(k) => solve::FullMatrices::with_knots(model, system, k),
+    };
     let extra = (how == ResponseModel::Reduced).then(|| solve::ReducedResponse::new(system, basis));
     let reduced_pair = extra.as_ref().map(|e| (reduced, e));
     // The distinct orders, each factorized once per speed.
@@ -169,6 +197,13 @@ pub fn respond(
         .iter()
         .map(|&md| model.mesh.node_nearest(md))
         .collect();
+    let node_limits = windows::node_limits(model);
+    // The one limit shown (plots, summary): the smallest along the string.
+    let stress_limit = node_limits
+        .iter()
+        .copied()
+        .reduce(f64::min)
+        .unwrap_or(case.response.stress_limit);
     let mut response = Response {
         model: how,
         speeds_rpm,
@@ -177,10 +212,12 @@ pub fn respond(
         probe_nodes,
         summed_stress: Vec::new(),
         growth_rate: Vec::new(),
+        stress_ratio: Vec::new(),
         safe: Vec::new(),
         safe_windows: Vec::new(),
         worst: None,
-        stress_limit: case.response.stress_limit,
+        stress_limit,
+        node_limits,
         warnings,
     };
     windows::judge(
