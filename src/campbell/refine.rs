@@ -9,9 +9,7 @@ use rayon::prelude::*;
 
 use super::follow::{follow, follow_path, PathEnd};
 use super::workers::on_workers;
-use super::{
-    nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
-};
+use super::{solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution};
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
 /// the Illinois variant of regula falsi, following one mode.
@@ -521,29 +519,51 @@ fn unstable_inside(
 ) -> Result<Option<(f64, Mode)>, ModalError> {
     // An unstable root at `x`: the mode followed, or, where it is the stable one of a
     // pair of real roots (inside a divergence window both roots of the pair are real, and
-    // inverse iteration may land on the negative one), its unstable partner.
-    let unstable_at = |x: f64, mode: &Mode| -> Result<Option<(f64, Mode)>, ModalError> {
-        if !mode.stable() {
-            return Ok(Some((x, mode.clone())));
-        }
-        if mode.frequency_hz != 0.0 {
-            return Ok(None);
-        }
-        let partner = solve_speed(reduced, energy, x)?
-            .modes
-            .into_iter()
-            .filter(|m| m.frequency_hz == 0.0 && !m.stable() && !m.rigid)
-            .map(|m| (nc2o(mode, &m), m))
-            .filter(|(n, _)| *n > 0.5)
-            .max_by(|a, b| a.0.total_cmp(&b.0));
-        Ok(partner.map(|(_, m)| (x, m)))
+    // inverse iteration may land on the negative one), its unstable partner. The pair's
+    // two roots sit either side of their mean, which continues the real part of the
+    // complex root outside the window (roughly that of the nearest complex sample,
+    // `near`): where the mirror of the root found
+    // about it comes within half of that of zero, a full solve looks for the partner
+    // (inverse iteration from the root found converges back to it). An overdamped real
+    // root far from a divergence is not solved again (seed 62: 7 s of full solves).
+    // Inverse iteration leaves a real root's imaginary part at rounding, not zero.
+    let real = |m: &Mode| m.root.im.abs() <= 1e-9 * m.root.norm();
+    let unstable_at =
+        |x: f64, mode: &Mode, near: &Mode| -> Result<Option<(f64, Mode)>, ModalError> {
+            if !mode.stable() {
+                return Ok(Some((x, mode.clone())));
+            }
+            let mirror = 2.0 * near.root.re - mode.root.re;
+            if !real(mode) || real(near) || mirror <= 0.5 * near.root.re {
+                return Ok(None);
+            }
+            // The unstable real root nearest the mirror, within half the distance of the
+            // root found from the mean (NC2O cannot tell: two roots of a pair are
+            // bi-orthogonal).
+            let within = 0.5 * (mode.root.re - near.root.re).abs();
+            let partner = solve_speed(reduced, energy, x)?
+                .modes
+                .into_iter()
+                .filter(|m| real(m) && !m.stable() && !m.rigid)
+                .map(|m| ((m.root.re - mirror).abs(), m))
+                .filter(|(d, _)| *d < within)
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            Ok(partner.map(|(_, m)| (x, m)))
+        };
+    // The complex sample nearest `x` (`ma` when there is none).
+    let complex_near = |samples: &[(f64, Mode)], x: f64| -> Mode {
+        samples
+            .iter()
+            .filter(|(_, m)| !real(m))
+            .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))
+            .map_or_else(|| ma.clone(), |(_, m)| m.clone())
     };
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
         let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
         let mode = follow(reduced, energy, &previous.1, s)?;
-        if let Some(found) = unstable_at(s, &mode)? {
+        if let Some(found) = unstable_at(s, &mode, &complex_near(&samples, s))? {
             return Ok(Some(found));
         }
         samples.push((s, mode));
@@ -567,7 +587,7 @@ fn unstable_inside(
     let mut mc = follow(reduced, energy, &best.1, c)?;
     let mut md = follow(reduced, energy, &best.1, d)?;
     for (x, mode) in [(c, &mc), (d, &md)] {
-        if let Some(found) = unstable_at(x, mode)? {
+        if let Some(found) = unstable_at(x, mode, &complex_near(&samples, x))? {
             return Ok(Some(found));
         }
         if key(mode) < key(&best.1) {
@@ -588,7 +608,7 @@ fn unstable_inside(
             md = follow(reduced, energy, &best.1, d)?;
             (d, &md)
         };
-        if let Some(found) = unstable_at(x, mode)? {
+        if let Some(found) = unstable_at(x, mode, &complex_near(&samples, x))? {
             return Ok(Some(found));
         }
         if key(mode) < key(&best.1) {
