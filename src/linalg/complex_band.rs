@@ -150,97 +150,238 @@ impl ComplexBand {
         threshold: f64,
         spare: Option<ComplexBandLu>,
     ) -> Result<ComplexBandLu, FactorError> {
-        let n = self.n;
-        let kl = self.half_bandwidth;
-        let ku = self.half_bandwidth;
-        let w = 2 * kl + ku + 1;
-        let bw = 2 * kl + 1;
-        let (mut a, mut pivots, mut multipliers, mut row_end) = match spare {
-            Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
-                (lu.a, lu.pivots, lu.multipliers, lu.row_end)
-            }
-            _ => (
-                vec![ZERO; n * w],
-                vec![0usize; n],
-                vec![ZERO; n * kl],
-                vec![0usize; n],
-            ),
-        };
-        for (row, band) in a.chunks_exact_mut(w).zip(self.data.chunks_exact(bw)) {
-            row[..bw].copy_from_slice(band);
-        }
-        for (i, end) in row_end.iter_mut().enumerate() {
-            *end = (i + kl).min(n - 1);
-        }
-        let at = |i: usize, j: usize| i * w + (j + kl - i);
+        let (n, b) = (self.n, self.half_bandwidth);
+        let bw = 2 * b + 1;
         let scale = (0..n)
-            .map(|i| size(a[at(i, i)]))
-            .fold(0.0, f64::max)
-            .max(f64::MIN_POSITIVE);
-        for k in 0..n {
-            let last_row = (k + kl).min(n - 1);
-            let diagonal = size(a[at(k, k)]);
-            let mut p = k;
-            let mut best = diagonal;
-            for i in k + 1..=last_row {
-                let v = size(a[at(i, k)]);
-                if v > best {
-                    best = v;
-                    p = i;
+            .map(|i| size(self.data[i * bw + b]))
+            .fold(0.0, f64::max);
+        factor_rows(
+            n,
+            b,
+            threshold,
+            spare,
+            scale,
+            |i| (i + b).min(n - 1),
+            |i, row| row.copy_from_slice(&self.data[i * bw..(i + 1) * bw]),
+        )
+    }
+}
+
+/// The row-pivoted band LU of an `n × n` matrix of half-bandwidth `kl` whose row `i`
+/// (`2 kl + 1` entries, columns `i - kl ..= i + kl`) `fill(i, row)` writes, called in
+/// row order just before the elimination first reads that row. `scale` is the largest
+/// diagonal entry's size (for the singularity test) and `end(i)` the last column of row
+/// `i` that may be non-zero (`i + kl` at most); see [`ComplexBand::lu_in`].
+fn factor_rows(
+    n: usize,
+    kl: usize,
+    threshold: f64,
+    spare: Option<ComplexBandLu>,
+    scale: f64,
+    end: impl Fn(usize) -> usize,
+    mut fill: impl FnMut(usize, &mut [c64]),
+) -> Result<ComplexBandLu, FactorError> {
+    let ku = kl;
+    let w = 2 * kl + ku + 1;
+    let bw = 2 * kl + 1;
+    let (mut a, mut pivots, mut multipliers, mut row_end) = match spare {
+        Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
+            (lu.a, lu.pivots, lu.multipliers, lu.row_end)
+        }
+        _ => (
+            vec![ZERO; n * w],
+            vec![0usize; n],
+            vec![ZERO; n * kl],
+            vec![0usize; n],
+        ),
+    };
+    for (i, e) in row_end.iter_mut().enumerate() {
+        *e = end(i);
+    }
+    let at = |i: usize, j: usize| i * w + (j + kl - i);
+    let scale = scale.max(f64::MIN_POSITIVE);
+    let mut filled = 0;
+    for k in 0..n {
+        let last_row = (k + kl).min(n - 1);
+        while filled <= last_row {
+            fill(filled, &mut a[filled * w..filled * w + bw]);
+            filled += 1;
+        }
+        let diagonal = size(a[at(k, k)]);
+        let mut p = k;
+        let mut best = diagonal;
+        for i in k + 1..=last_row {
+            let v = size(a[at(i, k)]);
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if diagonal >= threshold * best && diagonal > 0.0 {
+            p = k;
+            best = diagonal;
+        }
+        pivots[k] = p;
+        if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
+            return Err(FactorError::Singular {
+                row: k,
+                pivot: best,
+            });
+        }
+        let last_col = (k + kl + ku).min(n - 1);
+        let len = last_col - k + 1;
+        if p != k {
+            let (head, tail) = a.split_at_mut(p * w);
+            let row_k = &mut head[k * w + kl..k * w + kl + len];
+            let off = k + kl - p;
+            let row_p = &mut tail[off..off + len];
+            row_k.swap_with_slice(row_p);
+            row_end.swap(k, p);
+        }
+        let end_k = row_end[k].max(k);
+        let used = end_k - k + 1;
+        let (head, tail) = a.split_at_mut((k + 1) * w);
+        let row_k = &head[k * w + kl..k * w + kl + used];
+        let inverse_pivot = row_k[0].inv();
+        for i in k + 1..=last_row {
+            let off = (i - k - 1) * w + (k + kl - i);
+            let row_i = &mut tail[off..off + used];
+            if row_end[i] < end_k {
+                row_i[row_end[i] + 1 - k..].fill(ZERO);
+            }
+            let m = row_i[0] * inverse_pivot;
+            multipliers[k * kl + (i - k - 1)] = m;
+            row_i[0] = ZERO;
+            if m != ZERO {
+                for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
+                    *x -= m * y;
+                }
+                row_end[i] = row_end[i].max(end_k);
+            }
+        }
+    }
+    Ok(ComplexBandLu {
+        n,
+        kl,
+        ku,
+        a,
+        pivots,
+        multipliers,
+        row_end,
+    })
+}
+
+/// Real band matrices of one shape, stored row by row side by side, to be combined into
+/// the complex band `sum_k a_k R_k + i sum_k b_k I_k` with coefficients given at each
+/// factorization ([`ComplexBandLu::factor_terms`]). The rows are filled into the
+/// factorization's storage just before the elimination reaches them, so that a row is
+/// built, factorized and written once while it sits in the cache (the full-model forced
+/// response factorizes one such combination per speed and order).
+#[derive(Debug, Clone)]
+pub struct BandTerms {
+    n: usize,
+    half_bandwidth: usize,
+    real_count: usize,
+    count: usize,
+    /// Row `i`, term `t`: the band row of term `t` (`2b + 1` values) at
+    /// `(i * count + t) * (2b + 1)`.
+    values: Vec<f64>,
+    /// The diagonal entry of row `i` of term `t` at `i * count + t`.
+    diagonal: Vec<f64>,
+    /// The last column of row `i` where any term is non-zero (at least `i`).
+    profile_end: Vec<usize>,
+}
+
+impl BandTerms {
+    /// The terms `real` (real part) then `imaginary`, in the order given (the order of the
+    /// sums of [`ComplexBand::combination`]). Panics if the shapes differ.
+    pub fn new(real: &[&BandMatrix], imaginary: &[&BandMatrix]) -> BandTerms {
+        let all: Vec<&BandMatrix> = real.iter().chain(imaginary).copied().collect();
+        let (n, b) = all
+            .first()
+            .map_or((0, 0), |m| (m.size(), m.half_bandwidth()));
+        for m in &all {
+            assert!(
+                m.size() == n && m.half_bandwidth() == b,
+                "band shapes differ"
+            );
+        }
+        let bw = 2 * b + 1;
+        let count = all.len();
+        let mut values = Vec::with_capacity(n * count * bw);
+        let mut diagonal = Vec::with_capacity(n * count);
+        let mut profile_end = Vec::with_capacity(n);
+        for i in 0..n {
+            let mut end = i;
+            for m in &all {
+                let row = &m.values()[i * bw..(i + 1) * bw];
+                values.extend_from_slice(row);
+                diagonal.push(row[b]);
+                if let Some(o) = row.iter().rposition(|&v| v != 0.0) {
+                    end = end.max((i + o).saturating_sub(b).min(n - 1));
                 }
             }
-            if diagonal >= threshold * best && diagonal > 0.0 {
-                p = k;
-                best = diagonal;
+            profile_end.push(end);
+        }
+        BandTerms {
+            n,
+            half_bandwidth: b,
+            real_count: real.len(),
+            count,
+            values,
+            diagonal,
+            profile_end,
+        }
+    }
+
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// The terms' count: the length of the coefficients of
+    /// [`ComplexBandLu::factor_terms`].
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Row `i` of the combination with the coefficients `c` (zero ones left out, as in
+    /// [`ComplexBand::combination`]) into `out` (`2b + 1` entries).
+    fn combine_row(&self, c: &[f64], i: usize, out: &mut [c64]) {
+        let bw = 2 * self.half_bandwidth + 1;
+        out.fill(ZERO);
+        let rows = &self.values[i * self.count * bw..(i + 1) * self.count * bw];
+        for (t, (row, &a)) in rows.chunks_exact(bw).zip(c).enumerate() {
+            if a == 0.0 {
+                continue;
             }
-            pivots[k] = p;
-            if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
-                return Err(FactorError::Singular {
-                    row: k,
-                    pivot: best,
-                });
-            }
-            let last_col = (k + kl + ku).min(n - 1);
-            let len = last_col - k + 1;
-            if p != k {
-                let (head, tail) = a.split_at_mut(p * w);
-                let row_k = &mut head[k * w + kl..k * w + kl + len];
-                let off = k + kl - p;
-                let row_p = &mut tail[off..off + len];
-                row_k.swap_with_slice(row_p);
-                row_end.swap(k, p);
-            }
-            let end_k = row_end[k].max(k);
-            let used = end_k - k + 1;
-            let (head, tail) = a.split_at_mut((k + 1) * w);
-            let row_k = &head[k * w + kl..k * w + kl + used];
-            let inverse_pivot = row_k[0].inv();
-            for i in k + 1..=last_row {
-                let off = (i - k - 1) * w + (k + kl - i);
-                let row_i = &mut tail[off..off + used];
-                if row_end[i] < end_k {
-                    row_i[row_end[i] + 1 - k..].fill(ZERO);
+            if t < self.real_count {
+                for (z, v) in out.iter_mut().zip(row) {
+                    z.re += a * v;
                 }
-                let m = row_i[0] * inverse_pivot;
-                multipliers[k * kl + (i - k - 1)] = m;
-                row_i[0] = ZERO;
-                if m != ZERO {
-                    for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
-                        *x -= m * y;
-                    }
-                    row_end[i] = row_end[i].max(end_k);
+            } else {
+                for (z, v) in out.iter_mut().zip(row) {
+                    z.im += a * v;
                 }
             }
         }
-        Ok(ComplexBandLu {
-            n,
-            kl,
-            ku,
-            a,
-            pivots,
-            multipliers,
-            row_end,
-        })
+    }
+
+    /// The diagonal entry `(i, i)` of the combination, as [`BandTerms::combine_row`]
+    /// computes it.
+    fn combine_diagonal(&self, c: &[f64], i: usize) -> c64 {
+        let mut z = ZERO;
+        let d = &self.diagonal[i * self.count..(i + 1) * self.count];
+        for (t, (&v, &a)) in d.iter().zip(c).enumerate() {
+            if a == 0.0 {
+                continue;
+            }
+            if t < self.real_count {
+                z.re += a * v;
+            } else {
+                z.im += a * v;
+            }
+        }
+        z
     }
 }
 
@@ -257,6 +398,47 @@ pub struct ComplexBandLu {
 }
 
 impl ComplexBandLu {
+    /// The LU with threshold pivoting ([`ComplexBand::lu_with_threshold`]) of the
+    /// combination of `terms` with the coefficients `c` (one a term), with that
+    /// combination and its [`ComplexBand::max_abs_row_sum`]: the numbers of
+    /// [`ComplexBand::combination`] then [`ComplexBand::lu_in`] (up to the sign of zero
+    /// entries: the eliminations skip the columns past each row's non-zero profile), in
+    /// one pass over the rows. `spare`: the storage of a previous result.
+    pub fn factor_terms(
+        terms: &BandTerms,
+        c: &[f64],
+        threshold: f64,
+        spare: Option<(ComplexBandLu, ComplexBand)>,
+    ) -> Result<(ComplexBandLu, ComplexBand, f64), FactorError> {
+        assert_eq!(c.len(), terms.count, "one coefficient a term");
+        let (n, b) = (terms.n, terms.half_bandwidth);
+        let bw = 2 * b + 1;
+        let (lu, mut matrix) = match spare {
+            Some((lu, m)) if m.n == n && m.half_bandwidth == b => (Some(lu), m),
+            Some((lu, _)) => (Some(lu), ComplexBand::zeros(n, b)),
+            None => (None, ComplexBand::zeros(n, b)),
+        };
+        let scale = (0..n)
+            .map(|i| size(terms.combine_diagonal(c, i)))
+            .fold(0.0, f64::max);
+        let mut norm = 0.0f64;
+        let lu = factor_rows(
+            n,
+            b,
+            threshold,
+            lu,
+            scale,
+            |i| terms.profile_end[i],
+            |i, row| {
+                let d = &mut matrix.data[i * bw..(i + 1) * bw];
+                terms.combine_row(c, i, d);
+                norm = norm.max(d.iter().map(|&z| size(z)).sum::<f64>());
+                row.copy_from_slice(d);
+            },
+        )?;
+        Ok((lu, matrix, norm))
+    }
+
     /// How many rows were exchanged (each one widens the band of `U` it touches).
     pub fn exchanges(&self) -> usize {
         self.pivots
@@ -377,6 +559,69 @@ mod tests {
         again.solve_in_place(&mut x2);
         assert!(residual(&a, &x1, &rhs) < 1e-9);
         assert_eq!(x1, x2);
+    }
+
+    /// A real band matrix with a node-like profile: row `i` reaches column
+    /// `6 (i / 6 + 2) - 1` (the end of the next 6-dof node), pseudo-random entries.
+    fn profiled(n: usize, b: usize, seed: u64, diagonal: f64) -> BandMatrix {
+        let mut m = BandMatrix::zeros(n, b);
+        let mut seed = seed;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for i in 0..n {
+            let last = (6 * (i / 6 + 2) - 1).min(n - 1).min(i + b);
+            for j in i.saturating_sub(b)..=last {
+                if j + b >= i && (6 * (j / 6 + 2) - 1).min(j + b) >= i {
+                    m.add(i, j, next());
+                }
+            }
+            m.add(i, i, diagonal);
+        }
+        m
+    }
+
+    #[test]
+    fn factor_terms_gives_the_numbers_of_combination_then_lu() {
+        let n = 120;
+        let b = 11;
+        let k = profiled(n, b, 1, 4.0);
+        let m = profiled(n, b, 2, 1.0);
+        let c = profiled(n, b, 3, 0.0);
+        let g = profiled(n, b, 4, 0.0);
+        let rhs: Vec<c64> = (0..n).map(|i| c64::new(1.0, (i as f64).cos())).collect();
+        let terms = BandTerms::new(&[&k, &m], &[&c, &g]);
+        let mut spare = None;
+        // Coefficients with a zero one (left out) and with enough mass to pivot.
+        for coefficients in [
+            [1.0, -3.7, 0.4, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+            [1.0, -9.0, 2.0, 1.5],
+        ] {
+            let [a0, a1, b0, b1] = coefficients;
+            let direct = ComplexBand::combination(&[(&k, a0), (&m, a1)], &[(&c, b0), (&g, b1)]);
+            let lu = direct.lu_in(0.1, None).expect("factor");
+            let (fused, matrix, norm) =
+                ComplexBandLu::factor_terms(&terms, &coefficients, 0.1, spare.take())
+                    .expect("factor terms");
+            assert_eq!(matrix, direct);
+            assert_eq!(norm.to_bits(), direct.max_abs_row_sum().to_bits());
+            assert_eq!(fused.pivots, lu.pivots);
+            let (mut x1, mut x2) = (rhs.clone(), rhs.clone());
+            lu.solve_in_place(&mut x1);
+            fused.solve_in_place(&mut x2);
+            for (p, q) in x1.iter().zip(&x2) {
+                assert_eq!(
+                    (p.re.to_bits(), p.im.to_bits()),
+                    (q.re.to_bits(), q.im.to_bits())
+                );
+            }
+            assert!(residual(&direct, &x2, &rhs) < 1e-9);
+            spare = Some((fused, matrix));
+        }
     }
 
     #[test]

@@ -15,7 +15,6 @@ pub mod windows;
 
 use crate::campbell::{Campbell, ReducedSystem};
 use crate::case::{Excitation, ResponseModel};
-use crate::linalg::complex_band::ComplexBandLu;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::Model;
@@ -104,7 +103,7 @@ pub fn respond(
         }
     }
     // Each worker keeps its last factorization's storage for the next one (`spare`).
-    type Spare = Option<ComplexBandLu>;
+    type Spare = solve::Spare;
     let at_speed = |rpm: f64, spare: &mut Spare| -> Result<Vec<Harmonic>, ResponseError> {
         let speed = rpm * std::f64::consts::PI / 30.0;
         let mut out: Vec<Option<Harmonic>> = vec![None; excitations.len()];
@@ -121,13 +120,12 @@ pub fn respond(
                 .iter()
                 .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
             let factor = if any_load {
-                let f = solve::factorize(&full, reduced_pair, speed, omega, spare.take()).map_err(
-                    |_| ResponseError::Singular {
+                let f = solve::factorize(&full, reduced_pair, speed, omega, std::mem::take(spare))
+                    .map_err(|_| ResponseError::Singular {
                         excitation: excitations[loads[0].0].name.clone(),
                         speed_rpm: rpm,
                         frequency_hz,
-                    },
-                )?;
+                    })?;
                 Some(f)
             } else {
                 None
@@ -144,7 +142,7 @@ pub fn respond(
                 });
             }
             if let Some(f) = factor {
-                *spare = Some(f.into_storage());
+                *spare = f.into_storage();
             }
         }
         Ok(out.into_iter().flatten().collect())
@@ -159,7 +157,7 @@ pub fn respond(
     let harmonics = pool.install(|| {
         speeds_rpm
             .par_iter()
-            .map_init(|| None, |spare, &rpm| at_speed(rpm, spare))
+            .map_init(solve::Spare::default, |spare, &rpm| at_speed(rpm, spare))
             .collect::<Result<Vec<_>, _>>()
     })?;
     let probe_nodes = case

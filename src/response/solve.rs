@@ -12,7 +12,7 @@
 
 use crate::campbell::ReducedSystem;
 use crate::linalg::band::{BandMatrix, FactorError};
-use crate::linalg::complex_band::{ComplexBand, ComplexBandLu};
+use crate::linalg::complex_band::{BandTerms, ComplexBand, ComplexBandLu};
 use crate::linalg::projection::RowBasis;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
@@ -39,11 +39,25 @@ pub enum Factorized<'a> {
     },
 }
 
+/// A worker's storage of its last factorization, for its next one (no allocation).
+#[derive(Default)]
+pub struct Spare {
+    lu: Option<ComplexBandLu>,
+    matrix: Option<ComplexBand>,
+}
+
 impl Factorized<'_> {
-    /// The LU's storage, for the next factorization of the same worker.
-    pub fn into_storage(self) -> ComplexBandLu {
+    /// The storage, for the next factorization of the same worker.
+    pub fn into_storage(self) -> Spare {
         match self {
-            Factorized::Full { lu, .. } | Factorized::Reduced { lu, .. } => lu,
+            Factorized::Full { lu, matrix, .. } => Spare {
+                lu: Some(lu),
+                matrix: Some(matrix),
+            },
+            Factorized::Reduced { lu, .. } => Spare {
+                lu: Some(lu),
+                matrix: None,
+            },
         }
     }
 
@@ -94,7 +108,9 @@ impl Factorized<'_> {
 /// The full model's matrices grouped by how they scale with `(Ω, ω)`, combined once:
 /// `D = K1 + Ω² K_fe − ω² M + i (ω C_0 + ω Ω C_1 + ω √|ω| C_η1)`, with the constant
 /// damping `C_0 = c_M M_a + c_K (K_a + K_GF + K_GT) + C_s` and `C_1 = C_ac + C_fe`. A zero
-/// matrix (no fluid, no damper) is left out of the per-speed sums.
+/// matrix (no fluid, no damper) is left out of the per-speed sums. `terms` holds the
+/// same matrices side by side, row by row, for the one-pass assembly and factorization
+/// ([`ComplexBandLu::factor_terms`]).
 pub struct FullMatrices<'a> {
     stiffness: &'a BandMatrix,
     fluid_stiffness: Option<&'a BandMatrix>,
@@ -102,6 +118,7 @@ pub struct FullMatrices<'a> {
     constant_damping: Option<BandMatrix>,
     speed_damping: Option<BandMatrix>,
     viscous_unit: Option<&'a BandMatrix>,
+    terms: BandTerms,
 }
 
 fn nonzero(a: &BandMatrix) -> Option<&BandMatrix> {
@@ -126,18 +143,41 @@ fn sum(terms: &[(&BandMatrix, f64)]) -> Option<BandMatrix> {
 impl<'a> FullMatrices<'a> {
     pub fn new(model: &Model, system: &'a SystemMatrices) -> FullMatrices<'a> {
         let d = &model.case.damping;
+        let fluid_stiffness = nonzero(&system.fluid_stiffness);
+        let constant_damping = sum(&[
+            (&system.structural_mass, d.mass),
+            (&system.structural_stiffness, d.stiffness),
+            (&system.support_damping, 1.0),
+        ]);
+        let speed_damping = sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]);
+        let viscous_unit = nonzero(&system.viscous_unit);
+        // The order of `coefficients` and of `dynamic_stiffness`'s sums.
+        let mut real = vec![&system.stiffness, &system.mass];
+        real.extend(fluid_stiffness);
+        let mut imaginary: Vec<&BandMatrix> = Vec::new();
+        imaginary.extend(constant_damping.as_ref());
+        imaginary.extend(speed_damping.as_ref());
+        imaginary.extend(viscous_unit);
+        let terms = BandTerms::new(&real, &imaginary);
         FullMatrices {
             stiffness: &system.stiffness,
-            fluid_stiffness: nonzero(&system.fluid_stiffness),
+            fluid_stiffness,
             mass: &system.mass,
-            constant_damping: sum(&[
-                (&system.structural_mass, d.mass),
-                (&system.structural_stiffness, d.stiffness),
-                (&system.support_damping, 1.0),
-            ]),
-            speed_damping: sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]),
-            viscous_unit: nonzero(&system.viscous_unit),
+            constant_damping,
+            speed_damping,
+            viscous_unit,
+            terms,
         }
+    }
+
+    /// The coefficients of `terms` at `(speed, omega)`, those of `dynamic_stiffness`.
+    fn coefficients(&self, speed: f64, omega: f64) -> Vec<f64> {
+        let mut c = vec![1.0, -omega * omega];
+        c.extend(self.fluid_stiffness.map(|_| speed * speed));
+        c.extend(self.constant_damping.as_ref().map(|_| omega));
+        c.extend(self.speed_damping.as_ref().map(|_| omega * speed));
+        c.extend(self.viscous_unit.map(|_| omega * omega.abs().sqrt()));
+        c
     }
 
     /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
@@ -201,19 +241,21 @@ pub fn factorize<'a>(
     reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
     speed: f64,
     omega: f64,
-    spare: Option<ComplexBandLu>,
+    spare: Spare,
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
-            let matrix = full.dynamic_stiffness(speed, omega);
-            Ok(Factorized::Full {
-                lu: matrix.lu_in(PIVOT_THRESHOLD, spare)?,
-                norm: matrix.max_abs_row_sum(),
-                matrix,
-            })
+            // `dynamic_stiffness` then its LU, in one pass over the rows.
+            let storage = spare.lu.zip(spare.matrix);
+            let c = full.coefficients(speed, omega);
+            let (lu, matrix, norm) =
+                ComplexBandLu::factor_terms(&full.terms, &c, PIVOT_THRESHOLD, storage)?;
+            Ok(Factorized::Full { lu, matrix, norm })
         }
         Some((r, extra)) => Ok(Factorized::Reduced {
-            lu: extra.dynamic_stiffness(r, speed, omega).lu_in(1.0, spare)?,
+            lu: extra
+                .dynamic_stiffness(r, speed, omega)
+                .lu_in(1.0, spare.lu)?,
             phi: &extra.phi,
         }),
     }
