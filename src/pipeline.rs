@@ -36,6 +36,10 @@ pub struct Run {
     pub warnings: Vec<String>,
     /// Seconds spent in each stage, in the order run.
     pub timings: Vec<(&'static str, f64)>,
+    /// Leave the buckling stage out of [`Run::statics`] (its critical-WOB bisection is the
+    /// largest part of it): for callers that read none of its results nor the warnings,
+    /// such as the operating map. No other stage reads it.
+    pub skip_buckling: bool,
     clock: Instant,
 }
 
@@ -57,6 +61,7 @@ impl Run {
             response: None,
             warnings: Vec::new(),
             timings: Vec::new(),
+            skip_buckling: false,
             clock,
         };
         run.lap("model");
@@ -82,9 +87,11 @@ impl Run {
             let m = &self.model;
             let st = statics::solve(&m.case, &m.mesh, &m.dofs)?;
             self.lap("static");
-            let b = buckling::analyse(&self.model, &st);
-            self.warnings.extend(b.warnings.iter().cloned());
-            self.buckling = Some(b);
+            if !self.skip_buckling {
+                let b = buckling::analyse(&self.model, &st);
+                self.warnings.extend(b.warnings.iter().cloned());
+                self.buckling = Some(b);
+            }
             self.statics = Some(st);
             self.lap("buckling");
         }

@@ -43,6 +43,9 @@ pub fn map_point(case: &Case, wob: f64) -> Result<(Vec<MapRow>, Vec<f64>), Error
     let mut case = case.clone();
     case.loads.wob = wob;
     let mut run = Run::new(case)?;
+    // The map reads neither the buckling stage nor the warnings: its critical-WOB
+    // bisection is left out (the statics, and so every map value, are unchanged).
+    run.skip_buckling = true;
     run.campbell(Some(1), &|_, _| {})?;
     run.response(Some(1))?;
     let c = run
