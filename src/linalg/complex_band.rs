@@ -162,16 +162,25 @@ impl ComplexBand {
             spare,
             scale,
             |i| (i + b).min(n - 1),
-            |i, row| row.copy_from_slice(&self.data[i * bw..(i + 1) * bw]),
+            |i, re, im| {
+                for ((r, m), z) in re.iter_mut().zip(im).zip(&self.data[i * bw..(i + 1) * bw]) {
+                    (*r, *m) = (z.re, z.im);
+                }
+            },
+            &mut [],
         )
     }
 }
 
 /// The row-pivoted band LU of an `n × n` matrix of half-bandwidth `kl` whose row `i`
-/// (`2 kl + 1` entries, columns `i - kl ..= i + kl`) `fill(i, row)` writes, called in
-/// row order just before the elimination first reads that row. `scale` is the largest
-/// diagonal entry's size (for the singularity test) and `end(i)` the last column of row
-/// `i` that may be non-zero (`i + kl` at most); see [`ComplexBand::lu_in`].
+/// (`2 kl + 1` entries, columns `i - kl ..= i + kl`, real and imaginary parts) `fill(i,
+/// re, im)` writes, called in row order just before the elimination first reads that
+/// row. `scale` is the largest diagonal entry's size (for the singularity test) and
+/// `end(i)` the last column of row `i` that may be non-zero (`i + kl` at most); see
+/// [`ComplexBand::lu_in`]. Each of `rhs` goes through the forward substitution of
+/// [`ComplexBandLu::solve_in_place`] as the elimination goes (the same operations, while
+/// the multipliers are in the cache); [`ComplexBandLu::back_substitute`] finishes it.
+#[allow(clippy::too_many_arguments)]
 fn factor_rows(
     n: usize,
     kl: usize,
@@ -179,17 +188,19 @@ fn factor_rows(
     spare: Option<ComplexBandLu>,
     scale: f64,
     end: impl Fn(usize) -> usize,
-    mut fill: impl FnMut(usize, &mut [c64]),
+    mut fill: impl FnMut(usize, &mut [f64], &mut [f64]),
+    rhs: &mut [&mut [c64]],
 ) -> Result<ComplexBandLu, FactorError> {
     let ku = kl;
     let w = 2 * kl + ku + 1;
     let bw = 2 * kl + 1;
-    let (mut a, mut pivots, mut multipliers, mut row_end) = match spare {
+    let (mut re, mut im, mut pivots, mut multipliers, mut row_end) = match spare {
         Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
-            (lu.a, lu.pivots, lu.multipliers, lu.row_end)
+            (lu.re, lu.im, lu.pivots, lu.multipliers, lu.row_end)
         }
         _ => (
-            vec![ZERO; n * w],
+            vec![0.0; n * w],
+            vec![0.0; n * w],
             vec![0usize; n],
             vec![ZERO; n * kl],
             vec![0usize; n],
@@ -200,18 +211,21 @@ fn factor_rows(
     }
     let at = |i: usize, j: usize| i * w + (j + kl - i);
     let scale = scale.max(f64::MIN_POSITIVE);
+    let eliminate = eliminator();
     let mut filled = 0;
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
         while filled <= last_row {
-            fill(filled, &mut a[filled * w..filled * w + bw]);
+            let r = filled * w..filled * w + bw;
+            fill(filled, &mut re[r.clone()], &mut im[r]);
             filled += 1;
         }
-        let diagonal = size(a[at(k, k)]);
+        let s = |i: usize, j: usize| re[at(i, j)].abs() + im[at(i, j)].abs();
+        let diagonal = s(k, k);
         let mut p = k;
         let mut best = diagonal;
         for i in k + 1..=last_row {
-            let v = size(a[at(i, k)]);
+            let v = s(i, k);
             if v > best {
                 best = v;
                 p = i;
@@ -231,32 +245,33 @@ fn factor_rows(
         let last_col = (k + kl + ku).min(n - 1);
         let len = last_col - k + 1;
         if p != k {
-            let (head, tail) = a.split_at_mut(p * w);
-            let row_k = &mut head[k * w + kl..k * w + kl + len];
             let off = k + kl - p;
-            let row_p = &mut tail[off..off + len];
-            row_k.swap_with_slice(row_p);
+            for part in [&mut re, &mut im] {
+                let (head, tail) = part.split_at_mut(p * w);
+                head[k * w + kl..k * w + kl + len].swap_with_slice(&mut tail[off..off + len]);
+            }
             row_end.swap(k, p);
         }
         let end_k = row_end[k].max(k);
-        let used = end_k - k + 1;
-        let (head, tail) = a.split_at_mut((k + 1) * w);
-        let row_k = &head[k * w + kl..k * w + kl + used];
-        let inverse_pivot = row_k[0].inv();
-        for i in k + 1..=last_row {
-            let off = (i - k - 1) * w + (k + kl - i);
-            let row_i = &mut tail[off..off + used];
-            if row_end[i] < end_k {
-                row_i[row_end[i] + 1 - k..].fill(ZERO);
+        let step = Step {
+            k,
+            kl,
+            w,
+            end_k,
+            last_row,
+        };
+        let m = &mut multipliers[k * kl..(k + 1) * kl];
+        // SAFETY: `eliminator` returns the AVX2 kernel only where the CPU has AVX2.
+        unsafe { eliminate(&step, &mut re, &mut im, &mut row_end, m) };
+        for x in rhs.iter_mut() {
+            if p != k {
+                x.swap(k, p);
             }
-            let m = row_i[0] * inverse_pivot;
-            multipliers[k * kl + (i - k - 1)] = m;
-            row_i[0] = ZERO;
-            if m != ZERO {
-                for (x, y) in row_i[1..].iter_mut().zip(&row_k[1..]) {
-                    *x -= m * y;
+            let xk = x[k];
+            if xk != ZERO && last_row > k {
+                for (xi, m) in x[k + 1..=last_row].iter_mut().zip(&m[..last_row - k]) {
+                    *xi -= m * xk;
                 }
-                row_end[i] = row_end[i].max(end_k);
             }
         }
     }
@@ -264,11 +279,111 @@ fn factor_rows(
         n,
         kl,
         ku,
-        a,
+        re,
+        im,
         pivots,
         multipliers,
         row_end,
     })
+}
+
+/// Where step `k` of the elimination works: rows `k + 1 ..= last_row` lose their column
+/// `k` against row `k`, whose last non-zero column is `end_k`.
+struct Step {
+    k: usize,
+    kl: usize,
+    w: usize,
+    end_k: usize,
+    last_row: usize,
+}
+
+type Eliminate = unsafe fn(&Step, &mut [f64], &mut [f64], &mut [usize], &mut [c64]);
+
+/// The elimination kernel for this CPU: the same operations, compiled for AVX2 where
+/// it has it (four real or imaginary parts an instruction; no fused multiply-add, so
+/// the results are the same bits).
+fn eliminator() -> Eliminate {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return eliminate_avx2;
+        }
+    }
+    eliminate_portable
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn eliminate_avx2(
+    step: &Step,
+    re: &mut [f64],
+    im: &mut [f64],
+    row_end: &mut [usize],
+    multipliers: &mut [c64],
+) {
+    eliminate(step, re, im, row_end, multipliers);
+}
+
+unsafe fn eliminate_portable(
+    step: &Step,
+    re: &mut [f64],
+    im: &mut [f64],
+    row_end: &mut [usize],
+    multipliers: &mut [c64],
+) {
+    eliminate(step, re, im, row_end, multipliers);
+}
+
+/// Step `k` of the elimination on the split storage (`re`, `im`): for each row `i`
+/// below, `m = a_ik / a_kk` into `multipliers[i - k - 1]`, and `row_i -= m row_k` over
+/// the columns `k + 1 ..= end_k`, as `*x -= m * y` on complex numbers computes it.
+#[inline(always)]
+fn eliminate(
+    step: &Step,
+    re: &mut [f64],
+    im: &mut [f64],
+    row_end: &mut [usize],
+    multipliers: &mut [c64],
+) {
+    let Step {
+        k,
+        kl,
+        w,
+        end_k,
+        last_row,
+    } = *step;
+    let used = end_k - k + 1;
+    let (re_head, re_tail) = re.split_at_mut((k + 1) * w);
+    let (im_head, im_tail) = im.split_at_mut((k + 1) * w);
+    let kr = &re_head[k * w + kl..k * w + kl + used];
+    let ki = &im_head[k * w + kl..k * w + kl + used];
+    let inverse_pivot = c64::new(kr[0], ki[0]).inv();
+    let (kr, ki) = (&kr[1..], &ki[1..]);
+    for i in k + 1..=last_row {
+        let off = (i - k - 1) * w + (k + kl - i);
+        let xr = &mut re_tail[off..off + used];
+        let xi = &mut im_tail[off..off + used];
+        if row_end[i] < end_k {
+            xr[row_end[i] + 1 - k..].fill(0.0);
+            xi[row_end[i] + 1 - k..].fill(0.0);
+        }
+        let m = c64::new(xr[0], xi[0]) * inverse_pivot;
+        multipliers[i - k - 1] = m;
+        xr[0] = 0.0;
+        xi[0] = 0.0;
+        if m != ZERO {
+            let (mr, mi) = (m.re, m.im);
+            let (xr, xi) = (&mut xr[1..], &mut xi[1..]);
+            let len = kr.len();
+            let (xr, xi, yr, yi) = (&mut xr[..len], &mut xi[..len], &kr[..len], &ki[..len]);
+            for j in 0..len {
+                let (a, b) = (yr[j], yi[j]);
+                xr[j] -= mr * a - mi * b;
+                xi[j] -= mr * b + mi * a;
+            }
+            row_end[i] = row_end[i].max(end_k);
+        }
+    }
 }
 
 /// Real band matrices of one shape, stored row by row side by side, to be combined into
@@ -345,23 +460,23 @@ impl BandTerms {
     }
 
     /// Row `i` of the combination with the coefficients `c` (zero ones left out, as in
-    /// [`ComplexBand::combination`]) into `out` (`2b + 1` entries).
-    fn combine_row(&self, c: &[f64], i: usize, out: &mut [c64]) {
+    /// [`ComplexBand::combination`]) into `re` and `im` (`2b + 1` entries each).
+    fn combine_row(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
         let bw = 2 * self.half_bandwidth + 1;
-        out.fill(ZERO);
+        re.fill(0.0);
+        im.fill(0.0);
         let rows = &self.values[i * self.count * bw..(i + 1) * self.count * bw];
         for (t, (row, &a)) in rows.chunks_exact(bw).zip(c).enumerate() {
             if a == 0.0 {
                 continue;
             }
-            if t < self.real_count {
-                for (z, v) in out.iter_mut().zip(row) {
-                    z.re += a * v;
-                }
+            let out = if t < self.real_count {
+                &mut *re
             } else {
-                for (z, v) in out.iter_mut().zip(row) {
-                    z.im += a * v;
-                }
+                &mut *im
+            };
+            for (z, v) in out.iter_mut().zip(row) {
+                *z += a * v;
             }
         }
     }
@@ -391,7 +506,9 @@ pub struct ComplexBandLu {
     n: usize,
     kl: usize,
     ku: usize,
-    a: Vec<c64>,
+    /// Row `k` holds columns `k - kl ..= k + kl + ku` (real and imaginary parts apart).
+    re: Vec<f64>,
+    im: Vec<f64>,
     pivots: Vec<usize>,
     multipliers: Vec<c64>,
     row_end: Vec<usize>,
@@ -403,12 +520,14 @@ impl ComplexBandLu {
     /// combination and its [`ComplexBand::max_abs_row_sum`]: the numbers of
     /// [`ComplexBand::combination`] then [`ComplexBand::lu_in`] (up to the sign of zero
     /// entries: the eliminations skip the columns past each row's non-zero profile), in
-    /// one pass over the rows. `spare`: the storage of a previous result.
+    /// one pass over the rows. `spare`: the storage of a previous result. Each of `rhs`
+    /// leaves forward-substituted: [`ComplexBandLu::back_substitute`] then solves it.
     pub fn factor_terms(
         terms: &BandTerms,
         c: &[f64],
         threshold: f64,
         spare: Option<(ComplexBandLu, ComplexBand)>,
+        rhs: &mut [&mut [c64]],
     ) -> Result<(ComplexBandLu, ComplexBand, f64), FactorError> {
         assert_eq!(c.len(), terms.count, "one coefficient a term");
         let (n, b) = (terms.n, terms.half_bandwidth);
@@ -429,12 +548,15 @@ impl ComplexBandLu {
             lu,
             scale,
             |i| terms.profile_end[i],
-            |i, row| {
+            |i, re, im| {
+                terms.combine_row(c, i, re, im);
                 let d = &mut matrix.data[i * bw..(i + 1) * bw];
-                terms.combine_row(c, i, d);
+                for ((z, &r), &m) in d.iter_mut().zip(&*re).zip(&*im) {
+                    *z = c64::new(r, m);
+                }
                 norm = norm.max(d.iter().map(|&z| size(z)).sum::<f64>());
-                row.copy_from_slice(d);
             },
+            rhs,
         )?;
         Ok((lu, matrix, norm))
     }
@@ -450,8 +572,7 @@ impl ComplexBandLu {
 
     /// Solves `A x = rhs` in place.
     pub fn solve_in_place(&self, x: &mut [c64]) {
-        let (n, kl, ku) = (self.n, self.kl, self.ku);
-        let w = 2 * kl + ku + 1;
+        let (n, kl) = (self.n, self.kl);
         for k in 0..n {
             let p = self.pivots[k];
             if p != k {
@@ -466,14 +587,23 @@ impl ComplexBandLu {
                 }
             }
         }
+        self.back_substitute(x);
+    }
+
+    /// The second half of [`ComplexBandLu::solve_in_place`]: `U x = y` in place, for a
+    /// `y` forward-substituted already (by [`ComplexBandLu::factor_terms`]).
+    pub fn back_substitute(&self, x: &mut [c64]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let w = 2 * kl + ku + 1;
         for k in (0..n).rev() {
             let end = self.row_end[k];
-            let row = &self.a[k * w + kl..k * w + kl + (end - k) + 1];
+            let r = k * w + kl..k * w + kl + (end - k) + 1;
+            let (re, im) = (&self.re[r.clone()], &self.im[r]);
             let mut s = x[k];
-            for (r, xj) in row[1..].iter().zip(&x[k + 1..=end]) {
-                s -= r * xj;
+            for ((&a, &b), xj) in re[1..].iter().zip(&im[1..]).zip(&x[k + 1..=end]) {
+                s -= c64::new(a, b) * xj;
             }
-            x[k] = s / row[0];
+            x[k] = s / c64::new(re[0], im[0]);
         }
     }
 }
@@ -604,9 +734,15 @@ mod tests {
             let [a0, a1, b0, b1] = coefficients;
             let direct = ComplexBand::combination(&[(&k, a0), (&m, a1)], &[(&c, b0), (&g, b1)]);
             let lu = direct.lu_in(0.1, None).expect("factor");
-            let (fused, matrix, norm) =
-                ComplexBandLu::factor_terms(&terms, &coefficients, 0.1, spare.take())
-                    .expect("factor terms");
+            let mut forwarded = rhs.clone();
+            let (fused, matrix, norm) = ComplexBandLu::factor_terms(
+                &terms,
+                &coefficients,
+                0.1,
+                spare.take(),
+                &mut [&mut forwarded],
+            )
+            .expect("factor terms");
             assert_eq!(matrix, direct);
             assert_eq!(norm.to_bits(), direct.max_abs_row_sum().to_bits());
             assert_eq!(fused.pivots, lu.pivots);

@@ -116,23 +116,37 @@ pub fn respond(
                 .filter(|(_, x)| x.order == order)
                 .map(|(i, x)| (i, load::load_vector(model, x, omega)))
                 .collect();
-            let any_load = loads
+            let nonzero = |f: &[faer::c64]| f.iter().any(|z| z.re != 0.0 || z.im != 0.0);
+            // The non-zero loads, forward-substituted during the factorization.
+            let mut forwarded: Vec<Vec<faer::c64>> = loads
                 .iter()
-                .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
-            let factor = if any_load {
-                let f = solve::factorize(&full, reduced_pair, speed, omega, std::mem::take(spare))
-                    .map_err(|_| ResponseError::Singular {
-                        excitation: excitations[loads[0].0].name.clone(),
-                        speed_rpm: rpm,
-                        frequency_hz,
-                    })?;
-                Some(f)
-            } else {
+                .filter(|(_, f)| nonzero(f))
+                .map(|(_, f)| f.clone())
+                .collect();
+            let factor = if forwarded.is_empty() {
                 None
+            } else {
+                let mut rhs: Vec<&mut [faer::c64]> =
+                    forwarded.iter_mut().map(|f| f.as_mut_slice()).collect();
+                let f = solve::factorize(
+                    &full,
+                    reduced_pair,
+                    speed,
+                    omega,
+                    std::mem::take(spare),
+                    &mut rhs,
+                )
+                .map_err(|_| ResponseError::Singular {
+                    excitation: excitations[loads[0].0].name.clone(),
+                    speed_rpm: rpm,
+                    frequency_hz,
+                })?;
+                Some(f)
             };
+            let mut forwarded = forwarded.into_iter();
             for (i, f) in loads {
-                let x = match &factor {
-                    Some(lu) if f.iter().any(|z| z.re != 0.0 || z.im != 0.0) => lu.solve(&f),
+                let x = match (&factor, nonzero(&f)) {
+                    (Some(lu), true) => lu.solve(&f, forwarded.next().unwrap_or_default()),
                     _ => f,
                 };
                 let amplitudes = recovery.amplitudes(model, &x, excitations[i].phase_deg);

@@ -61,12 +61,13 @@ impl Factorized<'_> {
         }
     }
 
-    /// `x` on the free dofs for the load `f` on the free dofs.
-    pub fn solve(&self, f: &[c64]) -> Vec<c64> {
+    /// `x` on the free dofs for the load `f` on the free dofs; `forwarded` is `f` as
+    /// [`factorize`] left it (forward-substituted on the full model).
+    pub fn solve(&self, f: &[c64], forwarded: Vec<c64>) -> Vec<c64> {
         match self {
             Factorized::Full { lu, matrix, norm } => {
-                let mut x = f.to_vec();
-                lu.solve_in_place(&mut x);
+                let mut x = forwarded;
+                lu.back_substitute(&mut x);
                 // Iterative refinement while the normwise backward error
                 // `|r| / (|D| |x| + |f|)` is above 1e-13 (threshold pivoting trades a
                 // bounded growth of the factors for a narrow band): usually no step.
@@ -235,13 +236,16 @@ impl ReducedResponse {
     }
 }
 
-/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for.
+/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for. On the
+/// full model each of `loads` is forward-substituted as the factorization goes (for
+/// [`Factorized::solve`]); the reduced model leaves them alone.
 pub fn factorize<'a>(
     full: &FullMatrices,
     reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
     speed: f64,
     omega: f64,
     spare: Spare,
+    loads: &mut [&mut [c64]],
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
@@ -249,7 +253,7 @@ pub fn factorize<'a>(
             let storage = spare.lu.zip(spare.matrix);
             let c = full.coefficients(speed, omega);
             let (lu, matrix, norm) =
-                ComplexBandLu::factor_terms(&full.terms, &c, PIVOT_THRESHOLD, storage)?;
+                ComplexBandLu::factor_terms(&full.terms, &c, PIVOT_THRESHOLD, storage, loads)?;
             Ok(Factorized::Full { lu, matrix, norm })
         }
         Some((r, extra)) => Ok(Factorized::Reduced {
