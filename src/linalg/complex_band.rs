@@ -180,6 +180,10 @@ impl ComplexBand {
 /// [`ComplexBand::lu_in`]. Each of `rhs` goes through the forward substitution of
 /// [`ComplexBandLu::solve_in_place`] as the elimination goes (the same operations, while
 /// the multipliers are in the cache); [`ComplexBandLu::back_substitute`] finishes it.
+///
+/// The rows being eliminated, `k ..= k + kl` at step `k`, live in a ring of `kl + 1`
+/// rows (row `i` in slot `i mod (kl + 1)`, columns `i - kl ..= i + kl + ku`), which stays
+/// in the cache; each row of `U` is copied out, packed, when its step is done.
 #[allow(clippy::too_many_arguments)]
 fn factor_rows(
     n: usize,
@@ -194,30 +198,48 @@ fn factor_rows(
     let ku = kl;
     let w = 2 * kl + ku + 1;
     let bw = 2 * kl + 1;
-    let (mut re, mut im, mut pivots, mut multipliers, mut row_end) = match spare {
-        Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => {
-            (lu.re, lu.im, lu.pivots, lu.multipliers, lu.row_end)
-        }
-        _ => (
-            vec![0.0; n * w],
-            vec![0.0; n * w],
-            vec![0usize; n],
-            vec![ZERO; n * kl],
-            vec![0usize; n],
-        ),
+    let slots = kl + 1;
+    let mut lu = match spare {
+        Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => lu,
+        _ => ComplexBandLu {
+            n,
+            kl,
+            ku,
+            re: vec![0.0; slots * w],
+            im: vec![0.0; slots * w],
+            scratch: vec![0.0; 2 * w],
+            pivots: vec![0usize; n],
+            multipliers: vec![ZERO; n * kl],
+            row_end: vec![0usize; n],
+            u: Vec::with_capacity(n * (kl + 1)),
+            u_start: Vec::with_capacity(n + 1),
+        },
     };
+    let ComplexBandLu {
+        re,
+        im,
+        scratch,
+        pivots,
+        multipliers,
+        row_end,
+        u,
+        u_start,
+        ..
+    } = &mut lu;
     for (i, e) in row_end.iter_mut().enumerate() {
         *e = end(i);
     }
-    let at = |i: usize, j: usize| i * w + (j + kl - i);
+    u.clear();
+    u_start.clear();
+    let at = |i: usize, j: usize| (i % slots) * w + (j + kl - i);
     let scale = scale.max(f64::MIN_POSITIVE);
     let eliminate = eliminator();
     let mut filled = 0;
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
         while filled <= last_row {
-            let r = filled * w..filled * w + bw;
-            fill(filled, &mut re[r.clone()], &mut im[r]);
+            let base = (filled % slots) * w;
+            fill(filled, &mut re[base..base + bw], &mut im[base..base + bw]);
             filled += 1;
         }
         let s = |i: usize, j: usize| re[at(i, j)].abs() + im[at(i, j)].abs();
@@ -245,24 +267,40 @@ fn factor_rows(
         let last_col = (k + kl + ku).min(n - 1);
         let len = last_col - k + 1;
         if p != k {
-            let off = k + kl - p;
-            for part in [&mut re, &mut im] {
-                let (head, tail) = part.split_at_mut(p * w);
-                head[k * w + kl..k * w + kl + len].swap_with_slice(&mut tail[off..off + len]);
+            // Columns k ..= last_col of rows k and p (different slots).
+            let (rk, rp) = (at(k, k), at(p, k));
+            for part in [&mut *re, &mut *im] {
+                let (low, high) = (rk.min(rp), rk.max(rp));
+                let (head, tail) = part.split_at_mut(high);
+                head[low..low + len].swap_with_slice(&mut tail[..len]);
             }
             row_end.swap(k, p);
         }
         let end_k = row_end[k].max(k);
+        let used = end_k - k + 1;
+        // Row k is final: packed into `u`, and into `scratch` for the elimination.
+        let rk = at(k, k);
+        u_start.push(u.len());
+        let (kr, ki) = scratch.split_at_mut(w);
+        kr[..used].copy_from_slice(&re[rk..rk + used]);
+        ki[..used].copy_from_slice(&im[rk..rk + used]);
+        u.extend(
+            kr[..used]
+                .iter()
+                .zip(&ki[..used])
+                .map(|(&a, &b)| c64::new(a, b)),
+        );
         let step = Step {
             k,
             kl,
             w,
+            slots,
             end_k,
             last_row,
         };
         let m = &mut multipliers[k * kl..(k + 1) * kl];
         // SAFETY: `eliminator` returns the AVX2 kernel only where the CPU has AVX2.
-        unsafe { eliminate(&step, &mut re, &mut im, &mut row_end, m) };
+        unsafe { eliminate(&step, &kr[..used], &ki[..used], re, im, row_end, m) };
         for x in rhs.iter_mut() {
             if p != k {
                 x.swap(k, p);
@@ -275,29 +313,23 @@ fn factor_rows(
             }
         }
     }
-    Ok(ComplexBandLu {
-        n,
-        kl,
-        ku,
-        re,
-        im,
-        pivots,
-        multipliers,
-        row_end,
-    })
+    u_start.push(u.len());
+    Ok(lu)
 }
 
-/// Where step `k` of the elimination works: rows `k + 1 ..= last_row` lose their column
-/// `k` against row `k`, whose last non-zero column is `end_k`.
+/// Where step `k` of the elimination works: rows `k + 1 ..= last_row` (in the ring of
+/// `slots` rows of `w` entries) lose their column `k` against row `k`, whose last
+/// non-zero column is `end_k`.
 struct Step {
     k: usize,
     kl: usize,
     w: usize,
+    slots: usize,
     end_k: usize,
     last_row: usize,
 }
 
-type Eliminate = unsafe fn(&Step, &mut [f64], &mut [f64], &mut [usize], &mut [c64]);
+type Eliminate = unsafe fn(&Step, &[f64], &[f64], &mut [f64], &mut [f64], &mut [usize], &mut [c64]);
 
 /// The elimination kernel for this CPU: the same operations, compiled for AVX2 where
 /// it has it (four real or imaginary parts an instruction; no fused multiply-add, so
@@ -316,30 +348,37 @@ fn eliminator() -> Eliminate {
 #[target_feature(enable = "avx2")]
 unsafe fn eliminate_avx2(
     step: &Step,
+    kr: &[f64],
+    ki: &[f64],
     re: &mut [f64],
     im: &mut [f64],
     row_end: &mut [usize],
     multipliers: &mut [c64],
 ) {
-    eliminate(step, re, im, row_end, multipliers);
+    eliminate(step, kr, ki, re, im, row_end, multipliers);
 }
 
 unsafe fn eliminate_portable(
     step: &Step,
+    kr: &[f64],
+    ki: &[f64],
     re: &mut [f64],
     im: &mut [f64],
     row_end: &mut [usize],
     multipliers: &mut [c64],
 ) {
-    eliminate(step, re, im, row_end, multipliers);
+    eliminate(step, kr, ki, re, im, row_end, multipliers);
 }
 
-/// Step `k` of the elimination on the split storage (`re`, `im`): for each row `i`
-/// below, `m = a_ik / a_kk` into `multipliers[i - k - 1]`, and `row_i -= m row_k` over
-/// the columns `k + 1 ..= end_k`, as `*x -= m * y` on complex numbers computes it.
+/// Step `k` of the elimination on the ring (`re`, `im`), row `k` given apart (`kr`,
+/// `ki`: its columns `k ..= end_k`): for each row `i` below, `m = a_ik / a_kk` into
+/// `multipliers[i - k - 1]`, and `row_i -= m row_k` over the columns `k + 1 ..= end_k`,
+/// as `*x -= m * y` on complex numbers computes it.
 #[inline(always)]
 fn eliminate(
     step: &Step,
+    kr: &[f64],
+    ki: &[f64],
     re: &mut [f64],
     im: &mut [f64],
     row_end: &mut [usize],
@@ -349,20 +388,17 @@ fn eliminate(
         k,
         kl,
         w,
+        slots,
         end_k,
         last_row,
     } = *step;
     let used = end_k - k + 1;
-    let (re_head, re_tail) = re.split_at_mut((k + 1) * w);
-    let (im_head, im_tail) = im.split_at_mut((k + 1) * w);
-    let kr = &re_head[k * w + kl..k * w + kl + used];
-    let ki = &im_head[k * w + kl..k * w + kl + used];
     let inverse_pivot = c64::new(kr[0], ki[0]).inv();
-    let (kr, ki) = (&kr[1..], &ki[1..]);
+    let (kr, ki) = (&kr[1..used], &ki[1..used]);
     for i in k + 1..=last_row {
-        let off = (i - k - 1) * w + (k + kl - i);
-        let xr = &mut re_tail[off..off + used];
-        let xi = &mut im_tail[off..off + used];
+        let off = (i % slots) * w + (k + kl - i);
+        let xr = &mut re[off..off + used];
+        let xi = &mut im[off..off + used];
         if row_end[i] < end_k {
             xr[row_end[i] + 1 - k..].fill(0.0);
             xi[row_end[i] + 1 - k..].fill(0.0);
@@ -398,13 +434,25 @@ pub struct BandTerms {
     half_bandwidth: usize,
     real_count: usize,
     count: usize,
-    /// Row `i`, term `t`: the band row of term `t` (`2b + 1` values) at
-    /// `(i * count + t) * (2b + 1)`.
+    /// Per row, in term order, each term's non-zero stretch of the band row: the term,
+    /// its first offset in the row (`0 ..= 2b`) and its values (at `start ..` of
+    /// `values`). A term zero on the whole row has none.
+    segments: Vec<Segment>,
+    /// Row `i`'s segments: `segments[row_segments[i]..row_segments[i + 1]]`.
+    row_segments: Vec<usize>,
     values: Vec<f64>,
     /// The diagonal entry of row `i` of term `t` at `i * count + t`.
     diagonal: Vec<f64>,
     /// The last column of row `i` where any term is non-zero (at least `i`).
     profile_end: Vec<usize>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    term: usize,
+    offset: usize,
+    len: usize,
+    start: usize,
 }
 
 impl BandTerms {
@@ -423,26 +471,42 @@ impl BandTerms {
         }
         let bw = 2 * b + 1;
         let count = all.len();
-        let mut values = Vec::with_capacity(n * count * bw);
+        let mut segments = Vec::new();
+        let mut row_segments = Vec::with_capacity(n + 1);
+        let mut values = Vec::new();
         let mut diagonal = Vec::with_capacity(n * count);
         let mut profile_end = Vec::with_capacity(n);
         for i in 0..n {
+            row_segments.push(segments.len());
             let mut end = i;
-            for m in &all {
+            for (term, m) in all.iter().enumerate() {
                 let row = &m.values()[i * bw..(i + 1) * bw];
-                values.extend_from_slice(row);
                 diagonal.push(row[b]);
-                if let Some(o) = row.iter().rposition(|&v| v != 0.0) {
-                    end = end.max((i + o).saturating_sub(b).min(n - 1));
-                }
+                let (Some(first), Some(last)) = (
+                    row.iter().position(|&v| v != 0.0),
+                    row.iter().rposition(|&v| v != 0.0),
+                ) else {
+                    continue;
+                };
+                end = end.max((i + last).saturating_sub(b).min(n - 1));
+                segments.push(Segment {
+                    term,
+                    offset: first,
+                    len: last - first + 1,
+                    start: values.len(),
+                });
+                values.extend_from_slice(&row[first..=last]);
             }
             profile_end.push(end);
         }
+        row_segments.push(segments.len());
         BandTerms {
             n,
             half_bandwidth: b,
             real_count: real.len(),
             count,
+            segments,
+            row_segments,
             values,
             diagonal,
             profile_end,
@@ -460,22 +524,24 @@ impl BandTerms {
     }
 
     /// Row `i` of the combination with the coefficients `c` (zero ones left out, as in
-    /// [`ComplexBand::combination`]) into `re` and `im` (`2b + 1` entries each).
+    /// [`ComplexBand::combination`]) into `re` and `im` (`2b + 1` entries each). Only the
+    /// terms' non-zero stretches are added: a sum that starts at +0 never becomes −0 by
+    /// rounding to nearest, so adding a zero product leaves it the same bits.
     fn combine_row(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
-        let bw = 2 * self.half_bandwidth + 1;
         re.fill(0.0);
         im.fill(0.0);
-        let rows = &self.values[i * self.count * bw..(i + 1) * self.count * bw];
-        for (t, (row, &a)) in rows.chunks_exact(bw).zip(c).enumerate() {
+        for g in &self.segments[self.row_segments[i]..self.row_segments[i + 1]] {
+            let a = c[g.term];
             if a == 0.0 {
                 continue;
             }
-            let out = if t < self.real_count {
+            let out = if g.term < self.real_count {
                 &mut *re
             } else {
                 &mut *im
             };
-            for (z, v) in out.iter_mut().zip(row) {
+            let values = &self.values[g.start..g.start + g.len];
+            for (z, v) in out[g.offset..g.offset + g.len].iter_mut().zip(values) {
                 *z += a * v;
             }
         }
@@ -506,12 +572,17 @@ pub struct ComplexBandLu {
     n: usize,
     kl: usize,
     ku: usize,
-    /// Row `k` holds columns `k - kl ..= k + kl + ku` (real and imaginary parts apart).
+    /// The factorization's working rows (see `factor_rows`), real and imaginary parts
+    /// apart, and a copy of the pivot row: kept for the next factorization.
     re: Vec<f64>,
     im: Vec<f64>,
+    scratch: Vec<f64>,
     pivots: Vec<usize>,
     multipliers: Vec<c64>,
     row_end: Vec<usize>,
+    /// Row `k` of `U`, columns `k ..= row_end[k]`: `u[u_start[k]..u_start[k + 1]]`.
+    u: Vec<c64>,
+    u_start: Vec<usize>,
 }
 
 impl ComplexBandLu {
@@ -593,17 +664,13 @@ impl ComplexBandLu {
     /// The second half of [`ComplexBandLu::solve_in_place`]: `U x = y` in place, for a
     /// `y` forward-substituted already (by [`ComplexBandLu::factor_terms`]).
     pub fn back_substitute(&self, x: &mut [c64]) {
-        let (n, kl, ku) = (self.n, self.kl, self.ku);
-        let w = 2 * kl + ku + 1;
-        for k in (0..n).rev() {
-            let end = self.row_end[k];
-            let r = k * w + kl..k * w + kl + (end - k) + 1;
-            let (re, im) = (&self.re[r.clone()], &self.im[r]);
+        for k in (0..self.n).rev() {
+            let row = &self.u[self.u_start[k]..self.u_start[k + 1]];
             let mut s = x[k];
-            for ((&a, &b), xj) in re[1..].iter().zip(&im[1..]).zip(&x[k + 1..=end]) {
-                s -= c64::new(a, b) * xj;
+            for (r, xj) in row[1..].iter().zip(&x[k + 1..]) {
+                s -= r * xj;
             }
-            x[k] = s / c64::new(re[0], im[0]);
+            x[k] = s / row[0];
         }
     }
 }
