@@ -182,8 +182,9 @@ impl ComplexBand {
 /// the multipliers are in the cache); [`ComplexBandLu::back_substitute`] finishes it.
 ///
 /// The rows being eliminated, `k ..= k + kl` at step `k`, live in a ring of `kl + 1`
-/// rows (row `i` in slot `i mod (kl + 1)`, columns `i - kl ..= i + kl + ku`), which stays
-/// in the cache; each row of `U` is copied out, packed, when its step is done.
+/// rows or more (a power of two: row `i` in slot `i & (slots - 1)`, columns
+/// `i - kl ..= i + kl + ku`), which stays in the cache; each row of `U` is copied out,
+/// packed, when its step is done.
 #[allow(clippy::too_many_arguments)]
 fn factor_rows(
     n: usize,
@@ -198,7 +199,8 @@ fn factor_rows(
     let ku = kl;
     let w = 2 * kl + ku + 1;
     let bw = 2 * kl + 1;
-    let slots = kl + 1;
+    let slots = (kl + 1).next_power_of_two();
+    let mask = slots - 1;
     let mut lu = match spare {
         Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => lu,
         _ => ComplexBandLu {
@@ -231,14 +233,14 @@ fn factor_rows(
     }
     u.clear();
     u_start.clear();
-    let at = |i: usize, j: usize| (i % slots) * w + (j + kl - i);
+    let at = |i: usize, j: usize| (i & mask) * w + (j + kl - i);
     let scale = scale.max(f64::MIN_POSITIVE);
     let eliminate = eliminator();
     let mut filled = 0;
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
         while filled <= last_row {
-            let base = (filled % slots) * w;
+            let base = (filled & mask) * w;
             fill(filled, &mut re[base..base + bw], &mut im[base..base + bw]);
             filled += 1;
         }
@@ -294,7 +296,7 @@ fn factor_rows(
             k,
             kl,
             w,
-            slots,
+            mask,
             end_k,
             last_row,
         };
@@ -317,14 +319,14 @@ fn factor_rows(
     Ok(lu)
 }
 
-/// Where step `k` of the elimination works: rows `k + 1 ..= last_row` (in the ring of
-/// `slots` rows of `w` entries) lose their column `k` against row `k`, whose last
+/// Where step `k` of the elimination works: rows `k + 1 ..= last_row` (row `i` at slot
+/// `i & mask` of the ring, rows of `w` entries) lose their column `k` against row `k`, whose last
 /// non-zero column is `end_k`.
 struct Step {
     k: usize,
     kl: usize,
     w: usize,
-    slots: usize,
+    mask: usize,
     end_k: usize,
     last_row: usize,
 }
@@ -388,7 +390,7 @@ fn eliminate(
         k,
         kl,
         w,
-        slots,
+        mask,
         end_k,
         last_row,
     } = *step;
@@ -396,7 +398,7 @@ fn eliminate(
     let inverse_pivot = c64::new(kr[0], ki[0]).inv();
     let (kr, ki) = (&kr[1..used], &ki[1..used]);
     for i in k + 1..=last_row {
-        let off = (i % slots) * w + (k + kl - i);
+        let off = (i & mask) * w + (k + kl - i);
         let xr = &mut re[off..off + used];
         let xi = &mut im[off..off + used];
         if row_end[i] < end_k {
@@ -528,6 +530,25 @@ impl BandTerms {
     /// terms' non-zero stretches are added: a sum that starts at +0 never becomes −0 by
     /// rounding to nearest, so adding a zero product leaves it the same bits.
     fn combine_row(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2.
+                return unsafe { self.combine_row_avx2(c, i, re, im) };
+            }
+        }
+        self.combine_row_body(c, i, re, im);
+    }
+
+    /// [`BandTerms::combine_row`] compiled for AVX2 (no fused multiply-add: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn combine_row_avx2(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
+        self.combine_row_body(c, i, re, im);
+    }
+
+    #[inline(always)]
+    fn combine_row_body(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
         re.fill(0.0);
         im.fill(0.0);
         for g in &self.segments[self.row_segments[i]..self.row_segments[i + 1]] {
