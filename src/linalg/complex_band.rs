@@ -337,6 +337,10 @@ type Eliminate = unsafe fn(&Step, &[f64], &[f64], &mut [f64], &mut [f64], &mut [
 /// it has it (four real or imaginary parts an instruction; no fused multiply-add, so
 /// the results are the same bits).
 fn eliminator() -> Eliminate {
+    #[cfg(test)]
+    if tests::PORTABLE.with(|p| p.get()) {
+        return eliminate_portable;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -530,6 +534,10 @@ impl BandTerms {
     /// terms' non-zero stretches are added: a sum that starts at +0 never becomes −0 by
     /// rounding to nearest, so adding a zero product leaves it the same bits.
     fn combine_row(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
+        #[cfg(test)]
+        if tests::PORTABLE.with(|p| p.get()) {
+            return self.combine_row_body(c, i, re, im);
+        }
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -699,6 +707,58 @@ impl ComplexBandLu {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    thread_local! {
+        /// This thread's factorizations use the portable kernels, not the AVX2 ones.
+        pub(super) static PORTABLE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    #[test]
+    fn the_avx2_kernels_give_the_bits_of_the_portable_ones() {
+        // Where the CPU has no AVX2 both runs are portable (and trivially equal).
+        let n = 150;
+        let b = 11;
+        let k = profiled(n, b, 5, 0.0);
+        let m = profiled(n, b, 6, 1.0);
+        let c = profiled(n, b, 7, 0.0);
+        let terms = BandTerms::new(&[&k, &m], &[&c]);
+        let rhs: Vec<c64> = (0..n).map(|i| c64::new((i as f64).sin(), 0.5)).collect();
+        let bits = |z: &c64| (z.re.to_bits(), z.im.to_bits());
+        // Zero diagonals of K (mass 0.3): row exchanges happen.
+        let coefficients = [1.0, 0.3, 0.7];
+        let run = |portable: bool| {
+            PORTABLE.with(|p| p.set(portable));
+            let mut x = rhs.clone();
+            let (lu, matrix, norm) =
+                ComplexBandLu::factor_terms(&terms, &coefficients, 0.1, None, &mut [&mut x])
+                    .expect("factor terms");
+            lu.back_substitute(&mut x);
+            PORTABLE.with(|p| p.set(false));
+            (lu, matrix, norm, x)
+        };
+        let (lu1, d1, n1, x1) = run(false);
+        let (lu2, d2, n2, x2) = run(true);
+        assert!(lu1.exchanges() > 0, "the case should exchange rows");
+        assert_eq!(lu1.pivots, lu2.pivots);
+        assert_eq!(n1.to_bits(), n2.to_bits());
+        assert!(d1
+            .data
+            .iter()
+            .zip(&d2.data)
+            .all(|(p, q)| bits(p) == bits(q)));
+        assert!(lu1.u.iter().zip(&lu2.u).all(|(p, q)| bits(p) == bits(q)));
+        assert!(lu1
+            .multipliers
+            .iter()
+            .zip(&lu2.multipliers)
+            .all(|(p, q)| bits(p) == bits(q)));
+        assert!(x1.iter().zip(&x2).all(|(p, q)| bits(p) == bits(q)));
+        assert!(
+            residual(&d1, &x1, &rhs) < 1e-9,
+            "{}",
+            residual(&d1, &x1, &rhs)
+        );
+    }
 
     /// A deterministic pseudo-random complex band matrix.
     fn sample(n: usize, b: usize, shift: f64) -> ComplexBand {
