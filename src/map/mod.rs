@@ -1,8 +1,10 @@
 //! The operating map (`drillstring map`): for each WOB of `[map] wob` the whole pipeline
-//! again (statics with buckling, basis, Campbell diagram, forced response), and at every
+//! again (statics, basis, Campbell diagram, forced response), and at every
 //! speed what decides whether to drill there. The WOB values run in parallel, one worker
-//! each, every stage inside on one thread: a point is computed exactly as the single run
-//! of the case with that WOB, whatever the number of threads.
+//! each; inside a point the Campbell sweep and the forced response may use the other
+//! workers when they are idle (the last points), and since neither depends on the thread
+//! count a point is computed exactly as the single run of the case with that WOB,
+//! whatever the number of threads.
 
 use crate::case::Case;
 use crate::pipeline::Run;
@@ -37,17 +39,18 @@ pub struct OperatingMap {
     pub critical_speeds: Vec<(f64, f64)>,
 }
 
-/// The rows of one WOB: the pipeline run on the case with `loads.wob = wob`, and that
-/// run's critical speeds (rpm).
-pub fn map_point(case: &Case, wob: f64) -> Result<(Vec<MapRow>, Vec<f64>), Error> {
+/// The rows of one WOB: the pipeline run on the case with `loads.wob = wob` (the
+/// Campbell sweep and the forced response on `threads` workers: their results do not
+/// depend on the count), and that run's critical speeds (rpm).
+pub fn map_point(case: &Case, wob: f64, threads: usize) -> Result<(Vec<MapRow>, Vec<f64>), Error> {
     let mut case = case.clone();
     case.loads.wob = wob;
     let mut run = Run::new(case)?;
     // The map reads neither the buckling stage nor the warnings: its critical-WOB
     // bisection is left out (the statics, and so every map value, are unchanged).
     run.skip_buckling = true;
-    run.campbell(Some(1), &|_, _| {})?;
-    run.response(Some(1))?;
+    run.campbell(Some(threads), &|_, _| {})?;
+    run.response(Some(threads))?;
     let c = run
         .campbell
         .as_ref()
@@ -109,7 +112,8 @@ pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, Error>
         case.map_wob
             .par_iter()
             .map(|&wob| {
-                map_point(case, wob).map_err(|e| Error::Input(format!("map: WOB {wob} N: {e}")))
+                map_point(case, wob, threads.max(1))
+                    .map_err(|e| Error::Input(format!("map: WOB {wob} N: {e}")))
             })
             .collect::<Result<Vec<_>, _>>()
     })?;
