@@ -15,7 +15,6 @@ pub mod windows;
 
 use crate::campbell::{Campbell, ReducedSystem};
 use crate::case::{Excitation, ResponseModel};
-use crate::linalg::complex_band::ComplexBandLu;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::Model;
@@ -133,7 +132,7 @@ pub fn respond_with_knots(
         }
     }
     // Each worker keeps its last factorization's storage for the next one (`spare`).
-    type Spare = Option<ComplexBandLu>;
+    type Spare = solve::Spare;
     let at_speed = |rpm: f64, spare: &mut Spare| -> Result<Vec<Harmonic>, ResponseError> {
         let speed = rpm * std::f64::consts::PI / 30.0;
         let mut out: Vec<Option<Harmonic>> = vec![None; excitations.len()];
@@ -146,24 +145,37 @@ pub fn respond_with_knots(
                 .filter(|(_, x)| x.order == order)
                 .map(|(i, x)| (i, load::load_vector(model, x, omega)))
                 .collect();
-            let any_load = loads
+            let nonzero = |f: &[faer::c64]| f.iter().any(|z| z.re != 0.0 || z.im != 0.0);
+            // The non-zero loads, forward-substituted during the factorization.
+            let mut forwarded: Vec<Vec<faer::c64>> = loads
                 .iter()
-                .any(|(_, f)| f.iter().any(|z| z.re != 0.0 || z.im != 0.0));
-            let factor = if any_load {
-                let f = solve::factorize(&full, reduced_pair, speed, omega, spare.take()).map_err(
-                    |_| ResponseError::Singular {
-                        excitation: excitations[loads[0].0].name.clone(),
-                        speed_rpm: rpm,
-                        frequency_hz,
-                    },
-                )?;
-                Some(f)
-            } else {
+                .filter(|(_, f)| nonzero(f))
+                .map(|(_, f)| f.clone())
+                .collect();
+            let factor = if forwarded.is_empty() {
                 None
+            } else {
+                let mut rhs: Vec<&mut [faer::c64]> =
+                    forwarded.iter_mut().map(|f| f.as_mut_slice()).collect();
+                let f = solve::factorize(
+                    &full,
+                    reduced_pair,
+                    speed,
+                    omega,
+                    std::mem::take(spare),
+                    &mut rhs,
+                )
+                .map_err(|_| ResponseError::Singular {
+                    excitation: excitations[loads[0].0].name.clone(),
+                    speed_rpm: rpm,
+                    frequency_hz,
+                })?;
+                Some(f)
             };
+            let mut forwarded = forwarded.into_iter();
             for (i, f) in loads {
-                let x = match &factor {
-                    Some(lu) if f.iter().any(|z| z.re != 0.0 || z.im != 0.0) => lu.solve(&f),
+                let x = match (&factor, nonzero(&f)) {
+                    (Some(lu), true) => lu.solve(&f, forwarded.next().unwrap_or_default()),
                     _ => f,
                 };
                 let amplitudes = recovery.amplitudes(model, &x, excitations[i].phase_deg);
@@ -173,7 +185,7 @@ pub fn respond_with_knots(
                 });
             }
             if let Some(f) = factor {
-                *spare = Some(f.into_storage());
+                *spare = f.into_storage();
             }
         }
         Ok(out.into_iter().flatten().collect())
@@ -188,7 +200,7 @@ pub fn respond_with_knots(
     let harmonics = pool.install(|| {
         speeds_rpm
             .par_iter()
-            .map_init(|| None, |spare, &rpm| at_speed(rpm, spare))
+            .map_init(solve::Spare::default, |spare, &rpm| at_speed(rpm, spare))
             .collect::<Result<Vec<_>, _>>()
     })?;
     let probe_nodes = case

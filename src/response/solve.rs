@@ -12,7 +12,7 @@
 
 use crate::campbell::ReducedSystem;
 use crate::linalg::band::{BandMatrix, FactorError};
-use crate::linalg::complex_band::{ComplexBand, ComplexBandLu};
+use crate::linalg::complex_band::{BandTerms, ComplexBand, ComplexBandLu};
 use crate::linalg::projection::RowBasis;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
@@ -39,20 +39,35 @@ pub enum Factorized<'a> {
     },
 }
 
+/// A worker's storage of its last factorization, for its next one (no allocation).
+#[derive(Default)]
+pub struct Spare {
+    lu: Option<ComplexBandLu>,
+    matrix: Option<ComplexBand>,
+}
+
 impl Factorized<'_> {
-    /// The LU's storage, for the next factorization of the same worker.
-    pub fn into_storage(self) -> ComplexBandLu {
+    /// The storage, for the next factorization of the same worker.
+    pub fn into_storage(self) -> Spare {
         match self {
-            Factorized::Full { lu, .. } | Factorized::Reduced { lu, .. } => lu,
+            Factorized::Full { lu, matrix, .. } => Spare {
+                lu: Some(lu),
+                matrix: Some(matrix),
+            },
+            Factorized::Reduced { lu, .. } => Spare {
+                lu: Some(lu),
+                matrix: None,
+            },
         }
     }
 
-    /// `x` on the free dofs for the load `f` on the free dofs.
-    pub fn solve(&self, f: &[c64]) -> Vec<c64> {
+    /// `x` on the free dofs for the load `f` on the free dofs; `forwarded` is `f` as
+    /// [`factorize`] left it (forward-substituted on the full model).
+    pub fn solve(&self, f: &[c64], forwarded: Vec<c64>) -> Vec<c64> {
         match self {
             Factorized::Full { lu, matrix, norm } => {
-                let mut x = f.to_vec();
-                lu.solve_in_place(&mut x);
+                let mut x = forwarded;
+                lu.back_substitute(&mut x);
                 // Iterative refinement while the normwise backward error
                 // `|r| / (|D| |x| + |f|)` is above 1e-13 (threshold pivoting trades a
                 // bounded growth of the factors for a narrow band): usually no step.
@@ -94,7 +109,9 @@ impl Factorized<'_> {
 /// The full model's matrices grouped by how they scale with `(Ω, ω)`, combined once:
 /// `D = K1 + Ω² K_fe − ω² M + i (ω C_0 + ω Ω C_1 + ω √|ω| C_η1)`, with the constant
 /// damping `C_0 = c_M M_a + c_K (K_a + K_GF + K_GT) + C_s` and `C_1 = C_ac + C_fe`. A zero
-/// matrix (no fluid, no damper) is left out of the per-speed sums.
+/// matrix (no fluid, no damper) is left out of the per-speed sums. `terms` holds the
+/// same matrices side by side, row by row, for the one-pass assembly and factorization
+/// ([`ComplexBandLu::factor_terms`]).
 pub struct FullMatrices<'a> {
     stiffness: &'a BandMatrix,
     /// Speed-dependent loads: `K1` and `c_K KS` interpolated between the knots.
@@ -104,6 +121,7 @@ pub struct FullMatrices<'a> {
     constant_damping: Option<BandMatrix>,
     speed_damping: Option<BandMatrix>,
     viscous_unit: Option<&'a BandMatrix>,
+    terms: BandTerms,
 }
 
 /// Speed-dependent loads (docs/speed-dependent-loads.md): each knot's `K1` and
@@ -139,20 +157,7 @@ fn sum(terms: &[(&BandMatrix, f64)]) -> Option<BandMatrix> {
 
 impl<'a> FullMatrices<'a> {
     pub fn new(model: &Model, system: &'a SystemMatrices) -> FullMatrices<'a> {
-        let d = &model.case.damping;
-        FullMatrices {
-            stiffness: &system.stiffness,
-            knots: None,
-            fluid_stiffness: nonzero(&system.fluid_stiffness),
-            mass: &system.mass,
-            constant_damping: sum(&[
-                (&system.structural_mass, d.mass),
-                (&system.structural_stiffness, d.stiffness),
-                (&system.support_damping, 1.0),
-            ]),
-            speed_damping: sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]),
-            viscous_unit: nonzero(&system.viscous_unit),
-        }
+        FullMatrices::build(model, system, None)
     }
 
     /// The same with speed-dependent loads: `system` is the first knot's (its mass,
@@ -163,15 +168,75 @@ impl<'a> FullMatrices<'a> {
         system: &'a SystemMatrices,
         knots: FullKnots<'a>,
     ) -> FullMatrices<'a> {
+        FullMatrices::build(model, system, Some(knots))
+    }
+
+    fn build(
+        model: &Model,
+        system: &'a SystemMatrices,
+        knots: Option<FullKnots<'a>>,
+    ) -> FullMatrices<'a> {
         let d = &model.case.damping;
-        FullMatrices {
-            constant_damping: sum(&[
-                (&system.structural_mass, d.mass),
-                (&system.support_damping, 1.0),
-            ]),
-            knots: Some(knots),
-            ..FullMatrices::new(model, system)
+        let fluid_stiffness = nonzero(&system.fluid_stiffness);
+        // With knots the `c_K KS` term is each knot's, weighted in `coefficients`.
+        let structural = if knots.is_some() { 0.0 } else { d.stiffness };
+        let constant_damping = sum(&[
+            (&system.structural_mass, d.mass),
+            (&system.structural_stiffness, structural),
+            (&system.support_damping, 1.0),
+        ]);
+        let speed_damping = sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]);
+        let viscous_unit = nonzero(&system.viscous_unit);
+        // The order of `coefficients` and of `dynamic_stiffness`'s sums.
+        let mut real: Vec<&BandMatrix> = match &knots {
+            None => vec![&system.stiffness],
+            Some(k) => k.stiffness.clone(),
+        };
+        real.push(&system.mass);
+        real.extend(fluid_stiffness);
+        let mut imaginary: Vec<&BandMatrix> = Vec::new();
+        imaginary.extend(constant_damping.as_ref());
+        if let Some(k) = knots.as_ref().filter(|k| k.rayleigh_stiffness != 0.0) {
+            imaginary.extend(k.structural_stiffness.iter().copied());
         }
+        imaginary.extend(speed_damping.as_ref());
+        imaginary.extend(viscous_unit);
+        let terms = BandTerms::new(&real, &imaginary);
+        FullMatrices {
+            stiffness: &system.stiffness,
+            knots,
+            fluid_stiffness,
+            mass: &system.mass,
+            constant_damping,
+            speed_damping,
+            viscous_unit,
+            terms,
+        }
+    }
+
+    /// The coefficients of `terms` at `(speed, omega)`, those of `dynamic_stiffness`.
+    fn coefficients(&self, speed: f64, omega: f64) -> Vec<f64> {
+        // The knots' hat weights at this speed.
+        let weights = self.knots.as_ref().map(|k| {
+            let rpm = speed * 30.0 / std::f64::consts::PI;
+            let (lo, hi, t) = crate::case::knot_weights(&k.rpm, rpm);
+            let mut w = vec![0.0; k.rpm.len()];
+            w[lo] += 1.0 - t;
+            w[hi] += t;
+            w
+        });
+        let mut c = weights.clone().unwrap_or_else(|| vec![1.0]);
+        c.push(-omega * omega);
+        c.extend(self.fluid_stiffness.map(|_| speed * speed));
+        c.extend(self.constant_damping.as_ref().map(|_| omega));
+        if let (Some(k), Some(w)) = (&self.knots, &weights) {
+            if k.rayleigh_stiffness != 0.0 {
+                c.extend(w.iter().map(|w| omega * k.rayleigh_stiffness * w));
+            }
+        }
+        c.extend(self.speed_damping.as_ref().map(|_| omega * speed));
+        c.extend(self.viscous_unit.map(|_| omega * omega.abs().sqrt()));
+        c
     }
 
     /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
@@ -248,25 +313,30 @@ impl ReducedResponse {
     }
 }
 
-/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for.
+/// Factorizes the dynamic stiffness at `(speed, omega)` on the model asked for. On the
+/// full model each of `loads` is forward-substituted as the factorization goes (for
+/// [`Factorized::solve`]); the reduced model leaves them alone.
 pub fn factorize<'a>(
     full: &FullMatrices,
     reduced: Option<(&ReducedSystem, &'a ReducedResponse)>,
     speed: f64,
     omega: f64,
-    spare: Option<ComplexBandLu>,
+    spare: Spare,
+    loads: &mut [&mut [c64]],
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
-            let matrix = full.dynamic_stiffness(speed, omega);
-            Ok(Factorized::Full {
-                lu: matrix.lu_in(PIVOT_THRESHOLD, spare)?,
-                norm: matrix.max_abs_row_sum(),
-                matrix,
-            })
+            // `dynamic_stiffness` then its LU, in one pass over the rows.
+            let storage = spare.lu.zip(spare.matrix);
+            let c = full.coefficients(speed, omega);
+            let (lu, matrix, norm) =
+                ComplexBandLu::factor_terms(&full.terms, &c, PIVOT_THRESHOLD, storage, loads)?;
+            Ok(Factorized::Full { lu, matrix, norm })
         }
         Some((r, extra)) => Ok(Factorized::Reduced {
-            lu: extra.dynamic_stiffness(r, speed, omega).lu_in(1.0, spare)?,
+            lu: extra
+                .dynamic_stiffness(r, speed, omega)
+                .lu_in(1.0, spare.lu)?,
             phi: &extra.phi,
         }),
     }
