@@ -32,8 +32,7 @@
 
 mod common;
 
-use common::{case_from_toml, THREADS};
-use drillstring::campbell::solve_speed;
+use common::{case_from_toml, checked_onset};
 use drillstring::Analysis;
 
 /// The onset of `file` with its speeds `grid` (a template whose `STEP` is the case's
@@ -44,27 +43,7 @@ fn onset(file: &str, grid: &str, case_step: f64, step: f64) -> f64 {
     assert!(text.contains(&original), "{file}: no {original}");
     let text = text.replace(&original, &grid.replace("STEP", &format!("{step:.1}")));
     let a = Analysis::new(case_from_toml(file, &text)).expect("analysis");
-    let c = a.campbell(THREADS).expect("campbell");
-    let onset = c.instability_onset_rpm().expect("an unstable range");
-    println!("{file}: {step} rpm grid: onset {onset:.6} rpm");
-    let unstable = |rpm: f64| {
-        solve_speed(&a.reduced, &a.basis.energy, rpm)
-            .expect("solve")
-            .modes
-            .iter()
-            .filter(|m| !m.rigid && !m.stable())
-            .count()
-    };
-    assert_eq!(
-        unstable(onset - 1e-3),
-        0,
-        "{step} rpm grid: unstable below {onset}"
-    );
-    assert!(
-        unstable(onset + 1e-3) > 0,
-        "{step} rpm grid: stable above {onset}"
-    );
-    onset
+    checked_onset(&a, &format!("{file}: {step} rpm grid"))
 }
 
 fn same_on_every_grid(file: &str, grid: &str, steps: &[f64], within: (f64, f64)) {

@@ -22,8 +22,7 @@
 
 mod common;
 
-use common::{case_from_toml, THREADS};
-use drillstring::campbell::solve_speed;
+use common::{case_from_toml, checked_onset, unstable_roots};
 use drillstring::Analysis;
 
 const FILE: &str = "tests/cases/weightless_j_well_onset_near_rest.toml";
@@ -34,28 +33,8 @@ fn onset(step: f64) -> f64 {
         &format!("speeds_rpm = {{ from = 0.0, to = 230.0, step = {step} }}"),
     );
     let a = Analysis::new(case_from_toml(FILE, &text)).expect("analysis");
-    let c = a.campbell(THREADS).expect("campbell");
-    let onset = c.instability_onset_rpm().expect("an unstable range");
-    println!("{step} rpm grid: onset {onset:.6} rpm");
-    let unstable = |rpm: f64| {
-        solve_speed(&a.reduced, &a.basis.energy, rpm)
-            .expect("solve")
-            .modes
-            .iter()
-            .filter(|m| !m.rigid && !m.stable())
-            .count()
-    };
-    assert_eq!(unstable(0.0), 0, "unstable at rest");
-    assert_eq!(
-        unstable(onset - 1e-3),
-        0,
-        "{step} rpm grid: unstable below {onset}"
-    );
-    assert!(
-        unstable(onset + 1e-3) > 0,
-        "{step} rpm grid: stable above {onset}"
-    );
-    onset
+    assert_eq!(unstable_roots(&a, 0.0), 0, "unstable at rest");
+    checked_onset(&a, &format!("{step} rpm grid"))
 }
 
 #[test]

@@ -339,3 +339,34 @@ impl FixedFreeChain {
         }
     }
 }
+
+/// The Campbell diagram's instability onset of `a` (rpm), checked to be a zero of the
+/// growth rate by full solves of the reduced system 1e-3 rpm either side of it: every
+/// non-rigid root stable below, one unstable above (`label` names the run in messages).
+#[allow(dead_code)]
+pub fn checked_onset(a: &Analysis, label: &str) -> f64 {
+    let c = a.campbell(THREADS).expect("campbell");
+    let onset = c.instability_onset_rpm().expect("an unstable range");
+    println!("{label}: onset {onset:.6} rpm");
+    assert_eq!(
+        unstable_roots(a, onset - 1e-3),
+        0,
+        "{label}: unstable below {onset}"
+    );
+    assert!(
+        unstable_roots(a, onset + 1e-3) > 0,
+        "{label}: stable above {onset}"
+    );
+    onset
+}
+
+/// The unstable non-rigid roots of `a`'s reduced system at `rpm`, by a full solve.
+#[allow(dead_code)]
+pub fn unstable_roots(a: &Analysis, rpm: f64) -> usize {
+    drillstring::campbell::solve_speed(&a.reduced, &a.basis.energy, rpm)
+        .expect("solve")
+        .modes
+        .iter()
+        .filter(|m| !m.rigid && !m.stable())
+        .count()
+}
