@@ -104,11 +104,6 @@ struct Run {
 enum Suspicion {
     /// The frequency may pass through zero (divergence): minimize the frequency.
     ZeroFrequency,
-    /// The frequency is small against the interval in Hz but about level at both ends:
-    /// searched as [`Suspicion::ZeroFrequency`] once three samples show it falling to
-    /// half its value inside (a V between two grid speeds); most forward whirls of a slack
-    /// string are here, and stay level.
-    FallingFrequency,
     /// The growth rate rises towards both ends from outside and may peak above zero:
     /// maximize the growth rate.
     GrowthPeak,
@@ -117,27 +112,20 @@ enum Suspicion {
 impl Suspicion {
     fn key(self, mode: &Mode) -> f64 {
         match self {
-            Suspicion::ZeroFrequency | Suspicion::FallingFrequency => mode.frequency_hz,
+            Suspicion::ZeroFrequency => mode.frequency_hz,
             Suspicion::GrowthPeak => -mode.instability_margin(),
         }
     }
 }
 
 /// Whether a root whose frequency is `ma` at `sa` and `mb` at `sb` (rpm) may pass through
-/// f = 0 between them: its frequency is smaller than its change over the interval
-/// ([`Suspicion::ZeroFrequency`]), or than the interval itself in Hz (a whirl pair splits
-/// by about the speed, so a backward whirl can fall by that much and rise again between
-/// two speeds where it looks level: robustness seeds 129, 169, 395;
-/// [`Suspicion::FallingFrequency`]).
-fn zero_suspicion((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode)) -> Option<Suspicion> {
+/// f = 0 between them: its frequency is smaller than its change over the interval, or
+/// than the interval itself in Hz (a whirl pair splits by about the speed, so a backward
+/// whirl can fall by that much and rise again between two speeds where it looks level:
+/// robustness seeds 129, 169, 395).
+fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode)) -> bool {
     let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
-    if fa.min(fb) < (fb - fa).abs() {
-        Some(Suspicion::ZeroFrequency)
-    } else if fa.min(fb) < (sb - sa).abs() / 60.0 {
-        Some(Suspicion::FallingFrequency)
-    } else {
-        None
-    }
+    fa.min(fb) < (fb - fa).abs().max((sb - sa).abs() / 60.0)
 }
 
 /// Sub-steps looked at inside a grid interval where a track's frequency may pass through
@@ -269,8 +257,8 @@ pub fn analyse(
                     }
                 };
                 if ma.rigid || mb.rigid {
-                } else if let Some(why) = zero_suspicion((sa, ma), (sb, mb)) {
-                    suspicious.push((t, sa, ma.clone(), sb, why));
+                } else if may_pass_zero((sa, ma), (sb, mb)) {
+                    suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
                 } else if peak {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
                 }
@@ -341,9 +329,9 @@ pub fn analyse(
                 let (Some((sa, ma)), Some((sb, mb))) = (low, high) else {
                     continue;
                 };
-                let why = zero_suspicion((*sa, ma), (*sb, mb));
-                if let (true, Some(why)) = (sb > sa, why) {
-                    let found = unstable_inside(reduced, energy, (*sa, ma), *sb, why)?;
+                if sb > sa && may_pass_zero((*sa, ma), (*sb, mb)) {
+                    let found =
+                        unstable_inside(reduced, energy, (*sa, ma), *sb, Suspicion::ZeroFrequency)?;
                     if let Some(seed) = found {
                         windows.push(Run {
                             track: run.track,
@@ -488,7 +476,7 @@ fn stability_end(
         // whose smallest step sat a rounding above ZERO_FREQUENCY_MIN_STEP_RPM).
         let shrinking = taken < 0.5 * previous;
         previous = taken;
-        if zero_suspicion((unstable.0, &unstable.1), (stable.0, &stable.1)).is_some()
+        if may_pass_zero((unstable.0, &unstable.1), (stable.0, &stable.1))
             && taken > ZERO_FREQUENCY_MIN_STEP_RPM
             && shrinking
         {
@@ -570,22 +558,6 @@ fn unstable_inside(
             .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))
             .map_or_else(|| ma.clone(), |(_, m)| m.clone())
     };
-    if let Suspicion::FallingFrequency = why {
-        let mut previous = ma.clone();
-        let mut falls = false;
-        for k in 1..=3 {
-            let s = sa + (sb - sa) * k as f64 / 4.0;
-            let mode = follow(reduced, energy, &previous, s)?;
-            if let Some(found) = unstable_at(s, &mode, ma)? {
-                return Ok(Some(found));
-            }
-            falls |= mode.frequency_hz < 0.5 * ma.frequency_hz;
-            previous = mode;
-        }
-        if !falls {
-            return Ok(None);
-        }
-    }
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
