@@ -256,8 +256,16 @@ pub fn analyse(
                         x > sa && x < sb && ga + la * (x - sa) > 0.0
                     }
                 };
+                // A V down to f = 0 between two grid speeds that look level starts with a
+                // falling frequency: at the first speed, or over the interval before.
+                let falling = i == 0
+                    || speeds[i - 1].modes[t].frequency_hz > ma.frequency_hz
+                    || mb.frequency_hz < ma.frequency_hz;
+                let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
                 if ma.rigid || mb.rigid {
-                } else if may_pass_zero((sa, ma), (sb, mb)) {
+                } else if fa.min(fb) < (fb - fa).abs()
+                    || (falling && may_pass_zero((sa, ma), (sb, mb)))
+                {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
                 } else if peak {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
