@@ -119,13 +119,13 @@ impl Suspicion {
 }
 
 /// Whether a root whose frequency is `ma` at `sa` and `mb` at `sb` (rpm) may pass through
-/// f = 0 between them: its frequency is smaller than its change over the interval, or
-/// than the interval itself in Hz (a whirl pair splits by about the speed, so a backward
-/// whirl can fall by that much and rise again between two speeds where it looks level:
-/// robustness seeds 129, 169, 395).
-fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode)) -> bool {
+/// f = 0 between them: its frequency is smaller than its change over the interval, or,
+/// when it is `falling` there, than the interval itself in Hz (a whirl pair splits by
+/// about the speed, so a backward whirl can fall by that much and rise again between two
+/// speeds where it looks level: robustness seeds 129, 169, 395).
+fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode), falling: bool) -> bool {
     let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
-    fa.min(fb) < (fb - fa).abs().max((sb - sa).abs() / 60.0)
+    fa.min(fb) < (fb - fa).abs() || (falling && fa.min(fb) < (sb - sa).abs() / 60.0)
 }
 
 /// Sub-steps looked at inside a grid interval where a track's frequency may pass through
@@ -261,11 +261,8 @@ pub fn analyse(
                 let falling = i == 0
                     || speeds[i - 1].modes[t].frequency_hz > ma.frequency_hz
                     || mb.frequency_hz < ma.frequency_hz;
-                let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
                 if ma.rigid || mb.rigid {
-                } else if fa.min(fb) < (fb - fa).abs()
-                    || (falling && may_pass_zero((sa, ma), (sb, mb)))
-                {
+                } else if may_pass_zero((sa, ma), (sb, mb), falling) {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
                 } else if peak {
                     suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
@@ -337,7 +334,7 @@ pub fn analyse(
                 let (Some((sa, ma)), Some((sb, mb))) = (low, high) else {
                     continue;
                 };
-                if sb > sa && may_pass_zero((*sa, ma), (*sb, mb)) {
+                if sb > sa && may_pass_zero((*sa, ma), (*sb, mb), true) {
                     let found =
                         unstable_inside(reduced, energy, (*sa, ma), *sb, Suspicion::ZeroFrequency)?;
                     if let Some(seed) = found {
@@ -484,7 +481,7 @@ fn stability_end(
         // whose smallest step sat a rounding above ZERO_FREQUENCY_MIN_STEP_RPM).
         let shrinking = taken < 0.5 * previous;
         previous = taken;
-        if may_pass_zero((unstable.0, &unstable.1), (stable.0, &stable.1))
+        if may_pass_zero((unstable.0, &unstable.1), (stable.0, &stable.1), true)
             && taken > ZERO_FREQUENCY_MIN_STEP_RPM
             && shrinking
         {
