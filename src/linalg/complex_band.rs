@@ -36,7 +36,9 @@ impl ComplexBand {
     }
 
     /// `sum_k a_k R_k + i sum_k b_k I_k` for real band matrices of one shape: `real`
-    /// lists the `(R_k, a_k)`, `imaginary` the `(I_k, b_k)`.
+    /// lists the `(R_k, a_k)`, `imaginary` the `(I_k, b_k)`. The reference form of
+    /// [`ComplexBandLu::factor_terms`]'s one-pass assembly, for its tests.
+    #[cfg(test)]
     pub fn combination(
         real: &[(&BandMatrix, f64)],
         imaginary: &[(&BandMatrix, f64)],
@@ -463,7 +465,7 @@ struct Segment {
 
 impl BandTerms {
     /// The terms `real` (real part) then `imaginary`, in the order given (the order of the
-    /// sums of [`ComplexBand::combination`]). Panics if the shapes differ.
+    /// sums of `ComplexBand::combination` (its test reference)). Panics if the shapes differ.
     pub fn new(real: &[&BandMatrix], imaginary: &[&BandMatrix]) -> BandTerms {
         let all: Vec<&BandMatrix> = real.iter().chain(imaginary).copied().collect();
         let (n, b) = all
@@ -530,7 +532,7 @@ impl BandTerms {
     }
 
     /// Row `i` of the combination with the coefficients `c` (zero ones left out, as in
-    /// [`ComplexBand::combination`]) into `re` and `im` (`2b + 1` entries each). Only the
+    /// `ComplexBand::combination` (its test reference)) into `re` and `im` (`2b + 1` entries each). Only the
     /// terms' non-zero stretches are added: a sum that starts at +0 never becomes −0 by
     /// rounding to nearest, so adding a zero product leaves it the same bits.
     fn combine_row(&self, c: &[f64], i: usize, re: &mut [f64], im: &mut [f64]) {
@@ -618,7 +620,7 @@ impl ComplexBandLu {
     /// The LU with threshold pivoting ([`ComplexBand::lu_with_threshold`]) of the
     /// combination of `terms` with the coefficients `c` (one a term), with that
     /// combination and its [`ComplexBand::max_abs_row_sum`]: the numbers of
-    /// [`ComplexBand::combination`] then [`ComplexBand::lu_in`] (up to the sign of zero
+    /// `ComplexBand::combination` (its test reference) then [`ComplexBand::lu_in`] (up to the sign of zero
     /// entries: the eliminations skip the columns past each row's non-zero profile), in
     /// one pass over the rows. `spare`: the storage of a previous result. Each of `rhs`
     /// leaves forward-substituted: [`ComplexBandLu::back_substitute`] then solves it.

@@ -113,11 +113,9 @@ impl Factorized<'_> {
 /// same matrices side by side, row by row, for the one-pass assembly and factorization
 /// ([`ComplexBandLu::factor_terms`]).
 pub struct FullMatrices<'a> {
-    stiffness: &'a BandMatrix,
     /// Speed-dependent loads: `K1` and `c_K KS` interpolated between the knots.
     knots: Option<FullKnots<'a>>,
     fluid_stiffness: Option<&'a BandMatrix>,
-    mass: &'a BandMatrix,
     constant_damping: Option<BandMatrix>,
     speed_damping: Option<BandMatrix>,
     viscous_unit: Option<&'a BandMatrix>,
@@ -187,7 +185,7 @@ impl<'a> FullMatrices<'a> {
         ]);
         let speed_damping = sum(&[(&system.gyroscopic, 1.0), (&system.fluid_damping, 1.0)]);
         let viscous_unit = nonzero(&system.viscous_unit);
-        // The order of `coefficients` and of `dynamic_stiffness`'s sums.
+        // The order of `coefficients`.
         let mut real: Vec<&BandMatrix> = match &knots {
             None => vec![&system.stiffness],
             Some(k) => k.stiffness.clone(),
@@ -203,10 +201,8 @@ impl<'a> FullMatrices<'a> {
         imaginary.extend(viscous_unit);
         let terms = BandTerms::new(&real, &imaginary);
         FullMatrices {
-            stiffness: &system.stiffness,
             knots,
             fluid_stiffness,
-            mass: &system.mass,
             constant_damping,
             speed_damping,
             viscous_unit,
@@ -214,7 +210,7 @@ impl<'a> FullMatrices<'a> {
         }
     }
 
-    /// The coefficients of `terms` at `(speed, omega)`, those of `dynamic_stiffness`.
+    /// The coefficients of `terms` at `(speed, omega)`.
     fn coefficients(&self, speed: f64, omega: f64) -> Vec<f64> {
         // The knots' hat weights at this speed.
         let weights = self.knots.as_ref().map(|k| {
@@ -237,35 +233,6 @@ impl<'a> FullMatrices<'a> {
         c.extend(self.speed_damping.as_ref().map(|_| omega * speed));
         c.extend(self.viscous_unit.map(|_| omega * omega.abs().sqrt()));
         c
-    }
-
-    /// The full banded dynamic stiffness at speed `speed` and excitation frequency `omega`.
-    pub fn dynamic_stiffness(&self, speed: f64, omega: f64) -> ComplexBand {
-        let mut real: Vec<(&BandMatrix, f64)> = vec![(self.mass, -omega * omega)];
-        let mut imaginary: Vec<(&BandMatrix, f64)> = Vec::new();
-        match &self.knots {
-            None => real.insert(0, (self.stiffness, 1.0)),
-            Some(k) => {
-                let rpm = speed * 30.0 / std::f64::consts::PI;
-                let (lo, hi, t) = crate::case::knot_weights(&k.rpm, rpm);
-                let mut weights = vec![(lo, 1.0 - t)];
-                if t != 0.0 {
-                    weights.push((hi, t));
-                }
-                for &(i, w) in &weights {
-                    real.insert(real.len() - 1, (k.stiffness[i], w));
-                    if k.rayleigh_stiffness != 0.0 {
-                        imaginary
-                            .push((k.structural_stiffness[i], omega * k.rayleigh_stiffness * w));
-                    }
-                }
-            }
-        }
-        real.extend(self.fluid_stiffness.map(|k| (k, speed * speed)));
-        imaginary.extend(self.constant_damping.as_ref().map(|c| (c, omega)));
-        imaginary.extend(self.speed_damping.as_ref().map(|c| (c, omega * speed)));
-        imaginary.extend(self.viscous_unit.map(|c| (c, omega * omega.abs().sqrt())));
-        ComplexBand::combination(&real, &imaginary)
     }
 }
 
@@ -326,7 +293,7 @@ pub fn factorize<'a>(
 ) -> Result<Factorized<'a>, FactorError> {
     match reduced {
         None => {
-            // `dynamic_stiffness` then its LU, in one pass over the rows.
+            // The dynamic stiffness `D` then its LU, in one pass over the rows.
             let storage = spare.lu.zip(spare.matrix);
             let c = full.coefficients(speed, omega);
             let (lu, matrix, norm) =
