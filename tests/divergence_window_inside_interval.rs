@@ -21,6 +21,25 @@
 //!   window sits where the pair is real: the search also checks the other real root of
 //!   the pair (inverse iteration may land on the negative one).
 //!
+//! - seeds 222, 105 and 411 (the three left at the end of session 7; the search above
+//!   samples an interval at eight sub-speeds and looks around the lowest frequency, and
+//!   these windows fell between its samples):
+//!   - 222 (`j_well_divergence_next_to_grid_speed_seed222.toml`, 530 m J well, 8 modes,
+//!     10 rpm grid): a divergence window at 19.34-19.74 rpm, just below the grid speed
+//!     20 where the pair is real and both roots stable. Onset 24.40 rpm on the 10 rpm
+//!     grid, 19.34 on 5, 2 and 1.
+//!   - 105 (`3d_well_divergence_near_rest_seed105.toml`, 2320 m 3D well, contact off, 34
+//!     modes, 25 rpm grid): a window at 1.127-1.262 rpm in the first interval. Onset 1.527
+//!     rpm on the 25 rpm grid, 1.127 on 12.5, 5 and 1.
+//!   - 411 (`j_well_divergence_in_wide_interval_seed411.toml`, 258 m J well, 40 modes, 50
+//!     rpm grid): a window at 22.11-23.29 rpm. Onset 28.79 rpm on the 50 rpm grid, 22.11
+//!     on 25, 10, 5 and 2.
+//!
+//!   The window is now found without sampling: every speed where a root of the reduced
+//!   system is zero is a real solution of `det k(Omega) = 0`, all computed at once
+//!   (`campbell::divergence`, a quadratic eigenproblem in the speed), and each is looked
+//!   at on both sides.
+//!
 //! The expected onsets are not the program's: each is checked to be a zero of the growth
 //! rate by full solves of the reduced system 1e-3 rpm on either side of it (every
 //! non-rigid root stable below, one unstable above).
@@ -75,5 +94,35 @@ fn a_window_below_the_onset_of_a_range_in_the_same_interval() {
         "speeds_rpm = { from = 0.0, to = 330.0, step = STEP }",
         &[10.0, 5.0, 2.0, 1.0],
         (19.9, 20.1),
+    );
+}
+
+#[test]
+fn a_window_just_below_a_grid_speed_where_the_pair_is_real() {
+    same_on_every_grid(
+        "tests/cases/j_well_divergence_next_to_grid_speed_seed222.toml",
+        "speeds_rpm = { from = 0.0, to = 310.0, step = STEP }",
+        &[10.0, 5.0, 2.0, 1.0],
+        (19.3, 19.4),
+    );
+}
+
+#[test]
+fn a_window_near_rest_in_a_wide_first_interval() {
+    same_on_every_grid(
+        "tests/cases/3d_well_divergence_near_rest_seed105.toml",
+        "speeds_rpm = { from = 0.0, to = 500.0, step = STEP }",
+        &[25.0, 12.5, 5.0],
+        (1.12, 1.13),
+    );
+}
+
+#[test]
+fn a_narrow_window_inside_a_50_rpm_interval() {
+    same_on_every_grid(
+        "tests/cases/j_well_divergence_in_wide_interval_seed411.toml",
+        "speeds_rpm = { from = 0.0, to = 550.0, step = STEP }",
+        &[50.0, 25.0, 10.0, 5.0],
+        (22.1, 22.2),
     );
 }

@@ -7,9 +7,12 @@ use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 
+use super::divergence::divergence_speeds;
 use super::follow::{follow, follow_path, PathEnd};
 use super::workers::on_workers;
-use super::{solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution};
+use super::{
+    nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
+};
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
 /// the Illinois variant of regula falsi, following one mode.
@@ -77,9 +80,9 @@ fn excitation_value(order: f64, mode: &Mode, rpm: f64) -> f64 {
     mode.frequency_hz - order * rpm / 60.0
 }
 
-/// An unstable stretch of one track seen on the grid (or inside one grid interval): the
-/// mode at its lowest and at its highest unstable speed, from which the root is followed
-/// down to its onset and up to the end of its range.
+/// An unstable stretch of one track seen on the grid (or a root found unstable between
+/// grid speeds): the mode at its lowest and at its highest unstable speed, from which the
+/// root is followed down to its onset and up to the end of its range.
 #[derive(Debug, Clone)]
 struct Run {
     track: usize,
@@ -89,31 +92,20 @@ struct Run {
     from_start: bool,
     /// `last` is the last speed of the sweep (the range ends there).
     to_end: bool,
-    /// Seen on the grid (not a window found inside one grid interval).
+    /// Seen on the grid (not a window found between grid speeds).
     on_grid: bool,
-    /// The stable grid speeds just below `first` and just above `last`, with the track's
-    /// mode there: the part of those intervals outside the range is searched for a window
-    /// of its own once the range's ends are refined.
-    before: Option<(f64, Mode)>,
-    after: Option<(f64, Mode)>,
 }
 
-/// Why a grid interval where a track is stable at both ends is searched for an unstable
-/// window inside it (see [`analyse`]), and what the search minimizes.
-#[derive(Debug, Clone, Copy)]
-enum Suspicion {
-    /// The frequency may pass through zero (divergence): minimize the frequency.
-    ZeroFrequency,
-    /// The growth rate rises towards both ends from outside and may peak above zero:
-    /// maximize the growth rate.
-    GrowthPeak,
-}
-
-impl Suspicion {
-    fn key(self, mode: &Mode) -> f64 {
-        match self {
-            Suspicion::ZeroFrequency => mode.frequency_hz,
-            Suspicion::GrowthPeak => -mode.instability_margin(),
+impl Run {
+    /// A root found unstable at one speed between grid speeds.
+    fn window(track: usize, seed: (f64, Mode)) -> Run {
+        Run {
+            track,
+            first: seed.clone(),
+            last: seed,
+            from_start: false,
+            to_end: false,
+            on_grid: false,
         }
     }
 }
@@ -122,15 +114,15 @@ impl Suspicion {
 /// f = 0 between them: its frequency is smaller than its change over the interval, or,
 /// when it is `falling` there, than the interval itself in Hz (a whirl pair splits by
 /// about the speed, so a backward whirl can fall by that much and rise again between two
-/// speeds where it looks level: robustness seeds 129, 169, 395).
+/// speeds where it looks level).
 fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode), falling: bool) -> bool {
     let (fa, fb) = (ma.frequency_hz, mb.frequency_hz);
     fa.min(fb) < (fb - fa).abs() || (falling && fa.min(fb) < (sb - sa).abs() / 60.0)
 }
 
-/// Sub-steps looked at inside a grid interval where a track's frequency may pass through
-/// zero (see [`analyse`]).
-const ZERO_FREQUENCY_SUBSTEPS: usize = 8;
+/// Sub-steps looked at inside a grid interval where a track's growth rate may peak above
+/// zero, and into which [`stability_end`] cuts a step it follows again.
+const SUBSTEPS: usize = 8;
 
 /// Largest step, rpm, of the path followed from an unstable speed to where its growth
 /// rate crosses zero (MODEL.md §10, docs/model-notes.md): small against the speed over
@@ -146,8 +138,14 @@ const ZERO_FREQUENCY_MIN_STEP_RPM: f64 = 1e-4;
 const STABILITY_END_TOLERANCE_RPM: f64 = 1e-5;
 
 /// Two ranges whose ends agree to this (rpm) are one root's (each end is refined to
-/// [`STABILITY_END_TOLERANCE_RPM`]).
+/// [`STABILITY_END_TOLERANCE_RPM`]); a divergence speed this close to a refined range end
+/// is that end.
 const SAME_RANGE_RPM: f64 = 1e-4;
+
+/// Largest distance (rpm) from a divergence speed at which the root that passes through
+/// zero there is looked for on either side (a quarter of the distance to the next
+/// divergence speed when that is closer).
+const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 
 /// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
 /// (the searches and refinements run in parallel on `threads` workers; a worker's panic
@@ -159,16 +157,19 @@ const SAME_RANGE_RPM: f64 = 1e-4;
 /// previous grid speed (where the grid's track may be another root), and up from its
 /// highest to where it is stable again; each crossing is then refined by regula falsi
 /// inside the last step, so both sides of it are checked. Ranges of one track that
-/// overlap are merged; a window found inside a grid interval that is another track's
-/// range (its root followed is that one) is dropped.
+/// overlap are merged; two ranges with the same ends (one root reached from two tracks)
+/// are one.
 ///
-/// A track can also be unstable over a window narrower than the grid while both grid
-/// speeds are stable: a backward whirl whose frequency passes through zero (a real
-/// positive root, divergence), or a growth rate peaking between two speeds. Wherever a
-/// track's frequency at an end of an interval is smaller than its change over the
-/// interval, or the growth rate rises into the interval from both sides and its two
-/// tangents meet above zero, the interval is searched at [`ZERO_FREQUENCY_SUBSTEPS`]
-/// sub-speeds, following the mode, and the unstable root found is followed as above.
+/// A root can also be unstable over a window narrower than the grid while every track is
+/// stable at both grid speeds around it:
+/// - a real root passing through zero and back (divergence; a backward whirl whose
+///   frequency falls to zero): every speed where a root is zero is computed at once
+///   ([`divergence_speeds`], independent of the grid), and each one that is not already a
+///   refined range end is looked at on both sides; the root found unstable there is
+///   followed as above;
+/// - a complex root's growth rate peaking between two speeds: where the growth rate rises
+///   into an interval from both sides and its two tangents meet above zero, the interval
+///   is searched at [`SUBSTEPS`] sub-speeds and by golden section ([`unstable_inside`]).
 pub fn analyse(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -183,7 +184,7 @@ pub fn analyse(
     let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
     let mut brackets = Vec::new();
     let mut critical = Vec::new();
-    let mut suspicious = Vec::new();
+    let mut peaks = Vec::new();
     let mut runs = Vec::new();
     for t in 0..tracks {
         for w in speeds.windows(2) {
@@ -234,10 +235,6 @@ pub fn analyse(
                     from_start: i == 0,
                     to_end: j + 1 == speeds.len(),
                     on_grid: true,
-                    before: (i > 0 && !speeds[i - 1].modes[t].rigid)
-                        .then(|| (speeds[i - 1].speed_rpm, speeds[i - 1].modes[t].clone())),
-                    after: (j + 1 < speeds.len() && !speeds[j + 1].modes[t].rigid)
-                        .then(|| (speeds[j + 1].speed_rpm, speeds[j + 1].modes[t].clone())),
                 });
                 i = j + 1;
                 continue;
@@ -256,39 +253,23 @@ pub fn analyse(
                         x > sa && x < sb && ga + la * (x - sa) > 0.0
                     }
                 };
-                // A V down to f = 0 between two grid speeds that look level starts with a
-                // falling frequency: at the first speed, or over the interval before.
-                let falling = i == 0
-                    || speeds[i - 1].modes[t].frequency_hz > ma.frequency_hz
-                    || mb.frequency_hz < ma.frequency_hz;
-                if ma.rigid || mb.rigid {
-                } else if may_pass_zero((sa, ma), (sb, mb), falling) {
-                    suspicious.push((t, sa, ma.clone(), sb, Suspicion::ZeroFrequency));
-                } else if peak {
-                    suspicious.push((t, sa, ma.clone(), sb, Suspicion::GrowthPeak));
+                if peak && !ma.rigid && !mb.rigid {
+                    peaks.push((t, sa, ma.clone(), sb));
                 }
             }
             i += 1;
         }
     }
+    let divergence = divergence_speeds(reduced, lowest, highest)?;
     let (refined, ranges) = on_workers(threads, || {
-        // Search the stable intervals where a window may be unstable.
-        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = suspicious
+        // Search the stable intervals where a growth rate may peak above zero.
+        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = peaks
             .par_iter()
-            .map(|&(_, sa, ref ma, sb, why)| unstable_inside(reduced, energy, (sa, ma), sb, why))
+            .map(|&(_, sa, ref ma, sb)| unstable_inside(reduced, energy, (sa, ma), sb))
             .collect();
-        for (r, s) in searched.into_iter().zip(&suspicious) {
+        for (r, p) in searched.into_iter().zip(&peaks) {
             if let Some(seed) = r? {
-                runs.push(Run {
-                    track: s.0,
-                    first: seed.clone(),
-                    last: seed,
-                    from_start: false,
-                    to_end: false,
-                    on_grid: false,
-                    before: None,
-                    after: None,
-                });
+                runs.push(Run::window(p.0, seed));
             }
         }
         // Refine every excitation crossing; each is independent.
@@ -312,7 +293,7 @@ pub fn analyse(
             })
             .collect();
         // Follow every unstable run to both ends of its range.
-        let follow_run = |run: &Run| -> Result<(InstabilityRange, bool, Vec<Run>), ModalError> {
+        let follow_run = |run: &Run| -> Result<(InstabilityRange, bool), ModalError> {
             let onset = if run.from_start {
                 None
             } else {
@@ -323,34 +304,6 @@ pub fn analyse(
             } else {
                 stability_end(reduced, energy, &run.last, highest)?
             };
-            // Between the stable grid speed next to the run and the refined end, another
-            // window (a backward whirl through f = 0 just below an onset: seed 395).
-            let mut windows = Vec::new();
-            let sides = [
-                (run.before.as_ref(), onset.as_ref()),
-                (end.as_ref(), run.after.as_ref()),
-            ];
-            for (low, high) in sides {
-                let (Some((sa, ma)), Some((sb, mb))) = (low, high) else {
-                    continue;
-                };
-                if sb > sa && may_pass_zero((*sa, ma), (*sb, mb), true) {
-                    let found =
-                        unstable_inside(reduced, energy, (*sa, ma), *sb, Suspicion::ZeroFrequency)?;
-                    if let Some(seed) = found {
-                        windows.push(Run {
-                            track: run.track,
-                            first: seed.clone(),
-                            last: seed,
-                            from_start: false,
-                            to_end: false,
-                            on_grid: false,
-                            before: None,
-                            after: None,
-                        });
-                    }
-                }
-            }
             let kind = match &onset {
                 Some((_, mode)) => mode.kind.kind,
                 None => last.modes[run.track].kind.kind,
@@ -362,21 +315,35 @@ pub fn analyse(
                 to_rpm: end.map_or(highest, |e| e.0),
                 onset_refined: onset.is_some(),
             };
-            Ok((range, run.on_grid, windows))
+            Ok((range, run.on_grid))
         };
-        let mut ranges: Vec<(InstabilityRange, bool)> = Vec::new();
-        let mut windows: Vec<Run> = Vec::new();
-        for r in runs.par_iter().map(follow_run).collect::<Vec<_>>() {
-            let (range, on_grid, found) = r?;
-            ranges.push((range, on_grid));
-            windows.extend(found);
-        }
-        // The windows found beside a range are followed to their own ends (their own
-        // neighbourhood is not searched again).
-        for r in windows.par_iter().map(follow_run).collect::<Vec<_>>() {
-            let (range, on_grid, _) = r?;
-            ranges.push((range, on_grid));
-        }
+        let mut ranges = runs
+            .par_iter()
+            .map(follow_run)
+            .collect::<Result<Vec<_>, _>>()?;
+        // The divergence speeds that are not an end of a range already found: a window
+        // between grid speeds starts or ends there.
+        let ends: Vec<f64> = ranges
+            .iter()
+            .flat_map(|(r, _)| [r.from_rpm, r.to_rpm])
+            .collect();
+        let open: Vec<usize> = (0..divergence.len())
+            .filter(|&k| {
+                ends.iter()
+                    .all(|e| (e - divergence[k]).abs() >= SAME_RANGE_RPM)
+            })
+            .collect();
+        let seeds = open
+            .par_iter()
+            .map(|&k| diverging_root(reduced, energy, speeds, &divergence, k))
+            .collect::<Result<Vec<_>, _>>()?;
+        let windows: Vec<Run> = seeds.into_iter().flatten().collect();
+        ranges.extend(
+            windows
+                .par_iter()
+                .map(follow_run)
+                .collect::<Result<Vec<_>, _>>()?,
+        );
         Ok::<_, ModalError>((refined, ranges))
     })?;
     for (b, r) in brackets.iter().zip(refined) {
@@ -406,19 +373,19 @@ pub fn analyse(
             _ => merged.push((r, on_grid)),
         }
     }
-    // A window found inside a grid interval whose root, followed, is the one of another
-    // track's range is that range (the grid's track keeps it).
+    // Two ranges with the same ends are one root's, reached from two tracks (a window
+    // found between grid speeds whose root is another track's range, or two tracks that
+    // swapped labels between grid speeds, both followed to the same root): the one seen
+    // on the grid is kept, else the first.
     let same = |a: &InstabilityRange, b: &InstabilityRange| {
         (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
             && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
     };
     let mut unstable: Vec<InstabilityRange> = Vec::new();
     for (i, (r, on_grid)) in merged.iter().enumerate() {
-        let duplicate = !on_grid
-            && merged
-                .iter()
-                .enumerate()
-                .any(|(j, (o, o_on_grid))| j != i && same(r, o) && (*o_on_grid || j < i));
+        let duplicate = merged.iter().enumerate().any(|(j, (o, o_on_grid))| {
+            j != i && same(r, o) && ((*o_on_grid && !on_grid) || (*o_on_grid == *on_grid && j < i))
+        });
         if !duplicate {
             unstable.push(r.clone());
         }
@@ -434,6 +401,73 @@ pub fn analyse(
             .then(a.track.cmp(&b.track))
     });
     Ok((critical, unstable))
+}
+
+/// The root that passes through zero at the divergence speed `divergence[k]`, on the side
+/// where it is positive (unstable), as a window to follow: the smallest positive real
+/// root of a full solve just below and just above that speed, with the track whose mode
+/// at the nearest grid speed it resembles most (NC2O), followed there continuously. `None` when neither side has one
+/// (a root that touches zero without crossing, or a crossing too close to another to be
+/// resolved).
+fn diverging_root(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    speeds: &[SpeedSolution],
+    divergence: &[f64],
+    k: usize,
+) -> Result<Option<Run>, ModalError> {
+    let c = divergence[k];
+    let (lowest, highest) = match (speeds.first(), speeds.last()) {
+        (Some(a), Some(b)) => (a.speed_rpm, b.speed_rpm),
+        _ => return Ok(None),
+    };
+    let gap = |j: Option<&f64>| j.map_or(f64::INFINITY, |d| (d - c).abs());
+    let probe = DIVERGENCE_PROBE_RPM
+        .min(0.25 * gap(k.checked_sub(1).and_then(|j| divergence.get(j))))
+        .min(0.25 * gap(divergence.get(k + 1)));
+    for side in [c + probe, c - probe] {
+        if !(side > lowest && side < highest) {
+            continue;
+        }
+        let solution = solve_speed(reduced, energy, side)?;
+        let real = |m: &Mode| m.root.im.abs() <= 1e-9 * m.root.norm();
+        let Some(root) = solution
+            .modes
+            .into_iter()
+            .filter(|m| !m.rigid && !m.stable() && real(m))
+            .min_by(|a, b| a.root.re.total_cmp(&b.root.re))
+        else {
+            continue;
+        };
+        // The root followed continuously to the nearest grid speed, where its track is
+        // the one it resembles most.
+        let nearest = speeds
+            .iter()
+            .min_by(|a, b| (a.speed_rpm - c).abs().total_cmp(&(b.speed_rpm - c).abs()))
+            .ok_or(ModalError::Dense)?;
+        let never = |_: &Mode| false;
+        let there = match follow_path(
+            reduced,
+            energy,
+            (side, &root),
+            nearest.speed_rpm,
+            STABILITY_PATH_STEP_RPM,
+            &never,
+        )? {
+            PathEnd::Reached((_, mode)) => mode,
+            PathEnd::Stopped((_, (_, mode))) => mode,
+        };
+        let track = nearest
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| !m.rigid)
+            .map(|(t, m)| (nc2o(&there, m), t))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, t)| t);
+        return Ok(track.map(|t| Run::window(t, (side, root))));
+    }
+    Ok(None)
 }
 
 /// Where the unstable root `seed` (speed, mode) stops being unstable, following it
@@ -485,7 +519,7 @@ fn stability_end(
             && taken > ZERO_FREQUENCY_MIN_STEP_RPM
             && shrinking
         {
-            step = taken / ZERO_FREQUENCY_SUBSTEPS as f64;
+            step = taken / SUBSTEPS as f64;
             refollowing = Some(stable.0);
             start = unstable;
             continue;
@@ -511,71 +545,29 @@ fn stability_end(
 }
 
 /// An unstable root inside the grid interval `sa..sb` (the track's mode `ma` at `sa`,
-/// stable at both ends) suspected of an unstable window (`why`): the interval at
-/// [`ZERO_FREQUENCY_SUBSTEPS`] sub-speeds, following the mode, then, when every sub-speed
-/// is stable, a golden-section search for the lowest frequency or the highest growth
-/// rate around the best sample. `None` when none is found.
+/// stable at both ends) where the growth rate may peak above zero: the interval at
+/// [`SUBSTEPS`] sub-speeds, following the mode, then, when every sub-speed is stable, a
+/// golden-section search for the highest growth rate around the best sample. `None` when
+/// none is found.
 fn unstable_inside(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     (sa, ma): (f64, &Mode),
     sb: f64,
-    why: Suspicion,
 ) -> Result<Option<(f64, Mode)>, ModalError> {
-    // An unstable root at `x`: the mode followed, or, where it is the stable one of a
-    // pair of real roots (inside a divergence window both roots of the pair are real, and
-    // inverse iteration may land on the negative one), its unstable partner. The pair's
-    // two roots sit either side of their mean, which continues the real part of the
-    // complex root outside the window (roughly that of the nearest complex sample,
-    // `near`): where the mirror of the root found
-    // about it comes within half of that of zero, a full solve looks for the partner
-    // (inverse iteration from the root found converges back to it). An overdamped real
-    // root far from a divergence is not solved again (seed 62: 7 s of full solves).
-    // Inverse iteration leaves a real root's imaginary part at rounding, not zero.
-    let real = |m: &Mode| m.root.im.abs() <= 1e-9 * m.root.norm();
-    let unstable_at =
-        |x: f64, mode: &Mode, near: &Mode| -> Result<Option<(f64, Mode)>, ModalError> {
-            if !mode.stable() {
-                return Ok(Some((x, mode.clone())));
-            }
-            let mirror = 2.0 * near.root.re - mode.root.re;
-            if !real(mode) || real(near) || mirror <= 0.5 * near.root.re {
-                return Ok(None);
-            }
-            // The unstable real root nearest the mirror, within half the distance of the
-            // root found from the mean (NC2O cannot tell: two roots of a pair are
-            // bi-orthogonal).
-            let within = 0.5 * (mode.root.re - near.root.re).abs();
-            let partner = solve_speed(reduced, energy, x)?
-                .modes
-                .into_iter()
-                .filter(|m| real(m) && !m.stable() && !m.rigid)
-                .map(|m| ((m.root.re - mirror).abs(), m))
-                .filter(|(d, _)| *d < within)
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            Ok(partner.map(|(_, m)| (x, m)))
-        };
-    // The complex sample nearest `x` (`ma` when there is none).
-    let complex_near = |samples: &[(f64, Mode)], x: f64| -> Mode {
-        samples
-            .iter()
-            .filter(|(_, m)| !real(m))
-            .min_by(|a, b| (a.0 - x).abs().total_cmp(&(b.0 - x).abs()))
-            .map_or_else(|| ma.clone(), |(_, m)| m.clone())
-    };
     let mut samples = vec![(sa, ma.clone())];
-    for k in 1..=ZERO_FREQUENCY_SUBSTEPS {
-        let s = sa + (sb - sa) * k as f64 / ZERO_FREQUENCY_SUBSTEPS as f64;
+    for k in 1..=SUBSTEPS {
+        let s = sa + (sb - sa) * k as f64 / SUBSTEPS as f64;
         let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
         let mode = follow(reduced, energy, &previous.1, s)?;
-        if let Some(found) = unstable_at(s, &mode, &complex_near(&samples, s))? {
-            return Ok(Some(found));
+        if !mode.stable() {
+            return Ok(Some((s, mode)));
         }
         samples.push((s, mode));
     }
-    // The window sits where the key (frequency, or minus the growth rate) is lowest:
-    // golden section around the lowest sample.
-    let key = |m: &Mode| why.key(m);
+    // The window sits where the growth rate is highest: golden section around the
+    // highest sample.
+    let key = |m: &Mode| -m.instability_margin();
     let k = (0..samples.len())
         .min_by(|&i, &j| key(&samples[i].1).total_cmp(&key(&samples[j].1)))
         .unwrap_or(0);
@@ -592,8 +584,8 @@ fn unstable_inside(
     let mut mc = follow(reduced, energy, &best.1, c)?;
     let mut md = follow(reduced, energy, &best.1, d)?;
     for (x, mode) in [(c, &mc), (d, &md)] {
-        if let Some(found) = unstable_at(x, mode, &complex_near(&samples, x))? {
-            return Ok(Some(found));
+        if !mode.stable() {
+            return Ok(Some((x, mode.clone())));
         }
         if key(mode) < key(&best.1) {
             best = (x, mode.clone());
@@ -613,8 +605,8 @@ fn unstable_inside(
             md = follow(reduced, energy, &best.1, d)?;
             (d, &md)
         };
-        if let Some(found) = unstable_at(x, mode, &complex_near(&samples, x))? {
-            return Ok(Some(found));
+        if !mode.stable() {
+            return Ok(Some((x, mode.clone())));
         }
         if key(mode) < key(&best.1) {
             best = (x, mode.clone());

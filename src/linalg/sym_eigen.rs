@@ -65,6 +65,10 @@ pub enum ModalError {
     DenseFallback { dofs: usize, reason: String },
     #[error("modal basis: no shift between {below:e} and {above:e} gives a Sturm count (each LDLᵀ of K - s M there is singular or inaccurate)")]
     SturmShift { below: f64, above: f64 },
+    /// The speeds where a real root passes through zero (`campbell::divergence`) could not
+    /// be computed.
+    #[error("campbell: the speeds where a root passes through zero could not be computed: {0}")]
+    Divergence(String),
 }
 
 /// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`
