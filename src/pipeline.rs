@@ -120,6 +120,8 @@ impl Run {
         if self.statics.is_none() {
             let m = &self.model;
             let st = statics::solve(&m.case, &m.mesh, &m.dofs)?;
+            self.warnings
+                .extend(statics::penetration_warning(&m.case, &m.mesh, &st));
             self.lap("static");
             if !self.skip_buckling {
                 let b = buckling::analyse(&self.model, &st);

@@ -4,11 +4,11 @@
 //!
 //! A root `r = 0` of `(r² m + r c(Omega) + k(Omega)) q = 0` is a null vector of
 //! `k(Omega) = K1(Omega) + Omega² k_f`. Between two load knots (or everywhere without
-//! them) `K1` is linear in Omega, so with `delta = Omega - Omega0` from the start of a
-//! piece, `k = T + delta B + delta² k_f` (`T = k(Omega0)`, `B = dK1/dOmega + 2 Omega0 k_f`):
-//! a quadratic eigenproblem in `delta`, solved by the QZ algorithm on its companion pencil
-//! `[0 I; -T -B] z = delta [I 0; 0 k_f] z`, so that a singular `k_f` (fluid on part of the
-//! string) or `T` needs no inverse.
+//! them) `K1` is linear in Omega, so with `delta = Omega - Omega_c` from a point inside a
+//! piece, `k = T + delta B + delta² k_f` (`T = k(Omega_c)`, `B = dK1/dOmega + 2 Omega_c k_f`):
+//! a quadratic eigenproblem in `delta`, solved for `mu = 1 / delta` as the eigenvalues of
+//! the companion matrix of `mu² T + mu B + k_f`, so that a singular `k_f` (fluid on part of
+//! the string only) gives `mu = 0` (no speed) instead of an infinite eigenvalue.
 
 use crate::linalg::sym_eigen::ModalError;
 use faer::Mat;
@@ -16,9 +16,9 @@ use faer::Mat;
 use super::ReducedSystem;
 
 /// Imaginary part, relative to the modulus, below which an eigenvalue `delta` counts as
-/// real: QZ gives a simple real eigenvalue in a 1×1 block, exactly real; a near-double one
-/// (the two bending planes of a nearly axisymmetric string) may come as a 2×2 block with an
-/// imaginary part of order `sqrt(eps)` (the check at rest, `buckled_at_rest`, uses the
+/// real: the real Schur form gives a simple real eigenvalue in a 1×1 block, exactly real;
+/// a near-double one (the two bending planes of a nearly axisymmetric string) may come as
+/// a 2×2 block with an imaginary part of order `sqrt(eps)` (the check at rest, `buckled_at_rest`, uses the
 /// same bound). A complex one taken for real costs a check and finds nothing.
 const REAL_TOLERANCE: f64 = 1e-6;
 
@@ -63,59 +63,26 @@ pub fn divergence_speeds(
         // `K1` at both ends of the piece (exactly linear in between).
         let k1_start = sub(&reduced.stiffness_at(w0).0);
         let k1_end = sub(&reduced.stiffness_at(w1).0);
-        let t = Mat::<f64>::from_fn(n, n, |i, j| k1_start[(i, j)] + w0 * w0 * fluid[(i, j)]);
-        let b = Mat::<f64>::from_fn(n, n, |i, j| {
-            (k1_end[(i, j)] - k1_start[(i, j)]) / (w1 - w0) + 2.0 * w0 * fluid[(i, j)]
-        });
-        // Scale the coordinates to a unit diagonal of T (the modes' own ω² span many
-        // decades); the eigenvalues do not change.
-        let scale: Vec<f64> = (0..n)
-            .map(|i| {
-                let d = t[(i, i)].abs();
-                if d.is_finite() && d > 0.0 {
-                    1.0 / d.sqrt()
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        let scaled =
-            |a: &Mat<f64>| Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] * scale[i] * scale[j]);
-        let (t, b, f) = (scaled(&t), scaled(&b), scaled(&fluid));
-        let a_pencil = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) if j - n == i => 1.0,
-            (true, false) => 0.0,
-            (false, true) => -t[(i - n, j)],
-            (false, false) => -b[(i - n, j - n)],
-        });
-        let b_pencil = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-            (true, true) if i == j => 1.0,
-            (false, false) => f[(i - n, j - n)],
-            _ => 0.0,
-        });
-        let finite =
-            |m: &Mat<f64>| (0..m.ncols()).all(|j| m.col_as_slice(j).iter().all(|x| x.is_finite()));
-        if !finite(&a_pencil) || !finite(&b_pencil) {
-            return Err(ModalError::Divergence(
-                "the reduced stiffness is not finite".to_string(),
-            ));
+        let slope =
+            Mat::<f64>::from_fn(n, n, |i, j| (k1_end[(i, j)] - k1_start[(i, j)]) / (w1 - w0));
+        // Expanded about a point inside the piece (its middle, or off it should `k` be
+        // singular there: a divergence exactly at that speed).
+        let mut found = None;
+        for fraction in [0.5, 0.381_966, 0.618_034] {
+            let wc = w0 + fraction * (w1 - w0);
+            found = roots_about(&k1_start, &slope, &fluid, w0, wc)?;
+            if found.is_some() {
+                break;
+            }
         }
-        let qz = a_pencil
-            .generalized_eigen(&b_pencil)
-            .map_err(|e| ModalError::Divergence(format!("QZ failed ({e:?})")))?;
-        let (alpha, beta) = (qz.S_a(), qz.S_b());
-        for k in 0..2 * n {
-            let (a, bk) = (alpha[k], beta[k]);
-            // An infinite eigenvalue (beta = 0: the singular part of k_f) is no speed.
-            if bk.norm() == 0.0 {
-                continue;
-            }
-            let delta = a / bk;
-            if !delta.re.is_finite() || delta.im.abs() > REAL_TOLERANCE * delta.norm() {
-                continue;
-            }
-            let rpm = (w0 + delta.re) / rad;
+        let Some(deltas) = found else {
+            return Err(ModalError::Divergence(format!(
+                "the reduced stiffness is singular across {:.3}-{:.3} rpm",
+                piece[0], piece[1]
+            )));
+        };
+        for (wc, delta) in deltas {
+            let rpm = (wc + delta) / rad;
             // The piece's ends belong to it (a crossing exactly at a knot is found twice;
             // the duplicates are merged below).
             if rpm >= piece[0] && rpm <= piece[1] {
@@ -126,6 +93,62 @@ pub fn divergence_speeds(
     speeds.sort_by(f64::total_cmp);
     speeds.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(1.0));
     Ok(speeds)
+}
+
+/// The real roots `delta` of `det(T + delta B + delta² k_f) = 0` about `wc` (rad/s), with
+/// `T = k(wc)` and `B = dK1/dOmega + 2 wc k_f` from `K1 = k1_start + (Omega - w0) slope`,
+/// each with `wc`: the eigenvalues `mu = 1 / delta` of the companion matrix of
+/// `mu² T + mu B + k_f` (a standard eigenproblem: one LU of `T`, no QZ, which took 9 s on
+/// the 10 km case's 100 × 100 pencil with its many infinite eigenvalues). `None` when `T`
+/// is singular to working precision.
+fn roots_about(
+    k1_start: &Mat<f64>,
+    slope: &Mat<f64>,
+    fluid: &Mat<f64>,
+    w0: f64,
+    wc: f64,
+) -> Result<Option<Vec<(f64, f64)>>, ModalError> {
+    let n = k1_start.nrows();
+    let t = Mat::<f64>::from_fn(n, n, |i, j| {
+        k1_start[(i, j)] + (wc - w0) * slope[(i, j)] + wc * wc * fluid[(i, j)]
+    });
+    let b = Mat::<f64>::from_fn(n, n, |i, j| slope[(i, j)] + 2.0 * wc * fluid[(i, j)]);
+    // Scale the coordinates to a unit diagonal of T (the modes' own ω² span many
+    // decades); the eigenvalues do not change.
+    let scale: Vec<f64> = (0..n)
+        .map(|i| {
+            let d = t[(i, i)].abs();
+            if d.is_finite() && d > 0.0 {
+                1.0 / d.sqrt()
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let scaled = |a: &Mat<f64>| Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] * scale[i] * scale[j]);
+    let (t, b, f) = (scaled(&t), scaled(&b), scaled(fluid));
+    let finite =
+        |m: &Mat<f64>| (0..m.ncols()).all(|j| m.col_as_slice(j).iter().all(|x| x.is_finite()));
+    if !finite(&t) || !finite(&b) || !finite(&f) {
+        return Err(ModalError::Divergence(
+            "the reduced stiffness is not finite".to_string(),
+        ));
+    }
+    let companion = crate::linalg::quadratic::companion(&t, &b, &f);
+    if !finite(&companion) {
+        return Ok(None);
+    }
+    let mu = companion
+        .eigenvalues()
+        .map_err(|e| ModalError::Divergence(format!("eigenvalues failed ({e:?})")))?;
+    Ok(Some(
+        mu.into_iter()
+            // mu = 0 is delta = infinity (the singular part of k_f): no speed.
+            .filter(|m| m.norm() > 0.0 && m.im.abs() <= REAL_TOLERANCE * m.norm())
+            .map(|m| (wc, 1.0 / m.re))
+            .filter(|(_, d)| d.is_finite())
+            .collect(),
+    ))
 }
 
 #[cfg(test)]

@@ -607,3 +607,41 @@ pub fn peak_lateral_md(mesh: &Mesh, dofs: &DofMap, x: &[f64]) -> f64 {
         .map(|n| mesh.nodes[n].md)
         .unwrap_or(f64::NAN)
 }
+
+/// Penetration of a node into the wall (m) above which the user is warned
+/// ([`penetration_warning`]): the regularized law of MODEL.md §5 holds 10 kN at 1 mm with
+/// the paper's `k_c`, so a few mm is a contact force of tens of kN on one node.
+pub const PENETRATION_WARNING_M: f64 = 5e-3;
+
+/// A warning when the deepest node in contact sinks more than [`PENETRATION_WARNING_M`]
+/// into the wall: that is the law's compliance under the node's force (`G ≈ F / k_c`),
+/// not a clearance, and since a node carries the contact of its elements' length, the
+/// cure is shorter elements there or a stiffer `contact.stiffness`
+/// (docs/model-notes.md, "Penetration of the contact law").
+pub fn penetration_warning(
+    case: &Case,
+    mesh: &Mesh,
+    st: &StaticSolution,
+) -> Option<crate::case::Warning> {
+    use crate::case::units::Quantity;
+    let (node, c) = st
+        .contacts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.gap.total_cmp(&b.1.gap))?;
+    if c.gap.is_nan() || c.gap <= PENETRATION_WARNING_M {
+        return None;
+    }
+    let md = mesh.nodes.get(node)?.md;
+    Some(
+        crate::case::Warning::new("contact: the string sinks ")
+            .value(Quantity::Diameter, c.gap, 4)
+            .text(" into the wall at MD ")
+            .value(Quantity::Depth, md, 1)
+            .text(" under a contact force of ")
+            .value(Quantity::Force, c.normal_force, 1)
+            .text(" (contact.stiffness ")
+            .value(Quantity::Stiffness, case.contact.stiffness, 0)
+            .text("): the contact law's compliance, which grows with the force a node carries and so with the element length; shorter elements there or a stiffer contact.stiffness reduce it"),
+    )
+}

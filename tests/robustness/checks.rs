@@ -28,9 +28,15 @@ pub const SAMPLE_HANG_LIMIT: Duration = Duration::from_secs(11);
 /// brackets a sign change of the growth rate to a thousandth of the step or better.
 pub const ONSET_TOLERANCE_RPM: f64 = 0.01;
 
-/// Largest penetration into the wall with the paper's contact law (m): k_c = 1e7 N/m
-/// carries 10 kN (a heavy collar span in a dogleg) at 1 mm, so a few mm is a wall that
-/// holds; more is a contact law that let the string through.
+/// Largest penetration into the wall with the paper's contact law (m) that passes
+/// silently: k_c = 1e7 N/m carries 10 kN (a heavy collar span in a dogleg) at 1 mm, so a
+/// few mm is a wall that holds. Beyond it the run must say so: the program's own warning
+/// (`statics::penetration_warning`, at the same 5 mm) naming the node and its force, and
+/// the force must be the law's at that penetration (`Kc(G) G` and its tail), i.e. the depth is the
+/// law's compliance under the node's load and not a node the solver let through the
+/// wall. Seeds 279 and 348 (7 km strings in a build on 28.5 m elements: node forces
+/// T κ L of 53 and 117 kN) are that: halving the elements of 348 gives 11.7, 6.1 and
+/// 3.2 mm (docs/robustness.md, session 8).
 pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 
 /// Relative force residual `|R| / |F_s|` below which the statics accept an equilibrium
@@ -89,7 +95,9 @@ impl Check {
             Check::StaticResidual => "static residual <= tolerance",
             Check::SturmCount => "Sturm count = basis size",
             Check::Finite => "no NaN/inf",
-            Check::Penetration => "penetration <= 5 mm (paper's contact law)",
+            Check::Penetration => {
+                "penetration <= 5 mm, or warned as the law's compliance (paper's contact law)"
+            }
             Check::GridIndependentOnset => "onset independent of the speed grid",
             Check::HookLoad => "hook load = axial tension at the top",
         }
@@ -432,19 +440,41 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
         fail(Check::Finite, bad.join("; "));
     }
 
-    // Penetration with the paper's contact law.
+    // Penetration with the paper's contact law: within the limit, or warned and the
+    // law's own compliance under the deepest node's force.
     if case.contact.enabled
         && case.contact.stiffness == 1.0e7
         && case.contact.regularization == 7.0e7
         && !within(st.max_penetration, PENETRATION_LIMIT_M)
     {
-        fail(
-            Check::Penetration,
-            format!(
-                "max penetration {:.3e} m > {PENETRATION_LIMIT_M} m",
-                st.max_penetration
-            ),
-        );
+        let law = drillstring::fe::contact::ContactLaw {
+            stiffness: case.contact.stiffness,
+            regularization: case.contact.regularization,
+        };
+        let deepest = st.contacts.iter().max_by(|a, b| a.gap.total_cmp(&b.gap));
+        let explained = deepest.is_some_and(|c| {
+            let f = law.force_magnitude(c.gap).0;
+            (c.normal_force - f).abs() <= 1e-6 * f
+        });
+        let warned = run
+            .warnings
+            .iter()
+            .any(|w| w.show(&case.units).starts_with("contact: the string sinks"));
+        if !(explained && warned) {
+            fail(
+                Check::Penetration,
+                format!(
+                    "max penetration {:.3e} m > {PENETRATION_LIMIT_M} m ({}{})",
+                    st.max_penetration,
+                    if warned { "warned" } else { "not warned" },
+                    if explained {
+                        ""
+                    } else {
+                        ", and not the contact law's force at that depth"
+                    }
+                ),
+            );
+        }
     }
 
     // Hook load: the axial tension at the top, when the top carries the string (its w
