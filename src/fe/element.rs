@@ -292,10 +292,24 @@ pub fn fluid_friction_coefficient(friction_factor: f64, rfi: f64, rfe: f64) -> f
     friction_factor * (rfe + rfi) / (2.0 * (rfe - rfi))
 }
 
+/// Radial gap, relative to the hole radius, below which an element fills the hole (no
+/// annulus: [`fills_hole`]).
+pub const ANNULUS_GAP_FLOOR: f64 = 1e-5;
+
+/// Whether an element of outer radius `rfi` fills a hole of radius `rfe`: its radial gap
+/// is below [`ANNULUS_GAP_FLOOR`] of the hole radius (1 µm on an 8 1/2 in hole). The
+/// annulus formulas diverge as the gap closes (added mass as `1/h`, the viscous damping
+/// as `1/h²`): a full-gauge bit written one rounding under the hole diameter had a
+/// 3e-17 m annulus, damping of order 1e30, and a Campbell diagram "buckled at rest"
+/// (docs/model-notes.md, "Elements"). Below a micrometre there is no annulus to speak of.
+pub fn fills_hole(rfi: f64, rfe: f64) -> bool {
+    rfe - rfi <= ANNULUS_GAP_FLOOR * rfe
+}
+
 /// Eq. 12–13 as matrices; `None` when the element fills the hole (no annulus).
 pub fn outer_fluid(s: &BeamSection, l: f64, hole_radius: f64, fluid: &Fluid) -> Option<OuterFluid> {
     let (rfi, rfe) = (s.outer_radius, hole_radius);
-    if rfe <= rfi * (1.0 + 1e-9) || fluid.density == 0.0 {
+    if fills_hole(rfi, rfe) || fluid.density == 0.0 {
         return None;
     }
     let ma = added_mass(fluid.density, rfi, rfe);
@@ -325,9 +339,10 @@ pub fn inner_fluid_mass(s: &BeamSection, l: f64, fluid_density: f64) -> Mat12 {
 
 /// Viscous damping per unit length of a cylinder vibrating at `omega` (rad/s) in a
 /// concentric annulus (Chen, Wambsganss & Jendrzejczyk 1976):
-/// `c = 2 sqrt(2) pi rho_f Rfi sqrt(eta omega) (1 + g^3) / (1 - g^2)^2`, `g = Rfi / Rfe`.
+/// `c = 2 sqrt(2) pi rho_f Rfi sqrt(eta omega) (1 + g^3) / (1 - g^2)^2`, `g = Rfi / Rfe`;
+/// zero when the element fills the hole ([`fills_hole`]).
 pub fn viscous_damping_per_length(fluid: &Fluid, rfi: f64, rfe: f64, omega: f64) -> f64 {
-    if rfe <= rfi {
+    if fills_hole(rfi, rfe) {
         return 0.0;
     }
     let g = rfi / rfe;
