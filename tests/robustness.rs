@@ -61,17 +61,17 @@
 //!
 //! **The entry points.**
 //! - `robustness_sample` (CI): seeds 0..50, the checks that hold on every seed with
-//!   today's code ([`HOLDS_TODAY`]: no panic, no NaN/inf, one-line errors, penetration);
+//!   today's code ([`HOLDS_TODAY`]: every check but the time limit, since session 8);
 //!   a hang is killed at 11 s, so a slow seed costs at most that (about 2.5 min wall
 //!   time on this loaded 2-core machine, 65 s of CPU).
-//! - `robustness_sample_strict` (`#[ignore]`d): the same seeds with *all* checks. It fails
-//!   today on the checks in [`KNOWN_FAILING`], the target of the fixes (the issue's list:
-//!   the instability onset depends on the speed grid; the eigensolver fails to converge,
-//!   or runs for minutes, on slack strings (gravity 0, no tension); Newton fails with
-//!   contact disabled (the hook load, the vertical component before, is fixed).
-//!   Found besides: the Sturm shift falls inside a near-double pair whose twin the basis
-//!   keeps; large bases make the Campbell sweep slower than 10 s). When a fix lands, move
-//!   its check from `KNOWN_FAILING` to `HOLDS_TODAY`. `docs/robustness.md` lists the seeds.
+//! - `robustness_sample_strict` (`#[ignore]`d): the same seeds with *all* checks, the
+//!   time limit ([`KNOWN_FAILING`]) included: a wall-clock figure, asserted only when run
+//!   by hand on an idle machine (tests do not assert times). The checks that failed
+//!   before the fixes of issue 13 (the instability onset depended on the speed grid; the
+//!   eigensolver failed to converge, or ran for minutes, on slack strings; Newton failed
+//!   with contact disabled; the Sturm shift fell inside a near-double pair) hold on all
+//!   500 seeds of `robustness_full` since session 8 and are asserted in CI.
+//!   `docs/robustness.md` lists the seeds.
 //! - `robustness_full` (`#[ignore]`d): seeds 0..500 with all checks; prints the outcome
 //!   counts, the slowest cases and every failure with its seed, and writes them to
 //!   `docs/robustness.md` when `ROBUSTNESS_WRITE_DOCS=1`:
@@ -98,23 +98,22 @@ const SAMPLE: std::ops::Range<u64> = 0..50;
 const FULL: u64 = 500;
 
 /// Checks that hold on every sample seed with today's code.
-const HOLDS_TODAY: [Check; 6] = [
+const HOLDS_TODAY: [Check; 9] = [
     Check::NoPanic,
     Check::OneLineError,
     Check::Finite,
     Check::Penetration,
     Check::StaticResidual,
     Check::HookLoad,
-];
-
-/// Checks today's code is known to fail on some seeds (see the header and
-/// `docs/robustness.md`): asserted only by `robustness_sample_strict`.
-const KNOWN_FAILING: [Check; 4] = [
-    Check::NoHang,
     Check::Solved,
     Check::SturmCount,
     Check::GridIndependentOnset,
 ];
+
+/// Checks not asserted in CI: the time limit is a wall-clock figure of the machine (the
+/// suite reports it; a hang is still killed), asserted only by `robustness_sample_strict`
+/// run by hand on an idle machine.
+const KNOWN_FAILING: [Check; 1] = [Check::NoHang];
 
 fn run_seeds(
     seeds: impl Iterator<Item = u64>,
@@ -165,7 +164,7 @@ fn robustness_sample() {
 }
 
 #[test]
-#[ignore = "fails on today's code: the target of the fixes of issue 13"]
+#[ignore = "asserts the wall-clock limit too: run by hand on an idle machine"]
 fn robustness_sample_strict() {
     let results = run_seeds(SAMPLE, checks::SAMPLE_HANG_LIMIT, true);
     println!("{}", summary::counts(&results));

@@ -11,6 +11,7 @@ mod divergence;
 mod follow;
 mod reduce;
 mod refine;
+mod slope;
 mod sweep;
 mod track;
 mod workers;

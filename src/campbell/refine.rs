@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use super::divergence::divergence_speeds;
 use super::follow::{follow, follow_path, PathEnd};
+use super::slope::growth_slopes;
 use super::workers::on_workers;
 use super::{
     nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
@@ -94,6 +95,8 @@ struct Run {
     to_end: bool,
     /// Seen on the grid (not a window found between grid speeds).
     on_grid: bool,
+    /// The stable grid speed just below `first` (on the grid, not at the first speed).
+    previous_rpm: Option<f64>,
 }
 
 impl Run {
@@ -106,6 +109,7 @@ impl Run {
             from_start: false,
             to_end: false,
             on_grid: false,
+            previous_rpm: None,
         }
     }
 }
@@ -120,7 +124,32 @@ fn may_pass_zero((sa, ma): (f64, &Mode), (sb, mb): (f64, &Mode), falling: bool) 
     fa.min(fb) < (fb - fa).abs() || (falling && fa.min(fb) < (sb - sa).abs() / 60.0)
 }
 
-/// Sub-steps looked at inside a grid interval where a track's growth rate may peak above
+/// Whether the growth margin of a root, `ga` with slope `ma` (per rpm) at `sa` and `gb`,
+/// `mb` at `sb`, both stable, may peak above zero in between: the cubic Hermite
+/// interpolant of those values and slopes rises above zero, or more than halfway from the
+/// higher end to zero (the cubic underestimates a narrow peak; seed 28's window at
+/// 35.9-38.5 rpm between -0.0070 and -0.0090 1/s at 30 and 40 rpm).
+fn hermite_peak((sa, ga, ma): (f64, f64, f64), (sb, gb, mb): (f64, f64, f64)) -> bool {
+    let h = sb - sa;
+    if !(h > 0.0 && ma.is_finite() && mb.is_finite()) {
+        return false;
+    }
+    let threshold = 0.5 * ga.max(gb);
+    (1..HERMITE_SAMPLES).any(|k| {
+        let t = k as f64 / HERMITE_SAMPLES as f64;
+        let (t2, t3) = (t * t, t * t * t);
+        let p = (2.0 * t3 - 3.0 * t2 + 1.0) * ga
+            + (t3 - 2.0 * t2 + t) * h * ma
+            + (-2.0 * t3 + 3.0 * t2) * gb
+            + (t3 - t2) * h * mb;
+        p > threshold
+    })
+}
+
+/// Points at which [`hermite_peak`] evaluates the cubic.
+const HERMITE_SAMPLES: usize = 64;
+
+/// Sub-steps looked at inside a grid interval where a track's growth rate may turn above
 /// zero, and into which [`stability_end`] cuts a step it follows again.
 const SUBSTEPS: usize = 8;
 
@@ -168,8 +197,15 @@ const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 ///   refined range end is looked at on both sides; the root found unstable there is
 ///   followed as above;
 /// - a complex root's growth rate peaking between two speeds: where the growth rate rises
-///   into an interval from both sides and its two tangents meet above zero, the interval
-///   is searched at [`SUBSTEPS`] sub-speeds and by golden section ([`unstable_inside`]).
+///   into an interval from both sides and its two tangents meet above zero, or where the
+///   cubic Hermite interpolant of its values and slopes (`slope::growth_slopes`, the
+///   eigenvalue derivatives) comes more than halfway up to zero, the interval is searched
+///   at [`SUBSTEPS`] sub-speeds and by golden section ([`unstable_inside`]); an interval
+///   where the frequency falls low (a backward whirl, where the growth rate has been seen
+///   to turn too sharply for its slopes to show) is looked at its sub-speeds.
+///
+/// Two ranges with the same onset whose tracks are both unstable at one grid speed are two
+/// roots there: the later one's onset is followed again (see the body).
 pub fn analyse(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
@@ -186,6 +222,14 @@ pub fn analyse(
     let mut critical = Vec::new();
     let mut peaks = Vec::new();
     let mut runs = Vec::new();
+    // d alpha / d rpm of every mode at every grid speed.
+    let mass_lu = reduced.mass.partial_piv_lu();
+    let slopes: Vec<Vec<f64>> = on_workers(threads, || {
+        Ok(speeds
+            .par_iter()
+            .map(|s| growth_slopes(reduced, &mass_lu, s))
+            .collect())
+    })?;
     for t in 0..tracks {
         for w in speeds.windows(2) {
             let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
@@ -235,6 +279,7 @@ pub fn analyse(
                     from_start: i == 0,
                     to_end: j + 1 == speeds.len(),
                     on_grid: true,
+                    previous_rpm: (i > 0).then(|| speeds[i - 1].speed_rpm),
                 });
                 i = j + 1;
                 continue;
@@ -245,7 +290,7 @@ pub fn analyse(
                 let slope = |k: usize| {
                     (margin(k + 1) - margin(k)) / (speeds[k + 1].speed_rpm - speeds[k].speed_rpm)
                 };
-                let peak = (i > 0 && i + 2 < speeds.len()) && {
+                let secants = (i > 0 && i + 2 < speeds.len()) && {
                     let (la, lb) = (slope(i - 1), slope(i + 1));
                     let (ga, gb) = (margin(i), margin(i + 1));
                     la > 0.0 && lb < 0.0 && {
@@ -253,8 +298,21 @@ pub fn analyse(
                         x > sa && x < sb && ga + la * (x - sa) > 0.0
                     }
                 };
-                if peak && !ma.rigid && !mb.rigid {
-                    peaks.push((t, sa, ma.clone(), sb));
+                let peak = secants
+                    || hermite_peak(
+                        (sa, margin(i), slopes[i][t]),
+                        (sb, margin(i + 1), slopes[i + 1][t]),
+                    );
+                // A frequency falling low in an interval (a backward whirl: at the first
+                // speed, over the interval before, or across it) is where a root's growth
+                // rate has been seen to turn sharply, too narrow for its slopes to show
+                // (seed 28: 35.9-38.5 rpm inside 30-40): its sub-speeds are looked at.
+                let falling = i == 0
+                    || speeds[i - 1].modes[t].frequency_hz > ma.frequency_hz
+                    || mb.frequency_hz < ma.frequency_hz;
+                let low = may_pass_zero((sa, ma), (sb, mb), falling);
+                if (peak || low) && !ma.rigid && !mb.rigid {
+                    peaks.push((t, sa, ma.clone(), sb, peak));
                 }
             }
             i += 1;
@@ -265,7 +323,7 @@ pub fn analyse(
         // Search the stable intervals where a growth rate may peak above zero.
         let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = peaks
             .par_iter()
-            .map(|&(_, sa, ref ma, sb)| unstable_inside(reduced, energy, (sa, ma), sb))
+            .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
             .collect();
         for (r, p) in searched.into_iter().zip(&peaks) {
             if let Some(seed) = r? {
@@ -293,16 +351,16 @@ pub fn analyse(
             })
             .collect();
         // Follow every unstable run to both ends of its range.
-        let follow_run = |run: &Run| -> Result<(InstabilityRange, bool), ModalError> {
+        let follow_run = |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), ModalError> {
             let onset = if run.from_start {
                 None
             } else {
-                stability_end(reduced, energy, &run.first, lowest)?
+                stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
             };
             let end = if run.to_end {
                 None
             } else {
-                stability_end(reduced, energy, &run.last, highest)?
+                stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
             };
             let kind = match &onset {
                 Some((_, mode)) => mode.kind.kind,
@@ -315,12 +373,100 @@ pub fn analyse(
                 to_rpm: end.map_or(highest, |e| e.0),
                 onset_refined: onset.is_some(),
             };
-            Ok((range, run.on_grid))
+            // The grid speeds at which the run's track is unstable (none for a window).
+            let span = run.on_grid.then_some((run.first.0, run.last.0));
+            Ok((range, span))
         };
         let mut ranges = runs
             .par_iter()
             .map(follow_run)
             .collect::<Result<Vec<_>, _>>()?;
+        // Two tracks unstable at one grid speed are two roots there; when their onsets
+        // are the same, one path reached the other root. Seed 8: tracks 6 and 3 both from
+        // 33.09 rpm; track 6 unstable on the grid from 40, track 3 from 80; the sweep's
+        // labels swapped between 60 and 80, so the root unstable at 60 is track 3's at 80,
+        // and the other root unstable at 80 has its onset between 60 and 80. At the later
+        // range's first unstable grid speed both tracks' modes are followed down again, in
+        // steps of a tenth, to the stable grid speed below: the one that turns stable
+        // there gives the later range its onset (kept as it was when neither does).
+        // A pair of bending planes can turn unstable at one speed (seed 1, a vertical
+        // string: two roots at 0.026238 rpm), so ranges that share an onset are suspect
+        // only when fewer roots turn unstable there than ranges start there (full solves
+        // 1e-3 rpm either side).
+        let turning = |x: f64| -> Result<usize, ModalError> {
+            let count = |rpm: f64| -> Result<usize, ModalError> {
+                Ok(solve_speed(reduced, energy, rpm)?
+                    .modes
+                    .iter()
+                    .filter(|m| !m.rigid && !m.stable())
+                    .count())
+            };
+            Ok(count(x + 1e-3)?.saturating_sub(count(x - 1e-3)?))
+        };
+        let candidates: Vec<(usize, usize, usize)> = (0..ranges.len())
+            .filter_map(|i| {
+                let (r, Some(a)) = &ranges[i] else {
+                    return None;
+                };
+                if !r.onset_refined || runs[i].previous_rpm.is_none() {
+                    return None;
+                }
+                let group: Vec<usize> = (0..ranges.len())
+                    .filter(|&j| (ranges[j].0.from_rpm - r.from_rpm).abs() < SAME_RANGE_RPM)
+                    .collect();
+                ranges
+                    .iter()
+                    .enumerate()
+                    .find(|(j, (_, b))| {
+                        *j != i
+                            && group.contains(j)
+                            && b.is_some_and(|b| {
+                                (b.0 < a.0 || (b.0 == a.0 && *j < i)) && b.1 >= a.0
+                            })
+                    })
+                    .map(|(j, _)| (i, j, group.len()))
+            })
+            .collect();
+        let mut suspects = Vec::new();
+        for (i, j, claimed) in candidates {
+            if turning(ranges[i].0.from_rpm)? < claimed {
+                suspects.push((i, j));
+            }
+        }
+        let redone = suspects
+            .par_iter()
+            .map(|&(i, j)| -> Result<Option<(f64, Mode)>, ModalError> {
+                let (at, _) = runs[i].first;
+                let limit = runs[i].previous_rpm.unwrap_or(lowest);
+                let other = speeds
+                    .iter()
+                    .find(|s| s.speed_rpm == at)
+                    .and_then(|s| s.modes.get(runs[j].track))
+                    .map(|m| (at, m.clone()));
+                // Only an onset of another root counts (the path may reach the shared one
+                // again).
+                let shared = ranges[i].0.from_rpm;
+                for seed in std::iter::once(runs[i].first.clone()).chain(other) {
+                    let onset = stability_end(
+                        reduced,
+                        energy,
+                        &seed,
+                        limit,
+                        0.1 * STABILITY_PATH_STEP_RPM,
+                    )?;
+                    if let Some(o) = onset.filter(|o| (o.0 - shared).abs() >= SAME_RANGE_RPM) {
+                        return Ok(Some(o));
+                    }
+                }
+                Ok(None)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (&(i, _), onset) in suspects.iter().zip(redone) {
+            if let Some((x, mode)) = onset {
+                ranges[i].0.from_rpm = x;
+                ranges[i].0.kind = mode.kind.kind;
+            }
+        }
         // The divergence speeds that are not an end of a range already found: a window
         // between grid speeds starts or ends there.
         let ends: Vec<f64> = ranges
@@ -356,35 +502,61 @@ pub fn analyse(
             kind: mode.kind.kind,
         });
     }
-    let mut found = ranges;
+    // A window found between grid speeds whose root, followed, is that of a range seen
+    // on the grid (or of an earlier window) is that range: dropped before the merge of a
+    // track's ranges, which would otherwise stretch its track's own range to it.
+    let same = |a: &InstabilityRange, b: &InstabilityRange| {
+        (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
+            && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
+    };
+    let mut found: Vec<(InstabilityRange, Option<(f64, f64)>)> = Vec::new();
+    for (i, (r, span)) in ranges.iter().enumerate() {
+        let seen = span.is_none()
+            && ranges
+                .iter()
+                .enumerate()
+                .any(|(j, (o, o_span))| j != i && same(r, o) && (o_span.is_some() || j < i));
+        if !seen {
+            found.push((r.clone(), *span));
+        }
+    }
     found.sort_by(|(a, _), (b, _)| {
         a.track
             .cmp(&b.track)
             .then(a.from_rpm.total_cmp(&b.from_rpm))
     });
     // Ranges of one track that overlap (two runs followed to the same root) are one.
-    let mut merged: Vec<(InstabilityRange, bool)> = Vec::new();
-    for (r, on_grid) in found {
+    type Span = Option<(f64, f64)>;
+    let mut merged: Vec<(InstabilityRange, Span)> = Vec::new();
+    for (r, span) in found {
         match merged.last_mut() {
-            Some((u, u_on_grid)) if u.track == r.track && r.from_rpm <= u.to_rpm => {
+            Some((u, u_span)) if u.track == r.track && r.from_rpm <= u.to_rpm => {
                 u.to_rpm = u.to_rpm.max(r.to_rpm);
-                *u_on_grid |= on_grid;
+                *u_span = match (*u_span, span) {
+                    (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
+                    (a, b) => a.or(b),
+                };
             }
-            _ => merged.push((r, on_grid)),
+            _ => merged.push((r, span)),
         }
     }
-    // Two ranges with the same ends are one root's, reached from two tracks (a window
-    // found between grid speeds whose root is another track's range, or two tracks that
-    // swapped labels between grid speeds, both followed to the same root): the one seen
-    // on the grid is kept, else the first.
-    let same = |a: &InstabilityRange, b: &InstabilityRange| {
-        (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
-            && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
-    };
+    // Two ranges with the same ends are one root's reached from two tracks: a window found
+    // between grid speeds whose root is another track's range (the grid's range is kept),
+    // or two tracks that swapped labels between grid speeds, both followed to the same
+    // root (the first is kept). Two tracks unstable at one grid speed are two roots there,
+    // whatever their ends (two ranges over the whole sweep share both ends).
+    let disjoint = |a: (f64, f64), b: (f64, f64)| a.1 < b.0 || b.1 < a.0;
     let mut unstable: Vec<InstabilityRange> = Vec::new();
-    for (i, (r, on_grid)) in merged.iter().enumerate() {
-        let duplicate = merged.iter().enumerate().any(|(j, (o, o_on_grid))| {
-            j != i && same(r, o) && ((*o_on_grid && !on_grid) || (*o_on_grid == *on_grid && j < i))
+    for (i, (r, span)) in merged.iter().enumerate() {
+        let duplicate = merged.iter().enumerate().any(|(j, (o, o_span))| {
+            j != i
+                && same(r, o)
+                && match (span, o_span) {
+                    (None, Some(_)) => true,
+                    (None, None) => j < i,
+                    (Some(a), Some(b)) => j < i && disjoint(*a, *b),
+                    (Some(_), None) => false,
+                }
         });
         if !duplicate {
             unstable.push(r.clone());
@@ -480,10 +652,11 @@ fn stability_end(
     energy: &EnergySplit,
     seed: &(f64, Mode),
     limit: f64,
+    max_step: f64,
 ) -> Result<Option<(f64, Mode)>, ModalError> {
     let is_stable = |m: &Mode| m.stable();
     let mut start = seed.clone();
-    let mut step = STABILITY_PATH_STEP_RPM;
+    let mut step = max_step;
     let mut previous = f64::INFINITY;
     // While a step is followed again finer, the far end of that step.
     let mut refollowing: Option<f64> = None;
@@ -497,7 +670,7 @@ fn stability_end(
                 // the usual step (seed 302 followed the 450 rpm left in 1e-4 rpm steps).
                 PathEnd::Reached(end) if refollowing.is_some() => {
                     start = end;
-                    step = STABILITY_PATH_STEP_RPM;
+                    step = max_step;
                     previous = f64::INFINITY;
                     refollowing = None;
                     continue;
@@ -545,15 +718,16 @@ fn stability_end(
 }
 
 /// An unstable root inside the grid interval `sa..sb` (the track's mode `ma` at `sa`,
-/// stable at both ends) where the growth rate may peak above zero: the interval at
-/// [`SUBSTEPS`] sub-speeds, following the mode, then, when every sub-speed is stable, a
-/// golden-section search for the highest growth rate around the best sample. `None` when
-/// none is found.
+/// stable at both ends) where the growth rate may turn above zero: the interval at
+/// [`SUBSTEPS`] sub-speeds, following the mode, then, when every sub-speed is stable and
+/// the slopes show a `peak`, a golden-section search for the highest growth rate around
+/// the best sample. `None` when none is found.
 fn unstable_inside(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     (sa, ma): (f64, &Mode),
     sb: f64,
+    peak: bool,
 ) -> Result<Option<(f64, Mode)>, ModalError> {
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=SUBSTEPS {
@@ -564,6 +738,9 @@ fn unstable_inside(
             return Ok(Some((s, mode)));
         }
         samples.push((s, mode));
+    }
+    if !peak {
+        return Ok(None);
     }
     // The window sits where the growth rate is highest: golden section around the
     // highest sample.

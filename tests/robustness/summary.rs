@@ -148,7 +148,7 @@ pub fn report(
             listed.join(", "),
             if seeds.len() > 40 { ", …" } else { "" },
             if known_failing.contains(&check) {
-                "known failing: `robustness_sample_strict` only"
+                "wall clock: asserted by `robustness_sample_strict` only"
             } else {
                 "asserted by `robustness_sample`"
             }

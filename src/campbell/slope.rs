@@ -1,0 +1,136 @@
+//! The rate of change with the speed of each root at a grid speed (first-order eigenvalue
+//! perturbation of the companion form), for the search of flutter windows between grid
+//! speeds (`refine.rs`): a growth rate that peaks above zero between two stable grid
+//! speeds shows in the cubic Hermite interpolant of its values and slopes.
+//!
+//! With the companion matrix `A(Omega) = [0 I; -m⁻¹ k, -m⁻¹ c]`, right and left vectors
+//! `z = [q; r q]` and `w = [w1; w2]`: `dr/dOmega = wᴴ A' z / wᴴ z`, and
+//! `A' z = [0; -m⁻¹ (k' q + r c' q)]`. `c` is linear and `k` quadratic in Omega (between
+//! load knots), so central differences of `ReducedSystem::at_speed` give `c'` and `k'`
+//! exactly up to rounding.
+
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{c64, Mat};
+
+use super::{ReducedSystem, SpeedSolution};
+
+/// `d alpha / d rpm` (1/s per rpm) of each mode of `solution` (in its order);
+/// `mass_lu` is the LU of `reduced.mass`. A mode whose `wᴴ z` vanishes (a defective root,
+/// where two roots meet) gets a NaN, which no comparison takes for a peak.
+pub fn growth_slopes(
+    reduced: &ReducedSystem,
+    mass_lu: &PartialPivLu<f64>,
+    solution: &SpeedSolution,
+) -> Vec<f64> {
+    let n = reduced.size();
+    let omega = solution.speed_rpm * std::f64::consts::PI / 30.0;
+    let h = 1e-3 * omega.abs().max(1.0);
+    let (c_hi, k_hi) = reduced.at_speed(omega + h);
+    let (c_lo, k_lo) = reduced.at_speed(omega - h);
+    let dc = Mat::<f64>::from_fn(n, n, |i, j| (c_hi[(i, j)] - c_lo[(i, j)]) / (2.0 * h));
+    let dk = Mat::<f64>::from_fn(n, n, |i, j| (k_hi[(i, j)] - k_lo[(i, j)]) / (2.0 * h));
+    solution
+        .modes
+        .iter()
+        .map(|mode| {
+            let r = mode.root;
+            let (q, _) = mode.right.split_at(n);
+            // u = k' q + r c' q, then m⁻¹ u (real LU, real and imaginary parts).
+            let u: Vec<c64> = (0..n)
+                .map(|i| {
+                    let mut a = c64::new(0.0, 0.0);
+                    let mut b = c64::new(0.0, 0.0);
+                    for (j, qj) in q.iter().enumerate() {
+                        a += *qj * dk[(i, j)];
+                        b += *qj * dc[(i, j)];
+                    }
+                    a + r * b
+                })
+                .collect();
+            let re = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| u[i].re));
+            let im = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| u[i].im));
+            let w2 = &mode.left[n..];
+            let mut numerator = c64::new(0.0, 0.0);
+            for i in 0..n {
+                numerator -= w2[i].conj() * c64::new(re[(i, 0)], im[(i, 0)]);
+            }
+            let denominator = super::sweep::dot_h(&mode.left, &mode.right);
+            if denominator.norm() == 0.0 {
+                return f64::NAN;
+            }
+            // d r / d Omega (rad/s per rad/s); alpha = Re r / 2 pi, Omega = 2 pi rpm / 60.
+            (numerator / denominator).re / 60.0
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campbell::solve_speed;
+    use crate::modal::kind::EnergySplit;
+
+    /// Two coordinates with gyroscopic coupling, fluid damping and circulatory stiffness
+    /// (the rotating-fluid terms of Eq. 12–13 in miniature): the growth rates move with
+    /// the speed; their slopes against central differences of full solves.
+    #[test]
+    fn growth_slopes_match_central_differences_of_the_roots() {
+        let m = |a: [[f64; 2]; 2]| Mat::<f64>::from_fn(2, 2, |i, j| a[i][j]);
+        let reduced = ReducedSystem {
+            mass: m([[1.0, 0.1], [0.1, 1.2]]),
+            structural_mass: m([[0.0; 2]; 2]),
+            structural_stiffness: m([[0.0; 2]; 2]),
+            stiffness: m([[40.0, 2.0], [2.0, 55.0]]),
+            gyroscopic: m([[0.0, 0.3], [-0.3, 0.0]]),
+            fluid_damping: m([[0.02, 0.1], [-0.1, 0.03]]),
+            fluid_stiffness: m([[-0.01, 0.004], [-0.004, -0.012]]),
+            support_damping: m([[0.05, 0.0], [0.0, 0.04]]),
+            viscous: vec![0.0, 0.0],
+            rigid: vec![false, false],
+            rigid_root_floor: 0.0,
+            rayleigh_mass: 0.0,
+            rayleigh_stiffness: 0.0,
+            load_knots: None,
+        };
+        let energy = EnergySplit {
+            mass: [reduced.mass.clone(), m([[0.0; 2]; 2]), m([[0.0; 2]; 2])],
+            stiffness: [
+                reduced.stiffness.clone(),
+                m([[0.0; 2]; 2]),
+                m([[0.0; 2]; 2]),
+            ],
+        };
+        let lu = reduced.mass.partial_piv_lu();
+        let mut largest = 0.0f64;
+        for rpm in [0.0, 17.0, 40.0] {
+            let at = solve_speed(&reduced, &energy, rpm).expect("solves");
+            let slopes = growth_slopes(&reduced, &lu, &at);
+            let d = 1e-4;
+            let hi = solve_speed(&reduced, &energy, rpm + d).expect("solves");
+            let lo = solve_speed(&reduced, &energy, rpm - d).expect("solves");
+            for (k, mode) in at.modes.iter().enumerate() {
+                // The same root at both neighbours: the nearest one.
+                let near = |s: &SpeedSolution| {
+                    s.modes
+                        .iter()
+                        .min_by(|a, b| {
+                            (a.root - mode.root)
+                                .norm()
+                                .total_cmp(&(b.root - mode.root).norm())
+                        })
+                        .map(|m| m.growth_rate)
+                        .expect("modes")
+                };
+                let fd = (near(&hi) - near(&lo)) / (2.0 * d);
+                largest = largest.max(fd.abs());
+                assert!(
+                    (slopes[k] - fd).abs() <= 1e-6 * fd.abs().max(1e-6),
+                    "{rpm} rpm, mode {k}: {} against {fd}",
+                    slopes[k]
+                );
+            }
+        }
+        // The growth rates do move with the speed.
+        assert!(largest > 1e-4, "{largest}");
+    }
+}
