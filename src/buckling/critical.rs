@@ -77,17 +77,13 @@ pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
         .map(|(f, u)| f - wob * u)
         .collect();
     let t = &stability.tangent;
-    match tangent::critical_factor(t, &dead, unit, upper) {
+    let search = tangent::critical_search(t, &dead, unit, upper);
+    match search.factor {
         CriticalFactor::Found(lambda) => {
-            // The first buckling mode, just past the critical WOB.
-            let axial: Vec<f64> = dead
-                .iter()
-                .zip(unit)
-                .map(|(d, u)| d + lambda * (1.0 + 1e-5) * u)
-                .collect();
-            let mode_md = tangent::lowest_eigenpair(&t.at(&axial), 0.0).map(|(_, phi)| {
-                crate::statics::peak_lateral_md(&model.mesh, &model.dofs, &phi)
-            });
+            // The first buckling mode: the tangent's null vector at the critical WOB.
+            let mode_md = search
+                .mode
+                .map(|phi| crate::statics::peak_lateral_md(&model.mesh, &model.dofs, &phi));
             CriticalWob {
                 value: Some(lambda),
                 reason: None,

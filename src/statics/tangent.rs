@@ -6,7 +6,7 @@
 
 use super::problem::Problem;
 use crate::fe::contact::NodeContact;
-use crate::linalg::band::{BandMatrix, ScaledSum};
+use crate::linalg::band::{dot, BandLdlt, BandMatrix, ScaledSum};
 
 /// Pivot growth of an LDLᵀ above which its inertia is not trusted, relative to the
 /// largest entry of the matrix (as for the Sturm check of the modal basis).
@@ -46,6 +46,15 @@ impl StaticTangent {
         out
     }
 
+    /// `sum_e axial_e K_GF^e(1)` alone, without `K_a + K_b`: the part of the tangent a
+    /// load adds (`at(dead + lambda unit) = at(dead) + lambda geometric_at(unit)`).
+    pub fn geometric_at(&self, axial: &[f64]) -> BandMatrix {
+        let zero = BandMatrix::zeros(self.base.size(), self.base.half_bandwidth());
+        let mut out = zero.clone();
+        self.geometric.evaluate(&zero, axial, &mut out);
+        out
+    }
+
     pub fn size(&self) -> usize {
         self.base.size()
     }
@@ -75,19 +84,38 @@ fn add_contact_tangent(problem: &Problem, contacts: &[NodeContact], k: &mut Band
 /// band LDLᵀ), or `None` when the factorization breaks down or its pivot growth makes
 /// the count untrustworthy (see [`inertia_near`] for a count that shifts off such points).
 pub fn inertia(a: &BandMatrix) -> Option<usize> {
+    trusted_ldlt(a).map(|f| f.negative_count())
+}
+
+/// The band LDLᵀ of `a` when its inertia is trusted (pivot growth below
+/// [`INERTIA_GROWTH`] times the largest entry).
+fn trusted_ldlt(a: &BandMatrix) -> Option<BandLdlt> {
+    #[cfg(test)]
+    tests::FACTORIZATIONS.with(|n| n.set(n.get() + 1));
     let f = a.ldlt().ok()?;
     let growth = f.pivot_growth();
-    (growth.is_finite() && growth <= INERTIA_GROWTH * a.max_abs()).then(|| f.negative_count())
+    (growth.is_finite() && growth <= INERTIA_GROWTH * a.max_abs()).then_some(f)
 }
 
 /// The inertia of `a + s I` for the first small shift `s` (relative to the largest
 /// entry, from 0 up) whose factorization is trusted: the count of eigenvalues below `-s`,
 /// that is of the clearly negative ones.
 pub fn inertia_near(a: &BandMatrix) -> Option<usize> {
+    trusted_ldlt_near(a).map(|(f, _)| f.negative_count())
+}
+
+/// The trusted LDLᵀ of `a + s I` of [`inertia_near`], with its shift `s`.
+fn trusted_ldlt_near(a: &BandMatrix) -> Option<(BandLdlt, f64)> {
     let scale = a.max_abs().max(f64::MIN_POSITIVE);
-    [0.0, 1e-12, 1e-10, 1e-9]
-        .iter()
-        .find_map(|&t| inertia(&shifted(a, t * scale)))
+    [0.0, 1e-12, 1e-10, 1e-9].iter().find_map(|&t| {
+        let s = t * scale;
+        let f = if s == 0.0 {
+            trusted_ldlt(a)
+        } else {
+            trusted_ldlt(&shifted(a, s))
+        };
+        f.map(|f| (f, s))
+    })
 }
 
 fn shifted(a: &BandMatrix, s: f64) -> BandMatrix {
@@ -196,37 +224,369 @@ pub enum CriticalFactor {
 /// Relative precision of the critical load factor.
 const CRITICAL_PRECISION: f64 = 1e-7;
 
-/// [`CriticalFactor`] by bisection on the inertia (each count is one band LDLᵀ).
+/// [`CriticalFactor`] of [`critical_search`].
 pub fn critical_factor(
     tangent: &StaticTangent,
     dead: &[f64],
     unit: &[f64],
     upper: f64,
 ) -> CriticalFactor {
-    let count = |lambda: f64| {
-        let axial: Vec<f64> = dead.iter().zip(unit).map(|(d, u)| d + lambda * u).collect();
-        inertia_near(&tangent.at(&axial))
+    critical_search(tangent, dead, unit, upper).factor
+}
+
+/// The critical load factor and its buckling mode.
+#[derive(Debug, Clone)]
+pub struct CriticalSearch {
+    pub factor: CriticalFactor,
+    /// With [`CriticalFactor::Found`]: the null vector of the tangent at the critical
+    /// factor (unit norm), from the positive definite end of the final bracket; `None`
+    /// otherwise, or when its inverse iteration broke down.
+    pub mode: Option<Vec<f64>>,
+}
+
+/// Half the width of the bracket that closes the search around a converged estimate, in
+/// units of the estimate: the bracket is then `2 * CLOSING < CRITICAL_PRECISION` wide.
+const CLOSING: f64 = 0.4 * CRITICAL_PRECISION;
+
+/// Relative error of an estimate of the root below which the search closes the bracket
+/// around it (well inside [`CLOSING`], so that both closing probes fall on their side).
+const ESTIMATE_PRECISION: f64 = 1e-9;
+
+/// Inverse-iteration solves at one probe, at most.
+const ITERATIONS: usize = 12;
+
+/// Vectors of the block inverse iteration: a pair of nearly equal roots and the next.
+const BLOCK: usize = 2;
+
+/// [`CriticalFactor`] and the mode, by a safeguarded Newton search on the inertia.
+///
+/// `K(lambda) = at(dead + lambda unit) = K(0) + lambda K1` is affine in `lambda`, and the
+/// critical factor is the smallest positive eigenvalue of the pencil `K(0) x = -lambda
+/// K1 x` (with `K(0)` positive definite the pencil's eigenvalues are real, and the number
+/// of them in `(0, lambda)` is the inertia of `K(lambda)`). Each probe factorizes
+/// `K(lambda)` once (a band LDLᵀ): its inertia moves one end of the bracket `[lo, hi]`
+/// (inertia 0 at `lo`, at least 1 at `hi`), and a few solves with the same factors,
+/// inverse iteration on `K(lambda)^-1 K1`, give the eigenvalue of the pencil nearest the
+/// probe as a Rayleigh quotient, `lambda - x^T K(lambda) x / x^T K1 x`: the Newton step
+/// `-sigma / (d sigma / d lambda)` on the eigenvalue `sigma` of `K` along its vector.
+/// The next probe is that estimate when it falls inside the bracket (else the midpoint,
+/// and `upper` before any probe has found a negative eigenvalue); once the estimate has
+/// converged, two probes at `estimate * (1 -+ CLOSING)` close the bracket. Every answer is
+/// checked by the inertia counts as the bisection's was: the bracket's width is at most
+/// `CRITICAL_PRECISION * hi`, and the root returned is its midpoint.
+pub fn critical_search(
+    tangent: &StaticTangent,
+    dead: &[f64],
+    unit: &[f64],
+    upper: f64,
+) -> CriticalSearch {
+    let at = |lambda: f64| {
+        let axial: Vec<f64> = (dead.iter().zip(unit))
+            .map(|(d, u)| d + lambda * u)
+            .collect();
+        tangent.at(&axial)
     };
-    match count(0.0) {
-        None => return CriticalFactor::Undetermined,
-        Some(0) => {}
-        Some(c) => return CriticalFactor::UnstableWithout(c),
-    }
-    match count(upper) {
-        None => return CriticalFactor::Undetermined,
-        Some(0) => return CriticalFactor::NoneBelow(upper),
-        Some(_) => {}
-    }
-    let (mut lo, mut hi) = (0.0, upper);
-    while hi - lo > CRITICAL_PRECISION * hi {
-        let mid = 0.5 * (lo + hi);
-        match count(mid) {
-            Some(0) => lo = mid,
-            Some(_) => hi = mid,
-            None => return CriticalFactor::Undetermined,
+    let pencil = Pencil {
+        at: &at,
+        k1: tangent.geometric_at(unit),
+    };
+    search(&pencil, upper)
+}
+
+/// [`critical_search`] on any affine pencil `K(lambda) = K(0) + lambda K1`.
+fn search(pencil: &Pencil, upper: f64) -> CriticalSearch {
+    let fail = |factor| CriticalSearch { factor, mode: None };
+    let n = pencil.k1.size();
+    let first = match pencil.probe(0.0) {
+        None => return fail(CriticalFactor::Undetermined),
+        Some(p) if p.count > 0 => return fail(CriticalFactor::UnstableWithout(p.count)),
+        Some(p) => p,
+    };
+    let mut x = start_block(n);
+    let mut estimate = pencil.ritz(&first, &mut x);
+    let (mut lo, mut hi, mut hi_probed) = (0.0, upper, false);
+    let mut lo_probe = first;
+    // The width of the bracket two probes ago: a search that does not halve it in two
+    // probes bisects.
+    let mut widths = [f64::INFINITY; 2];
+    for _ in 0..200 {
+        let usable = estimate.filter(|e| e.usable);
+        if hi_probed && hi - lo <= CRITICAL_PRECISION * hi {
+            if usable.is_none() {
+                x = start_block(n);
+            }
+            let mode = pencil
+                .ritz(&lo_probe, &mut x)
+                .and_then(|_| x.into_iter().next());
+            return CriticalSearch {
+                factor: CriticalFactor::Found(0.5 * (lo + hi)),
+                mode,
+            };
+        }
+        let width = hi - lo;
+        let bisect = if hi_probed { 0.5 * (lo + hi) } else { upper };
+        let stalled = width > 0.5 * widths[0];
+        widths = [widths[1], width];
+        let inside = |v: f64| v > lo && v < hi;
+        // The trial, and the count expected there when it closes the bracket.
+        let (trial, expected) = match usable {
+            Some(e) if e.converged && inside(e.value * (1.0 - CLOSING)) => {
+                (e.value * (1.0 - CLOSING), Some(false))
+            }
+            Some(e) if e.converged && inside(e.value * (1.0 + CLOSING)) => {
+                (e.value * (1.0 + CLOSING), Some(true))
+            }
+            Some(e) if !stalled && inside(e.value) => (e.value, None),
+            _ => (bisect, None),
+        };
+        let Some(p) = pencil.probe(trial) else {
+            return fail(CriticalFactor::Undetermined);
+        };
+        let negative = p.count > 0;
+        if negative {
+            hi = trial;
+            hi_probed = true;
+        } else if trial == upper {
+            return fail(CriticalFactor::NoneBelow(upper));
+        } else {
+            lo = trial;
+        }
+        if p.count > BLOCK {
+            // More roots below the probe than the block holds: no estimate of the
+            // critical one from here.
+            estimate = None;
+        } else if expected != Some(negative) {
+            // (A closing probe on its side leaves the estimate as it was.) Vectors that
+            // converged to roots above the critical one (an estimate that was not
+            // usable) would hold the iteration there: start afresh.
+            if usable.is_none() {
+                x = start_block(n);
+            }
+            estimate = pencil.ritz(&p, &mut x);
+        }
+        if !negative {
+            lo_probe = p;
         }
     }
-    CriticalFactor::Found(0.5 * (lo + hi))
+    fail(CriticalFactor::Undetermined)
+}
+
+/// `K(lambda) = at(dead + lambda unit)` and `K1 = K(1) - K(0)`.
+struct Pencil<'a> {
+    at: &'a dyn Fn(f64) -> BandMatrix,
+    k1: BandMatrix,
+}
+
+/// `K(lambda)` factorized: the trusted LDLᵀ of `K(lambda) + shift I` ([`inertia_near`]).
+struct Probe {
+    lambda: f64,
+    count: usize,
+    factor: BandLdlt,
+    shift: f64,
+}
+
+/// An estimate of the critical factor from the Ritz values at a probe.
+#[derive(Debug, Clone, Copy)]
+struct Estimate {
+    /// The smallest positive Ritz value: an upper bound of the critical factor.
+    value: f64,
+    /// Its error is estimated below [`ESTIMATE_PRECISION`].
+    converged: bool,
+    /// It estimates the critical factor: the probe is positive definite, or as many Ritz
+    /// values lie below the probe as the probe's inertia counts roots there.
+    usable: bool,
+}
+
+impl Pencil<'_> {
+    fn probe(&self, lambda: f64) -> Option<Probe> {
+        let (factor, shift) = trusted_ldlt_near(&(self.at)(lambda))?;
+        Some(Probe {
+            lambda,
+            count: factor.negative_count(),
+            factor,
+            shift,
+        })
+    }
+
+    /// Block inverse iteration `(K(lambda) + shift I) Y = K1 X` from the block `xs` (left
+    /// in `xs`, the Ritz vectors, unit norm, ascending Ritz values) with Rayleigh–Ritz on
+    /// the definite pencil `(K(0), -K1)` at every step: `Y^T K(0) Y = Y^T K1 X - shift
+    /// Y^T Y - lambda Y^T K1 Y` and `Y^T K1 Y` need no product with `K`. The block
+    /// converges to the modes of the pencil's eigenvalues nearest the probe, at the rate
+    /// `|lambda_j - lambda| / |lambda_{BLOCK+1} - lambda|`: a pair of nearly equal roots
+    /// (the two planes of a string) is resolved by the Ritz values, not by the iteration.
+    /// A Ritz value is never below the root it approximates (the pencil is definite:
+    /// min-max). The error of the smallest is taken from its last two changes, which
+    /// shrink geometrically. `None` when the iteration breaks down (a block that `K(0)`
+    /// does not hold positive definite, or a non-finite vector).
+    fn ritz(&self, probe: &Probe, xs: &mut [Vec<f64>]) -> Option<Estimate> {
+        let (p, n) = (xs.len(), self.k1.size());
+        let mut k1x: Vec<Vec<f64>> = xs.iter().map(|x| self.k1.mul_vec(x)).collect();
+        let mut ys = k1x.clone();
+        let mut k1y = vec![vec![0.0; n]; p];
+        let mut last: Option<f64> = None;
+        let mut change: Option<f64> = None;
+        let mut estimate = None;
+        for _ in 0..ITERATIONS {
+            for (y, k) in ys.iter_mut().zip(&k1x) {
+                y.copy_from_slice(k);
+            }
+            probe.factor.solve_many(&mut ys);
+            for (y, k) in ys.iter().zip(k1y.iter_mut()) {
+                self.k1.mul_vec_into(y, k);
+            }
+            let scale: Vec<f64> = ys.iter().map(|y| 1.0 / dot(y, y).sqrt()).collect();
+            if !scale.iter().all(|c| c.is_finite() && *c > 0.0) {
+                return None;
+            }
+            // G = Y^T K(0) Y and H = -Y^T K1 Y of the scaled block, symmetrized.
+            let mut g = vec![vec![0.0; p]; p];
+            let mut h = vec![vec![0.0; p]; p];
+            for i in 0..p {
+                for j in 0..p {
+                    let c = 0.5 * scale[i] * scale[j];
+                    let load = c * (dot(&ys[i], &k1y[j]) + dot(&ys[j], &k1y[i]));
+                    let at_probe = c
+                        * (dot(&ys[i], &k1x[j]) + dot(&ys[j], &k1x[i])
+                            - 2.0 * probe.shift * dot(&ys[i], &ys[j]));
+                    g[i][j] = at_probe - probe.lambda * load;
+                    h[i][j] = -load;
+                }
+            }
+            let (nu, w) = small_definite_eigen(&g, &h)?;
+            // Ascending roots `1 / nu` (`nu <= 0`: a root at infinity or a negative one,
+            // no buckling under a growing WOB).
+            let root = |k: usize| {
+                if nu[k] > 0.0 {
+                    1.0 / nu[k]
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let mut order: Vec<usize> = (0..p).collect();
+            order.sort_by(|&a, &b| root(a).total_cmp(&root(b)));
+            // The Ritz vectors `Y w` and their images `K1 Y w`, unit norm.
+            for (slot, &k) in order.iter().enumerate() {
+                let (x, kx) = (&mut xs[slot], &mut k1x[slot]);
+                x.iter_mut().for_each(|v| *v = 0.0);
+                kx.iter_mut().for_each(|v| *v = 0.0);
+                for i in 0..p {
+                    let c = w[i][k] * scale[i];
+                    x.iter_mut().zip(&ys[i]).for_each(|(a, b)| *a += c * b);
+                    kx.iter_mut().zip(&k1y[i]).for_each(|(a, b)| *a += c * b);
+                }
+                let norm = dot(x, x).sqrt();
+                if !(norm > 0.0 && norm.is_finite()) {
+                    return None;
+                }
+                x.iter_mut().for_each(|v| *v /= norm);
+                kx.iter_mut().for_each(|v| *v /= norm);
+            }
+            let value = root(order[0]);
+            if !value.is_finite() {
+                return None;
+            }
+            let below = order.iter().filter(|&&k| root(k) < probe.lambda).count();
+            let now = last.map(|previous| (value - previous).abs());
+            // The error left after a change `now` when the changes shrink by `q < 1` an
+            // iteration: `now q / (1 - q)`.
+            let converged = match (now, change) {
+                (Some(0.0), _) => true,
+                (Some(now), Some(before)) => {
+                    let q = now / before;
+                    q < 0.5 && now * q / (1.0 - q) <= ESTIMATE_PRECISION * value
+                }
+                _ => false,
+            };
+            change = now;
+            last = Some(value);
+            estimate = Some(Estimate {
+                value,
+                converged,
+                usable: below == probe.count,
+            });
+            if converged {
+                break;
+            }
+        }
+        estimate
+    }
+}
+
+/// `h w = nu g w` for a small symmetric positive definite `g` (Cholesky `g = L L^T`, then
+/// the symmetric eigenproblem of `L^-1 h L^-T`): the values `nu` and the vectors `w` as
+/// columns (`w[i][k]`), `g`-orthonormal. `None` when `g` is not positive definite.
+fn small_definite_eigen(g: &[Vec<f64>], h: &[Vec<f64>]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    let p = g.len();
+    let mut l = vec![vec![0.0; p]; p];
+    for i in 0..p {
+        for j in 0..=i {
+            let s: f64 = g[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+            if i == j {
+                if !(s > 0.0 && s.is_finite()) {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    // Columns of L^-1 h, then rows: c = L^-1 h L^-T.
+    let forward = |b: &[f64]| {
+        let mut x = vec![0.0; p];
+        for i in 0..p {
+            x[i] = (b[i] - (0..i).map(|k| l[i][k] * x[k]).sum::<f64>()) / l[i][i];
+        }
+        x
+    };
+    let lh: Vec<Vec<f64>> = (0..p)
+        .map(|j| forward(&(0..p).map(|i| h[i][j]).collect::<Vec<_>>()))
+        .collect(); // lh[j] = column j of L^-1 h
+    let c: Vec<Vec<f64>> = (0..p)
+        .map(|i| forward(&(0..p).map(|j| lh[j][i]).collect::<Vec<_>>()))
+        .collect(); // c[i] = column i of L^-1 (L^-1 h)^T = row i of c (symmetric)
+    let m = faer::Mat::<f64>::from_fn(p, p, |i, j| 0.5 * (c[i][j] + c[j][i]));
+    let eig = m.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let nu: Vec<f64> = (0..p).map(|k| eig.S()[k]).collect();
+    let u = eig.U();
+    // w = L^-T u.
+    let mut w = vec![vec![0.0; p]; p];
+    for k in 0..p {
+        for i in (0..p).rev() {
+            let s: f64 = u[(i, k)] - (i + 1..p).map(|r| l[r][i] * w[r][k]).sum::<f64>();
+            w[i][k] = s / l[i][i];
+        }
+    }
+    Some((nu, w))
+}
+
+/// `BLOCK` start vectors of inverse iteration (unit norm), pseudo-random so that no mode
+/// of the string is left out by a symmetry: the first with entries in `[0.5, 1.5)`, the
+/// others in `[-0.5, 0.5)`.
+fn start_block(n: usize) -> Vec<Vec<f64>> {
+    (0..BLOCK as u64)
+        .map(|b| {
+            let x: Vec<f64> = (0..n as u64)
+                .map(|i| {
+                    // SplitMix64 of (vector, index): uniform in [0, 1).
+                    let mut z = (b << 40 ^ i)
+                        .wrapping_add(1)
+                        .wrapping_mul(0x9E37_79B9_7F4A_7C15);
+                    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                    let u = (z ^ (z >> 31)) as f64 / 2f64.powi(64);
+                    if b == 0 {
+                        0.5 + u
+                    } else {
+                        u - 0.5
+                    }
+                })
+                .collect();
+            let norm = dot(&x, &x).sqrt();
+            x.into_iter().map(|v| v / norm).collect()
+        })
+        .collect()
 }
 
 /// The first `count` load factors in `(0, upper]` at which `at(dead + lambda unit)`
@@ -289,6 +649,44 @@ pub fn null_vector(a: &BandMatrix) -> Option<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::cell::Cell;
+    use std::f64::consts::PI;
+
+    thread_local! {
+        /// Band LDLᵀ factorizations of [`trusted_ldlt`] on this thread.
+        pub(super) static FACTORIZATIONS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// [`search`] on `K(lambda) = k0 + lambda k1`, and the factorizations it took.
+    fn search_pencil(k0: &BandMatrix, k1: &BandMatrix, upper: f64) -> (CriticalSearch, usize) {
+        let at = |lambda: f64| k0.plus_scaled(k1, lambda);
+        let pencil = Pencil {
+            at: &at,
+            k1: k1.clone(),
+        };
+        FACTORIZATIONS.with(|n| n.set(0));
+        let found = search(&pencil, upper);
+        (found, FACTORIZATIONS.with(|n| n.get()))
+    }
+
+    /// `a b` for band matrices (the product's band is the sum of theirs).
+    fn product(a: &BandMatrix, b: &BandMatrix) -> BandMatrix {
+        let n = a.size();
+        let w = a.half_bandwidth() + b.half_bandwidth();
+        let mut p = BandMatrix::zeros(n, w);
+        for i in 0..n {
+            for j in i.saturating_sub(w)..(i + w + 1).min(n) {
+                let lo = i.max(j).saturating_sub(w);
+                let v: f64 = (lo..(i.min(j) + w + 1).min(n))
+                    .map(|k| a.get(i, k) * b.get(k, j))
+                    .sum();
+                if v != 0.0 {
+                    p.add(i, j, v);
+                }
+            }
+        }
+        p
+    }
 
     /// `tridiag(-1, 2 + c, -1)` of size n: eigenvalues `c + 2 - 2 cos(k pi / (n + 1))`.
     fn chain(n: usize, c: f64) -> BandMatrix {
@@ -327,5 +725,99 @@ mod tests {
         // The lowest mode is a half sine: one sign throughout.
         let first = x[n / 2].signum();
         assert!(x.iter().all(|v| v * first > 0.0));
+    }
+
+    /// The discrete pinned beam-column: `D = tridiag(-1, 2, -1)` of size n (the second
+    /// difference), `K(lambda) = D² - lambda D` (bending `EI y''''` and the geometric
+    /// stiffness of a compression `lambda`, in units `EI = h = 1`). `D`'s eigenvectors
+    /// `sin(k pi i / (n + 1))` are the pencil's, with the roots `lambda_k = mu_k = 2 - 2
+    /// cos(k pi / (n + 1))`, the Euler loads of the chain (in the limit `n -> inf`,
+    /// `lambda_1 (n + 1)² -> pi²`: Timoshenko & Gere 1961, §2.1). The search must find
+    /// `lambda_1` to its precision in a handful of factorizations (bisection on this range
+    /// takes 27), with its half-sine mode, and keep the bisection's answers at the ends.
+    #[test]
+    fn critical_search_finds_the_euler_load_of_a_chain_in_few_factorizations() {
+        let n = 200;
+        let d = chain(n, 0.0);
+        let k0 = product(&d, &d);
+        // -D in the band of D².
+        let mut k1 = BandMatrix::zeros(n, 2);
+        for i in 0..n {
+            for j in i.saturating_sub(1)..(i + 2).min(n) {
+                k1.add(i, j, -d.get(i, j));
+            }
+        }
+        let mu = |k: f64| 2.0 - 2.0 * (k * PI / (n as f64 + 1.0)).cos();
+        let (exact, second) = (mu(1.0), mu(2.0));
+        let upper = 10.0 * second;
+        let (found, factorizations) = search_pencil(&k0, &k1, upper);
+        let CriticalFactor::Found(lambda) = found.factor else {
+            panic!("{:?}", found.factor)
+        };
+        // The bracket is at most 1e-7 wide and holds the root; the answer is its midpoint.
+        assert!(
+            (lambda - exact).abs() <= 0.5 * CRITICAL_PRECISION * exact,
+            "{lambda} against {exact}"
+        );
+        println!("{lambda} against {exact}: {factorizations} factorizations");
+        assert!(factorizations <= 6, "{factorizations} factorizations");
+        let mode = found.mode.expect("mode");
+        let sine: Vec<f64> = (1..=n)
+            .map(|i| (PI * i as f64 / (n as f64 + 1.0)).sin())
+            .collect();
+        let cos = dot(&mode, &sine).abs() / dot(&sine, &sine).sqrt();
+        assert!(1.0 - cos < 1e-10, "1 - cos = {:.1e}", 1.0 - cos);
+
+        let (below, _) = search_pencil(&k0, &k1, 0.5 * exact);
+        assert_eq!(below.factor, CriticalFactor::NoneBelow(0.5 * exact));
+        assert!(below.mode.is_none());
+        // Past the first root (K(0) taken between the first two): one negative eigenvalue.
+        let past = k0.plus_scaled(&k1, 0.5 * (exact + second));
+        let (unstable, _) = search_pencil(&past, &k1, upper);
+        assert_eq!(unstable.factor, CriticalFactor::UnstableWithout(1));
+    }
+
+    /// Two chains interleaved (dofs `2i` and `2i + 1`: the two planes of a string), the
+    /// second slightly stiffer: `K(lambda) = diag(tridiag(-1, 2 + c_p, -1)) - lambda I`,
+    /// roots `c_p + 2 - 2 cos(k pi / (n + 1))`. The first root is the first plane's, about
+    /// 4e-5 (relative) below the second's: a pair that inverse iteration alone does not
+    /// separate but the Ritz values of the block do, in as few factorizations as a single
+    /// root, and the mode is the first plane's.
+    #[test]
+    fn critical_search_resolves_a_nearly_double_root() {
+        let n = 150;
+        let c = [0.01, 0.01 * (1.0 + 1e-4)];
+        let mut k0 = BandMatrix::zeros(2 * n, 2);
+        for (p, cp) in c.iter().enumerate() {
+            for i in 0..n {
+                k0.add(2 * i + p, 2 * i + p, 2.0 + cp);
+                if i + 1 < n {
+                    k0.add(2 * i + p, 2 * i + 2 + p, -1.0);
+                    k0.add(2 * i + 2 + p, 2 * i + p, -1.0);
+                }
+            }
+        }
+        let mut k1 = BandMatrix::zeros(2 * n, 2);
+        (0..2 * n).for_each(|i| k1.add(i, i, -1.0));
+        let root = |cp: f64, k: f64| cp + 2.0 - 2.0 * (k * PI / (n as f64 + 1.0)).cos();
+        let exact = root(c[0], 1.0);
+        let pair = root(c[1], 1.0);
+        assert!(pair - exact < 1e-4 * exact && pair - exact > 10.0 * CRITICAL_PRECISION * exact);
+        let (found, factorizations) = search_pencil(&k0, &k1, 10.0 * root(c[1], 2.0));
+        let CriticalFactor::Found(lambda) = found.factor else {
+            panic!("{:?}", found.factor)
+        };
+        assert!(
+            (lambda - exact).abs() <= 0.5 * CRITICAL_PRECISION * exact,
+            "{lambda} against {exact}"
+        );
+        println!("{lambda} against {exact}: {factorizations} factorizations");
+        assert!(factorizations <= 6, "{factorizations} factorizations");
+        let mode = found.mode.expect("mode");
+        let second: f64 = mode.iter().skip(1).step_by(2).map(|v| v * v).sum();
+        assert!(
+            second < 1e-6,
+            "{second:.1e} of the mode in the second plane"
+        );
     }
 }
