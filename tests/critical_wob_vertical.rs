@@ -11,8 +11,8 @@
 //! solves and what the finite elements do (`K_GF` of a compression softens).
 //!
 //! **Goal.** `critical_wob` (MODEL.md §12): the smallest λ with
-//! `K_a + K_GF(F_dead + λ F_unit) + K_b` singular, by bisection on the inertia of the
-//! static tangent (`statics::tangent`, `buckling::critical`).
+//! `K_a + K_GF(F_dead + λ F_unit) + K_b` singular, bracketed by the inertia of the
+//! static tangent (`statics::tangent::critical_search`, `buckling::critical`).
 //!
 //! **Cases.** 6¼ in collars (OD 0.15875 m, ID 0.0714375 m, E 2.07e11 Pa, 7850 kg/m³) in
 //! 1200 kg/m³ mud, g 9.81: EI 6.18886e6 N m², w 1029.8 N/m, m = (EI/w)^(1/3) 18.18 m;
@@ -152,7 +152,7 @@ fn collars_under_drill_pipe() {
 }
 
 /// Without weight the critical WOB is Euler's clamped–pinned load 20.19 EI/L²: the
-/// unit-WOB forces and the bisection alone, with no weight in the prestress.
+/// unit-WOB forces and the search alone, with no weight in the prestress.
 #[test]
 fn weightless_column_is_euler_clamped_pinned() {
     let length = 30.0;

@@ -1,7 +1,8 @@
 //! The critical WOB (MODEL.md §12): the smallest `lambda > 0` for which the static tangent
 //! `K_a + K_GF(F_dead + lambda F_unit) + K_b` is singular, around the static state of the
-//! case, found by bisection on the inertia of the band LDLᵀ (each count is a Sturm count
-//! of the pencil `(K_a + K_GF(F_dead) + K_b, -K_GF(F_unit))`).
+//! case, found by a safeguarded Newton search on the inertia of the band LDLᵀ (each count
+//! is a Sturm count of the pencil `(K_a + K_GF(F_dead) + K_b, -K_GF(F_unit))`;
+//! `statics::tangent::critical_search`), with its first buckling mode.
 
 use crate::statics::tangent::{self, CriticalFactor};
 use crate::statics::StaticSolution;
