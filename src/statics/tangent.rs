@@ -440,17 +440,28 @@ impl Pencil<'_> {
                 return None;
             }
             // G = Y^T K(0) Y and H = -Y^T K1 Y of the scaled block, symmetrized.
+            let products = |a: &[Vec<f64>], b: &[Vec<f64>]| -> Vec<Vec<f64>> {
+                (0..p)
+                    .map(|i| (0..p).map(|j| dot(&a[i], &b[j])).collect())
+                    .collect()
+            };
+            let (y_k1y, y_k1x) = (products(&ys, &k1y), products(&ys, &k1x));
             let mut g = vec![vec![0.0; p]; p];
             let mut h = vec![vec![0.0; p]; p];
             for i in 0..p {
-                for j in 0..p {
+                for j in 0..=i {
                     let c = 0.5 * scale[i] * scale[j];
-                    let load = c * (dot(&ys[i], &k1y[j]) + dot(&ys[j], &k1y[i]));
-                    let at_probe = c
-                        * (dot(&ys[i], &k1x[j]) + dot(&ys[j], &k1x[i])
-                            - 2.0 * probe.shift * dot(&ys[i], &ys[j]));
+                    let load = c * (y_k1y[i][j] + y_k1y[j][i]);
+                    let yy = if i == j {
+                        1.0
+                    } else {
+                        scale[i] * scale[j] * dot(&ys[i], &ys[j])
+                    };
+                    let at_probe = c * (y_k1x[i][j] + y_k1x[j][i]) - probe.shift * yy;
                     g[i][j] = at_probe - probe.lambda * load;
+                    g[j][i] = g[i][j];
                     h[i][j] = -load;
+                    h[j][i] = -load;
                 }
             }
             let (nu, w) = small_definite_eigen(&g, &h)?;
