@@ -745,7 +745,7 @@ mod tests {
     /// cos(k pi / (n + 1))`, the Euler loads of the chain (in the limit `n -> inf`,
     /// `lambda_1 (n + 1)² -> pi²`: Timoshenko & Gere 1961, §2.1). The search must find
     /// `lambda_1` to its precision in a handful of factorizations (bisection on this range
-    /// takes 27), with its half-sine mode, and keep the bisection's answers at the ends.
+    /// takes 31), with its half-sine mode, and keep the bisection's answers at the ends.
     #[test]
     fn critical_search_finds_the_euler_load_of_a_chain_in_few_factorizations() {
         let n = 200;
@@ -791,7 +791,7 @@ mod tests {
     /// Two chains interleaved (dofs `2i` and `2i + 1`: the two planes of a string), the
     /// second slightly stiffer: `K(lambda) = diag(tridiag(-1, 2 + c_p, -1)) - lambda I`,
     /// roots `c_p + 2 - 2 cos(k pi / (n + 1))`. The first root is the first plane's, about
-    /// 4e-5 (relative) below the second's: a pair that inverse iteration alone does not
+    /// 1e-4 (relative) below the second's: a pair that inverse iteration alone does not
     /// separate but the Ritz values of the block do, in as few factorizations as a single
     /// root, and the mode is the first plane's.
     #[test]
