@@ -252,27 +252,30 @@ const CLOSING: f64 = 0.4 * CRITICAL_PRECISION;
 /// around it (well inside [`CLOSING`], so that both closing probes fall on their side).
 const ESTIMATE_PRECISION: f64 = 1e-9;
 
-/// Inverse-iteration solves at one probe, at most.
+/// Block inverse iterations at one probe, at most.
 const ITERATIONS: usize = 12;
 
-/// Vectors of the block inverse iteration: a pair of nearly equal roots and the next.
+/// Vectors of the block inverse iteration: the pair of nearly equal roots of a string's
+/// two planes.
 const BLOCK: usize = 2;
 
 /// [`CriticalFactor`] and the mode, by a safeguarded Newton search on the inertia.
 ///
 /// `K(lambda) = at(dead + lambda unit) = K(0) + lambda K1` is affine in `lambda`, and the
 /// critical factor is the smallest positive eigenvalue of the pencil `K(0) x = -lambda
-/// K1 x` (with `K(0)` positive definite the pencil's eigenvalues are real, and the number
-/// of them in `(0, lambda)` is the inertia of `K(lambda)`). Each probe factorizes
-/// `K(lambda)` once (a band LDLᵀ): its inertia moves one end of the bracket `[lo, hi]`
-/// (inertia 0 at `lo`, at least 1 at `hi`), and a few solves with the same factors,
-/// inverse iteration on `K(lambda)^-1 K1`, give the eigenvalue of the pencil nearest the
-/// probe as a Rayleigh quotient, `lambda - x^T K(lambda) x / x^T K1 x`: the Newton step
-/// `-sigma / (d sigma / d lambda)` on the eigenvalue `sigma` of `K` along its vector.
-/// The next probe is that estimate when it falls inside the bracket (else the midpoint,
-/// and `upper` before any probe has found a negative eigenvalue); once the estimate has
-/// converged, two probes at `estimate * (1 -+ CLOSING)` close the bracket. Every answer is
-/// checked by the inertia counts as the bisection's was: the bracket's width is at most
+/// K1 x` (with `K(0)` positive definite the pencil is definite: its eigenvalues are real,
+/// and the number of them in `(0, lambda)` is the inertia of `K(lambda)`). Each probe
+/// factorizes `K(lambda)` once (a band LDLᵀ): its inertia moves one end of the bracket
+/// `[lo, hi]` (inertia 0 at `lo`, at least 1 at `hi`), and block inverse iteration on
+/// `K(lambda)^-1 K1` with the same factors (`Pencil::ritz`) gives the eigenvalues of
+/// the pencil nearest the probe as Ritz values, `lambda - x^T K(lambda) x / x^T K1 x`
+/// for one vector: the Newton step `-sigma / (d sigma / d lambda)` on the eigenvalue
+/// `sigma` of `K` along `x`. The next probe is the smallest Ritz value when it falls
+/// inside the bracket and estimates the first root (else the midpoint, and `upper`
+/// before any probe has found a negative eigenvalue; the midpoint too when two probes
+/// have not halved the bracket); once it has converged, two probes at
+/// `estimate * (1 -+ CLOSING)` close the bracket. Every answer is checked by the inertia
+/// counts as the bisection's was: the bracket's width is at most
 /// `CRITICAL_PRECISION * hi`, and the root returned is its midpoint.
 pub fn critical_search(
     tangent: &StaticTangent,
@@ -526,9 +529,13 @@ impl Pencil<'_> {
 
 /// `h w = nu g w` for a small symmetric positive definite `g` (Cholesky `g = L L^T`, then
 /// the symmetric eigenproblem of `L^-1 h L^-T`): the values `nu` and the vectors `w` as
-/// columns (`w[i][k]`), `g`-orthonormal. `None` when `g` is not positive definite.
+/// columns (`w[i][k]`), `g`-orthonormal. `None` when `g` is not positive definite or `h`
+/// not finite.
 fn small_definite_eigen(g: &[Vec<f64>], h: &[Vec<f64>]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     let p = g.len();
+    if !h.iter().flatten().all(|v| v.is_finite()) {
+        return None;
+    }
     let mut l = vec![vec![0.0; p]; p];
     for i in 0..p {
         for j in 0..=i {
