@@ -479,9 +479,10 @@ pub fn analyse(
                     .all(|e| (e - divergence[k]).abs() >= SAME_RANGE_RPM)
             })
             .collect();
+        let known: Vec<InstabilityRange> = ranges.iter().map(|(r, _)| r.clone()).collect();
         let seeds = open
             .par_iter()
-            .map(|&k| diverging_root(reduced, energy, speeds, &divergence, k))
+            .map(|&k| diverging_root(reduced, energy, speeds, &divergence, k, &known))
             .collect::<Result<Vec<_>, _>>()?;
         let windows: Vec<Run> = seeds.into_iter().flatten().collect();
         ranges.extend(
@@ -577,7 +578,8 @@ pub fn analyse(
 
 /// The root that passes through zero at the divergence speed `divergence[k]`, on the side
 /// where it is positive (unstable), as a window to follow: the smallest positive real
-/// root of a full solve just below and just above that speed, with the track whose mode
+/// root of a full solve just below and just above that speed (unless the ranges `known`
+/// already hold as many roots there as are unstable), with the track whose mode
 /// at the nearest grid speed it resembles most (NC2O), followed there continuously. `None` when neither side has one
 /// (a root that touches zero without crossing, or a crossing too close to another to be
 /// resolved).
@@ -587,6 +589,7 @@ fn diverging_root(
     speeds: &[SpeedSolution],
     divergence: &[f64],
     k: usize,
+    known: &[InstabilityRange],
 ) -> Result<Option<Run>, ModalError> {
     let c = divergence[k];
     let (lowest, highest) = match (speeds.first(), speeds.last()) {
@@ -602,6 +605,21 @@ fn diverging_root(
             continue;
         }
         let solution = solve_speed(reduced, energy, side)?;
+        // As many ranges found over this speed as unstable roots: the root that passes
+        // through zero here belongs to one of them (a real pair inside a flutter range,
+        // one of whose roots goes back through zero: seed 164, 25 such speeds).
+        let unstable = solution
+            .modes
+            .iter()
+            .filter(|m| !m.rigid && !m.stable())
+            .count();
+        let over = known
+            .iter()
+            .filter(|r| r.from_rpm <= side && side <= r.to_rpm)
+            .count();
+        if unstable <= over {
+            return Ok(None);
+        }
         let real = |m: &Mode| m.root.im.abs() <= 1e-9 * m.root.norm();
         let Some(root) = solution
             .modes
