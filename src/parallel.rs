@@ -25,6 +25,20 @@ pub fn pair<A: Send, B: Send>(
     rayon::join(f, g)
 }
 
+/// `(f(), g())` for two independent stages (the buckling stage beside the basis): at the
+/// same time (`rayon::join`) when the machine has two cores or more, else one after the
+/// other. Their results do not depend on it.
+pub fn beside<A: Send, B: Send>(
+    f: impl FnOnce() -> A + Send,
+    g: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if cores < 2 {
+        return (f(), g());
+    }
+    rayon::join(f, g)
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

@@ -65,8 +65,11 @@ pub struct Run {
     /// What the user should know that is not an error (one line each, its quantities
     /// typed: shown in the case's units, `Warning::show`).
     pub warnings: Vec<Warning>,
-    /// Seconds spent in each stage, in the order run.
+    /// Seconds spent in each stage, in the order run (the buckling stage runs beside the
+    /// assembly and the modal basis in [`Run::modal`]: its lap is its own seconds).
     pub timings: Vec<(&'static str, f64)>,
+    /// Clock seconds already laid out in laps.
+    accounted: f64,
     /// Leave the buckling stage out of [`Run::statics`] (its critical-WOB bisection is the
     /// largest part of it): for callers that read none of its results nor the warnings,
     /// such as the operating map. No other stage reads it.
@@ -96,6 +99,7 @@ impl Run {
             warnings: Vec::new(),
             timings: Vec::new(),
             skip_buckling: false,
+            accounted: 0.0,
             clock,
         };
         run.lap("model");
@@ -105,33 +109,53 @@ impl Run {
     /// Records the time since the previous lap under `name` (callers time their own
     /// stages, such as plots, with it too).
     pub fn lap(&mut self, name: &'static str) {
-        let total: f64 = self.timings.iter().map(|t| t.1).sum();
-        self.timings
-            .push((name, self.clock.elapsed().as_secs_f64() - total));
+        let now = self.clock.elapsed().as_secs_f64();
+        self.timings.push((name, now - self.accounted));
+        self.accounted = now;
     }
 
-    /// Total seconds so far.
+    /// Records `seconds` under `name` for a stage timed on its own (one run beside
+    /// another); [`Run::sync_laps`] then starts the next lap from the clock.
+    fn push_lap(&mut self, name: &'static str, seconds: f64) {
+        self.timings.push((name, seconds));
+    }
+
+    /// The next lap starts now.
+    fn sync_laps(&mut self) {
+        self.accounted = self.clock.elapsed().as_secs_f64();
+    }
+
+    /// Wall seconds so far (to the last lap).
     pub fn elapsed(&self) -> f64 {
-        self.timings.iter().map(|t| t.1).sum()
+        self.accounted
     }
 
-    /// The static equilibrium with contacts and friction (MODEL.md §5–§6).
+    /// The static equilibrium with contacts and friction (MODEL.md §5–§6), and the
+    /// buckling stage after it.
     pub fn statics(&mut self) -> Result<&StaticSolution, Error> {
+        self.statics_only()?;
+        if self.buckling.is_none() && !self.skip_buckling {
+            let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
+            let b = buckling::analyse(&self.model, st);
+            self.warnings.extend(b.warnings.iter().cloned());
+            self.buckling = Some(b);
+            self.lap("buckling");
+        }
+        self.statics.as_ref().ok_or(Error::Stage("statics"))
+    }
+
+    /// The static equilibrium alone (the buckling stage left for later: [`Run::modal`]
+    /// runs it beside the system matrices and the basis, which do not read it).
+    fn statics_only(&mut self) -> Result<(), Error> {
         if self.statics.is_none() {
             let m = &self.model;
             let st = statics::solve(&m.case, &m.mesh, &m.dofs)?;
             self.warnings
                 .extend(statics::penetration_warning(&m.case, &m.mesh, &st));
-            self.lap("static");
-            if !self.skip_buckling {
-                let b = buckling::analyse(&self.model, &st);
-                self.warnings.extend(b.warnings.iter().cloned());
-                self.buckling = Some(b);
-            }
             self.statics = Some(st);
-            self.lap("buckling");
+            self.lap("static");
         }
-        self.statics.as_ref().ok_or(Error::Stage("statics"))
+        Ok(())
     }
 
     /// The static solution with friction switched the other way, for the figures that
@@ -299,8 +323,6 @@ impl Run {
                     self.model.case.file.display()
                 )));
             }
-            self.statics()?;
-            self.load_knots()?;
             let speed_dependent = self
                 .model
                 .case
@@ -308,13 +330,46 @@ impl Run {
                 .as_ref()
                 .is_some_and(|s| s.varies());
             let (system, basis, reduced) = if speed_dependent {
+                self.statics()?;
+                self.load_knots()?;
                 self.modal_with_load_knots()?
             } else {
+                if self.model.case.speed_loads.is_some() {
+                    // A table whose knots all hold one load: its knots' statics first.
+                    self.statics()?;
+                    self.load_knots()?;
+                } else {
+                    self.statics_only()?;
+                }
                 let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
-                let system = SystemMatrices::new(&self.model, st);
-                self.lap("assembly");
-                let basis = ModalBasis::new(&self.model, &system)?;
-                self.lap("modal_basis");
+                let model = &self.model;
+                let pending = self.buckling.is_none() && !self.skip_buckling;
+                // The buckling stage beside the assembly and the basis (neither reads it):
+                // its laps are its own seconds, so the laps of these three stages can sum
+                // to more than their wall time.
+                let timed = |f: &dyn Fn() -> Option<buckling::Buckling>| {
+                    let clock = Instant::now();
+                    (f(), clock.elapsed().as_secs_f64())
+                };
+                let ((b, tb), (system, ta, basis, tm)) = crate::parallel::beside(
+                    || timed(&|| pending.then(|| buckling::analyse(model, st))),
+                    || {
+                        let clock = Instant::now();
+                        let system = SystemMatrices::new(model, st);
+                        let ta = clock.elapsed().as_secs_f64();
+                        let basis = ModalBasis::new(model, &system);
+                        (system, ta, basis, clock.elapsed().as_secs_f64() - ta)
+                    },
+                );
+                if let Some(b) = b {
+                    self.warnings.extend(b.warnings.iter().cloned());
+                    self.buckling = Some(b);
+                    self.push_lap("buckling", tb);
+                }
+                self.push_lap("assembly", ta);
+                self.push_lap("modal_basis", tm);
+                self.sync_laps();
+                let basis = basis?;
                 let reduced = ReducedSystem::new(&self.model, &system, &basis);
                 self.lap("reduction");
                 (system, basis, reduced)

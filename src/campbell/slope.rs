@@ -29,30 +29,32 @@ pub fn growth_slopes(
     let (c_lo, k_lo) = reduced.at_speed(omega - h);
     let dc = Mat::<f64>::from_fn(n, n, |i, j| (c_hi[(i, j)] - c_lo[(i, j)]) / (2.0 * h));
     let dk = Mat::<f64>::from_fn(n, n, |i, j| (k_hi[(i, j)] - k_lo[(i, j)]) / (2.0 * h));
-    solution
-        .modes
+    // All modes at once: `u_j = k' q_j + r_j c' q_j`, then `m⁻¹ u` (one LU solve with
+    // the real and imaginary parts of every mode as right-hand sides).
+    let modes = &solution.modes;
+    let count = modes.len();
+    let q = |part: fn(&c64) -> f64| Mat::<f64>::from_fn(n, count, |i, j| part(&modes[j].right[i]));
+    let (q_re, q_im) = (q(|z| z.re), q(|z| z.im));
+    let (kr, ki, cr, ci) = (&dk * &q_re, &dk * &q_im, &dc * &q_re, &dc * &q_im);
+    let rhs = Mat::<f64>::from_fn(n, 2 * count, |i, col| {
+        let j = col % count;
+        let r = modes[j].root;
+        // (kr + i ki) + (r.re + i r.im)(cr + i ci)
+        if col < count {
+            kr[(i, j)] + r.re * cr[(i, j)] - r.im * ci[(i, j)]
+        } else {
+            ki[(i, j)] + r.re * ci[(i, j)] + r.im * cr[(i, j)]
+        }
+    });
+    let x = mass_lu.solve(rhs);
+    modes
         .iter()
-        .map(|mode| {
-            let r = mode.root;
-            let (q, _) = mode.right.split_at(n);
-            // u = k' q + r c' q, then m⁻¹ u (real LU, real and imaginary parts).
-            let u: Vec<c64> = (0..n)
-                .map(|i| {
-                    let mut a = c64::new(0.0, 0.0);
-                    let mut b = c64::new(0.0, 0.0);
-                    for (j, qj) in q.iter().enumerate() {
-                        a += *qj * dk[(i, j)];
-                        b += *qj * dc[(i, j)];
-                    }
-                    a + r * b
-                })
-                .collect();
-            let re = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| u[i].re));
-            let im = mass_lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| u[i].im));
+        .enumerate()
+        .map(|(j, mode)| {
             let w2 = &mode.left[n..];
             let mut numerator = c64::new(0.0, 0.0);
-            for i in 0..n {
-                numerator -= w2[i].conj() * c64::new(re[(i, 0)], im[(i, 0)]);
+            for (i, w) in w2.iter().enumerate() {
+                numerator -= w.conj() * c64::new(x[(i, j)], x[(i, count + j)]);
             }
             let denominator = super::sweep::dot_h(&mode.left, &mode.right);
             if denominator.norm() == 0.0 {

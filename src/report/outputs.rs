@@ -125,12 +125,24 @@ impl Outputs {
         if command == Command::Td {
             crate::torque_drag::broomstick::check(&self.run.model).map_err(Error::Input)?;
         }
+        // With a modal basis to make, the buckling stage runs beside it (`Run::modal`);
+        // the static files are still written when the basis fails.
+        let modal = if matches!(command, Command::Modal | Command::Campbell) {
+            let made = self.run.modal().map(|_| ());
+            if self.run.statics.is_none() {
+                return made;
+            }
+            Some(made)
+        } else {
+            None
+        };
         self.statics()?;
         if command == Command::Td {
             self.torque_drag(true)?;
             self.broomstick(progress)?;
         }
-        if matches!(command, Command::Modal | Command::Campbell) {
+        if let Some(made) = modal {
+            made?;
             self.modal()?;
         }
         if command == Command::Campbell {
