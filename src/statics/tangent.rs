@@ -224,16 +224,6 @@ pub enum CriticalFactor {
 /// Relative precision of the critical load factor.
 const CRITICAL_PRECISION: f64 = 1e-7;
 
-/// [`CriticalFactor`] of [`critical_search`].
-pub fn critical_factor(
-    tangent: &StaticTangent,
-    dead: &[f64],
-    unit: &[f64],
-    upper: f64,
-) -> CriticalFactor {
-    critical_search(tangent, dead, unit, upper).factor
-}
-
 /// The critical load factor and its buckling mode.
 #[derive(Debug, Clone)]
 pub struct CriticalSearch {
