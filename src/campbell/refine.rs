@@ -395,11 +395,7 @@ pub fn analyse(
         // 1e-3 rpm either side).
         let turning = |x: f64| -> Result<usize, ModalError> {
             let count = |rpm: f64| -> Result<usize, ModalError> {
-                Ok(solve_speed(reduced, energy, rpm)?
-                    .modes
-                    .iter()
-                    .filter(|m| !m.rigid && !m.stable())
-                    .count())
+                Ok(solve_speed(reduced, energy, rpm)?.unstable_count())
             };
             Ok(count(x + 1e-3)?.saturating_sub(count(x - 1e-3)?))
         };
@@ -608,11 +604,7 @@ fn diverging_root(
         // As many ranges found over this speed as unstable roots: the root that passes
         // through zero here belongs to one of them (a real pair inside a flutter range,
         // one of whose roots goes back through zero: seed 164, 25 such speeds).
-        let unstable = solution
-            .modes
-            .iter()
-            .filter(|m| !m.rigid && !m.stable())
-            .count();
+        let unstable = solution.unstable_count();
         let over = known
             .iter()
             .filter(|r| r.from_rpm <= side && side <= r.to_rpm)

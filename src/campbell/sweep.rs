@@ -97,6 +97,13 @@ pub struct SpeedSolution {
     pub modes: Vec<Mode>,
 }
 
+impl SpeedSolution {
+    /// The unstable roots at this speed (rigid-body roots have no stability to lose).
+    pub fn unstable_count(&self) -> usize {
+        self.modes.iter().filter(|m| !m.stable()).count()
+    }
+}
+
 pub(super) fn dot_h(w: &[c64], z: &[c64]) -> c64 {
     let mut s = c64::new(0.0, 0.0);
     for (a, b) in w.iter().zip(z) {
