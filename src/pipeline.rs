@@ -137,11 +137,16 @@ impl Run {
         if self.buckling.is_none() && !self.skip_buckling {
             let st = self.statics.as_ref().ok_or(Error::Stage("statics"))?;
             let b = buckling::analyse(&self.model, st);
-            self.warnings.extend(b.warnings.iter().cloned());
-            self.buckling = Some(b);
+            self.keep_buckling(b);
             self.lap("buckling");
         }
         self.statics.as_ref().ok_or(Error::Stage("statics"))
+    }
+
+    /// The buckling stage's result and its warnings.
+    fn keep_buckling(&mut self, b: Buckling) {
+        self.warnings.extend(b.warnings.iter().cloned());
+        self.buckling = Some(b);
     }
 
     /// The static equilibrium alone (the buckling stage left for later: [`Run::modal`]
@@ -347,12 +352,12 @@ impl Run {
                 // The buckling stage beside the assembly and the basis (neither reads it):
                 // its laps are its own seconds, so the laps of these three stages can sum
                 // to more than their wall time.
-                let timed = |f: &dyn Fn() -> Option<buckling::Buckling>| {
-                    let clock = Instant::now();
-                    (f(), clock.elapsed().as_secs_f64())
-                };
                 let ((b, tb), (system, ta, basis, tm)) = crate::parallel::beside(
-                    || timed(&|| pending.then(|| buckling::analyse(model, st))),
+                    || {
+                        let clock = Instant::now();
+                        let b = pending.then(|| buckling::analyse(model, st));
+                        (b, clock.elapsed().as_secs_f64())
+                    },
                     || {
                         let clock = Instant::now();
                         let system = SystemMatrices::new(model, st);
@@ -362,8 +367,7 @@ impl Run {
                     },
                 );
                 if let Some(b) = b {
-                    self.warnings.extend(b.warnings.iter().cloned());
-                    self.buckling = Some(b);
+                    self.keep_buckling(b);
                     self.push_lap("buckling", tb);
                 }
                 self.push_lap("assembly", ta);
