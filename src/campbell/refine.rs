@@ -220,7 +220,7 @@ pub fn analyse(
     let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
     let mut brackets = Vec::new();
     let mut critical = Vec::new();
-    let mut peaks = Vec::new();
+    let mut intervals = Vec::new();
     let mut runs = Vec::new();
     // d alpha / d rpm of every mode at every grid speed.
     let mass_lu = reduced.mass.partial_piv_lu();
@@ -312,7 +312,7 @@ pub fn analyse(
                     || mb.frequency_hz < ma.frequency_hz;
                 let low = may_pass_zero((sa, ma), (sb, mb), falling);
                 if (peak || low) && !ma.rigid && !mb.rigid {
-                    peaks.push((t, sa, ma.clone(), sb, peak));
+                    intervals.push((t, sa, ma.clone(), sb, peak));
                 }
             }
             i += 1;
@@ -320,12 +320,13 @@ pub fn analyse(
     }
     let divergence = divergence_speeds(reduced, lowest, highest)?;
     let (refined, ranges) = on_workers(threads, || {
-        // Search the stable intervals where a growth rate may peak above zero.
-        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = peaks
+        // Search the stable intervals where a growth rate may peak above zero, or the
+        // frequency falls low.
+        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = intervals
             .par_iter()
             .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
             .collect();
-        for (r, p) in searched.into_iter().zip(&peaks) {
+        for (r, p) in searched.into_iter().zip(&intervals) {
             if let Some(seed) = r? {
                 runs.push(Run::window(p.0, seed));
             }
