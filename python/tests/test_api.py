@@ -69,7 +69,10 @@ def test_gil_is_released_while_rust_runs(case):
     done = threading.Event()
 
     def work():
-        drillstring.run(case, "modal", threads=1)
+        # Five runs of the modal stage (about 0.2 s each since the buckling stage runs
+        # beside the basis), so that the loop below has about a second to tick in.
+        for _ in range(5):
+            drillstring.run(case, "modal", threads=1)
         done.set()
 
     worker = threading.Thread(target=work)
@@ -81,6 +84,6 @@ def test_gil_is_released_while_rust_runs(case):
         time.sleep(0.001)
     worker.join()
     elapsed = time.perf_counter() - start
-    # A run of about a second: with the GIL held this loop could not tick while Rust ran.
+    # About a second of Rust: with the GIL held this loop could not tick while it ran.
     assert elapsed > 0.2
     assert ticks > 0.3 * elapsed / 0.002, (ticks, elapsed)
