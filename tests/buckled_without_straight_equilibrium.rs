@@ -73,8 +73,13 @@ fn the_buckled_search_runs_when_newton_finds_no_straight_equilibrium() {
     // Buckled over the vertical pipe just above the KOP.
     let ranges = &buckling.buckled_ranges;
     println!("buckled ranges {ranges:?}");
+    // The helix ends within half its local pitch `2π sqrt(2 EI / F_kop)` (29 m) above the
+    // KOP: the range spans the elements whose contact point swings or turns (issue 25).
+    let half_pitch = PI * (2.0 * e * inertia / f_kop).sqrt();
     assert!(
-        ranges.iter().any(|r| r.0 < 1200.0 && r.1 > 1240.0),
+        ranges
+            .iter()
+            .any(|r| r.0 < 1200.0 && r.1 > 1250.0 - half_pitch),
         "no buckled range just above the KOP: {ranges:?}"
     );
 

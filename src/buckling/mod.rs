@@ -50,7 +50,13 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
         Some(departure) => {
             let ranges = states::ranges_of_buckled_shape(model, statics, departure);
             states::states_from_geometry(model, statics, &ranges, &mut elements);
-            ranges
+            // The ranges span the elements the geometry finds buckled in them.
+            let inside: Vec<states::ElementState> = elements
+                .iter()
+                .filter(|e| ranges.iter().any(|r| e.md_top >= r.0 && e.md_bottom <= r.1))
+                .cloned()
+                .collect();
+            states::ranges_past_sinusoidal(&inside)
         }
         None => states::ranges_past_sinusoidal(&elements),
     };
@@ -80,10 +86,10 @@ pub fn analyse(model: &Model, statics: &StaticSolution) -> Buckling {
             .then(md_list())
             .text(" (buckled_ranges)"),
         );
-        if stability.friction_fraction < 1.0 {
+        if stability.push_left_out > 0 {
             warnings.push(format!(
-                "the buckled equilibrium holds with only {:.0} % of the friction coefficients (no static equilibrium was found with more: the circumferential friction of a rotating string turns a helix about the hole, and a vertical hole does not hold it; the string would whirl): its contact friction, torque and drag are those of that fraction",
-                100.0 * stability.friction_fraction
+                "the rotating buckled string: at {} node(s) that buckled away from the straight equilibrium the circumferential friction acts by its torque and leaves out its lateral push, which nothing holds there (a helix turning about the hole); torque and drag carry the full friction (docs/buckling.md)",
+                stability.push_left_out
             ).into());
         }
     }

@@ -123,7 +123,8 @@ pub fn ranges_of_buckled_shape(
     let mut ranges: Vec<(f64, f64)> = Vec::new();
     for (e, el) in model.mesh.elements.iter().enumerate() {
         let moved = |k: usize| departure.get(k).is_some_and(|&d| d > DEPARTED);
-        if !(moved(el.top) && moved(el.bottom)) {
+        // An element in tension is never buckled, however far its neighbours moved it.
+        if !(moved(el.top) && moved(el.bottom)) || statics.axial_force[e] >= 0.0 {
             continue;
         }
         let compression = -statics.axial_force[e];
@@ -142,13 +143,18 @@ pub fn ranges_of_buckled_shape(
     ranges
 }
 
+/// The least swing of the contact angle (rad) over a pitch of a buckled element: a string
+/// lying on the wall at one angle, as the rotating friction sets it, swings by none.
+const SWING: f64 = 0.2;
+
 /// The state of the elements of a solved buckled shape, read from the geometry (the
 /// buckling issue: "from the solved geometry where the string is buckled"): in each range
 /// of `ranges`, an element whose contact angle `atan2(v, u)` turns, over a window of one
 /// local helical pitch `p = 2π sqrt(2 EI / |F|)` (Lubinski) centred on it, at a rate of at
 /// least half a turn a pitch is `helical`; one that does not (the angle swings back and
-/// forth, a snake on the wall) is `sinusoidal`. Elements outside the ranges keep their
-/// state from the force.
+/// forth, a snake on the wall) is `sinusoidal`; one in tension, or whose contact angle
+/// swings by less than [`SWING`] over the window, is not buckled. Elements outside the
+/// ranges keep their state from the force.
 pub fn states_from_geometry(
     model: &Model,
     statics: &StaticSolution,
@@ -183,9 +189,13 @@ pub fn states_from_geometry(
             .iter_mut()
             .filter(|s| s.md_top >= top && s.md_bottom <= bottom)
         {
+            if state.axial_force >= 0.0 {
+                state.state = State::None;
+                continue;
+            }
             let el = &mesh.elements[state.element];
             let ei = el.section.young_modulus * el.section.inertia;
-            let compression = (-state.axial_force).max(f64::MIN_POSITIVE);
+            let compression = -state.axial_force;
             let pitch = 2.0 * std::f64::consts::PI * (2.0 * ei / compression).sqrt();
             let middle = 0.5 * (state.md_top + state.md_bottom);
             let window: Vec<usize> = (0..nodes.len())
@@ -194,6 +204,15 @@ pub fn states_from_geometry(
             let (Some(&first), Some(&last)) = (window.first(), window.last()) else {
                 continue;
             };
+            // Lying at one angle (set by the weight and the rotating friction) is not
+            // buckled: the contact point must swing or turn over the window.
+            let (low, high) = angle[first..=last]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            if high - low < SWING {
+                state.state = State::None;
+                continue;
+            }
             let length = md[last] - md[first];
             let rate = if length > 0.0 {
                 (angle[last] - angle[first]).abs() / length

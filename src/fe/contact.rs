@@ -128,6 +128,17 @@ impl ContactLaw {
         mu_axial: f64,
         re: f64,
     ) -> NodeContact {
+        self.evaluate_split(u, v, j0, [mu, mu, mu_axial], re)
+    }
+
+    /// [`ContactLaw::evaluate_sliding`] with the circumferential friction's two effects
+    /// given apart, `mu = [push, torque, axial]`: the lateral push `-push f e_t` of the
+    /// circumferential friction on the node, its torque `-torque f Re` about the node's
+    /// axis, and the axial friction `axial f`. The static solution of a rotating helix in
+    /// a vertical hole keeps the torque and leaves out the push, which nothing there holds
+    /// (MODEL.md §13, docs/buckling.md).
+    pub fn evaluate_split(&self, u: f64, v: f64, j0: f64, mu: [f64; 3], re: f64) -> NodeContact {
+        let [push, mu, mu_axial] = mu;
         let r = (u * u + v * v).sqrt();
         let gap = r - j0;
         let j = j0.max(1e-7);
@@ -168,8 +179,8 @@ impl ContactLaw {
         };
         // d e_r = (e_t e_t^T) / r ; d e_t = -(e_r e_t^T) / r.
         let normal_jacobian = sum(&[outer(er, er, -df), outer(et, et, -f / r)]);
-        let friction_jacobian = sum(&[outer(et, er, -mu * df), outer(er, et, mu * f / r)]);
-        let force = [-f * er[0] - mu * f * et[0], -f * er[1] - mu * f * et[1]];
+        let friction_jacobian = sum(&[outer(et, er, -push * df), outer(er, et, push * f / r)]);
+        let force = [-f * er[0] - push * f * et[0], -f * er[1] - push * f * et[1]];
         NodeContact {
             gap,
             normal_force: f,

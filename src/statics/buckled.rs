@@ -32,6 +32,11 @@ const MIN_FRICTION_STEP: f64 = 1.0 / 64.0;
 /// converges takes a few tens).
 const FRICTION_STAGE_ITERATIONS: usize = 60;
 
+/// A node that the buckled equilibrium moved farther than this fraction of its clearance
+/// from the straight one has buckled away from it (the push of its rotating friction is
+/// left out).
+pub(super) const BUCKLED_DEPARTURE: f64 = 0.5;
+
 /// Steps the search may take.
 const MAX_STEPS: usize = 400;
 
@@ -99,13 +104,16 @@ impl Search<'_> {
         straight: &[f64],
         mode: &[f64],
         iterations: &mut usize,
-    ) -> Result<(Converged, f64), NotFound> {
+    ) -> Result<(Converged, usize, Vec<f64>), NotFound> {
         let problem = self.problem;
-        let with_friction = |fraction: f64| Problem {
+        // The friction of a stage: the torque and the axial drag scaled by `fraction`,
+        // the lateral push of the circumferential friction by `push` at each node.
+        let with_friction = |fraction: f64, push: &[f64]| Problem {
             mesh: problem.mesh,
             dofs: problem.dofs,
             candidates: problem.candidates.clone(),
             friction: problem.friction.iter().map(|mu| fraction * mu).collect(),
+            push: push.to_vec(),
             axial_friction: problem
                 .axial_friction
                 .iter()
@@ -114,7 +122,8 @@ impl Search<'_> {
             loads: problem.loads.clone(),
             load_norm: problem.load_norm,
         };
-        let frictionless = with_friction(0.0);
+        let no_push = vec![0.0; problem.push.len()];
+        let frictionless = with_friction(0.0, &no_push);
         let search = Search {
             problem: &frictionless,
             ..*self
@@ -161,7 +170,7 @@ impl Search<'_> {
             };
             d = stage.descend(&d, None, hand_over, iterations)?;
         }
-        let mut converged = newton(
+        let converged = newton(
             &frictionless,
             &solver.final_law,
             solver.stiffness,
@@ -181,41 +190,68 @@ impl Search<'_> {
             .chain(&problem.axial_friction)
             .all(|&mu| mu == 0.0)
         {
-            return Ok((converged, 1.0));
+            return Ok((converged, 0, problem.push.clone()));
         }
-        // Continuation on the friction coefficients, the step halved on a failure.
-        let (mut done, mut step) = (0.0, FRICTION_STEP);
-        while done < 1.0 {
-            let fraction = (done + step).min(1.0);
-            let stage = with_friction(fraction);
-            let stage_settings = super::NewtonSettings {
-                max_iterations: solver
-                    .settings
-                    .max_iterations
-                    .min(FRICTION_STAGE_ITERATIONS),
-                ..solver.settings
-            };
-            match newton(
-                &stage,
-                &solver.final_law,
-                solver.stiffness,
-                converged.displacements.clone(),
-                &stage_settings,
-                iterations,
-            ) {
-                Ok(next) => {
-                    converged = next;
-                    done = fraction;
-                    step = (1.5 * step).min(1.0);
+        // The lateral push of the circumferential friction acts where the string stays
+        // where the straight equilibrium had it (held there by its weight or the bend, as
+        // anywhere else) and is left out where it buckled away from it: a helix turning
+        // about a vertical hole has nothing that holds that push, and the turn it gives
+        // all contact points alike has no static equilibrium (MODEL.md §13). The torque
+        // and the axial drag of every contact act in full (docs/buckling.md).
+        let push: Vec<f64> = self
+            .departure(straight, &converged.displacements)
+            .iter()
+            .zip(&problem.push)
+            .map(|(&moved, &p)| if moved > BUCKLED_DEPARTURE { 0.0 } else { p })
+            .collect();
+        // Continuation on the friction coefficients (torque and drag first, then the
+        // push), the step halved on a failure; the case's friction must be reached.
+        let stage_settings = super::NewtonSettings {
+            max_iterations: solver
+                .settings
+                .max_iterations
+                .min(FRICTION_STAGE_ITERATIONS),
+            ..solver.settings
+        };
+        let converged = continuation(
+            solver,
+            &stage_settings,
+            |fraction| with_friction(fraction, &no_push),
+            converged,
+            "friction's torque and drag",
+            iterations,
+        )?;
+        let converged = continuation(
+            solver,
+            &stage_settings,
+            |fraction| {
+                let scaled: Vec<f64> = push.iter().map(|p| fraction * p).collect();
+                with_friction(1.0, &scaled)
+            },
+            converged,
+            "lateral push of the rotating friction where the string did not buckle",
+            iterations,
+        )?;
+        let held = push.iter().zip(&problem.push).filter(|(a, b)| a < b).count();
+        Ok((converged, held, push))
+    }
+
+    /// Each node's lateral distance between `a` and `b` (free dofs), as a fraction of its
+    /// clearance (0 for a node that cannot touch).
+    pub(super) fn departure(&self, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let (mesh, dofs) = (self.problem.mesh, self.problem.dofs);
+        (0..mesh.nodes.len())
+            .map(|k| {
+                let (Some(iu), Some(iv)) = (dofs.free_index[6 * k], dofs.free_index[6 * k + 1])
+                else {
+                    return 0.0;
+                };
+                if !self.problem.candidates[k] {
+                    return 0.0;
                 }
-                Err(_) if step > MIN_FRICTION_STEP => step *= 0.5,
-                // No static equilibrium with more friction (in a vertical hole nothing
-                // holds a helix against the turn its friction forces give it: the string
-                // whirls): the last one found, said in the warnings.
-                Err(_) => return Ok((converged, done)),
-            }
-        }
-        Ok((converged, 1.0))
+                (b[iu] - a[iu]).hypot(b[iv] - a[iv]) / mesh.nodes[k].clearance.max(1e-6)
+            })
+            .collect()
     }
 
     /// From the unstable equilibrium `straight` and its lowest mode `mode` (free dofs), an
@@ -350,4 +386,46 @@ impl Search<'_> {
         }
         Ok(())
     }
+}
+
+/// Continuation on a fraction of the friction from 0 to 1 (`stage_of` the problem at a
+/// fraction), each stage from the last, the step halved on a failure: the equilibrium
+/// with the whole of it, or why none was found (`what` names what was being added).
+fn continuation<'a>(
+    solver: &super::Solver,
+    settings: &super::NewtonSettings,
+    stage_of: impl Fn(f64) -> Problem<'a>,
+    converged: Converged,
+    what: &str,
+    iterations: &mut usize,
+) -> Result<Converged, NotFound> {
+    let (mut converged, mut done, mut step) = (converged, 0.0, FRICTION_STEP);
+    while done < 1.0 {
+        let fraction = (done + step).min(1.0);
+        match newton(
+            &stage_of(fraction),
+            &solver.final_law,
+            solver.stiffness,
+            converged.displacements.clone(),
+            settings,
+            iterations,
+        ) {
+            Ok(next) => {
+                converged = next;
+                done = fraction;
+                step = (1.5 * step).min(1.0);
+            }
+            Err(_) if step > MIN_FRICTION_STEP => step *= 0.5,
+            Err(e) => {
+                return Err(NotFound {
+                    reason: format!(
+                        "the buckled string holds only {:.0} % of the {what} ({})",
+                        100.0 * done,
+                        e.describe()
+                    ),
+                })
+            }
+        }
+    }
+    Ok(converged)
 }

@@ -23,6 +23,7 @@
 //! motions nothing holds); here: the errors, the solution and the continuation driver.
 
 mod buckled;
+mod continuation;
 mod forces;
 mod loads;
 mod newton;
@@ -57,6 +58,16 @@ pub enum StaticError {
         iterations: usize,
         residual: f64,
         worst: String,
+    },
+    #[error("{message}")]
+    LockUp {
+        message: String,
+        /// The largest WOB with an equilibrium (N; 0 for an operation without WOB).
+        max_wob: f64,
+        /// The hook load at that equilibrium (N).
+        surface_load: f64,
+        /// Where the compression is largest at that equilibrium (MD, m).
+        md: f64,
     },
     #[error("static equilibrium: the loads push the string along a rigid-body motion that no constraint or support holds ({motion}; unbalanced force {force:.3e} N): add [[constraints]] or [[supports]], or remove the load")]
     Unheld { motion: String, force: f64 },
@@ -105,9 +116,9 @@ pub struct Stability {
     /// The string buckled: the straight equilibrium was unstable and this solution is
     /// the stable one in contact reached from it (`buckled`).
     pub buckled: bool,
-    /// The fraction of the friction coefficients the buckled equilibrium was solved with
-    /// (1 unless the continuation on friction stopped short: `buckled`).
-    pub friction_fraction: f64,
+    /// Nodes of a rotating buckled section whose circumferential friction acts by its
+    /// torque alone, its lateral push left out (MODEL.md §13, `buckled`).
+    pub push_left_out: usize,
     /// Why no buckled equilibrium was found, when the straight one is unstable and the
     /// search for it failed (the solution is then the unstable one).
     pub search_failure: Option<String>,
@@ -182,6 +193,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         mesh,
         dofs,
         candidates,
+        push: vec![1.0; mesh.nodes.len()],
         friction,
         axial_friction,
         loads,
@@ -279,7 +291,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         Ok((converged, stages)) => (converged, stages, None),
         Err(e @ StaticError::NotConverged { .. }) if case.contact.enabled => (
             Converged {
-                displacements: d,
+                displacements: d.clone(),
                 residual: f64::NAN,
                 floor: f64::NAN,
             },
@@ -317,10 +329,10 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         unit.iter().all(|f| f.is_finite()).then_some(unit)
     });
     let straight_tangent = std::sync::Arc::new(tangent.clone());
-    let straight_full = full.clone();
+    let mut straight_full = full.clone();
     let (mut residual, mut residual_floor) = (residual, residual_floor);
     let mut buckled = false;
-    let mut friction_fraction = 1.0;
+    let mut push_left_out = 0;
     // Past buckling: the stable equilibrium in contact with the wall (see `buckled`). A
     // search may end on another unstable equilibrium (a planar shape above which the helix
     // lies): it starts again from there, a few times.
@@ -346,8 +358,8 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         };
         let start = dofs.restrict(&full);
         match search.equilibrium(&solver, &start, mode, &mut iterations) {
-            Ok((polished, fraction)) => {
-                friction_fraction = fraction;
+            Ok((polished, left_out, _)) => {
+                push_left_out = left_out;
                 (full, state, _, _, negative, lowest) = stability_at(&polished.displacements);
                 residual = polished.residual;
                 residual_floor = polished.floor;
@@ -359,10 +371,35 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
             }
         }
     }
-    let straight_found = straight_failure.is_none();
+    let mut straight_found = straight_failure.is_none();
     if let Some(failure) = straight_failure {
         if !buckled || search_failure.is_some() {
-            return Err(failure);
+            // No equilibrium from the start, straight or buckled: the loads reached in
+            // steps from the hanging string (`continuation`).
+            let run = continuation::Continuation {
+                problem: &problem,
+                bit_loads: bit_load_vector(case, mesh, coupling, &parts),
+                search: buckled::Search {
+                    problem: &problem,
+                    law: final_law,
+                    stiffness: &stiffness,
+                    elastic: &k_a,
+                    geometric: &geometric,
+                    static_stiffness: &static_stiffness,
+                },
+                elastic: &k_a,
+            };
+            let reached = run.run(&solver, d.clone(), &mut iterations).map_err(|stopped| {
+                lock_up(case, mesh, dofs, &static_stiffness, &problem, tension, &failure, &stopped)
+            })?;
+            (full, state, _, _, negative, lowest) = stability_at(&reached.converged.displacements);
+            residual = reached.converged.residual;
+            residual_floor = reached.converged.floor;
+            buckled = reached.buckled;
+            push_left_out = reached.push_left_out;
+            straight_full = dofs.expand(&reached.straight);
+            search_failure = None;
+            straight_found = !reached.buckled;
         }
     }
     // A search that ended on an unstable equilibrium leaves it, not the straight one: the
@@ -386,7 +423,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     let stability = Stability {
         buckled,
         search_failure,
-        friction_fraction,
+        push_left_out,
         departure,
         negative,
         unstable_md,
@@ -427,6 +464,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
 
 /// What the Newton solves of one case share: the problem, the case's contact law and
 /// stopping rules, and the stiffness of an iterate.
+#[derive(Clone, Copy)]
 struct Solver<'a> {
     problem: &'a Problem<'a>,
     final_law: ContactLaw,
@@ -644,4 +682,96 @@ pub fn penetration_warning(
             .value(Quantity::Stiffness, case.contact.stiffness, 0)
             .text("): the contact law's compliance, which grows with the force a node carries and so with the element length; shorter elements there or a stiffer contact.stiffness reduce it"),
     )
+}
+
+/// The loads of the operation's bit (WOB, TOB) alone, full vector: the case's loads less
+/// those of the same case with no bit load.
+fn bit_load_vector(
+    case: &Case,
+    mesh: &Mesh,
+    coupling: Coupling,
+    parts: &crate::model::parts::Parts,
+) -> Vec<f64> {
+    let mut unloaded = case.clone();
+    unloaded.loads.wob = 0.0;
+    unloaded.loads.tob = 0.0;
+    unloaded.statics.off_bottom_torque = 0.0;
+    let all = loads_with_parts(case, mesh, coupling, parts);
+    let without = loads_with_parts(&unloaded, mesh, coupling, parts);
+    all.iter().zip(&without).map(|(a, b)| a - b).collect()
+}
+
+/// The one-line error of a continuation that stopped short of the case's loads: lock-up
+/// with the largest WOB that reaches the bit (on bottom), or the share of the friction
+/// the string holds (off bottom), with the hook load and the MD of the largest
+/// compression at the last equilibrium.
+#[allow(clippy::too_many_arguments)]
+fn lock_up(
+    case: &Case,
+    mesh: &Mesh,
+    dofs: &DofMap,
+    static_stiffness: &StaticStiffness,
+    problem: &Problem,
+    tension: bool,
+    direct: &StaticError,
+    stopped: &continuation::Stopped,
+) -> StaticError {
+    let full = dofs.expand(&stopped.displacements);
+    let (axial, _) = element_forces(mesh, Coupling::AxisFollowingTorsion, &full);
+    let (hook_load, _) = top_reaction(
+        static_stiffness,
+        &full,
+        tension.then_some(axial[0]),
+        &problem.loads,
+    );
+    let (peak, compression) = axial
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(e, &f)| (e, f))
+        .unwrap_or((0, 0.0));
+    let md = mesh
+        .elements
+        .get(peak)
+        .map(|el| 0.5 * (el.md_top + el.md_bottom))
+        .unwrap_or(0.0);
+    let wob = case.statics.bit_loads(&case.loads).0;
+    let fraction = stopped.fraction;
+    let axial_friction = problem.axial_friction.iter().any(|&mu| mu != 0.0);
+    let at_last = format!(
+        "at a hook load of {:.1} kN, the compression largest ({:.1} kN) at MD {:.1} m",
+        hook_load / 1e3,
+        -compression.min(0.0) / 1e3,
+        md
+    );
+    let message = match (axial_friction, wob > 0.0) {
+        // Axial drag in the string: past the last equilibrium the friction takes what the
+        // surface pushes (lock-up).
+        (true, true) => format!(
+            "loads.wob: lock-up: the surface cannot push {:.1} kN to the bit with the friction given; the largest WOB with a static equilibrium is {:.1} kN ({:.1} % of it), {at_last} (the next load step: {})",
+            wob / 1e3,
+            fraction * wob / 1e3,
+            100.0 * fraction,
+            stopped.reason
+        ),
+        (true, false) => format!(
+            "static equilibrium of {}: lock-up: the string holds only {:.1} % of its friction factors, {at_last} (the next load step: {})",
+            case.statics.operation.name(),
+            100.0 * fraction,
+            stopped.reason
+        ),
+        // No axial drag: nothing physical stops the load; the solver did.
+        (false, _) => format!(
+            "{direct}; continuation in the load from the hanging string then stopped at {:.1} % of the bit loads (WOB {:.1} kN), {at_last}: {}",
+            100.0 * fraction,
+            fraction * wob / 1e3,
+            stopped.reason
+        ),
+    };
+    StaticError::LockUp {
+        message,
+        max_wob: fraction * wob,
+        surface_load: hook_load,
+        md,
+    }
 }

@@ -7,6 +7,7 @@ use crate::linalg::band::BandMatrix;
 use crate::model::dofs::DofMap;
 
 /// Stopping rules of one Newton solve.
+#[derive(Clone, Copy)]
 pub(super) struct NewtonSettings {
     /// Relative step `|delta d| / |d|` under which (with a small residual) it has converged.
     pub(super) tolerance: f64,

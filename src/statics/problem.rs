@@ -21,6 +21,10 @@ pub(super) struct Problem<'a> {
     /// Circumferential friction coefficient of each node (`mu` times the operation's
     /// circumferential share).
     pub(super) friction: Vec<f64>,
+    /// The fraction of each node's circumferential friction whose lateral push acts
+    /// (1, but where a rotating buckled string cannot hold it: `buckled`); its torque
+    /// always acts in full.
+    pub(super) push: Vec<f64>,
     /// Signed axial friction coefficient of each node (`mu` times the axial share,
     /// downhole positive).
     pub(super) axial_friction: Vec<f64>,
@@ -43,12 +47,15 @@ impl Problem<'_> {
             for (k, c) in (first..).zip(out.iter_mut()) {
                 let node = &self.mesh.nodes[k];
                 *c = if self.candidates[k] {
-                    law.evaluate_sliding(
+                    law.evaluate_split(
                         full[6 * k],
                         full[6 * k + 1],
                         node.clearance,
-                        self.friction[k],
-                        self.axial_friction[k],
+                        [
+                            self.push[k] * self.friction[k],
+                            self.friction[k],
+                            self.axial_friction[k],
+                        ],
                         node.outer_radius,
                     )
                 } else {
