@@ -124,7 +124,10 @@ fn a_rotating_helix_in_a_vertical_hole_keeps_its_torque() {
     );
     let (model, st) = common::statics_of("vertical_helix.toml", &text);
     assert!(st.stability.buckled, "not buckled");
-    assert!(!st.stability.is_unstable(), "the buckled equilibrium is unstable");
+    assert!(
+        !st.stability.is_unstable(),
+        "the buckled equilibrium is unstable"
+    );
     // Torque: TOB plus the friction torques of every contact, with the case's mu.
     let mut friction_torque = 0.0;
     for (k, c) in st.contacts.iter().enumerate() {
@@ -169,7 +172,10 @@ fn a_rotating_helix_in_a_vertical_hole_keeps_its_torque() {
     );
     assert_eq!(b.buckled_ranges.len(), 1, "{:?}", b.buckled_ranges);
     let (top, bottom) = b.buckled_ranges[0];
-    assert!(bottom > length - 5.0, "the range ends above the bit: {bottom}");
+    assert!(
+        bottom > length - 5.0,
+        "the range ends above the bit: {bottom}"
+    );
     assert!(
         top >= neutral_md - 1.0 && top <= helical_md + 1.0,
         "the range starts at {top}, outside [{neutral_md}, {helical_md}]"

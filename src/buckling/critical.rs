@@ -8,8 +8,8 @@ use crate::statics::tangent::{self, CriticalFactor};
 use crate::statics::StaticSolution;
 use crate::Model;
 
-/// The search goes up to this many times the case's WOB (MODEL.md §12), or the string's
-/// buoyed weight when the case has no WOB.
+/// The search goes up to this many times the string's buoyed weight, or the case's WOB
+/// where that is larger.
 pub const RANGE: f64 = 10.0;
 
 /// The critical WOB, or why there is none.
@@ -57,13 +57,12 @@ pub fn critical_wob(model: &Model, statics: &StaticSolution) -> CriticalWob {
         .iter()
         .map(|el| crate::statics::buoyed_weight(&model.case, &el.section).abs() * el.length)
         .sum();
-    let (upper, scale_name) = if wob > 0.0 {
+    // Not tied to the case's WOB (issue 25): up to ten times the string's weight, or the
+    // case's WOB where that is larger.
+    let (upper, scale_name) = if wob > weight {
         (RANGE * wob, "the case's WOB")
     } else {
-        (
-            RANGE * weight,
-            "the string's buoyed weight (the case has no WOB)",
-        )
+        (RANGE * weight, "the string's buoyed weight")
     };
     if upper.is_nan() || upper <= 0.0 {
         return CriticalWob::none(

@@ -208,7 +208,9 @@ pub fn states_from_geometry(
             // buckled: the contact point must swing or turn over the window.
             let (low, high) = angle[first..=last]
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
             if high - low < SWING {
                 state.state = State::None;
                 continue;

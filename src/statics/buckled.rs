@@ -232,7 +232,11 @@ impl Search<'_> {
             "lateral push of the rotating friction where the string did not buckle",
             iterations,
         )?;
-        let held = push.iter().zip(&problem.push).filter(|(a, b)| a < b).count();
+        let held = push
+            .iter()
+            .zip(&problem.push)
+            .filter(|(a, b)| a < b)
+            .count();
         Ok((converged, held, push))
     }
 

@@ -93,7 +93,12 @@ impl Continuation<'_> {
             .search
             .static_stiffness
             .axial_forces(problem.mesh, &full);
-        let t = StaticTangent::new(problem, self.elastic, self.search.geometric.clone(), &state.nodes);
+        let t = StaticTangent::new(
+            problem,
+            self.elastic,
+            self.search.geometric.clone(),
+            &state.nodes,
+        );
         let k_t = t.at(&axial);
         match tangent::inertia_near(&k_t) {
             Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0).map(|(_, phi)| phi),
@@ -183,9 +188,17 @@ impl Continuation<'_> {
                         // node it has taken away from the straight equilibrium.
                         let moved = self.search.departure(&straight, &c.displacements);
                         for ((p, &m), &cap) in push.iter_mut().zip(&moved).zip(&self.problem.push) {
-                            *p = if m > buckled::BUCKLED_DEPARTURE { 0.0 } else { cap };
+                            *p = if m > buckled::BUCKLED_DEPARTURE {
+                                0.0
+                            } else {
+                                cap
+                            };
                         }
-                        push_left_out = push.iter().zip(&self.problem.push).filter(|(a, b)| a < b).count();
+                        push_left_out = push
+                            .iter()
+                            .zip(&self.problem.push)
+                            .filter(|(a, b)| a < b)
+                            .count();
                     }
                     converged = c;
                     t = next;
@@ -209,5 +222,3 @@ impl Continuation<'_> {
         })
     }
 }
-
-

@@ -170,6 +170,26 @@ const BUCKLED_ROUNDS: usize = 3;
 
 /// Solves the static equilibrium of `case` on `mesh` with constraints `dofs`.
 pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, StaticError> {
+    solve_from(case, mesh, dofs, None)
+}
+
+/// [`solve`] with Newton started from the displacements of `start` (an equilibrium of
+/// the same mesh and dofs under nearby loads) instead of the string on the well axis.
+pub fn solve_from(
+    case: &Case,
+    mesh: &Mesh,
+    dofs: &DofMap,
+    start: Option<&StaticSolution>,
+) -> Result<StaticSolution, StaticError> {
+    solve_with(case, mesh, dofs, start)
+}
+
+fn solve_with(
+    case: &Case,
+    mesh: &Mesh,
+    dofs: &DofMap,
+    start: Option<&StaticSolution>,
+) -> Result<StaticSolution, StaticError> {
     let coupling = Coupling::AxisFollowingTorsion;
     let friction_on = case.statics.friction;
     let candidates: Vec<bool> = (0..mesh.nodes.len())
@@ -238,8 +258,11 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
     };
 
-    let d = start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
-        .map_err(singular)?;
+    let d = match start {
+        Some(st) if st.displacements.len() == mesh.dof_count() => dofs.restrict(&st.displacements),
+        _ => start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
+            .map_err(singular)?,
+    };
 
     let geometric = static_stiffness.geometric(mesh, dofs, &k_a);
     let tension = case.statics.tension_stiffening;
@@ -389,9 +412,20 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
                 },
                 elastic: &k_a,
             };
-            let reached = run.run(&solver, d.clone(), &mut iterations).map_err(|stopped| {
-                lock_up(case, mesh, dofs, &static_stiffness, &problem, tension, &failure, &stopped)
-            })?;
+            let reached = run
+                .run(&solver, d.clone(), &mut iterations)
+                .map_err(|stopped| {
+                    lock_up(
+                        case,
+                        mesh,
+                        dofs,
+                        &static_stiffness,
+                        &problem,
+                        tension,
+                        &failure,
+                        &stopped,
+                    )
+                })?;
             (full, state, _, _, negative, lowest) = stability_at(&reached.converged.displacements);
             residual = reached.converged.residual;
             residual_floor = reached.converged.floor;
@@ -745,17 +779,18 @@ fn lock_up(
         md
     );
     let message = match (axial_friction, wob > 0.0) {
-        // Axial drag in the string: past the last equilibrium the friction takes what the
-        // surface pushes (lock-up).
+        // Axial drag in the string: past the last equilibrium the friction may take what
+        // the surface pushes (lock-up), or Newton stalled on the buckled string: the line
+        // says which is known.
         (true, true) => format!(
-            "loads.wob: lock-up: the surface cannot push {:.1} kN to the bit with the friction given; the largest WOB with a static equilibrium is {:.1} kN ({:.1} % of it), {at_last} (the next load step: {})",
-            wob / 1e3,
+            "loads.wob: no static equilibrium above a WOB of {:.1} kN ({:.1} % of the {:.1} kN asked) with the friction given: lock-up, or the solver stalled in the buckled pipe (compare the soft string of td.csv); at that WOB {at_last} (the next load step: {})",
             fraction * wob / 1e3,
             100.0 * fraction,
+            wob / 1e3,
             stopped.reason
         ),
         (true, false) => format!(
-            "static equilibrium of {}: lock-up: the string holds only {:.1} % of its friction factors, {at_last} (the next load step: {})",
+            "static equilibrium of {}: none found with more than {:.1} % of the friction factors: lock-up, or the solver stalled in the buckled pipe (compare the soft string of td.csv); there {at_last} (the next load step: {})",
             case.statics.operation.name(),
             100.0 * fraction,
             stopped.reason

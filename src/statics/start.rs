@@ -75,9 +75,11 @@ fn low_side_start(case: &Case, mesh: &Mesh, dofs: &DofMap, candidates: &[bool], 
         let meeting: Vec<usize> = above.into_iter().chain(below).collect();
         let count = meeting.len() as f64;
         let tension = meeting.iter().map(|&e| axial[e]).sum::<f64>() / count;
-        let weight_per_length =
-            meeting.iter().map(|&e| buoyed_weight(case, &mesh.elements[e].section)).sum::<f64>()
-                / count;
+        let weight_per_length = meeting
+            .iter()
+            .map(|&e| buoyed_weight(case, &mesh.elements[e].section))
+            .sum::<f64>()
+            / count;
         let bending = meeting
             .iter()
             .map(|&e| {
@@ -101,8 +103,8 @@ fn low_side_start(case: &Case, mesh: &Mesh, dofs: &DofMap, candidates: &[bool], 
         );
         let local = vec3::mul_vec(frame, global);
         let load = local[0].hypot(local[1]);
-        let sag = load * SPAN_M * SPAN_M
-            / (8.0 * tension.max(0.0) + 384.0 * bending / (SPAN_M * SPAN_M));
+        let sag =
+            load * SPAN_M * SPAN_M / (8.0 * tension.max(0.0) + 384.0 * bending / (SPAN_M * SPAN_M));
         if !(load > 0.0 && sag > node.clearance) {
             continue;
         }
