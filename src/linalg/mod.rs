@@ -1,8 +1,7 @@
-//! Linear algebra the stages share: band matrices (real and complex) and their factorizations, the
+//! Linear algebra the stages share: band matrices (one storage for real and complex scalars) and their factorizations, the
 //! symmetric banded eigensolver, the small quadratic eigenproblem, 3-vectors.
 
 pub mod band;
-pub mod complex_band;
 pub mod dense_eigen;
 pub mod projection;
 pub mod quadratic;

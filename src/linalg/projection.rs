@@ -5,7 +5,7 @@ use faer::{Mat, MatRef};
 
 /// A modal basis stored row by row (`n × m`, a dof of every mode side by side), the
 /// layout in which the band products of the projections stream through contiguous memory
-/// (`BandMatrix::mul_rows`). Built once for all the projections on the same basis.
+/// (`BandMatrix::mul_rows_of`). Built once for all the projections on the same basis.
 pub struct RowBasis {
     rows: usize,
     modes: usize,

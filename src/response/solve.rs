@@ -11,16 +11,18 @@
 //! diagonal), so that it converges to the full solve as the basis grows.
 
 use crate::campbell::ReducedSystem;
-use crate::linalg::band::{BandMatrix, FactorError};
-use crate::linalg::complex_band::{BandTerms, ComplexBand, ComplexBandLu};
+use crate::linalg::band::{
+    max_size, BandMatrix, BandTerms, ComplexBand, ComplexBandLu, FactorError,
+};
 use crate::linalg::projection::RowBasis;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::Model;
+use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 
 /// Threshold of the partial pivoting of the full solve (see
-/// [`ComplexBand::lu_with_threshold`]): on the paper's S well it exchanges 0 or 1 rows of
+/// [`ComplexBandLu::factor_terms`]): on the paper's S well it exchanges 0 or 1 rows of
 /// 10860 where plain partial pivoting exchanges 1500 to 6800.
 const PIVOT_THRESHOLD: f64 = 0.1;
 
@@ -33,8 +35,9 @@ pub enum Factorized<'a> {
         matrix: ComplexBand,
         norm: f64,
     },
+    /// The dense LU (partial pivoting) of `Φ^T D Φ`.
     Reduced {
-        lu: ComplexBandLu,
+        lu: PartialPivLu<c64>,
         phi: &'a [Vec<f64>],
     },
 }
@@ -54,10 +57,7 @@ impl Factorized<'_> {
                 lu: Some(lu),
                 matrix: Some(matrix),
             },
-            Factorized::Reduced { lu, .. } => Spare {
-                lu: Some(lu),
-                matrix: None,
-            },
+            Factorized::Reduced { .. } => Spare::default(),
         }
     }
 
@@ -71,7 +71,7 @@ impl Factorized<'_> {
                 // Iterative refinement while the normwise backward error
                 // `|r| / (|D| |x| + |f|)` is above 1e-13 (threshold pivoting trades a
                 // bounded growth of the factors for a narrow band): usually no step.
-                let size = ComplexBand::max_abs;
+                let size = max_size::<c64>;
                 for _ in 0..2 {
                     let mut r: Vec<c64> = matrix.mul_vec(&x);
                     for (ri, fi) in r.iter_mut().zip(f) {
@@ -89,13 +89,12 @@ impl Factorized<'_> {
             }
             Factorized::Reduced { lu, phi } => {
                 // q = (Φ^T D Φ)^-1 Φ^T f, x = Φ q.
-                let mut q: Vec<c64> = phi
-                    .iter()
-                    .map(|p| p.iter().zip(f).map(|(a, b)| b * a).sum())
-                    .collect();
-                lu.solve_in_place(&mut q);
+                let mut q = Mat::<c64>::from_fn(phi.len(), 1, |m, _| {
+                    phi[m].iter().zip(f).map(|(a, b)| b * a).sum()
+                });
+                lu.solve_in_place(q.as_mut());
                 let mut x = vec![c64::new(0.0, 0.0); f.len()];
-                for (qm, p) in q.iter().zip(phi.iter()) {
+                for (qm, p) in q.col(0).iter().zip(phi.iter()) {
                     for (xi, a) in x.iter_mut().zip(p) {
                         *xi += qm * a;
                     }
@@ -257,26 +256,22 @@ impl ReducedResponse {
         }
     }
 
-    /// The reduced dynamic stiffness `Φ^T D(Ω, ω) Φ` (dense, as a full band).
-    pub fn dynamic_stiffness(&self, r: &ReducedSystem, speed: f64, omega: f64) -> ComplexBand {
+    /// The reduced dynamic stiffness `Φ^T D(Ω, ω) Φ` (dense).
+    pub fn dynamic_stiffness(&self, r: &ReducedSystem, speed: f64, omega: f64) -> Mat<c64> {
         let n = r.size();
-        let mut out = ComplexBand::zeros(n, n.saturating_sub(1));
         let viscous = omega.abs().sqrt();
         // With speed-dependent loads, the knots' interpolated stiffness at this speed.
         let (stiffness, structural_stiffness) = r.stiffness_at(speed);
-        for i in 0..n {
-            for j in 0..n {
-                let k = stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
-                    - omega * omega * r.mass[(i, j)];
-                let c = r.rayleigh_mass * r.structural_mass[(i, j)]
-                    + r.rayleigh_stiffness * structural_stiffness[(i, j)]
-                    + r.support_damping[(i, j)]
-                    + speed * (r.gyroscopic[(i, j)] + r.fluid_damping[(i, j)])
-                    + viscous * self.viscous_unit[(i, j)];
-                out.add(i, j, c64::new(k, omega * c));
-            }
-        }
-        out
+        Mat::from_fn(n, n, |i, j| {
+            let k = stiffness[(i, j)] + speed * speed * r.fluid_stiffness[(i, j)]
+                - omega * omega * r.mass[(i, j)];
+            let c = r.rayleigh_mass * r.structural_mass[(i, j)]
+                + r.rayleigh_stiffness * structural_stiffness[(i, j)]
+                + r.support_damping[(i, j)]
+                + speed * (r.gyroscopic[(i, j)] + r.fluid_damping[(i, j)])
+                + viscous * self.viscous_unit[(i, j)];
+            c64::new(k, omega * c)
+        })
     }
 }
 
@@ -301,10 +296,22 @@ pub fn factorize<'a>(
             Ok(Factorized::Full { lu, matrix, norm })
         }
         Some((r, extra)) => Ok(Factorized::Reduced {
-            lu: extra
-                .dynamic_stiffness(r, speed, omega)
-                .lu_in(1.0, spare.lu)?,
+            lu: dense_lu(&extra.dynamic_stiffness(r, speed, omega))?,
             phi: &extra.phi,
         }),
     }
+}
+
+/// The LU with partial pivoting of a dense matrix; singular where a pivot is zero or not
+/// finite.
+fn dense_lu(a: &Mat<c64>) -> Result<PartialPivLu<c64>, FactorError> {
+    let lu = a.partial_piv_lu();
+    let u = lu.U();
+    for k in 0..u.nrows() {
+        let pivot = u[(k, k)].re.abs() + u[(k, k)].im.abs();
+        if pivot == 0.0 || !pivot.is_finite() {
+            return Err(FactorError::Singular { row: k, pivot });
+        }
+    }
+    Ok(lu)
 }
