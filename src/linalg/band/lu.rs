@@ -77,21 +77,7 @@ pub(super) fn factor<T: Scalar>(
     let slot = planes * w;
     let slots = (kl + 1).next_power_of_two();
     let mask = slots - 1;
-    let mut lu = match spare {
-        Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => lu,
-        _ => BandLu {
-            n,
-            kl,
-            ku,
-            ring: vec![0.0; slots * slot],
-            scratch: vec![0.0; slot],
-            pivots: vec![0usize; n],
-            multipliers: vec![T::ZERO; n * kl],
-            row_end: vec![0usize; n],
-            u: Vec::with_capacity(n * (kl + 1)),
-            u_start: Vec::with_capacity(n + 1),
-        },
-    };
+    let mut lu = BandLu::storage(spare, n, kl, slots);
     let BandLu {
         ring,
         scratch,
@@ -119,20 +105,7 @@ pub(super) fn factor<T: Scalar>(
             fill(filled, &mut ring[base..base + slot]);
             filled += 1;
         }
-        let diagonal = size(ring, k, k);
-        let mut p = k;
-        let mut best = diagonal;
-        for i in k + 1..=last_row {
-            let v = size(ring, i, k);
-            if v > best {
-                best = v;
-                p = i;
-            }
-        }
-        if diagonal >= threshold * best && diagonal > 0.0 {
-            p = k;
-            best = diagonal;
-        }
+        let (p, best) = choose_pivot(k, last_row, threshold, |i| size(ring, i, k));
         pivots[k] = p;
         if best == 0.0 || !best.is_finite() || best < 1e-300 * scale {
             return Err(FactorError::Singular {
@@ -141,15 +114,9 @@ pub(super) fn factor<T: Scalar>(
             });
         }
         if p != k {
-            // Columns k ..= k + kl + ku of rows k and p (different slots), plane by plane.
+            // Columns k ..= k + kl + ku of rows k and p (different slots).
             let len = (k + kl + ku).min(n - 1) - k + 1;
-            let (rk, rp) = (at(k, k), at(p, k));
-            let (low, high) = (rk.min(rp), rk.max(rp));
-            let (head, tail) = ring.split_at_mut(high);
-            for plane in 0..planes {
-                let o = plane * w;
-                head[low + o..low + o + len].swap_with_slice(&mut tail[o..o + len]);
-            }
+            swap_rows(ring, at(k, k), at(p, k), len, planes, w);
             row_end.swap(k, p);
         }
         let end_k = row_end[k].max(k);
@@ -179,38 +146,100 @@ pub(super) fn factor<T: Scalar>(
             multipliers: m,
         });
         for x in rhs.iter_mut() {
-            if p != k {
-                x.swap(k, p);
-            }
-            let xk = x[k];
-            if xk != T::ZERO && last_row > k {
-                for (xi, m) in x[k + 1..=last_row].iter_mut().zip(&m[..last_row - k]) {
-                    *xi -= *m * xk;
-                }
-            }
+            forward_step(x, k, p, &m[..last_row - k]);
         }
     }
     u_start.push(u.len());
     Ok(lu)
 }
 
+/// The pivot of column `k` among the rows `k ..= last_row` whose sizes `size(i)` gives,
+/// with threshold partial pivoting ([`factor`]): the row and its size.
+fn choose_pivot(
+    k: usize,
+    last_row: usize,
+    threshold: f64,
+    size: impl Fn(usize) -> f64,
+) -> (usize, f64) {
+    let diagonal = size(k);
+    let mut p = k;
+    let mut best = diagonal;
+    for i in k + 1..=last_row {
+        let v = size(i);
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if diagonal >= threshold * best && diagonal > 0.0 {
+        p = k;
+        best = diagonal;
+    }
+    (p, best)
+}
+
+/// Exchanges `len` columns of two working rows that start at `a` and `b` in the ring
+/// (different slots), plane by plane (`w` apart).
+fn swap_rows(ring: &mut [f64], a: usize, b: usize, len: usize, planes: usize, w: usize) {
+    let (low, high) = (a.min(b), a.max(b));
+    let (head, tail) = ring.split_at_mut(high);
+    for plane in 0..planes {
+        let o = plane * w;
+        head[low + o..low + o + len].swap_with_slice(&mut tail[o..o + len]);
+    }
+}
+
+/// Step `k` of the forward substitution `L y = P x` in place: the exchange of rows `k`
+/// and `p`, then row `k`'s multipliers `m` (rows `k + 1 ..`) applied.
+#[inline]
+fn forward_step<T: Scalar>(x: &mut [T], k: usize, p: usize, m: &[T]) {
+    if p != k {
+        x.swap(k, p);
+    }
+    let xk = x[k];
+    if xk != T::ZERO && !m.is_empty() {
+        for (xi, m) in x[k + 1..=k + m.len()].iter_mut().zip(m) {
+            *xi -= *m * xk;
+        }
+    }
+}
+
 impl<T: Scalar> BandLu<T> {
+    /// The storage of an LU of `n` rows and half-bandwidth `kl` with a ring of `slots`
+    /// working rows ([`factor`]): `spare`'s when its shape agrees.
+    fn storage(spare: Option<BandLu<T>>, n: usize, kl: usize, slots: usize) -> BandLu<T> {
+        let ku = kl;
+        match spare {
+            Some(lu) if lu.n == n && lu.kl == kl && lu.ku == ku => lu,
+            _ => {
+                let slot = T::PLANES * (2 * kl + ku + 1);
+                BandLu {
+                    n,
+                    kl,
+                    ku,
+                    ring: vec![0.0; slots * slot],
+                    scratch: vec![0.0; slot],
+                    pivots: vec![0usize; n],
+                    multipliers: vec![T::ZERO; n * kl],
+                    row_end: vec![0usize; n],
+                    u: Vec::with_capacity(n * (kl + 1)),
+                    u_start: Vec::with_capacity(n + 1),
+                }
+            }
+        }
+    }
+
     /// Solves `A x = rhs` in place.
     pub fn solve_in_place(&self, x: &mut [T]) {
         let (n, kl) = (self.n, self.kl);
         for k in 0..n {
-            let p = self.pivots[k];
-            if p != k {
-                x.swap(k, p);
-            }
-            let xk = x[k];
             let end = (k + kl).min(n - 1);
-            if xk != T::ZERO && end > k {
-                let multipliers = &self.multipliers[k * kl..k * kl + (end - k)];
-                for (xi, m) in x[k + 1..=end].iter_mut().zip(multipliers) {
-                    *xi -= *m * xk;
-                }
-            }
+            forward_step(
+                x,
+                k,
+                self.pivots[k],
+                &self.multipliers[k * kl..k * kl + (end - k)],
+            );
         }
         self.back_substitute(x);
     }
@@ -220,7 +249,7 @@ impl<T: Scalar> BandLu<T> {
     pub fn back_substitute(&self, x: &mut [T]) {
         for k in (0..self.n).rev() {
             let row = &self.u[self.u_start[k]..self.u_start[k + 1]];
-            let s = x[k] - T::dot(&row[1..], &x[k + 1..]);
+            let s = T::minus_dot(x[k], &row[1..], &x[k + 1..]);
             x[k] = s / row[0];
         }
     }

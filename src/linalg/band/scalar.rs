@@ -4,8 +4,8 @@
 //!
 //! The LU kernel ([`super::lu`]) is written once over [`Scalar`]; what differs between
 //! the two is the arithmetic of one elimination step and the order of a dot product's
-//! additions, which each scalar keeps as it always was so that every result is the same
-//! bits as before the two matrices shared a kernel.
+//! additions: the real one sums in eight accumulators (it vectorizes), the complex one
+//! in turn; each order is part of the results' bits.
 
 use super::dot;
 use faer::c64;
@@ -45,6 +45,10 @@ pub trait Scalar:
     /// `a · b`: for `f64` the eight-accumulator [`dot`] (the order the real products have
     /// always summed in), for `c64` the plain sequential sum.
     fn dot(a: &[Self], b: &[Self]) -> Self;
+
+    /// `s − a · b`: for `f64` the subtraction of [`Scalar::dot`], for `c64` each product
+    /// subtracted in turn (the orders of the back substitutions of each scalar).
+    fn minus_dot(s: Self, a: &[Self], b: &[Self]) -> Self;
 
     /// Entry `j` of a working row of `w` entries a plane.
     fn read(row: &[f64], w: usize, j: usize) -> Self;
@@ -97,6 +101,11 @@ impl Scalar for f64 {
     }
 
     #[inline(always)]
+    fn minus_dot(s: f64, a: &[f64], b: &[f64]) -> f64 {
+        s - dot(a, b)
+    }
+
+    #[inline(always)]
     fn read(row: &[f64], _w: usize, j: usize) -> f64 {
         row[j]
     }
@@ -145,6 +154,11 @@ impl Scalar for c64 {
     #[inline(always)]
     fn dot(a: &[c64], b: &[c64]) -> c64 {
         a.iter().zip(b).map(|(x, y)| x * y).sum()
+    }
+
+    #[inline(always)]
+    fn minus_dot(s: c64, a: &[c64], b: &[c64]) -> c64 {
+        a.iter().zip(b).fold(s, |s, (x, y)| s - x * y)
     }
 
     #[inline(always)]
