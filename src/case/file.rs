@@ -63,7 +63,7 @@ pub(super) struct FluidFile {
     pub(super) kinematic_viscosity: Option<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct ContactFile {
     pub(super) stiffness: Option<f64>,
@@ -71,14 +71,14 @@ pub(super) struct ContactFile {
     pub(super) enabled: Option<bool>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct DampingFile {
     pub(super) mass: Option<f64>,
     pub(super) stiffness: Option<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct LoadsFile {
     pub(super) gravity: Option<f64>,
@@ -214,7 +214,7 @@ impl<'de> Deserialize<'de> for SpeedsFile {
     }
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct CampbellFile {
     pub(super) speeds_rpm: Option<SpeedsFile>,

@@ -2,8 +2,9 @@
 //! number checked and every default filled in; each message names the key.
 
 use super::file::{
-    AtFile, CampbellFile, CaseFile, ComponentFile, DiskFile, ExcitationFile, MaterialFile,
-    ResponseFile, SectionFile, SpeedRangeFile, SpeedsFile, StaticFile, SupportFile, TdFile,
+    AtFile, CampbellFile, CaseFile, ComponentFile, ConstraintFile, ContactFile, DampingFile,
+    DiskFile, ExcitationFile, FluidFile, LoadsFile, MaterialFile, ResponseFile, SectionFile,
+    SpeedRangeFile, SpeedsFile, StaticFile, SupportFile, TdFile, ToolJointFile,
 };
 use super::survey::read_stations;
 use super::units::UnitSystem;
@@ -52,6 +53,13 @@ fn count(file: &Path, key: &str, value: i64) -> Result<usize, CaseError> {
     }
 }
 
+/// The contact stiffness when the case gives none (N/m per m of string).
+const DEFAULT_CONTACT_STIFFNESS: f64 = 1.0e7;
+/// The contact law's regularization when the case gives none (1/m, Eq. 9).
+const DEFAULT_CONTACT_REGULARIZATION: f64 = 7.0e7;
+/// Standard gravity (m/s²) when the case gives none.
+const DEFAULT_GRAVITY: f64 = 9.81;
+
 pub(super) fn validate(
     raw: CaseFile,
     file: &Path,
@@ -65,6 +73,82 @@ pub(super) fn validate(
     let sections = validate_sections(&raw.well.sections, file)?;
     let last_station = stations.last().map(|s| s.md).unwrap_or(0.0);
     let bottom = sections.last().map(|s| s.bottom_md).unwrap_or(0.0);
+    check_survey_reaches_sections(file, last_station, bottom)?;
+    let materials = validate_materials(&raw.materials, file)?;
+    let fluid = raw.fluid.map(|f| validate_fluid(f, file)).transpose()?;
+    let contact = validate_contact(raw.contact.unwrap_or_default(), file)?;
+    let damping = validate_damping(raw.damping.unwrap_or_default(), file)?;
+    let (mut loads, wob_table, tob_table) = validate_loads(raw.loads.unwrap_or_default(), file)?;
+    let components = validate_components(&raw.string, &materials, file)?;
+    check_string_fits(&components, file, last_station, bottom)?;
+    let constraints = raw
+        .constraints
+        .map(|list| validate_constraints(&list, file))
+        .transpose()?;
+    let statics = validate_statics(raw.statics, file)?;
+    let campbell = validate_campbell(raw.campbell.unwrap_or_default(), file)?;
+    let speed_loads = speed_loads(
+        file,
+        [
+            ("loads.wob", wob_table, loads.wob),
+            ("loads.tob", tob_table, loads.tob),
+        ],
+        &campbell.speeds_rpm,
+    )?;
+    if let Some(s) = &speed_loads {
+        check_common_basis_size(s, campbell.modes, file)?;
+        if let Some(first) = s.knots.first() {
+            loads.wob = first.wob;
+            loads.tob = first.tob;
+        }
+    }
+    let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
+    let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
+    let excitations = validate_excitations(raw.excitations.as_deref().unwrap_or(&[]), file)?;
+    let response = validate_response(raw.response, !excitations.is_empty(), file)?;
+    let map_wob = match raw.map {
+        None => Vec::new(),
+        Some(m) => validate_map_wob(m.wob, file)?,
+    };
+    if speed_loads.as_ref().is_some_and(|s| s.wob.is_some()) && !map_wob.is_empty() {
+        return Err(invalid(
+            file,
+            "map.wob",
+            "sets the WOB of each map point: it cannot be combined with a loads.wob table \
+             against rpm (a loads.tob table is fine)",
+        ));
+    }
+
+    Ok(Case {
+        name: raw.name,
+        file: file.to_path_buf(),
+        stations,
+        sections,
+        fluid,
+        contact,
+        damping,
+        loads,
+        speed_loads,
+        components,
+        constraints,
+        disks,
+        supports,
+        statics,
+        campbell,
+        td: validate_td(raw.td, file, dir)?,
+        units,
+        excitations,
+        response,
+        map_wob,
+    })
+}
+
+/// The survey must reach the bottom of the last hole section.
+fn check_survey_reaches_sections(
+    file: &Path,
+    last_station: f64,
+    bottom: f64,
+) -> Result<(), CaseError> {
     if last_station + 1e-9 < bottom {
         return Err(invalid(
             file,
@@ -75,78 +159,78 @@ pub(super) fn validate(
             ),
         ));
     }
+    Ok(())
+}
 
-    let materials = validate_materials(&raw.materials, file)?;
-    let fluid = match raw.fluid {
-        None => None,
-        Some(f) => Some(Fluid {
-            density: non_negative(file, "fluid.density", f.density)?,
-            friction_factor: non_negative(
-                file,
-                "fluid.friction_factor",
-                f.friction_factor.unwrap_or(0.0),
-            )?,
-            kinematic_viscosity: non_negative(
-                file,
-                "fluid.kinematic_viscosity",
-                f.kinematic_viscosity.unwrap_or(0.0),
-            )?,
-        }),
-    };
-    let contact = match raw.contact {
-        None => ContactSettings {
-            stiffness: 1.0e7,
-            regularization: 7.0e7,
-            enabled: true,
-        },
-        Some(c) => ContactSettings {
-            stiffness: positive(file, "contact.stiffness", c.stiffness.unwrap_or(1.0e7))?,
-            regularization: positive(
-                file,
-                "contact.regularization",
-                c.regularization.unwrap_or(7.0e7),
-            )?,
-            enabled: c.enabled.unwrap_or(true),
-        },
-    };
-    let damping = match raw.damping {
-        None => Damping {
-            mass: 0.0,
-            stiffness: 0.0,
-        },
-        Some(d) => Damping {
-            mass: non_negative(file, "damping.mass", d.mass.unwrap_or(0.0))?,
-            stiffness: non_negative(file, "damping.stiffness", d.stiffness.unwrap_or(0.0))?,
-        },
-    };
-    let (loads, wob_table, tob_table) = match raw.loads {
-        None => (
-            Loads {
-                gravity: 9.81,
-                wob: 0.0,
-                tob: 0.0,
-            },
-            None,
-            None,
-        ),
-        Some(l) => {
-            let gravity = l.gravity.unwrap_or(9.81);
-            if !gravity.is_finite() {
-                return Err(invalid(file, "loads.gravity", "must be a finite number"));
-            }
-            if gravity < 0.0 {
-                return Err(invalid(
-                    file,
-                    "loads.gravity",
-                    format!("must be zero or positive (it acts downhole), got {gravity}"),
-                ));
-            }
-            let (wob, wob_table) = load_of(file, "loads.wob", l.wob)?;
-            let (tob, tob_table) = load_of(file, "loads.tob", l.tob)?;
-            (Loads { gravity, wob, tob }, wob_table, tob_table)
-        }
-    };
-    let components = validate_components(&raw.string, &materials, file)?;
+fn validate_fluid(f: FluidFile, file: &Path) -> Result<Fluid, CaseError> {
+    Ok(Fluid {
+        density: non_negative(file, "fluid.density", f.density)?,
+        friction_factor: non_negative(
+            file,
+            "fluid.friction_factor",
+            f.friction_factor.unwrap_or(0.0),
+        )?,
+        kinematic_viscosity: non_negative(
+            file,
+            "fluid.kinematic_viscosity",
+            f.kinematic_viscosity.unwrap_or(0.0),
+        )?,
+    })
+}
+
+fn validate_contact(c: ContactFile, file: &Path) -> Result<ContactSettings, CaseError> {
+    Ok(ContactSettings {
+        stiffness: positive(
+            file,
+            "contact.stiffness",
+            c.stiffness.unwrap_or(DEFAULT_CONTACT_STIFFNESS),
+        )?,
+        regularization: positive(
+            file,
+            "contact.regularization",
+            c.regularization.unwrap_or(DEFAULT_CONTACT_REGULARIZATION),
+        )?,
+        enabled: c.enabled.unwrap_or(true),
+    })
+}
+
+fn validate_damping(d: DampingFile, file: &Path) -> Result<Damping, CaseError> {
+    Ok(Damping {
+        mass: non_negative(file, "damping.mass", d.mass.unwrap_or(0.0))?,
+        stiffness: non_negative(file, "damping.stiffness", d.stiffness.unwrap_or(0.0))?,
+    })
+}
+
+/// `[loads]`: gravity, and the WOB and TOB, each a constant or a table against rpm
+/// (returned beside the constants, for [`speed_loads`]).
+fn validate_loads(
+    l: LoadsFile,
+    file: &Path,
+) -> Result<(Loads, Option<LoadTable>, Option<LoadTable>), CaseError> {
+    let gravity = l.gravity.unwrap_or(DEFAULT_GRAVITY);
+    if !gravity.is_finite() {
+        return Err(invalid(file, "loads.gravity", "must be a finite number"));
+    }
+    if gravity < 0.0 {
+        return Err(invalid(
+            file,
+            "loads.gravity",
+            format!("must be zero or positive (it acts downhole), got {gravity}"),
+        ));
+    }
+    let (wob, wob_table) = load_of(file, "loads.wob", l.wob)?;
+    let (tob, tob_table) = load_of(file, "loads.tob", l.tob)?;
+    Ok((Loads { gravity, wob, tob }, wob_table, tob_table))
+}
+
+/// The string (its BHA below any drill pipe, which is cut to fit) must fit in the well
+/// and in its hole sections.
+fn check_string_fits(
+    components: &[Component],
+    file: &Path,
+    last_station: f64,
+    bottom: f64,
+) -> Result<(), CaseError> {
     let has_drill_pipe = components
         .iter()
         .any(|c| c.kind == ComponentKind::DrillPipe);
@@ -180,169 +264,114 @@ pub(super) fn validate(
             ),
         ));
     }
+    Ok(())
+}
 
-    let constraints = match raw.constraints {
-        None => None,
-        Some(list) => {
-            let mut out = Vec::new();
-            for (i, c) in list.iter().enumerate() {
-                let key = format!("constraints[{}]", i + 1);
-                let at = node_at(file, &key, &c.at)?;
-                let mut dofs = Vec::new();
-                for d in &c.dofs {
-                    match DOF_NAMES.iter().position(|n| n == d) {
-                        Some(k) => {
-                            if !dofs.contains(&k) {
-                                dofs.push(k)
-                            }
-                        }
-                        None => {
-                            return Err(invalid(
-                                file,
-                                format!("{key}.dofs"),
-                                format!("unknown dof \"{d}\" (expected u, v, w, rx, ry, rz)"),
-                            ))
-                        }
+fn validate_constraints(
+    list: &[ConstraintFile],
+    file: &Path,
+) -> Result<Vec<Constraint>, CaseError> {
+    let mut out = Vec::new();
+    for (i, c) in list.iter().enumerate() {
+        let key = format!("constraints[{}]", i + 1);
+        let at = node_at(file, &key, &c.at)?;
+        let mut dofs = Vec::new();
+        for d in &c.dofs {
+            match DOF_NAMES.iter().position(|n| n == d) {
+                Some(k) => {
+                    if !dofs.contains(&k) {
+                        dofs.push(k)
                     }
                 }
-                if dofs.is_empty() {
-                    return Err(invalid(file, format!("{key}.dofs"), "lists no dof"));
+                None => {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.dofs"),
+                        format!("unknown dof \"{d}\" (expected u, v, w, rx, ry, rz)"),
+                    ))
                 }
-                out.push(Constraint { at, dofs });
             }
-            Some(out)
         }
-    };
-
-    let statics = validate_statics(raw.statics, file)?;
-
-    let campbell = {
-        let c = raw.campbell.unwrap_or(CampbellFile {
-            speeds_rpm: None,
-            modes: None,
-            excitation_orders: None,
-        });
-        let speeds_rpm = match c.speeds_rpm {
-            None => (0..=60).map(|k| 10.0 * k as f64).collect(),
-            Some(SpeedsFile::Range(SpeedRangeFile { from, to, step })) => {
-                let key = "campbell.speeds_rpm";
-                non_negative(file, &format!("{key}.from"), from)?;
-                positive(file, &format!("{key}.step"), step)?;
-                range_values(file, key, (from, to, step), 100_000, "speeds")?
-            }
-            Some(SpeedsFile::List(list)) => {
-                if list.is_empty() {
-                    return Err(invalid(file, "campbell.speeds_rpm", "is an empty list"));
-                }
-                for (i, s) in list.iter().enumerate() {
-                    non_negative(file, &format!("campbell.speeds_rpm[{}]", i + 1), *s)?;
-                    if i > 0 && *s <= list[i - 1] {
-                        return Err(invalid(
-                            file,
-                            "campbell.speeds_rpm",
-                            format!("speeds must increase: {} after {}", s, list[i - 1]),
-                        ));
-                    }
-                }
-                list
-            }
-        };
-        let modes = count(file, "campbell.modes", c.modes.unwrap_or(10))?;
-        if modes > 2000 {
-            return Err(invalid(
-                file,
-                "campbell.modes",
-                format!("{modes} modes is more than the 2000 this program reduces to"),
-            ));
+        if dofs.is_empty() {
+            return Err(invalid(file, format!("{key}.dofs"), "lists no dof"));
         }
-        let excitation_orders = c.excitation_orders.unwrap_or_else(|| vec![1.0]);
-        for (i, k) in excitation_orders.iter().enumerate() {
-            positive(file, &format!("campbell.excitation_orders[{}]", i + 1), *k)?;
-        }
-        CampbellSettings {
-            speeds_rpm,
-            modes,
-            excitation_orders,
-        }
-    };
-
-    let mut loads = loads;
-    let speed_loads = speed_loads(
-        file,
-        [
-            ("loads.wob", wob_table, loads.wob),
-            ("loads.tob", tob_table, loads.tob),
-        ],
-        &campbell.speeds_rpm,
-    )?;
-    if let Some(s) = &speed_loads {
-        // The common basis has up to (distinct loads) × modes coordinates.
-        let size = s.distinct_loads().0.len() * campbell.modes;
-        if size > 2000 {
-            return Err(invalid(
-                file,
-                "loads",
-                format!(
-                    "{} distinct knot loads × {} modes = {size} coordinates of the common \
-                     basis, more than the 2000 this program reduces to: fewer knots or modes",
-                    s.distinct_loads().0.len(),
-                    campbell.modes
-                ),
-            ));
-        }
+        out.push(Constraint { at, dofs });
     }
-    if let Some(first) = speed_loads.as_ref().and_then(|s| s.knots.first()) {
-        loads.wob = first.wob;
-        loads.tob = first.tob;
-    }
-    let disks = validate_disks(raw.disks.as_deref().unwrap_or(&[]), &materials, file)?;
-    let supports = validate_supports(raw.supports.as_deref().unwrap_or(&[]), file)?;
-    let excitations = validate_excitations(raw.excitations.as_deref().unwrap_or(&[]), file)?;
-    let response = validate_response(raw.response, !excitations.is_empty(), file)?;
-    let map_wob = match raw.map {
-        None => Vec::new(),
-        Some(m) => {
-            if m.wob.is_empty() {
-                return Err(invalid(file, "map.wob", "is an empty list"));
+    Ok(out)
+}
+
+fn validate_campbell(c: CampbellFile, file: &Path) -> Result<CampbellSettings, CaseError> {
+    let speeds_rpm = match c.speeds_rpm {
+        None => (0..=60).map(|k| 10.0 * k as f64).collect(),
+        Some(SpeedsFile::Range(SpeedRangeFile { from, to, step })) => {
+            let key = "campbell.speeds_rpm";
+            non_negative(file, &format!("{key}.from"), from)?;
+            positive(file, &format!("{key}.step"), step)?;
+            range_values(file, key, (from, to, step), 100_000, "speeds")?
+        }
+        Some(SpeedsFile::List(list)) => {
+            if list.is_empty() {
+                return Err(invalid(file, "campbell.speeds_rpm", "is an empty list"));
             }
-            for (i, w) in m.wob.iter().enumerate() {
-                non_negative(file, &format!("map.wob[{}]", i + 1), *w)?;
+            for (i, s) in list.iter().enumerate() {
+                non_negative(file, &format!("campbell.speeds_rpm[{}]", i + 1), *s)?;
+                if i > 0 && *s <= list[i - 1] {
+                    return Err(invalid(
+                        file,
+                        "campbell.speeds_rpm",
+                        format!("speeds must increase: {} after {}", s, list[i - 1]),
+                    ));
+                }
             }
-            m.wob
+            list
         }
     };
-
-    if speed_loads.as_ref().is_some_and(|s| s.wob.is_some()) && !map_wob.is_empty() {
+    let modes = count(file, "campbell.modes", c.modes.unwrap_or(10))?;
+    if modes > 2000 {
         return Err(invalid(
             file,
-            "map.wob",
-            "sets the WOB of each map point: it cannot be combined with a loads.wob table \
-             against rpm (a loads.tob table is fine)",
+            "campbell.modes",
+            format!("{modes} modes is more than the 2000 this program reduces to"),
         ));
     }
-
-    Ok(Case {
-        name: raw.name,
-        file: file.to_path_buf(),
-        stations,
-        sections,
-        fluid,
-        contact,
-        damping,
-        loads,
-        speed_loads,
-        components,
-        constraints,
-        disks,
-        supports,
-        statics,
-        campbell,
-        td: validate_td(raw.td, file, dir)?,
-        units,
-        excitations,
-        response,
-        map_wob,
+    let excitation_orders = c.excitation_orders.unwrap_or_else(|| vec![1.0]);
+    for (i, k) in excitation_orders.iter().enumerate() {
+        positive(file, &format!("campbell.excitation_orders[{}]", i + 1), *k)?;
+    }
+    Ok(CampbellSettings {
+        speeds_rpm,
+        modes,
+        excitation_orders,
     })
+}
+
+/// The common basis of speed-dependent loads has up to (distinct loads) × modes
+/// coordinates: at most the 2000 of the reduction.
+fn check_common_basis_size(s: &SpeedLoads, modes: usize, file: &Path) -> Result<(), CaseError> {
+    let size = s.distinct_loads().0.len() * modes;
+    if size > 2000 {
+        return Err(invalid(
+            file,
+            "loads",
+            format!(
+                "{} distinct knot loads × {} modes = {size} coordinates of the common \
+                 basis, more than the 2000 this program reduces to: fewer knots or modes",
+                s.distinct_loads().0.len(),
+                modes
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn validate_map_wob(wob: Vec<f64>, file: &Path) -> Result<Vec<f64>, CaseError> {
+    if wob.is_empty() {
+        return Err(invalid(file, "map.wob", "is an empty list"));
+    }
+    for (i, w) in wob.iter().enumerate() {
+        non_negative(file, &format!("map.wob[{}]", i + 1), *w)?;
+    }
+    Ok(wob)
 }
 
 /// `loads.wob` / `loads.tob`: a number (>= 0), or a table against rpm
@@ -507,64 +536,8 @@ fn validate_excitations(
                 ))
             }
         };
-        let amplitude = if kind == ExcitationKind::Unbalance {
-            if x.amplitude.is_some() {
-                return Err(invalid(
-                    file,
-                    format!("{key}.amplitude"),
-                    "an unbalance's force is m e ω²: give mass_eccentricity (kg·m), not amplitude",
-                ));
-            }
-            let Some(me) = x.mass_eccentricity else {
-                return Err(invalid(
-                    file,
-                    format!("{key}.mass_eccentricity"),
-                    "is missing (kg·m, the unbalance m e)",
-                ));
-            };
-            positive(file, &format!("{key}.mass_eccentricity"), me)?
-        } else {
-            if x.mass_eccentricity.is_some() {
-                return Err(invalid(
-                    file,
-                    format!("{key}.mass_eccentricity"),
-                    format!("is a key of an unbalance only, not of {}", kind.label()),
-                ));
-            }
-            let unit = if kind == ExcitationKind::Torsional {
-                "N·m"
-            } else {
-                "N"
-            };
-            let Some(a) = x.amplitude else {
-                return Err(invalid(
-                    file,
-                    format!("{key}.amplitude"),
-                    format!("is missing ({unit}, 0-peak)"),
-                ));
-            };
-            positive(file, &format!("{key}.amplitude"), a)?
-        };
-        let order = x.order.unwrap_or(1.0);
-        if !order.is_finite() || order == 0.0 {
-            return Err(invalid(
-                file,
-                format!("{key}.order"),
-                format!("must be a finite non-zero multiple of the speed, got {order}"),
-            ));
-        }
-        let rotating = matches!(kind, ExcitationKind::Unbalance | ExcitationKind::Lateral);
-        if order < 0.0 && !rotating {
-            return Err(invalid(
-                file,
-                format!("{key}.order"),
-                format!(
-                    "must be positive for {} (a negative order is a backward-rotating lateral \
-                     force), got {order}",
-                    kind.label()
-                ),
-            ));
-        }
+        let amplitude = excitation_amplitude(x, kind, &key, file)?;
+        let order = excitation_order(x, kind, &key, file)?;
         let phase_deg = finite(
             file,
             &format!("{key}.phase_deg"),
@@ -601,6 +574,85 @@ fn validate_excitations(
         });
     }
     Ok(out)
+}
+
+/// An excitation's force: `mass_eccentricity` (kg·m) for an unbalance, `amplitude`
+/// (N, N·m for a torsional one) for the others; each given, and only its own.
+fn excitation_amplitude(
+    x: &ExcitationFile,
+    kind: ExcitationKind,
+    key: &str,
+    file: &Path,
+) -> Result<f64, CaseError> {
+    if kind == ExcitationKind::Unbalance {
+        if x.amplitude.is_some() {
+            return Err(invalid(
+                file,
+                format!("{key}.amplitude"),
+                "an unbalance's force is m e ω²: give mass_eccentricity (kg·m), not amplitude",
+            ));
+        }
+        let Some(me) = x.mass_eccentricity else {
+            return Err(invalid(
+                file,
+                format!("{key}.mass_eccentricity"),
+                "is missing (kg·m, the unbalance m e)",
+            ));
+        };
+        positive(file, &format!("{key}.mass_eccentricity"), me)
+    } else {
+        if x.mass_eccentricity.is_some() {
+            return Err(invalid(
+                file,
+                format!("{key}.mass_eccentricity"),
+                format!("is a key of an unbalance only, not of {}", kind.label()),
+            ));
+        }
+        let unit = if kind == ExcitationKind::Torsional {
+            "N·m"
+        } else {
+            "N"
+        };
+        let Some(a) = x.amplitude else {
+            return Err(invalid(
+                file,
+                format!("{key}.amplitude"),
+                format!("is missing ({unit}, 0-peak)"),
+            ));
+        };
+        positive(file, &format!("{key}.amplitude"), a)
+    }
+}
+
+/// An excitation's order: a finite non-zero multiple of the speed, negative only for a
+/// rotating (lateral) force.
+fn excitation_order(
+    x: &ExcitationFile,
+    kind: ExcitationKind,
+    key: &str,
+    file: &Path,
+) -> Result<f64, CaseError> {
+    let order = x.order.unwrap_or(1.0);
+    if !order.is_finite() || order == 0.0 {
+        return Err(invalid(
+            file,
+            format!("{key}.order"),
+            format!("must be a finite non-zero multiple of the speed, got {order}"),
+        ));
+    }
+    let rotating = matches!(kind, ExcitationKind::Unbalance | ExcitationKind::Lateral);
+    if order < 0.0 && !rotating {
+        return Err(invalid(
+            file,
+            format!("{key}.order"),
+            format!(
+                "must be positive for {} (a negative order is a backward-rotating lateral \
+                 force), got {order}",
+                kind.label()
+            ),
+        ));
+    }
+    Ok(order)
 }
 
 /// `[response]`: probes, limits and the model solved.
@@ -1001,33 +1053,7 @@ fn validate_components(
         };
         let tool_joint = match (&c.tool_joint, kind) {
             (Some(tj), ComponentKind::DrillPipe) => {
-                let tkey = format!("{key}.tool_joint");
-                let tj = ToolJoint {
-                    length: positive(file, &format!("{tkey}.length"), tj.length)?,
-                    od: positive(file, &format!("{tkey}.od"), tj.od)?,
-                    id: non_negative(file, &format!("{tkey}.id"), tj.id)?,
-                };
-                if tj.id >= tj.od {
-                    return Err(invalid(
-                        file,
-                        format!("{tkey}.id"),
-                        format!(
-                            "inner diameter {} m is not smaller than outer diameter {} m",
-                            tj.id, tj.od
-                        ),
-                    ));
-                }
-                if 2.0 * tj.length >= length {
-                    return Err(invalid(
-                        file,
-                        format!("{tkey}.length"),
-                        format!(
-                            "two tool joints of {} m do not fit in a joint of {} m",
-                            tj.length, length
-                        ),
-                    ));
-                }
-                Some(tj)
+                Some(validate_tool_joint(tj, length, &key, file)?)
             }
             (Some(_), _) => {
                 return Err(invalid(
@@ -1069,6 +1095,42 @@ fn validate_components(
         });
     }
     Ok(out)
+}
+
+/// A drill pipe's tool joints: a sound tube, two of which fit in a joint of `length`.
+fn validate_tool_joint(
+    tj: &ToolJointFile,
+    length: f64,
+    key: &str,
+    file: &Path,
+) -> Result<ToolJoint, CaseError> {
+    let tkey = format!("{key}.tool_joint");
+    let tj = ToolJoint {
+        length: positive(file, &format!("{tkey}.length"), tj.length)?,
+        od: positive(file, &format!("{tkey}.od"), tj.od)?,
+        id: non_negative(file, &format!("{tkey}.id"), tj.id)?,
+    };
+    if tj.id >= tj.od {
+        return Err(invalid(
+            file,
+            format!("{tkey}.id"),
+            format!(
+                "inner diameter {} m is not smaller than outer diameter {} m",
+                tj.id, tj.od
+            ),
+        ));
+    }
+    if 2.0 * tj.length >= length {
+        return Err(invalid(
+            file,
+            format!("{tkey}.length"),
+            format!(
+                "two tool joints of {} m do not fit in a joint of {} m",
+                tj.length, length
+            ),
+        ));
+    }
+    Ok(tj)
 }
 
 /// `[static]`: the Newton settings and the rig operation(s).

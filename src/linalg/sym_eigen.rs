@@ -544,7 +544,9 @@ fn dense_pairs(
     })
 }
 
-/// The block shift-invert Krylov solver, with its escalation on stagnation.
+/// The block shift-invert Krylov solver, with its escalation on stagnation: expand the
+/// subspace, Rayleigh–Ritz, judge the residuals, escalate a stagnation, check a
+/// converged set against the Sturm count, restart.
 fn krylov(
     k: &BandMatrix,
     m: &BandMatrix,
@@ -552,60 +554,162 @@ fn krylov(
     op: &Operator,
     n: usize,
 ) -> Result<Eigenpairs, ModalError> {
-    let size = k.size();
-    let rigid_modes = op.deflation.modes.len();
-    let mut wanted = (count + 2).min(n);
-    let mut block = 4.min(n);
-    let dims = |wanted: usize, block: usize| {
+    let mut run = Krylov::new(k, m, count, op, n);
+    loop {
+        run.cycle += 1;
+        run.expand();
+        let ritz = run.rayleigh_ritz()?;
+        let keep = (run.wanted + run.block).min(ritz.theta.len());
+        // The Ritz vectors replace the subspace (a thick restart keeps them all), their
+        // operator images with them: the residuals need no operator application.
+        run.space.restart(ritz.y.as_ref(), keep);
+        let judged = run.wanted.min(keep);
+        let residuals = operator_residuals(&run.space, m, &ritz.nu, judged);
+        let mut unconverged = run.unconverged(&residuals, judged);
+        if !unconverged.is_empty() {
+            if let Some(done) = run.on_stagnation(&mut unconverged, &residuals, &ritz.theta, judged)
+            {
+                return done;
+            }
+        }
+        if unconverged.is_empty() {
+            match run.on_converged(&ritz.theta, &residuals)? {
+                Some(pairs) => return Ok(pairs),
+                None => continue,
+            }
+        }
+        run.restart_from(&unconverged);
+    }
+}
+
+/// The state of a [`krylov`] run.
+struct Krylov<'a> {
+    k: &'a BandMatrix,
+    m: &'a BandMatrix,
+    op: &'a Operator<'a>,
+    /// The pairs asked for, the pairs computed (two more, or more to close a cluster),
+    /// the dofs.
+    count: usize,
+    wanted: usize,
+    n: usize,
+    block: usize,
+    max_dim: usize,
+    max_cycles: usize,
+    /// What was tried, for the error message.
+    tried: Vec<String>,
+    rng: Lcg,
+    space: Subspace,
+    next_block: Vec<Vec<f64>>,
+    extra_random: usize,
+    /// The smallest worst residual so far and the cycles since it last halved.
+    best: f64,
+    stalled: usize,
+    cycle: usize,
+}
+
+/// The Rayleigh–Ritz pairs of a cycle, in ascending order of the pencil's eigenvalue:
+/// `theta` (the pencil's), `nu` (the operator's) and the coordinates `y` of the Ritz
+/// vectors on the subspace.
+struct Ritz {
+    theta: Vec<f64>,
+    nu: Vec<f64>,
+    y: Mat<f64>,
+}
+
+impl<'a> Krylov<'a> {
+    fn new(
+        k: &'a BandMatrix,
+        m: &'a BandMatrix,
+        count: usize,
+        op: &'a Operator<'a>,
+        n: usize,
+    ) -> Krylov<'a> {
+        let size = k.size();
+        let wanted = (count + 2).min(n);
+        let block = 4.min(n);
+        let max_dim = Krylov::dims(wanted, block, n, size);
+        // Each cycle converges about a block of pairs on a well-separated spectrum; the
+        // stagnation test stops a hopeless run long before this limit.
+        let max_cycles = 100 + 20 * wanted.div_ceil(block);
+        let tried = vec![format!(
+            "block shift-invert Krylov (block {block}, subspace {max_dim}, shift {:e}, {n} dofs)",
+            op.shift
+        )];
+        let mut run = Krylov {
+            k,
+            m,
+            op,
+            count,
+            wanted,
+            n,
+            block,
+            max_dim,
+            max_cycles,
+            tried,
+            rng: Lcg(0x5eed_1234_abcd_0001),
+            space: Subspace::new(size, max_dim),
+            next_block: Vec::new(),
+            extra_random: 0,
+            best: f64::INFINITY,
+            stalled: 0,
+            cycle: 0,
+        };
+        run.next_block = run.random_block();
+        run
+    }
+
+    /// The subspace dimension for `wanted` pairs and blocks of `block`.
+    fn dims(wanted: usize, block: usize, n: usize, size: usize) -> usize {
         (2 * wanted + 2 * block)
             .max(wanted + 6 * block)
             .min(n)
             .min(size)
-    };
-    let mut max_dim = dims(wanted, block);
-    // Each cycle converges about a block of pairs on a well-separated spectrum; the
-    // stagnation test stops a hopeless run long before this limit.
-    let max_cycles = 100 + 20 * wanted.div_ceil(block);
-    let mut tried = vec![format!(
-        "block shift-invert Krylov (block {block}, subspace {max_dim}, shift {:e}, {n} dofs)",
-        op.shift
-    )];
-    let mut rng = Lcg(0x5eed_1234_abcd_0001);
-    // A block of the operator applied to pseudo-random vectors (start and restarts).
-    let random_block = |rng: &mut Lcg, block: usize| -> Vec<Vec<f64>> {
-        let xs: Vec<Vec<f64>> = (0..block)
-            .map(|_| (0..size).map(|_| rng.next()).collect())
+    }
+
+    /// Widens the subspace for the current `wanted` and `block`.
+    fn widen(&mut self) {
+        self.max_dim = Krylov::dims(self.wanted, self.block, self.n, self.k.size());
+        self.space.grow(self.max_dim);
+    }
+
+    /// A block of the operator applied to pseudo-random vectors (start and restarts).
+    fn random_block(&mut self) -> Vec<Vec<f64>> {
+        let size = self.k.size();
+        let xs: Vec<Vec<f64>> = (0..self.block)
+            .map(|_| (0..size).map(|_| self.rng.next()).collect())
             .collect();
-        op.apply(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
-    };
-    let mut space = Subspace::new(size, max_dim);
-    let mut next_block: Vec<Vec<f64>> = random_block(&mut rng, block);
-    let mut extra_random = 0;
-    let (mut best, mut stalled) = (f64::INFINITY, 0usize);
-    let mut cycle = 0;
-    loop {
-        cycle += 1;
-        // Expand the subspace block by block; each new vector's operator image is the
-        // next block (and is kept for the Rayleigh–Ritz step).
+        self.op
+            .apply(&xs.iter().map(|x| &x[..]).collect::<Vec<_>>())
+    }
+
+    /// Expands the subspace block by block; each new vector's operator image is the
+    /// next block (and is kept for the Rayleigh–Ritz step).
+    fn expand(&mut self) {
         let mut empty_blocks = 0;
-        while space.len < max_dim {
-            let added = space.push_block(std::mem::take(&mut next_block), m);
+        while self.space.len < self.max_dim {
+            let added = self
+                .space
+                .push_block(std::mem::take(&mut self.next_block), self.m);
             if added.is_empty() {
                 // Invariant subspace reached: continue from fresh random vectors, unless
                 // they are rejected too (the numerical rank of M is exhausted).
                 empty_blocks += 1;
-                if space.len >= n || empty_blocks > 4 {
+                if self.space.len >= self.n || empty_blocks > 4 {
                     break;
                 }
-                next_block = random_block(&mut rng, block);
+                self.next_block = self.random_block();
                 continue;
             }
-            let images = op.apply_to_images(space.mass_images(&added));
-            space.set_images(&added, &images);
-            next_block = images;
+            let images = self.op.apply_to_images(self.space.mass_images(&added));
+            self.space.set_images(&added, &images);
+            self.next_block = images;
         }
-        // Rayleigh–Ritz on the operator (the basis is M-orthonormal, the operator
-        // M-symmetric): V^T M Op V.
+    }
+
+    /// Rayleigh–Ritz on the operator (the basis is M-orthonormal, the operator
+    /// M-symmetric): V^T M Op V.
+    fn rayleigh_ritz(&self) -> Result<Ritz, ModalError> {
+        let space = &self.space;
         let dim = space.len;
         let t = tall_transpose_product(
             space.mv.as_ref().subcols(0, dim),
@@ -617,20 +721,21 @@ fn krylov(
             .map_err(|_| ModalError::Dense)?;
         let scale = (0..dim).map(|i| eig.S()[i].abs()).fold(0.0, f64::max);
         let mut order: Vec<usize> = (0..dim).collect();
-        let theta_all: Vec<f64> = (0..dim).map(|i| op.value(eig.S()[i], scale)).collect();
+        let theta_all: Vec<f64> = (0..dim).map(|i| self.op.value(eig.S()[i], scale)).collect();
         order.sort_by(|&a, &b| theta_all[a].total_cmp(&theta_all[b]));
         let u = eig.U();
-        let y = Mat::<f64>::from_fn(dim, dim, |i, j| u[(i, order[j])]);
-        let theta: Vec<f64> = order.iter().map(|&i| theta_all[i]).collect();
-        let nu: Vec<f64> = order.iter().map(|&i| eig.S()[i]).collect();
-        let keep = (wanted + block).min(dim);
-        // The Ritz vectors replace the subspace (a thick restart keeps them all), their
-        // operator images with them: the residuals need no operator application.
-        space.restart(y.as_ref(), keep);
-        let judged = wanted.min(keep);
-        let residuals = operator_residuals(&space, m, &nu, judged);
+        Ok(Ritz {
+            y: Mat::<f64>::from_fn(dim, dim, |i, j| u[(i, order[j])]),
+            theta: order.iter().map(|&i| theta_all[i]).collect(),
+            nu: order.iter().map(|&i| eig.S()[i]).collect(),
+        })
+    }
+
+    /// The wanted pairs not yet converged: the asked ones to [`TOLERANCE`], the extra
+    /// ones to [`LOOSE_TOLERANCE`], and those the subspace is too small to hold.
+    fn unconverged(&self, residuals: &[f64], judged: usize) -> Vec<usize> {
         let tolerance = |j: usize| {
-            if j < count {
+            if j < self.count {
                 TOLERANCE
             } else {
                 LOOSE_TOLERANCE
@@ -639,122 +744,142 @@ fn krylov(
         let mut unconverged: Vec<usize> = (0..judged)
             .filter(|&j| !within(residuals[j], tolerance(j)))
             .collect();
-        if judged < wanted {
-            // The subspace is smaller than the pairs wanted: not converged.
-            unconverged.extend(judged..wanted);
-        }
-        let worst = |unconverged: &[usize]| -> (usize, f64) {
-            unconverged
-                .iter()
-                .map(|&j| {
-                    let r = residuals.get(j).copied().unwrap_or(f64::INFINITY);
-                    (j, if r.is_nan() { f64::INFINITY } else { r })
-                })
-                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a })
-        };
-        if !unconverged.is_empty() {
-            let (mode, residual) = worst(&unconverged);
-            if residual < 0.5 * best {
-                (best, stalled) = (residual, 0);
-            } else {
-                stalled += 1;
-            }
-            if stalled >= PATIENCE || cycle >= max_cycles {
-                // Escalation 1: pairs at the rounding of the matrices are converged.
-                let pairs: Vec<(f64, &[f64])> = unconverged
-                    .iter()
-                    .filter(|&&j| j < judged)
-                    .map(|&j| (theta[j], space.v.col_as_slice(j)))
-                    .collect();
-                let errors = backward_errors(k, m, &pairs);
-                if pairs.len() == unconverged.len()
-                    && errors.iter().all(|&e| within(e, BACKWARD_ERROR))
-                {
-                    unconverged.clear();
-                } else if n <= DENSE_LIMIT {
-                    // Escalation 2: a small problem is solved densely.
-                    return dense_pairs(k, m, count, op, n);
-                } else if block < 16 && cycle < max_cycles {
-                    // Escalation 3: a larger block and subspace (a cluster wider than
-                    // the block converges slowly).
-                    block = (2 * block).min(n);
-                    max_dim = dims(wanted, block);
-                    space.grow(max_dim);
-                    tried.push(format!(
-                        "stagnated at {residual:.1e} (mode {}) after cycle {cycle}: block {block}, subspace {max_dim}",
-                        mode + 1
-                    ));
-                    (best, stalled) = (residual, 0);
-                } else {
-                    tried.push(format!("stagnated after cycle {cycle}"));
-                    return Err(ModalError::Stalled {
-                        cycles: cycle,
-                        residual,
-                        mode: mode + 1,
-                        tried: tried.join(", then "),
-                    });
-                }
-            }
-        }
-        if unconverged.is_empty() {
-            // Sturm check between the wanted eigenvalues and the next distinct one.
-            match sturm_check(k, m, &theta[..wanted], count, wanted == n)? {
-                None => {
-                    // No gap after the last asked pair: widen the count.
-                    wanted = (wanted + block).min(n);
-                    max_dim = dims(wanted, block);
-                    space.grow(max_dim);
-                    next_block = random_block(&mut rng, block);
-                    continue;
-                }
-                Some(check) => {
-                    let (s, below) = (check.shift, check.below);
-                    let rigid = if s > 0.0 { rigid_modes } else { 0 };
-                    let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
-                    if below != found {
-                        if extra_random < 3 {
-                            // A copy was missed: widen the space with new random
-                            // directions.
-                            extra_random += 1;
-                            next_block = random_block(&mut rng, block);
-                            continue;
-                        }
-                        if n <= DENSE_LIMIT {
-                            return dense_pairs(k, m, count, op, n);
-                        }
-                        return Err(ModalError::SturmMismatch {
-                            shift: s,
-                            expected: below,
-                            found,
-                        });
-                    }
-                    let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
-                    // Every pair below the shift (a cluster may reach past the two extra
-                    // ones), and the next one.
-                    let keep_out = (count + 2).max(check.computed_below + 1).min(wanted);
-                    return Ok(Eigenpairs {
-                        values: theta[..keep_out].to_vec(),
-                        vectors: (0..keep_out)
-                            .map(|j| space.v.col_as_slice(j).to_vec())
-                            .collect(),
-                        shift: op.shift,
-                        sturm: (s, below),
-                        cycles: cycle,
-                        max_residual,
-                    });
-                }
-            }
-        }
-        // Thick restart: keep the Ritz vectors, continue from the operator images of
-        // the unconverged ones (carried by the restart: no operator application).
-        next_block = unconverged
+        // The subspace is smaller than the pairs wanted: not converged.
+        unconverged.extend(judged..self.wanted);
+        unconverged
+    }
+
+    /// Counts a cycle that did not halve the worst residual; after [`PATIENCE`] such
+    /// cycles (or the last one) escalates: pairs at the rounding of the matrices are
+    /// converged (`unconverged` cleared), a small problem is solved densely (returned), a
+    /// larger block and subspace are tried, or the run fails (returned).
+    fn on_stagnation(
+        &mut self,
+        unconverged: &mut Vec<usize>,
+        residuals: &[f64],
+        theta: &[f64],
+        judged: usize,
+    ) -> Option<Result<Eigenpairs, ModalError>> {
+        let (mode, residual) = unconverged
             .iter()
-            .filter(|&&j| j < space.len)
-            .take(block)
-            .map(|&j| space.w.col_as_slice(j).to_vec())
+            .map(|&j| {
+                let r = residuals.get(j).copied().unwrap_or(f64::INFINITY);
+                (j, if r.is_nan() { f64::INFINITY } else { r })
+            })
+            .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        if residual < 0.5 * self.best {
+            (self.best, self.stalled) = (residual, 0);
+        } else {
+            self.stalled += 1;
+        }
+        if self.stalled < PATIENCE && self.cycle < self.max_cycles {
+            return None;
+        }
+        // Escalation 1: pairs at the rounding of the matrices are converged.
+        let pairs: Vec<(f64, &[f64])> = unconverged
+            .iter()
+            .filter(|&&j| j < judged)
+            .map(|&j| (theta[j], self.space.v.col_as_slice(j)))
             .collect();
-        if next_block.is_empty() {
-            next_block = random_block(&mut rng, block);
+        let errors = backward_errors(self.k, self.m, &pairs);
+        if pairs.len() == unconverged.len() && errors.iter().all(|&e| within(e, BACKWARD_ERROR)) {
+            unconverged.clear();
+        } else if self.n <= DENSE_LIMIT {
+            // Escalation 2: a small problem is solved densely.
+            return Some(dense_pairs(self.k, self.m, self.count, self.op, self.n));
+        } else if self.block < 16 && self.cycle < self.max_cycles {
+            // Escalation 3: a larger block and subspace (a cluster wider than the block
+            // converges slowly).
+            self.block = (2 * self.block).min(self.n);
+            self.widen();
+            self.tried.push(format!(
+                "stagnated at {residual:.1e} (mode {}) after cycle {}: block {}, subspace {}",
+                mode + 1,
+                self.cycle,
+                self.block,
+                self.max_dim
+            ));
+            (self.best, self.stalled) = (residual, 0);
+        } else {
+            self.tried
+                .push(format!("stagnated after cycle {}", self.cycle));
+            return Some(Err(ModalError::Stalled {
+                cycles: self.cycle,
+                residual,
+                mode: mode + 1,
+                tried: self.tried.join(", then "),
+            }));
+        }
+        None
+    }
+
+    /// Every wanted pair converged: the Sturm check between the wanted eigenvalues and
+    /// the next distinct one. The pairs when it agrees; `None` to run more cycles (the
+    /// count widened where no gap follows the last asked pair, or new random directions
+    /// where a copy was missed).
+    fn on_converged(
+        &mut self,
+        theta: &[f64],
+        residuals: &[f64],
+    ) -> Result<Option<Eigenpairs>, ModalError> {
+        let (k, m, count, wanted, n) = (self.k, self.m, self.count, self.wanted, self.n);
+        let Some(check) = sturm_check(k, m, &theta[..wanted], count, wanted == n)? else {
+            // No gap after the last asked pair: widen the count.
+            self.wanted = (wanted + self.block).min(n);
+            self.widen();
+            self.next_block = self.random_block();
+            return Ok(None);
+        };
+        let (s, below) = (check.shift, check.below);
+        let rigid = if s > 0.0 {
+            self.op.deflation.modes.len()
+        } else {
+            0
+        };
+        let found = rigid + theta[..wanted].iter().filter(|&&t| t < s).count();
+        if below != found {
+            if self.extra_random < 3 {
+                // A copy was missed: widen the space with new random directions.
+                self.extra_random += 1;
+                self.next_block = self.random_block();
+                return Ok(None);
+            }
+            if n <= DENSE_LIMIT {
+                return dense_pairs(k, m, count, self.op, n).map(Some);
+            }
+            return Err(ModalError::SturmMismatch {
+                shift: s,
+                expected: below,
+                found,
+            });
+        }
+        let max_residual = residuals[..count].iter().cloned().fold(0.0, f64::max);
+        // Every pair below the shift (a cluster may reach past the two extra ones), and
+        // the next one.
+        let keep_out = (count + 2).max(check.computed_below + 1).min(wanted);
+        Ok(Some(Eigenpairs {
+            values: theta[..keep_out].to_vec(),
+            vectors: (0..keep_out)
+                .map(|j| self.space.v.col_as_slice(j).to_vec())
+                .collect(),
+            shift: self.op.shift,
+            sturm: (s, below),
+            cycles: self.cycle,
+            max_residual,
+        }))
+    }
+
+    /// Thick restart: keep the Ritz vectors, continue from the operator images of the
+    /// unconverged ones (carried by the restart: no operator application).
+    fn restart_from(&mut self, unconverged: &[usize]) {
+        self.next_block = unconverged
+            .iter()
+            .filter(|&&j| j < self.space.len)
+            .take(self.block)
+            .map(|&j| self.space.w.col_as_slice(j).to_vec())
+            .collect();
+        if self.next_block.is_empty() {
+            self.next_block = self.random_block();
         }
     }
 }

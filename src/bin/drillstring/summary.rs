@@ -9,11 +9,22 @@ use std::path::Path;
 /// What `check` prints: mesh, string, components, sections, clearances, constraints,
 /// disks and supports, in the case's units (`[units]`).
 pub fn check(model: &Model) -> String {
+    let mut s = String::new();
+    mesh_lines(model, &mut s);
+    component_lines(model, &mut s);
+    section_lines(model, &mut s);
+    well_lines(model, &mut s);
+    constraint_lines(model, &mut s);
+    disk_lines(model, &mut s);
+    support_lines(model, &mut s);
+    s
+}
+
+/// The case, the mesh and the string.
+fn mesh_lines(model: &Model, s: &mut String) {
     let mesh = &model.mesh;
     let u = &model.case.units;
     let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
-    let dia = |x: f64| u.fixed(Quantity::Diameter, x, 4);
-    let mut s = String::new();
     let _ = writeln!(
         s,
         "case       {}  ({})",
@@ -37,6 +48,14 @@ pub fn check(model: &Model) -> String {
         depth(mesh.nodes[mesh.bit_node].md, 3),
         depth(mesh.nodes[mesh.bit_node].position[2], 3)
     );
+}
+
+/// The components from the bit upward, drill pipe as joints.
+fn component_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
+    let dia = |x: f64| u.fixed(Quantity::Diameter, x, 4);
     let _ = writeln!(s, "components (from the bit upward):");
     for (ci, c) in model.case.components.iter().enumerate() {
         let (elements, length) = mesh
@@ -71,6 +90,14 @@ pub fn check(model: &Model) -> String {
             dia(c.id),
         );
     }
+}
+
+/// The hole sections and the clearance of their nodes.
+fn section_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
+    let dia = |x: f64| u.fixed(Quantity::Diameter, x, 4);
     let _ = writeln!(s, "well sections (top down):");
     for (i, sec) in model.well.sections.iter().enumerate() {
         let clear: Vec<f64> = mesh
@@ -103,6 +130,14 @@ pub fn check(model: &Model) -> String {
             }
         );
     }
+}
+
+/// The clearance, the dogleg severity and the gauge nodes.
+fn well_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
+    let dia = |x: f64| u.fixed(Quantity::Diameter, x, 4);
     let (lo, hi) = mesh
         .nodes
         .iter()
@@ -135,6 +170,11 @@ pub fn check(model: &Model) -> String {
             gauges.join(", ")
         }
     );
+}
+
+/// The constrained dofs of each node.
+fn constraint_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
     let fixed: Vec<String> = (0..mesh.nodes.len())
         .filter_map(|k| {
             let names = model.dofs.constrained_names(k);
@@ -150,6 +190,13 @@ pub fn check(model: &Model) -> String {
             fixed.join("; ")
         }
     );
+}
+
+/// The lumped disks.
+fn disk_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
     for d in &model.case.disks {
         let node = mesh.node_at(d.at);
         let _ = writeln!(
@@ -162,6 +209,13 @@ pub fn check(model: &Model) -> String {
             u.show(Quantity::Inertia, d.diametral_inertia)
         );
     }
+}
+
+/// The lumped supports.
+fn support_lines(model: &Model, s: &mut String) {
+    let mesh = &model.mesh;
+    let u = &model.case.units;
+    let depth = |x: f64, d: i32| u.fixed(Quantity::Depth, x, d);
     for p in &model.case.supports {
         let node = mesh.node_at(p.at);
         let k = p.lateral_stiffness;
@@ -188,7 +242,6 @@ pub fn check(model: &Model) -> String {
             u.show(Quantity::TorsionalDamping, p.torsional_damping)
         );
     }
-    s
 }
 
 /// What `static`, `modal` and `campbell` print: one line a stage, the warnings, the
@@ -204,6 +257,23 @@ pub fn run(run: &Run, dir: &Path) -> String {
         m.mesh.elements.len(),
         m.dofs.free_count()
     );
+    statics_lines(run, &mut s);
+    torque_drag_lines(run, &mut s);
+    basis_lines(run, &mut s);
+    campbell_lines(run, &mut s);
+    if let Some(r) = &run.response {
+        let _ = writeln!(s, "forced response: {}", response_line(r, &m.case.units));
+    }
+    for w in &run.warnings {
+        let _ = writeln!(s, "warning: {}", w.show(&run.model.case.units));
+    }
+    let _ = writeln!(s, "time {:.3} s; files in {}", run.elapsed(), dir.display());
+    s
+}
+
+/// The static solution, the buckling state and the speed-dependent loads.
+fn statics_lines(run: &Run, s: &mut String) {
+    let m = &run.model;
     if let Some(st) = &run.statics {
         let _ = writeln!(
             s,
@@ -243,6 +313,11 @@ pub fn run(run: &Run, dir: &Path) -> String {
             first.rpm
         );
     }
+}
+
+/// Each rig operation's hook load and surface torque, stiff and soft string.
+fn torque_drag_lines(run: &Run, s: &mut String) {
+    let m = &run.model;
     if let Some(ops) = &run.torque_drag {
         for op in ops {
             let u = &m.case.units;
@@ -263,6 +338,10 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
         }
     }
+}
+
+/// The modal basis and its rigid-body modes.
+fn basis_lines(run: &Run, s: &mut String) {
     if let Some(b) = &run.basis {
         let f = b.frequencies_hz();
         let _ = writeln!(
@@ -284,6 +363,10 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
         }
     }
+}
+
+/// The critical speeds and the instability ranges.
+fn campbell_lines(run: &Run, s: &mut String) {
     if let Some(c) = &run.campbell {
         let lowest = first_of(
             c.critical_speeds.iter().map(|x| {
@@ -330,14 +413,6 @@ pub fn run(run: &Run, dir: &Path) -> String {
             );
         }
     }
-    if let Some(r) = &run.response {
-        let _ = writeln!(s, "forced response: {}", response_line(r, &m.case.units));
-    }
-    for w in &run.warnings {
-        let _ = writeln!(s, "warning: {}", w.show(&run.model.case.units));
-    }
-    let _ = writeln!(s, "time {:.3} s; files in {}", run.elapsed(), dir.display());
-    s
 }
 
 /// The first `limit` items joined by commas, then " ... (N <what>)" when there are more.

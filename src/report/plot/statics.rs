@@ -2,11 +2,12 @@
 //! string, the cross-section at a node, and the element axial force and torque.
 
 use super::chart::{
-    chart, draw_curves, md_panels, plot_unit, render, scale_y, side_legend, Axes, Curve, Sample,
-    C_BLACK, C_BLUE, C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT, SIZE, TALL,
+    chart, draw_curves, md_panels, plot_unit, render, scale_y, side_legend, Axes, Chart, Curve,
+    Drawn, Sample, C_BLACK, C_BLUE, C_GREEN, C_GREY, C_ORANGE, C_RED, FONT, MARGIN, NOTE_FONT,
+    SIZE, TALL,
 };
 use super::PlotError;
-use crate::case::units::Quantity;
+use crate::case::units::{Quantity, UnitSystem};
 use crate::statics::StaticSolution;
 use crate::Model;
 use plotters::prelude::*;
@@ -172,6 +173,63 @@ pub fn contact_forces(model: &Model, st: &StaticSolution, path: &Path) -> Result
     })
 }
 
+/// The lengths of Fig. 8: in mm in SI and metric, else in the case's diameter unit (in).
+struct Lengths {
+    /// From m.
+    scale: f64,
+    label: String,
+    /// The decimals of 0.1 mm.
+    decimals: usize,
+}
+
+impl Lengths {
+    fn of(units: &UnitSystem) -> Lengths {
+        if units.is_si() {
+            Lengths {
+                scale: 1e3,
+                label: "mm".to_string(),
+                decimals: 1,
+            }
+        } else {
+            Lengths {
+                scale: units.scale(Quantity::Diameter),
+                label: units.label(Quantity::Diameter),
+                decimals: units.decimals(Quantity::Diameter, 4),
+            }
+        }
+    }
+}
+
+/// One static state drawn in Fig. 8.
+struct State<'a> {
+    name: &'static str,
+    color: RGBColor,
+    solution: &'a StaticSolution,
+    /// The pipe's centre `(u, v)` in the nodal frame, in the figure's lengths.
+    offset: (f64, f64),
+}
+
+impl<'a> State<'a> {
+    fn new(
+        name: &'static str,
+        color: RGBColor,
+        solution: &'a StaticSolution,
+        k: usize,
+        lengths: &Lengths,
+    ) -> State<'a> {
+        let d = |i: usize| {
+            let x = solution.displacements.get(6 * k + i).copied();
+            lengths.scale * x.unwrap_or(0.0)
+        };
+        State {
+            name,
+            color,
+            solution,
+            offset: (d(0), d(1)),
+        }
+    }
+}
+
 /// Fig. 8: the cross-section at the node nearest `md` in its nodal frame: the hole,
 /// the pipe at its static offset with (blue) and without (black) friction, and the
 /// directions of the offsets (the contact directions when the pipe touches).
@@ -184,45 +242,34 @@ pub fn cross_section(
 ) -> Result<(), PlotError> {
     let k = model.mesh.node_nearest(md);
     let node = &model.mesh.nodes[k];
-    // Lengths in mm in SI and metric, else in the case's diameter unit (in); `d1` the
-    // decimals of 0.1 mm.
     let units = &model.case.units;
-    let (ls, ll, d1) = if units.is_si() {
-        (1e3, "mm".to_string(), 1)
-    } else {
-        (
-            units.scale(Quantity::Diameter),
-            units.label(Quantity::Diameter),
-            units.decimals(Quantity::Diameter, 4),
-        )
-    };
-    let (d2, d3) = (d1 + 1, d1 + 2);
-    let hole = ls * node.hole_radius;
-    let pipe = ls * node.outer_radius;
+    let lengths = Lengths::of(units);
+    let hole = lengths.scale * node.hole_radius;
+    let pipe = lengths.scale * node.outer_radius;
     let section = model
         .well
         .sections
         .get(node.section)
         .map(|s| s.name.as_str())
         .unwrap_or("");
-    let mut states = vec![("with friction", C_BLUE, with_friction)];
+    let state = |name, color, solution| State::new(name, color, solution, k, &lengths);
+    let mut states = vec![state("with friction", C_BLUE, with_friction)];
     if let Some(st) = without_friction {
-        states.push(("no friction", C_BLACK, st));
+        states.push(state("no friction", C_BLACK, st));
     }
-    let offset = |st: &StaticSolution| {
-        let d = |i: usize| ls * st.displacements.get(6 * k + i).copied().unwrap_or(0.0);
-        (d(0), d(1))
-    };
     let title = format!(
         "Cross-section at MD {} ({}, node {k}, {section})",
         units.fixed(Quantity::Depth, node.md, 1),
         model.case.name
     );
-    let frame = model.mesh.node_frames[k];
-    let wall_color = RGBColor(90, 70, 40);
+    let mut text = node_notes(model, k, &lengths, section);
+    for st in &states {
+        text.extend(state_notes(st, k, &lengths, units));
+    }
     render(path, SIZE, &title, |area| {
         let (left, right) = area.split_horizontally(680);
         let lim = 1.08 * hole;
+        let ll = &lengths.label;
         let (x_desc, y_desc) = (
             format!("x, nodal frame ({ll})"),
             format!("y, nodal frame ({ll})"),
@@ -230,118 +277,7 @@ pub fn cross_section(
         let mut axes = Axes::new("", &x_desc, &y_desc, (-lim, lim), (-lim, lim));
         axes.equal_aspect = true;
         let mut c = chart(&left, &axes)?;
-        // Circles as SVG circles (true scale: the chart has equal axes).
-        let px_per_mm =
-            (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
-        let radius = |mm: f64| (mm * px_per_mm).round().max(1.0) as u32;
-        c.draw_series([
-            Circle::new((0.0, 0.0), radius(hole), RGBColor(245, 240, 228).filled()),
-            Circle::new((0.0, 0.0), radius(hole), wall_color.stroke_width(3)),
-        ])?;
-        let mut entries = vec![(
-            "hole wall".to_string(),
-            Sample::Line(wall_color.stroke_width(3), false),
-        )];
-        // (indent, text) lines of the notes under the legend.
-        let mut text = vec![
-            (
-                0,
-                format!(
-                    "node {k}, MD {}, {section}",
-                    units.fixed(Quantity::Depth, node.md, 2)
-                ),
-            ),
-            (
-                0,
-                format!("hole radius {hole:.d1$} {ll}, pipe radius {pipe:.d1$} {ll}"),
-            ),
-            (
-                0,
-                format!("clearance j0 = {:.d1$} {ll}", ls * node.clearance),
-            ),
-            (0, "nodal axes in (North, East, TVD):".to_string()),
-            (
-                1,
-                format!(
-                    "x = ({:.3}, {:.3}, {:.3})",
-                    frame[0][0], frame[0][1], frame[0][2]
-                ),
-            ),
-            (
-                1,
-                format!(
-                    "y = ({:.3}, {:.3}, {:.3})",
-                    frame[1][0], frame[1][1], frame[1][2]
-                ),
-            ),
-            (
-                1,
-                format!(
-                    "z = ({:.3}, {:.3}, {:.3})",
-                    frame[2][0], frame[2][1], frame[2][2]
-                ),
-            ),
-        ];
-        let mut directions = Vec::new();
-        for (name, color, st) in &states {
-            let (u, v) = offset(st);
-            let r = u.hypot(v);
-            let angle = v.atan2(u).to_degrees();
-            let contact = st.contacts.get(k).copied().unwrap_or_default();
-            c.draw_series([
-                Circle::new((u, v), radius(pipe), color.mix(0.12).filled()),
-                Circle::new((u, v), radius(pipe), color.stroke_width(2)),
-            ])?;
-            entries.push((
-                format!("pipe, {name}"),
-                Sample::Line(color.stroke_width(2), false),
-            ));
-            if r > 1e-9 {
-                directions.push(
-                    Curve::new("", *color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)])
-                        .width(1)
-                        .dashed(),
-                );
-                let what = if contact.gap > 0.0 {
-                    "contact"
-                } else {
-                    "offset"
-                };
-                entries.push((
-                    format!("{what} direction, {name}"),
-                    Sample::Line(color.stroke_width(1), true),
-                ));
-            }
-            text.push((0, format!("{name}:")));
-            text.push((1, format!("u = {u:.d2$} {ll}, v = {v:.d2$} {ll}")));
-            text.push((1, format!("r = {r:.d2$} {ll} at {angle:.1} deg from x")));
-            text.push((
-                1,
-                format!("gap G = r - j0 = {:.d3$} {ll}", ls * contact.gap),
-            ));
-            text.push((
-                1,
-                format!(
-                    "normal {}, friction {}",
-                    units.fixed(Quantity::Force, contact.normal_force, 1),
-                    units.fixed(Quantity::Force, contact.friction_force, 1)
-                ),
-            ));
-        }
-        draw_curves(&mut c, &directions)?;
-        let mut centres = vec![((0.0, 0.0), C_ORANGE)];
-        centres.extend(states.iter().map(|(_, color, st)| (offset(st), *color)));
-        c.draw_series(
-            centres
-                .iter()
-                .map(|(p, col)| Circle::new(*p, 4, col.filled())),
-        )?;
-        c.draw_series(std::iter::once(Cross::new(
-            (0.0, 0.0),
-            9,
-            C_ORANGE.stroke_width(2),
-        )))?;
-        entries.push(("well axis".into(), Sample::Dot(C_ORANGE, 5)));
+        let entries = draw_section(&mut c, &states, k, hole, pipe, lim)?;
         side_legend(&right, &entries)?;
         let style = TextStyle::from((FONT, NOTE_FONT).into_font()).color(&BLACK);
         let top = MARGIN as i32 + 28 * entries.len() as i32 + 20;
@@ -350,6 +286,141 @@ pub fn cross_section(
         }
         Ok(())
     })
+}
+
+/// The hole, each state's pipe and the direction of its offset, and the well axis, on
+/// a chart of equal axes `(-lim, lim)`; returns the legend's entries.
+fn draw_section<'c, 'b: 'c>(
+    c: &mut Chart<'c, 'b>,
+    states: &[State],
+    k: usize,
+    hole: f64,
+    pipe: f64,
+    lim: f64,
+) -> Drawn<Vec<(String, Sample)>> {
+    let wall_color = RGBColor(90, 70, 40);
+    // Circles as SVG circles (true scale: the chart has equal axes).
+    let px_per_mm =
+        (c.backend_coord(&(lim, 0.0)).0 - c.backend_coord(&(-lim, 0.0)).0) as f64 / (2.0 * lim);
+    let radius = |mm: f64| (mm * px_per_mm).round().max(1.0) as u32;
+    c.draw_series([
+        Circle::new((0.0, 0.0), radius(hole), RGBColor(245, 240, 228).filled()),
+        Circle::new((0.0, 0.0), radius(hole), wall_color.stroke_width(3)),
+    ])?;
+    let mut entries = vec![(
+        "hole wall".to_string(),
+        Sample::Line(wall_color.stroke_width(3), false),
+    )];
+    let mut directions = Vec::new();
+    for st in states {
+        let (name, color) = (st.name, st.color);
+        let (u, v) = st.offset;
+        let r = u.hypot(v);
+        let contact = st.solution.contacts.get(k).copied().unwrap_or_default();
+        c.draw_series([
+            Circle::new((u, v), radius(pipe), color.mix(0.12).filled()),
+            Circle::new((u, v), radius(pipe), color.stroke_width(2)),
+        ])?;
+        entries.push((
+            format!("pipe, {name}"),
+            Sample::Line(color.stroke_width(2), false),
+        ));
+        if r > 1e-9 {
+            directions.push(
+                Curve::new("", color, vec![(0.0, 0.0), (hole * u / r, hole * v / r)])
+                    .width(1)
+                    .dashed(),
+            );
+            let what = if contact.gap > 0.0 {
+                "contact"
+            } else {
+                "offset"
+            };
+            entries.push((
+                format!("{what} direction, {name}"),
+                Sample::Line(color.stroke_width(1), true),
+            ));
+        }
+    }
+    draw_curves(c, &directions)?;
+    let mut centres = vec![((0.0, 0.0), C_ORANGE)];
+    centres.extend(states.iter().map(|st| (st.offset, st.color)));
+    c.draw_series(
+        centres
+            .iter()
+            .map(|(p, col)| Circle::new(*p, 4, col.filled())),
+    )?;
+    c.draw_series(std::iter::once(Cross::new(
+        (0.0, 0.0),
+        9,
+        C_ORANGE.stroke_width(2),
+    )))?;
+    entries.push(("well axis".into(), Sample::Dot(C_ORANGE, 5)));
+    Ok(entries)
+}
+
+/// The (indent, text) notes of the node under the legend: where it is, the radii, the
+/// clearance and the nodal axes.
+fn node_notes(model: &Model, k: usize, lengths: &Lengths, section: &str) -> Vec<(i32, String)> {
+    let node = &model.mesh.nodes[k];
+    let units = &model.case.units;
+    let (ls, ll, d1) = (lengths.scale, &lengths.label, lengths.decimals);
+    let (hole, pipe) = (ls * node.hole_radius, ls * node.outer_radius);
+    let frame = model.mesh.node_frames[k];
+    let axis = |name: &str, a: [f64; 3]| {
+        (
+            1,
+            format!("{name} = ({:.3}, {:.3}, {:.3})", a[0], a[1], a[2]),
+        )
+    };
+    vec![
+        (
+            0,
+            format!(
+                "node {k}, MD {}, {section}",
+                units.fixed(Quantity::Depth, node.md, 2)
+            ),
+        ),
+        (
+            0,
+            format!("hole radius {hole:.d1$} {ll}, pipe radius {pipe:.d1$} {ll}"),
+        ),
+        (
+            0,
+            format!("clearance j0 = {:.d1$} {ll}", ls * node.clearance),
+        ),
+        (0, "nodal axes in (North, East, TVD):".to_string()),
+        axis("x", frame[0]),
+        axis("y", frame[1]),
+        axis("z", frame[2]),
+    ]
+}
+
+/// The notes of one state at node `k`: its offset, gap and contact forces.
+fn state_notes(st: &State, k: usize, lengths: &Lengths, units: &UnitSystem) -> Vec<(i32, String)> {
+    let (ls, ll) = (lengths.scale, &lengths.label);
+    let (d2, d3) = (lengths.decimals + 1, lengths.decimals + 2);
+    let (u, v) = st.offset;
+    let r = u.hypot(v);
+    let angle = v.atan2(u).to_degrees();
+    let contact = st.solution.contacts.get(k).copied().unwrap_or_default();
+    vec![
+        (0, format!("{}:", st.name)),
+        (1, format!("u = {u:.d2$} {ll}, v = {v:.d2$} {ll}")),
+        (1, format!("r = {r:.d2$} {ll} at {angle:.1} deg from x")),
+        (
+            1,
+            format!("gap G = r - j0 = {:.d3$} {ll}", ls * contact.gap),
+        ),
+        (
+            1,
+            format!(
+                "normal {}, friction {}",
+                units.fixed(Quantity::Force, contact.normal_force, 1),
+                units.fixed(Quantity::Force, contact.friction_force, 1)
+            ),
+        ),
+    ]
 }
 
 /// Fig. 9: element axial force and torque against the elements' mid-MD, with friction
