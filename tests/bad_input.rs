@@ -168,8 +168,8 @@ fn missing_section_below_the_bit() {
 #[test]
 fn drill_pipe_length_left_over_with_no_drill_pipe_to_take_it() {
     // Issue 13, item 4: the BHA ends 1 cm below the surface. The 1 cm of drill pipe, less
-    // than 5 % of its first element (a 0.3 m tool joint), used to be added silently to the
-    // collar's top element, and the drill pipe had no element at all.
+    // than 5 % of its first element (a 0.3 m tool joint), must not be added silently to
+    // the collar's top element, leaving the drill pipe with no element at all.
     let case = VALID.replace("length = 9.0", "length = 199.99");
     expect_error(
         "leftover_length",

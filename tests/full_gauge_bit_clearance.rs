@@ -5,7 +5,7 @@
 //! annulus formulas diverge as the radial gap `h` closes: the added mass
 //! `m_a = rho_f pi Rfi² (Rfi² + Rfe²) / (Rfe² − Rfi²)` as `1/h`, and Chen, Wambsganss &
 //! Jendrzejczyk's viscous damping `∝ (1 + g³) / (1 − g²)²`, `g = Rfi / Rfe`, as `1/h²`.
-//! Found in session 7: the paper S well's bit has the hole's diameter (0.2159 m); written
+//! The case that shows it: the paper S well's bit has the hole's diameter (0.2159 m); written
 //! one rounding smaller (0.21589999999999998, a 1.4e-17 m radial gap) its viscous damping
 //! was of order 1e30 and the Campbell diagram said "buckled at rest" (unstable from 0 rpm);
 //! with a 5e-8 m gap the onset moved to 5.30 rpm. The test for "fills the hole" was exact

@@ -1,9 +1,10 @@
 //! # Same case, same bytes
 //!
 //! **Reference.** The output contract of docs/case-format.md ("Output files") and of
-//! src/output.rs: numbers are written with Rust's shortest round-trip formatting, so
-//! the same case gives the same bytes on every run. Everything upstream is meant to be
-//! deterministic: fixed start vectors in the eigensolver (modal::Lcg), a sweep whose
+//! src/report/csv.rs and src/report/json.rs: numbers are written with Rust's shortest
+//! round-trip formatting, so the same case gives the same bytes on every run. Everything
+//! upstream is meant to be deterministic: fixed start vectors in the eigensolver
+//! (`Lcg` in src/linalg/sym_eigen.rs), a sweep whose
 //! speeds are solved independently and put back in grid order whatever the number of
 //! worker threads, refinements collected in bracket order.
 //!

@@ -5,7 +5,7 @@
 //! independent computation is a full solve of the reduced system (`campbell::solve_speed`,
 //! every root) at speeds between the grid speeds: the number of ranges over a speed must
 //! be the number of unstable non-rigid roots there, and a range's onset is where one more
-//! root turns unstable. Three robustness seeds (session 8) whose ranges broke that:
+//! root turns unstable. Three robustness seeds (docs/robustness.md) whose ranges broke that:
 //!
 //! - seed 1 (`vertical_string_unstable_over_the_whole_sweep_seed1.toml`, 6500 m vertical
 //!   string, 33 modes, 0-135 rpm): 17 roots unstable over the whole sweep, so 17 ranges

@@ -196,7 +196,8 @@ pub struct LoadKnot {
     pub tob: f64,
 }
 
-/// Speed-dependent WOB and TOB (issue 15 item 5, docs/speed-dependent-loads.md).
+/// Speed-dependent WOB and TOB: tables against rpm, interpolated between knots
+/// (docs/speed-dependent-loads.md).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedLoads {
     /// The tables as written (`None`: that load is the constant of `Loads`).

@@ -811,7 +811,7 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("campbell.speeds_rpm.step", Q(Quantity::Speed)),
     ("campbell.modes", Plain),
     ("campbell.excitation_orders[]", Plain),
-    // Keys of the second round (CASE_FORMAT.md, forced response): one line each.
+    // The forced response's keys (docs/case-format.md): one line each.
     ("excitations[].at", OrWord(Quantity::Depth)),
     (
         "excitations[].mass_eccentricity",

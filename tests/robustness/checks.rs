@@ -36,7 +36,7 @@ pub const ONSET_TOLERANCE_RPM: f64 = 0.01;
 /// law's compliance under the node's load and not a node the solver let through the
 /// wall. Seeds 279 and 348 (7 km strings in a build on 28.5 m elements: node forces
 /// T κ L of 53 and 117 kN) are that: halving the elements of 348 gives 11.7, 6.1 and
-/// 3.2 mm (docs/robustness.md, session 8).
+/// 3.2 mm (docs/robustness.md).
 pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 
 /// Relative force residual `|R| / |F_s|` below which the statics accept an equilibrium

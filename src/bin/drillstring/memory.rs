@@ -3,7 +3,8 @@
 /// Keeps freed blocks up to 32 MB in the heap for reuse, and up to 64 MB of free memory
 /// at its top. glibc's default gives every freed block above 128 KB back to the system,
 /// so each Newton iteration, Krylov block and band assembly would pay page faults on
-/// fresh memory (docs/performance.md, third session). Called once, at the start.
+/// fresh memory (the page faults and their cost: docs/performance.md). Called once, at
+/// the start.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 pub fn keep_freed_memory() {
     // SAFETY: mallopt only sets two of the allocator's parameters, under the allocator's
