@@ -76,7 +76,7 @@ def main():
         if mixed:
             w("# The paper's S well (cases/paper_s_well.toml) with every value carrying its own")
             w("# unit, oilfield and metric spellings mixed, no [units] table.")
-            w("# Written by scripts/make_unit_cases.py; tests/field_units_paper_s_well.rs")
+            w("# Written by scripts/make_unit_cases.py; tests/integration/field_units_paper_s_well.rs")
             w("# checks that it gives the SI case's results.")
         else:
             w("# The paper's S well (cases/paper_s_well.toml) entirely in oilfield units, the")

@@ -1,7 +1,7 @@
 """Bad cases raise with the CLI's one-line message.
 
 Reference: the CLI itself. Each test writes a case with one mistake (the mistakes of
-tests/bad_input.rs and tests/static_failure.rs), runs the CLI on it (`check` for an
+tests/integration/bad_input.rs and tests/integration/static_failure.rs), runs the CLI on it (`check` for an
 invalid case, `static` for a failed solve) and asserts that the Python exception is of
 the right class and that its message is exactly the CLI's stderr line after `error: `.
 """
@@ -71,7 +71,7 @@ def test_replace_with_a_bad_value_raises(tmp_path):
 
 
 def test_failed_static_solve_raises_solver_error(root, run_cli, tmp_path):
-    """The paper S well allowed one Newton iteration cannot converge (tests/static_failure.rs)."""
+    """The paper S well allowed one Newton iteration cannot converge (tests/integration/static_failure.rs)."""
     text = (root / "cases/paper_s_well.toml").read_text()
     assert "max_iterations = 200" in text
     survey = (root / "cases/paper_s_well_survey.csv").resolve()

@@ -5,7 +5,7 @@ Reference: the serial study itself, row by row. Each case is an independent run 
 same deterministic pipeline (its outputs are the same bytes whatever the process or the
 thread count, docs/architecture.md), so the distributed rows must equal the serial rows
 exactly (every column but the times `time_s` and `cpu_s`), in input order. One case is made to
-fail (the paper S well allowed one Newton iteration, as in tests/static_failure.rs): its
+fail (the paper S well allowed one Newton iteration, as in tests/integration/static_failure.rs): its
 row holds the CLI's SolverError message and every other case completes. Each row's
 values are also checked against a direct `drillstring.run` of its case for a sample.
 

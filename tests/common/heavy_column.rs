@@ -40,7 +40,7 @@
 //! `WOB ∫θ² = ∫EI θ'² + ∫(∫₀ˣw) θ²` with `θ'(0) = 0`, and `∫θ'²/∫θ² ≥ (π/2L)²` whether
 //! `θ(L) = 0` or `∫θ = 0`), on a coarse grid; then regula falsi (Illinois) to 1e-13 on the
 //! fine grid inside the bracket. RK4's error goes as `steps⁻⁴`: `DEFAULT_STEPS` = 64 is
-//! converged to about 1e-9 (`tests/heavy_column_reference.rs` shows it with three
+//! converged to about 1e-9 (`tests/integration/heavy_column_reference.rs` shows it with three
 //! resolutions).
 #![allow(dead_code)]
 

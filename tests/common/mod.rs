@@ -3,10 +3,13 @@
 //! picking modes and tracks, the section properties of a round tube, and running the CLI
 //! binary in a temporary directory. Each test file uses a subset (hence `dead_code`).
 //! `heavy_column`: an independent solution of the hanging heavy column's buckling, the
-//! reference of the critical WOB (it uses nothing of the crate).
+//! reference of the critical WOB (it uses nothing of the crate); `jeffcott`: the Jeffcott
+//! rotor of the forced-response tests. The harness of the input-error tests
+//! ([`run_check`], [`expect_check_error`]) is here too.
 #![allow(dead_code)]
 
 pub mod heavy_column;
+pub mod jeffcott;
 
 use drillstring::campbell::Campbell;
 use drillstring::case::Case;
@@ -258,6 +261,41 @@ pub fn run_drillstring<S: AsRef<OsStr>>(args: impl IntoIterator<Item = S>) -> Ou
         .args(args)
         .output()
         .expect("the drillstring binary runs")
+}
+
+/// Writes the case (and a survey, `survey.csv`) into a fresh directory and runs
+/// `drillstring check` on it: the exit status and the standard error (never a panic).
+pub fn run_check(name: &str, case: &str, survey: &str) -> (i32, String) {
+    let dir = temp_dir(&format!("check_{name}"));
+    let case_path = dir.join("case.toml");
+    std::fs::write(&case_path, case).expect("write case");
+    std::fs::write(dir.join("survey.csv"), survey).expect("write survey");
+    let out = run_drillstring([OsStr::new("check"), case_path.as_os_str()]);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(
+        !stderr.contains("panicked"),
+        "{name}: the program panicked: {stderr}"
+    );
+    (out.status.code().unwrap_or(-1), stderr)
+}
+
+/// [`run_check`] refuses the case: exit status 1, one line of standard error naming the
+/// file (`case.toml`) and holding each of `words`.
+pub fn expect_check_error(name: &str, case: &str, survey: &str, words: &[&str]) {
+    let (code, stderr) = run_check(name, case, survey);
+    assert_eq!(code, 1, "{name}: exit status {code}, stderr: {stderr}");
+    assert!(
+        stderr.contains("case.toml"),
+        "{name}: the file is not named: {stderr}"
+    );
+    for w in words {
+        assert!(stderr.contains(w), "{name}: '{w}' missing from: {stderr}");
+    }
+    assert_eq!(
+        stderr.trim().lines().count(),
+        1,
+        "{name}: not one line: {stderr}"
+    );
 }
 
 /// A fixed–free 1D wave problem (a rod in tension-compression, a shaft in torsion) of

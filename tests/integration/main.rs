@@ -1,0 +1,75 @@
+//! The integration tests, one binary: a module a reference problem (its header names the
+//! source, the goal, the case, the expected numbers and the tolerances), the shared case
+//! builders and harnesses in `tests/common`. One binary links the library once and runs
+//! every test in one process (`cargo test --test integration NAME` runs the tests whose
+//! path contains NAME, e.g. `axial_rod::` for one file).
+//!
+//! A new test file can start as `tests/NAME.rs` (cargo builds it as a binary of its own,
+//! with `mod common;`) and move here as a module.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod added_mass_annulus;
+mod axial_rod;
+mod bad_input;
+mod bad_units;
+mod bit_loads;
+mod buckled_vertical_string;
+mod buckled_without_straight_equilibrium;
+mod cantilever_beam;
+mod check_summary;
+mod critical_wob_horizontal;
+mod critical_wob_vertical;
+mod divergence_window_inside_interval;
+mod element_matrices;
+mod endurance_limit;
+mod field_units_paper_s_well;
+mod field_units_round_trip;
+mod figure_units;
+mod friswell_two_disk_rotor;
+mod full_gauge_bit_clearance;
+mod greenhill_torque;
+mod grid_independent_onset;
+mod hanging_string_in_mud;
+mod heavy_column_reference;
+mod helical_buckling_horizontal;
+mod inclined_hole_soft_string;
+mod jeffcott_unbalance_response;
+mod minimum_curvature;
+mod mode_tracking_crossing;
+mod newton_round_off_floor;
+mod onset_through_zero_frequency;
+mod operating_map;
+mod output_units;
+mod paper_cases_end_to_end;
+mod paper_cases_static;
+mod penetration_warning;
+mod pinned_column_under_compression;
+mod pinned_tube_harmonic_force;
+mod positions_on_the_string;
+mod reduced_response_convergence;
+mod report_html;
+mod reproducibility;
+mod response_input;
+mod response_outputs;
+mod rigid_rotor_on_springs;
+mod robustness;
+mod rotating_fluid_instability;
+mod rotating_while_tripping;
+mod rotor_parts_input;
+mod slack_string_eigensolver;
+mod soft_string_build_capstan;
+mod soft_string_johancsik_discrete;
+mod speed_dependent_loads;
+mod spinning_shaft_whirl;
+mod stabilizer_blade_stiffness;
+mod static_failure;
+mod sub_grid_instability;
+mod td_bad_input;
+mod td_command_straight_hole;
+mod td_straight_inclined_hole;
+mod torsional_rod;
+mod torsional_rod_end_torque;
+mod unstable_range_bookkeeping;
+mod warning_units;

@@ -1,0 +1,228 @@
+//! A seeded randomized robustness suite: trust on any case a user writes (issue 13).
+//!
+//! **What it is for.** The reference problems of the other test files each check one
+//! physical term on one case. This suite throws hundreds of different, valid cases at the
+//! whole pipeline (parser, mesh, statics, modal basis, Campbell diagram, outputs) and
+//! checks what must hold on *every* case: no panic, no hang, no NaN, an answer that is
+//! converged and consistent, or else a clear one-line error.
+//!
+//! **The space** (`robustness/generator.rs`; a seed gives one case as TOML text, parsed
+//! like a user's file; splitmix64, no dependency):
+//! - drilling strings (82 %): vertical, J, S, 3D (build and turn), horizontal and slant
+//!   wells, 200 m to 8 km MD, 1–3 hole sections in 6 1/8, 8 1/2 or 12 1/4 in; with a BHA
+//!   (bit, stabilizers rigid or with a blade stiffness, collars, heavy-weight, an MWD
+//!   mass) or without (drill pipe only, or plain pipe hanging off bottom); drill pipe of
+//!   9.5, 13.7 or 28.5 m joints with or without tool joints, steel, aluminium or titanium;
+//! - rotors (18 %): a shaft with 1–3 `[[disks]]` on two `[[supports]]` (direct, cross-
+//!   coupled, damped, thrust), vertical or horizontal, no well contact, as
+//!   `cases/friswell_5_9_1.toml`;
+//! - gravity on or off; WOB 0 to 90 % of a closed-form critical load for a vertical
+//!   string (Lubinski's `1.94 (EI q²)^(1/3)` with gravity, Euler's clamped-free column
+//!   without; `generator::critical_wob`); TOB; mud or none (density, friction factor,
+//!   viscosity); static friction on or off and hole friction 0 to 0.45; contact law the
+//!   paper's, another, or disabled; Rayleigh damping; element length 0.4 to 25 m (coarsened
+//!   to at most 2000 elements); constraints default, explicit (clamped, pinned, top only)
+//!   or none with the string on supports; static tolerance 1e-10 to 1e-6, iterations,
+//!   tension stiffening off; `campbell.modes` 2 to 100 (at most a third of the free dofs,
+//!   `modes × elements <= 60 000`); 2 to 61 speeds of a round step, as a range or a
+//!   list, `modes³ × speeds <= 2e6` (the cost of the dense eigenproblem at each speed).
+//!
+//! **The checks** (`robustness/checks.rs`), each case run in a child process (this test
+//! binary, `robustness_child`) under `catch_unwind`, through `pipeline::Run` (statics,
+//! modal, Campbell on 1 thread):
+//! - *no panic*;
+//! - *no hang*: at most 10 s a case: the user's run of it (statics, basis, Campbell on
+//!   the case's grid), without the suite's second Campbell run on the halved grid (listed
+//!   among the stages); most take well under 1 s, 10 s is a solver looping, not a slow
+//!   machine; a case still running after 60 s (both runs) is killed (20 s in the CI sample);
+//! - *one-line error*: a failure is an `Error` whose message is one line (no newline)
+//!   naming its cause (not the internal "stage has not run");
+//! - *solved*: a valid case does not end in a solver failure (Newton, eigensolver, Sturm
+//!   mismatch); a case the validation rejects or whose loads nothing holds is a clear
+//!   error, not a failure;
+//! - *static residual <= 1e-7*: the relative residual `|R| / |F_s|` reported is within
+//!   the statics' documented acceptance (the case's `[static] tolerance` bounds the
+//!   displacement correction, not the residual: docs/case-format.md);
+//! - *Sturm count = basis size*: the inertia of `K - s M` at the check's shift counts
+//!   exactly the basis modes (rigid ones included): no mode was missed, and the shift is
+//!   a number;
+//! - *no NaN or inf*: static displacements, contact and element forces, hook load,
+//!   basis frequencies, every Campbell mode's frequency, growth rate and damping ratio,
+//!   critical speeds, instability ranges, the CSV texts of `report::csv` and the
+//!   `summary.json` of `Summary::new(..).to_json()` (where serde writes NaN as `null`);
+//! - *penetration <= 5 mm* with the paper's contact law (k_c = 1e7 N/m holds 10 kN at
+//!   1 mm: more than a few mm is a wall the string went through);
+//! - *grid-independent onset*: the Campbell sweep rerun on the same range with the step
+//!   halved gives the same instability onset within 0.01 rpm, or both are stable (the
+//!   refinement between grid speeds brackets a sign change to a thousandth of a step);
+//! - *hook load*: where the top node carries the string (its `w` constrained), the hook
+//!   load is the tension along the string's axis at the top (MODEL.md §12), i.e. the top
+//!   element's axial force within that element's own weight.
+//!
+//! **The entry points.**
+//! - `robustness_sample` (CI): seeds 0..50, the checks that hold on every seed with
+//!   today's code ([`HOLDS_TODAY`]: every check but the time limit, since session 8);
+//!   a hang is killed at 11 s, so a slow seed costs at most that (about 2.5 min wall
+//!   time on this loaded 2-core machine, 65 s of CPU).
+//! - `robustness_sample_strict` (`#[ignore]`d): the same seeds with *all* checks, the
+//!   time limit ([`KNOWN_FAILING`]) included: a wall-clock figure, asserted only when run
+//!   by hand on an idle machine (tests do not assert times). The checks that failed
+//!   before the fixes of issue 13 (the instability onset depended on the speed grid; the
+//!   eigensolver failed to converge, or ran for minutes, on slack strings; Newton failed
+//!   with contact disabled; the Sturm shift fell inside a near-double pair) hold on all
+//!   500 seeds of `robustness_full` since session 8 and are asserted in CI.
+//!   `docs/robustness.md` lists the seeds.
+//! - `robustness_full` (`#[ignore]`d): seeds 0..500 with all checks; prints the outcome
+//!   counts, the slowest cases and every failure with its seed, and writes them to
+//!   `docs/robustness.md` when `ROBUSTNESS_WRITE_DOCS=1`:
+//!   `ROBUSTNESS_WRITE_DOCS=1 cargo test --release --test integration -- --ignored robustness::robustness_full --nocapture`
+//! - `robustness_one` (`#[ignore]`d): reproduces one seed, writes its case file to a temp
+//!   path it prints (then `target/release/drillstring campbell FILE -o DIR --no-plots`
+//!   runs it from the CLI):
+//!   `ROBUSTNESS_SEED=17 cargo test --release --test integration -- --ignored robustness::robustness_one --nocapture`
+//!   (`ROBUSTNESS_DRY=1` writes the file and stops there).
+
+#[path = "robustness/checks.rs"]
+mod checks;
+#[path = "robustness/generator.rs"]
+mod generator;
+#[path = "robustness/summary.rs"]
+mod summary;
+
+use checks::{CaseResult, Check};
+
+/// Seeds of the CI sample.
+const SAMPLE: std::ops::Range<u64> = 0..50;
+
+/// Seeds of the full suite (`ROBUSTNESS_CASES` sets another count).
+const FULL: u64 = 500;
+
+/// Checks that hold on every sample seed with today's code.
+const HOLDS_TODAY: [Check; 9] = [
+    Check::NoPanic,
+    Check::OneLineError,
+    Check::Finite,
+    Check::Penetration,
+    Check::StaticResidual,
+    Check::HookLoad,
+    Check::Solved,
+    Check::SturmCount,
+    Check::GridIndependentOnset,
+];
+
+/// Checks not asserted in CI: the time limit is a wall-clock figure of the machine (the
+/// suite reports it; a hang is still killed), asserted only by `robustness_sample_strict`
+/// run by hand on an idle machine.
+const KNOWN_FAILING: [Check; 1] = [Check::NoHang];
+
+fn run_seeds(
+    seeds: impl Iterator<Item = u64>,
+    kill_after: std::time::Duration,
+    verbose: bool,
+) -> Vec<CaseResult> {
+    seeds
+        .map(|seed| {
+            let case = generator::generate(seed);
+            let result = checks::run_case(seed, &case.description, kill_after);
+            if verbose {
+                println!("{}", summary::line(&result));
+            }
+            result
+        })
+        .collect()
+}
+
+/// Fails with every failure of `checks` among `results`, one line each.
+fn assert_checks(results: &[CaseResult], checks: &[Check]) {
+    let lines: Vec<String> = results
+        .iter()
+        .flat_map(|r| {
+            r.failed(checks).into_iter().map(move |f| {
+                format!(
+                    "seed {}: {}: {} [{}]",
+                    r.seed,
+                    f.check.name(),
+                    f.message,
+                    r.description
+                )
+            })
+        })
+        .collect();
+    assert!(
+        lines.is_empty(),
+        "{} failure(s):\n{}",
+        lines.len(),
+        lines.join("\n")
+    );
+}
+
+#[test]
+fn robustness_sample() {
+    let results = run_seeds(SAMPLE, checks::SAMPLE_HANG_LIMIT, false);
+    println!("{}", summary::counts(&results));
+    assert_checks(&results, &HOLDS_TODAY);
+}
+
+#[test]
+#[ignore = "asserts the wall-clock limit too: run by hand on an idle machine"]
+fn robustness_sample_strict() {
+    let results = run_seeds(SAMPLE, checks::SAMPLE_HANG_LIMIT, true);
+    println!("{}", summary::counts(&results));
+    assert_checks(&results, &Check::ALL);
+}
+
+#[test]
+#[ignore = "500 cases, several minutes: run by hand"]
+fn robustness_full() {
+    let clock = std::time::Instant::now();
+    let count = std::env::var("ROBUSTNESS_CASES")
+        .ok()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or(FULL);
+    let results = run_seeds(0..count, checks::HANG_LIMIT, true);
+    let text = summary::report(
+        &results,
+        0..count,
+        clock.elapsed().as_secs_f64(),
+        &KNOWN_FAILING,
+    );
+    println!("\n{text}");
+    if std::env::var("ROBUSTNESS_WRITE_DOCS").as_deref() == Ok("1") {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/robustness.md");
+        std::fs::write(&path, &text).expect("write docs/robustness.md");
+        println!("written to {}", path.display());
+    }
+    // The checks that hold today must hold on every seed, not only the sample's.
+    assert_checks(&results, &HOLDS_TODAY);
+}
+
+/// The child process of [`checks::run_case`]: judges the seed in the env var
+/// `ROBUSTNESS_CHILD_SEED` (does nothing without it).
+#[test]
+#[ignore = "run by the suite in a child process"]
+fn robustness_child() {
+    if let Ok(seed) = std::env::var(checks::CHILD_SEED) {
+        checks::child(seed.trim().parse().expect("a seed"));
+    }
+}
+
+#[test]
+#[ignore = "reproduces the seed in ROBUSTNESS_SEED"]
+fn robustness_one() {
+    let seed: u64 = std::env::var("ROBUSTNESS_SEED")
+        .expect("set ROBUSTNESS_SEED to the seed to reproduce")
+        .trim()
+        .parse()
+        .expect("ROBUSTNESS_SEED is a whole number");
+    let case = generator::generate(seed);
+    let path = std::env::temp_dir().join(format!("robust_seed_{seed}.toml"));
+    std::fs::write(&path, &case.toml).expect("write the case");
+    println!("seed {}: {}", case.seed, case.description);
+    println!("case file: {}", path.display());
+    if std::env::var("ROBUSTNESS_DRY").as_deref() == Ok("1") {
+        return;
+    }
+    let result = checks::run_case(seed, &case.description, checks::HANG_LIMIT);
+    println!("{}", summary::line(&result));
+    assert_checks(&[result], &Check::ALL);
+}
