@@ -423,16 +423,19 @@ impl BandMatrix<f64> {
 mod tests {
     use super::*;
 
+    /// A pseudo-random number in `[-0.5, 0.5)` from `seed` (a linear congruential step).
+    pub(super) fn uniform(seed: &mut u64) -> f64 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+
     /// A deterministic pseudo-random band matrix.
     pub(super) fn sample(n: usize, b: usize, symmetric: bool, shift: f64) -> BandMatrix {
         let mut a = BandMatrix::zeros(n, b);
         let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = || uniform(&mut seed);
         for i in 0..n {
             for j in i.saturating_sub(b)..=(i + b).min(n - 1) {
                 if symmetric && j > i {

@@ -244,6 +244,7 @@ fn factor_terms_with(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::uniform;
     use super::*;
 
     /// `sum_k a_k R_k + i sum_k b_k I_k` for real band matrices of one shape: `real`
@@ -353,12 +354,7 @@ mod tests {
     fn sample(n: usize, b: usize, shift: f64) -> ComplexBand {
         let mut a = ComplexBand::zeros(n, b);
         let mut seed = 987654321u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = || uniform(&mut seed);
         for i in 0..n {
             for j in i.saturating_sub(b)..=(i + b).min(n - 1) {
                 let v = c64::new(next(), next());
@@ -419,12 +415,7 @@ mod tests {
     fn profiled(n: usize, b: usize, seed: u64, diagonal: f64) -> BandMatrix {
         let mut m = BandMatrix::zeros(n, b);
         let mut seed = seed;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
+        let mut next = || uniform(&mut seed);
         for i in 0..n {
             let last = (6 * (i / 6 + 2) - 1).min(n - 1).min(i + b);
             for j in i.saturating_sub(b)..=last {
