@@ -24,7 +24,7 @@
 //!    from the bit up to a point between where the compression falls below the helical
 //!    critical force and the neutral point.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 
