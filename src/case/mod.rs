@@ -445,6 +445,22 @@ impl StaticSettings {
         }
     }
 
+    /// Whether the bit is on bottom in this operation: drilling (`rotating_on_bottom`,
+    /// and `sliding` with a WOB). Off bottom (tripping, rotating off bottom, rotating
+    /// while tripping, sliding with no WOB) the default constraints leave the bit's
+    /// lateral dofs free: it lies in the hole and meets the wall like any node
+    /// (`crate::model::dofs::DofMap::new`, docs/torque-drag.md).
+    pub fn bit_on_bottom(&self, loads: &Loads) -> bool {
+        match self.operation {
+            Operation::RotatingOnBottom => true,
+            Operation::Sliding => loads.wob > 0.0,
+            Operation::RotatingOffBottom
+            | Operation::RotatingWhileTripping
+            | Operation::TrippingOut
+            | Operation::TrippingIn => false,
+        }
+    }
+
     /// WOB and TOB (N, N.m) of this operation, from the case's `[loads]`.
     pub fn bit_loads(&self, loads: &Loads) -> (f64, f64) {
         match self.operation {

@@ -37,7 +37,11 @@ pub struct DofMap {
 }
 
 impl DofMap {
-    /// The constraints of the case (or the paper's defaults), plus the stabilizer gauges.
+    /// The constraints of the case, plus the stabilizer gauges. Without `[[constraints]]`
+    /// the paper's defaults for the case's operation: the top node clamped, and the bit
+    /// node's `u, v` held when the bit is on bottom (`StaticSettings::bit_on_bottom`); off
+    /// bottom the bit is free and meets the wall through the contact law. A constraint
+    /// the case lists (`at = "bit"` included) holds in every operation.
     pub fn new(case: &Case, mesh: &Mesh) -> DofMap {
         let n_nodes = mesh.nodes.len();
         let mut fixed = vec![false; 6 * n_nodes];
@@ -49,7 +53,9 @@ impl DofMap {
         match &case.constraints {
             None => {
                 fix(0, &[0, 1, 2, 3, 4, 5]);
-                fix(mesh.bit_node, &[0, 1]);
+                if case.statics.bit_on_bottom(&case.loads) {
+                    fix(mesh.bit_node, &[0, 1]);
+                }
             }
             Some(list) => {
                 for c in list {

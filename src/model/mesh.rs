@@ -28,7 +28,8 @@ pub struct Node {
     pub md: f64,
     /// (north, east, tvd), m.
     pub position: Vec3,
-    /// Largest outer radius of the elements meeting at the node.
+    /// Largest outer radius of the elements meeting at the node (a bit's counts at the
+    /// bit node only, its gauge: see `Mesh::new`).
     pub outer_radius: f64,
     /// Hole radius (casing or open hole) at the node's MD.
     pub hole_radius: f64,
@@ -149,14 +150,28 @@ impl Mesh {
         let gauge_nodes: Vec<usize> = gauges.iter().map(|g| g.0).collect();
         let gauge_components: Vec<usize> = gauges.iter().map(|g| g.1).collect();
 
+        // A bit touches the hole at its gauge, at its face (the bit node): its OD is the
+        // contact radius of the bit node only. Its other nodes take the OD of what the
+        // bit is made up to (the first element above the bit's), so that a full-gauge
+        // bit is held at one node (free to tilt) rather than clamped by two nodes at
+        // zero clearance a bit length apart (docs/torque-drag.md, "The bit").
+        let above_bit = elements
+            .iter()
+            .rev()
+            .find(|el| el.kind != ComponentKind::Bit)
+            .map(|el| el.section.outer_radius);
+        let contact_radius = |el: &Element, node: usize| match (el.kind, above_bit) {
+            (ComponentKind::Bit, Some(above)) if node != n_el => above,
+            _ => el.section.outer_radius,
+        };
         let mut nodes = Vec::with_capacity(n_el + 1);
         for (k, &m) in md.iter().enumerate() {
             let mut outer: f64 = 0.0;
             if k > 0 {
-                outer = outer.max(elements[k - 1].section.outer_radius);
+                outer = outer.max(contact_radius(&elements[k - 1], k));
             }
             if k < n_el {
-                outer = outer.max(elements[k].section.outer_radius);
+                outer = outer.max(contact_radius(&elements[k], k));
             }
             let section = well.section_index_at(m);
             let hole_radius = 0.5 * well.sections[section].diameter;

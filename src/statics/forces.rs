@@ -3,6 +3,7 @@
 
 use super::stiffness::StaticStiffness;
 use crate::fe::assembly::{self, Coupling};
+use crate::fe::contact::NodeContact;
 use crate::fe::element;
 use crate::model::mesh::{Element, Mesh};
 
@@ -31,12 +32,16 @@ fn element_torque(el: &Element, q: &[f64; 12]) -> f64 {
 }
 
 /// Hook load and surface torque (MODEL.md §12): the axial force and the moment about the
-/// string axis of the reaction at the top node, `K d - F_s` there, in its nodal frame.
+/// string axis of the reaction at the top node, `K d - F_s - F_c` there, in its nodal
+/// frame (`top_contact`: the top node's contact, zero when it is held on the axis; a top
+/// left free laterally can touch the wall, and its axial friction and friction torque
+/// then reach the hook and the rotary table like the load of any node).
 pub(super) fn top_reaction(
     cache: &StaticStiffness,
     full: &[f64],
     top_axial_force: Option<f64>,
     loads: &[f64],
+    top_contact: &NodeContact,
 ) -> (f64, f64) {
     // The top element's nodal-frame stiffness, as assembled in the Newton iterations.
     let mut nodal = cache.elastic[0];
@@ -53,5 +58,7 @@ pub(super) fn top_reaction(
     }
     // The top node's frame has its z axis along the string there (downhole), so the
     // axial reaction is the tension the hook carries, whatever the inclination.
+    reaction[2] -= top_contact.axial_friction;
+    reaction[5] -= top_contact.friction_torque;
     (-reaction[2], reaction[5])
 }

@@ -400,6 +400,7 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         &full,
         tension.then_some(axial_force[0]),
         &problem.loads,
+        &state.nodes[0],
     );
     let max_penetration = state
         .nodes

@@ -8,7 +8,6 @@
 use super::soft_string;
 use crate::case::units::Quantity::Depth;
 use crate::case::{Case, Component, ComponentKind, Operation, Warning};
-use crate::statics;
 use crate::Model;
 
 /// The operations of the plot.
@@ -211,7 +210,7 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
                 let soft = soft_string::solve(&c, &m.well, &m.mesh).hook_load;
                 let stiff = if stiff_at[i] {
                     let t = std::time::Instant::now();
-                    let r = statics::solve(&c, &m.mesh, &m.dofs);
+                    let r = super::solve_operation(&c, &m.mesh);
                     stiff_seconds += t.elapsed().as_secs_f64();
                     stiff_solves += 1;
                     match r {

@@ -9,7 +9,9 @@ pub mod limits;
 pub mod soft_string;
 
 use crate::case::{Case, Operation};
-use crate::statics::{self, StaticSolution};
+use crate::model::dofs::DofMap;
+use crate::model::mesh::Mesh;
+use crate::statics::{self, StaticError, StaticSolution};
 use crate::Model;
 pub use soft_string::SoftString;
 
@@ -57,6 +59,13 @@ pub fn case_for(case: &Case, operation: Operation) -> Case {
     c
 }
 
+/// The static solution of `case` (an operation's, from [`case_for`]) on `mesh`, with the
+/// free dofs of that operation: the default bit constraint holds on bottom only
+/// (`DofMap::new`), so two operations of one string may differ in the bit's dofs.
+pub fn solve_operation(case: &Case, mesh: &Mesh) -> Result<StaticSolution, StaticError> {
+    statics::solve(case, mesh, &DofMap::new(case, mesh))
+}
+
 /// Stiff and soft string of every operation of `[static] operations`; `first` is the
 /// run's own static solution (of `[static] operation`, the first of the list), reused.
 pub fn analyse(model: &Model, first: Option<&StaticSolution>) -> Vec<OperationTd> {
@@ -69,7 +78,7 @@ pub fn analyse(model: &Model, first: Option<&StaticSolution>) -> Vec<OperationTd
             let case = case_for(&model.case, op);
             let stiff = match first {
                 Some(st) if op == model.case.statics.operation => Ok(StiffTd::new(st)),
-                _ => statics::solve(&case, &model.mesh, &model.dofs)
+                _ => solve_operation(&case, &model.mesh)
                     .map(|st| StiffTd::new(&st))
                     .map_err(|e| e.to_string()),
             };
