@@ -34,7 +34,9 @@ pub struct NodeContact {
     pub gap: f64,
     /// Magnitude of the normal force `f` (N), positive pushing the node back to the axis.
     pub normal_force: f64,
-    /// Magnitude of the friction force `mu f` (N).
+    /// Magnitude of the whole friction force (N): `sqrt(mu² + mu_axial²) f`, the
+    /// circumferential and the axial parts together (`mu_0 f` for an operation's split,
+    /// docs/torque-drag.md).
     pub friction_force: f64,
     /// Friction torque about the nodal z axis (N.m), `-mu f Re`.
     pub friction_torque: f64,
@@ -173,7 +175,7 @@ impl ContactLaw {
         NodeContact {
             gap,
             normal_force: f,
-            friction_force: mu * f,
+            friction_force: mu.hypot(mu_axial) * f,
             friction_torque: -mu * f * re,
             force,
             force_jacobian: sum(&[normal_jacobian, friction_jacobian]),

@@ -14,9 +14,12 @@ use rayon::prelude::*;
 /// Separation margin of `near_critical`: a speed within 10 % of a critical speed.
 pub const CRITICAL_MARGIN: f64 = 0.10;
 
-/// One speed of one WOB.
+/// One speed of one WOB, or a WOB whose pipeline failed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapRow {
+    /// Why the point's run failed (one line), for the one row of a WOB that failed (its
+    /// speed is then NaN and the values below 0 and false); `None` for a computed row.
+    pub failure: Option<String>,
     pub wob: f64,
     pub speed_rpm: f64,
     /// Largest growth rate of the non-rigid modes (1/s).
@@ -85,6 +88,7 @@ pub fn map_point(case: &Case, wob: f64, threads: usize) -> Result<(Vec<MapRow>, 
                 None => (0.0, !unstable),
             };
             MapRow {
+                failure: None,
                 wob,
                 speed_rpm: s.speed_rpm,
                 max_growth_rate: if growth.is_finite() { growth } else { 0.0 },
@@ -101,8 +105,35 @@ pub fn map_point(case: &Case, wob: f64, threads: usize) -> Result<(Vec<MapRow>, 
     ))
 }
 
+impl MapRow {
+    /// The row of a WOB whose run failed with `message`.
+    pub fn failed(wob: f64, message: String) -> MapRow {
+        MapRow {
+            failure: Some(message),
+            wob,
+            speed_rpm: f64::NAN,
+            max_growth_rate: 0.0,
+            unstable: false,
+            max_bending_stress_pa: 0.0,
+            near_critical: false,
+            safe: false,
+        }
+    }
+}
+
+impl OperatingMap {
+    /// The WOB values whose run failed, with the reason.
+    pub fn failures(&self) -> impl Iterator<Item = (f64, &str)> {
+        self.rows
+            .iter()
+            .filter_map(|r| r.failure.as_deref().map(|m| (r.wob, m)))
+    }
+}
+
 /// The map of every WOB of `[map] wob`, WOB by WOB in the order given, on `threads`
-/// workers.
+/// workers. A WOB whose run fails (its statics, say, above lock-up) is one row with the
+/// reason (`MapRow::failure`) and the others are computed as usual; only a map with no
+/// point computed at all is an error.
 pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, Error> {
     if case.map_wob.is_empty() {
         return Err(Error::Input(format!(
@@ -114,23 +145,31 @@ pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, Error>
         .num_threads(threads.max(1))
         .build()
         .map_err(|e| Error::Input(format!("map: cannot start {threads} threads: {e}")))?;
-    let points = pool.install(|| {
+    let points: Vec<_> = pool.install(|| {
         case.map_wob
             .par_iter()
-            .map(|&wob| {
-                map_point(case, wob, threads.max(1))
-                    .map_err(|e| Error::Input(format!("map: WOB {wob} N: {e}")))
-            })
-            .collect::<Result<Vec<_>, _>>()
-    })?;
+            .map(|&wob| map_point(case, wob, threads.max(1)))
+            .collect()
+    });
+    if let Some(Err(first)) = points.first().filter(|_| points.iter().all(Result::is_err)) {
+        return Err(Error::Input(format!(
+            "map: no WOB point could be computed; WOB {} N: {first}",
+            case.map_wob[0]
+        )));
+    }
     let mut map = OperatingMap {
         rows: Vec::new(),
         critical_speeds: Vec::new(),
     };
-    for (&wob, (rows, critical)) in case.map_wob.iter().zip(points) {
-        map.rows.extend(rows);
-        map.critical_speeds
-            .extend(critical.into_iter().map(|rpm| (wob, rpm)));
+    for (&wob, point) in case.map_wob.iter().zip(points) {
+        match point {
+            Ok((rows, critical)) => {
+                map.rows.extend(rows);
+                map.critical_speeds
+                    .extend(critical.into_iter().map(|rpm| (wob, rpm)));
+            }
+            Err(e) => map.rows.push(MapRow::failed(wob, e.to_string())),
+        }
     }
     Ok(map)
 }

@@ -474,17 +474,27 @@ pub fn map(rows: &[crate::map::MapRow]) -> String {
         "max_bending_stress_pa",
         "near_critical",
         "safe",
+        "status",
+        "message",
     ]);
     for r in rows {
-        t.row::<dyn Display>(&[
-            &r.wob,
-            &r.speed_rpm,
-            &r.max_growth_rate,
-            &u8::from(r.unstable),
-            &r.max_bending_stress_pa,
-            &u8::from(r.near_critical),
-            &u8::from(r.safe),
-        ]);
+        match &r.failure {
+            None => t.row::<dyn Display>(&[
+                &r.wob,
+                &r.speed_rpm,
+                &r.max_growth_rate,
+                &u8::from(r.unstable),
+                &r.max_bending_stress_pa,
+                &u8::from(r.near_critical),
+                &u8::from(r.safe),
+                &"ok",
+                &"",
+            ]),
+            // A WOB whose run failed: no speed, no values, the reason.
+            Some(message) => {
+                t.row::<dyn Display>(&[&r.wob, &"", &"", &"", &"", &"", &"", &"failed", message])
+            }
+        }
     }
     t.finish()
 }

@@ -229,10 +229,15 @@ pub fn map(common: &Common, threads: Option<usize>) -> Result<(), Error> {
         plot::operating_map(&case, &map, &dir.join("map.svg")).map_err(plot_err)?;
     }
     let safe = rows.iter().filter(|r| r.safe).count();
+    for (wob, message) in map.failures() {
+        eprintln!("warning: map: WOB {wob:?} N failed (a row with status = failed): {message}");
+    }
     println!(
-        "map: {} WOB values x {} speeds, {safe} safe points; {:.3} s; files in {}",
+        "map: {} WOB values x {} speeds, {safe} safe points, {} WOB value(s) failed; {:.3} s; \
+         files in {}",
         case.map_wob.len(),
         case.campbell.speeds_rpm.len(),
+        map.failures().count(),
         clock.elapsed().as_secs_f64(),
         dir.display()
     );

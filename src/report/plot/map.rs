@@ -15,6 +15,7 @@ use std::path::Path;
 const SAFE: RGBColor = RGBColor(120, 200, 120);
 const STRESS: RGBColor = RGBColor(245, 180, 80);
 const UNSTABLE: RGBColor = RGBColor(235, 110, 110);
+const FAILED: RGBColor = RGBColor(190, 190, 190);
 
 /// Half the distance to the neighbours of `v` in the sorted list `all` (the cell size).
 fn half_steps(all: &[f64], v: f64) -> (f64, f64) {
@@ -34,7 +35,8 @@ fn half_steps(all: &[f64], v: f64) -> (f64, f64) {
 }
 
 /// The WOB × rpm map: safe cells green, cells over the stress limit orange, cells with a
-/// growing mode red; black dots at the critical speeds of each WOB.
+/// growing mode red, a WOB whose run failed grey; black dots at the critical speeds of
+/// each WOB.
 pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(), PlotError> {
     let (fs, fl) = units_scale(&case.units, Quantity::Force);
     let mut wobs: Vec<f64> = case.map_wob.iter().map(|w| w * fs).collect();
@@ -51,7 +53,7 @@ pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(),
     let axes = Axes::new("", "rotation speed (rpm)", &y_desc, x, y);
     render(path, SIZE, &title, |area| {
         chart_with_side_legend(area, &axes, |chart, entries| {
-            chart.draw_series(map.rows.iter().map(|r| {
+            chart.draw_series(map.rows.iter().filter(|r| r.failure.is_none()).map(|r| {
                 let (wob, rpm) = (r.wob * fs, r.speed_rpm);
                 let (w0, w1) = half_steps(&wobs, wob);
                 let (s0, s1) = half_steps(speeds, rpm);
@@ -67,6 +69,15 @@ pub fn operating_map(case: &Case, map: &OperatingMap, path: &Path) -> Result<(),
             entries.push(("safe".into(), Sample::Band(SAFE)));
             entries.push(("stress above the limit".into(), Sample::Band(STRESS)));
             entries.push(("a mode grows (unstable)".into(), Sample::Band(UNSTABLE)));
+            // A WOB whose run failed: one grey band over every speed (map.csv has why).
+            let failed: Vec<f64> = map.failures().map(|(wob, _)| wob * fs).collect();
+            chart.draw_series(failed.iter().map(|&wob| {
+                let (w0, w1) = half_steps(&wobs, wob);
+                Rectangle::new([(x.0, wob - w0), (x.1, wob + w1)], FAILED.filled())
+            }))?;
+            if !failed.is_empty() {
+                entries.push(("run failed (map.csv)".into(), Sample::Band(FAILED)));
+            }
             chart.draw_series(
                 map.critical_speeds
                     .iter()
