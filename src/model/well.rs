@@ -165,6 +165,16 @@ impl Well {
             .filter(move |&md| md > from && md < to)
     }
 
+    /// MDs of the section boundaries (the bottoms of every section but the last: casing
+    /// shoes, hole-size changes) strictly between `from` and `to`.
+    pub fn boundaries_between(&self, from: f64, to: f64) -> impl Iterator<Item = f64> + '_ {
+        let inner = self.sections.len().saturating_sub(1);
+        self.sections[..inner]
+            .iter()
+            .map(|s| s.bottom_md)
+            .filter(move |&md| md > from && md < to)
+    }
+
     /// Position (north, east, tvd) at `md`.
     pub fn position_at(&self, md: f64) -> Vec3 {
         self.point_at(md).0

@@ -17,7 +17,8 @@
 //! bit `T = -WOB`, `M = TOB`; a lumped mass adds its weight `m g e_Z` as a point load.
 //!
 //! The equations are integrated element by element (and split at survey stations,
-//! where the curvature jumps) by the classical fourth-order Runge–Kutta method with
+//! where the curvature jumps, and at section boundaries, where the friction factor
+//! jumps) by the classical fourth-order Runge–Kutta method with
 //! steps of at most [`MAX_STEP`]; the result is exact to ~1e-9 relative for the
 //! curvatures of real wells (checked against the closed form of a build in
 //! tests/soft_string_build_capstan.rs).
@@ -120,10 +121,16 @@ pub fn solve(case: &Case, well: &Well, mesh: &Mesh) -> SoftString {
                 .max(joint),
         };
         let split = case.statics.friction_split(segment.radius);
-        // Breakpoints: the element's ends and the survey stations inside it.
+        // Breakpoints: the element's ends, the survey stations inside it (where the
+        // curvature jumps) and the section boundaries inside it (a casing shoe: where the
+        // friction factor jumps), bottom up.
         let mut cuts: Vec<f64> = vec![el.md_bottom];
-        let mut inner: Vec<f64> = well.stations_between(el.md_top, el.md_bottom).collect();
-        inner.reverse();
+        let mut inner: Vec<f64> = well
+            .stations_between(el.md_top, el.md_bottom)
+            .chain(well.boundaries_between(el.md_top, el.md_bottom))
+            .collect();
+        inner.sort_by(|a, b| b.total_cmp(a));
+        inner.dedup();
         cuts.extend(inner);
         cuts.push(el.md_top);
         for pair in cuts.windows(2) {
