@@ -293,6 +293,8 @@ dofs = ["u", "v"]
     assert!(dofs.is_free(model.mesh.bit_node, 0));
     let td = torque_drag::analyse(&model, None);
     let up = td[1].stiff.as_ref().expect("pick-up converges");
+    // Its solve started from the previous operation's solution (a warm start) finds the
+    // equilibrium of a cold start, to the Newton tolerance.
     let direct = torque_drag::solve_operation(&pick_up, &model.mesh).expect("converges");
-    assert_eq!(up.hook_load, direct.hook_load);
+    assert!((up.hook_load - direct.hook_load).abs() < 1e-7 * direct.hook_load);
 }
