@@ -159,6 +159,43 @@ const BUCKLED_ROUNDS: usize = 3;
 
 /// Solves the static equilibrium of `case` on `mesh` with constraints `dofs`.
 pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, StaticError> {
+    solve_from(case, mesh, dofs, None)
+}
+
+/// [`solve`] with a warm start: `warm`, the full displacements of another solution of the
+/// same mesh (another operation's, say), starts the Newton iterations instead of the
+/// string on the axis (its values on the dofs `dofs` holds are dropped). The equilibrium
+/// is the same; only the cost changes. A warm start that does not converge is thrown
+/// away and the solve runs again from the usual start.
+pub fn solve_from(
+    case: &Case,
+    mesh: &Mesh,
+    dofs: &DofMap,
+    warm: Option<&[f64]>,
+) -> Result<StaticSolution, StaticError> {
+    match warm.filter(|w| w.len() == 6 * mesh.nodes.len()) {
+        Some(w) => {
+            // A warm start that needs many iterations is no gain: each Newton solve of the
+            // attempt gets at most WARM_START_ITERATIONS, so that a failed attempt costs a
+            // fraction of the cold solve that follows it.
+            let mut quick = case.clone();
+            quick.statics.max_iterations = case.statics.max_iterations.min(WARM_START_ITERATIONS);
+            solve_with_start(&quick, mesh, dofs, Some(w))
+                .or_else(|_| solve_with_start(case, mesh, dofs, None))
+        }
+        None => solve_with_start(case, mesh, dofs, None),
+    }
+}
+
+/// Newton iterations each solve of a warm-started attempt may take ([`solve_from`]).
+const WARM_START_ITERATIONS: usize = 60;
+
+fn solve_with_start(
+    case: &Case,
+    mesh: &Mesh,
+    dofs: &DofMap,
+    warm: Option<&[f64]>,
+) -> Result<StaticSolution, StaticError> {
     let coupling = Coupling::AxisFollowingTorsion;
     let friction_on = case.statics.friction;
     let candidates: Vec<bool> = (0..mesh.nodes.len())
@@ -226,8 +263,11 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
         }
     };
 
-    let d = start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
-        .map_err(singular)?;
+    let d = match warm {
+        Some(w) => dofs.restrict(w),
+        None => start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
+            .map_err(singular)?,
+    };
 
     let geometric = static_stiffness.geometric(mesh, dofs, &k_a);
     let tension = case.statics.tension_stiffening;

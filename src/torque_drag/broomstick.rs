@@ -205,16 +205,22 @@ pub fn compute(model: &Model, progress: &dyn Fn(usize, usize)) -> Result<Broomst
                 }
             };
             let bit_md = m.mesh.string_length();
+            // Each operation's solve at this depth starts from an earlier one's of the same
+            // friction angle (`WarmStarts`): slack-off from pick-up.
+            let mut warm = super::WarmStarts::default();
             for op in OPERATIONS {
                 let c = super::case_for(&m.case, op);
                 let soft = soft_string::solve(&c, &m.well, &m.mesh).hook_load;
                 let stiff = if stiff_at[i] {
                     let t = std::time::Instant::now();
-                    let r = super::solve_operation(&c, &m.mesh);
+                    let r = super::solve_operation_from(&c, &m.mesh, warm.start(&c, &m.mesh));
                     stiff_seconds += t.elapsed().as_secs_f64();
                     stiff_solves += 1;
                     match r {
-                        Ok(st) => Some(st.hook_load),
+                        Ok(st) => {
+                            warm.keep(&c, &m.mesh, &st);
+                            Some(st.hook_load)
+                        }
                         Err(e) => {
                             failures.push(
                                 Warning::new("bit depth ")

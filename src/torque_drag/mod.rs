@@ -63,12 +63,66 @@ pub fn case_for(case: &Case, operation: Operation) -> Case {
 /// free dofs of that operation: the default bit constraint holds on bottom only
 /// (`DofMap::new`), so two operations of one string may differ in the bit's dofs.
 pub fn solve_operation(case: &Case, mesh: &Mesh) -> Result<StaticSolution, StaticError> {
-    statics::solve(case, mesh, &DofMap::new(case, mesh))
+    solve_operation_from(case, mesh, None)
+}
+
+/// [`solve_operation`] started from `warm`, the full displacements of another
+/// operation's solution on the same mesh (`statics::solve_from`).
+pub fn solve_operation_from(
+    case: &Case,
+    mesh: &Mesh,
+    warm: Option<&[f64]>,
+) -> Result<StaticSolution, StaticError> {
+    statics::solve_from(case, mesh, &DofMap::new(case, mesh), warm)
+}
+
+/// The solutions already found for one string, kept to start the static solves of its
+/// other operations (`statics::solve_from`). A solution starts an operation whose
+/// friction has the same circumferential share at every node: that share sets the angle
+/// at which each contact sits on the wall (`tan φ = c mu`), and from a start at another
+/// angle Newton has to slide every contact round the wall, which costs more than a cold
+/// start (measured: benches/td_warm_start.rs, docs/torque-drag.md).
+#[derive(Debug, Default)]
+pub struct WarmStarts {
+    /// The circumferential share of every node and the full displacements.
+    solutions: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl WarmStarts {
+    fn shares(case: &Case, mesh: &Mesh) -> Vec<f64> {
+        mesh.nodes
+            .iter()
+            .map(|n| case.statics.friction_split(n.outer_radius).circumferential)
+            .collect()
+    }
+
+    /// A start for `case` (an operation's), if a solution with its friction angle is kept.
+    pub fn start(&self, case: &Case, mesh: &Mesh) -> Option<&[f64]> {
+        let shares = Self::shares(case, mesh);
+        self.solutions
+            .iter()
+            .rev()
+            .find(|(s, _)| s.iter().zip(&shares).all(|(a, b)| (a - b).abs() <= 1e-12))
+            .map(|(_, d)| d.as_slice())
+    }
+
+    /// Keeps the solution `st` of `case` for the operations after it.
+    pub fn keep(&mut self, case: &Case, mesh: &Mesh, st: &StaticSolution) {
+        self.solutions
+            .push((Self::shares(case, mesh), st.displacements.clone()));
+    }
 }
 
 /// Stiff and soft string of every operation of `[static] operations`; `first` is the
 /// run's own static solution (of `[static] operation`, the first of the list), reused.
+/// Each operation's static solve starts from the last solution found before it with the
+/// same friction angle ([`WarmStarts`]), else cold; the equilibrium is that of a cold
+/// start, to the Newton tolerance.
 pub fn analyse(model: &Model, first: Option<&StaticSolution>) -> Vec<OperationTd> {
+    let mut warm = WarmStarts::default();
+    if let Some(st) = first {
+        warm.keep(&model.case, &model.mesh, st);
+    }
     model
         .case
         .statics
@@ -78,8 +132,11 @@ pub fn analyse(model: &Model, first: Option<&StaticSolution>) -> Vec<OperationTd
             let case = case_for(&model.case, op);
             let stiff = match first {
                 Some(st) if op == model.case.statics.operation => Ok(StiffTd::new(st)),
-                _ => solve_operation(&case, &model.mesh)
-                    .map(|st| StiffTd::new(&st))
+                _ => solve_operation_from(&case, &model.mesh, warm.start(&case, &model.mesh))
+                    .map(|st| {
+                        warm.keep(&case, &model.mesh, &st);
+                        StiffTd::new(&st)
+                    })
                     .map_err(|e| e.to_string()),
             };
             OperationTd {
