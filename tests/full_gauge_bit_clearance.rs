@@ -21,10 +21,8 @@
 //! contact clearance at the node above the bit of 1e-17 m moves the last regula falsi
 //! iterate inside it) for the three that fill the hole; 1e-3 rpm for the two with an
 //! annulus (a 0.3 m bit whose node is held on the axis: its annular fluid hardly moves a
-//! mode). Measured: 5.008038 (all three); 5.008036 and 5.007838 rpm; the first critical
-//! speed 1.062532 rpm (1.062531 and 1.062493 with the annulus). The bit's OD sets the
-//! clearance of the bit node only (its top node takes the stabilizer's), so the bit's
-//! diameter no longer reaches a free node's contact at all
+//! mode). Measured: 5.008102, 5.008102, 5.008099; 5.008036 and 5.007838 rpm; the first
+//! critical speed 1.062544 rpm (1.062531 and 1.062493 with the annulus)
 //! (`cargo test --release --test full_gauge_bit_clearance -- --nocapture`).
 
 mod common;

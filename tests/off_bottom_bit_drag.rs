@@ -266,6 +266,16 @@ fn bit_constraint_by_operation() {
             "{operation}"
         );
     }
+    // The bit's top node: at the bit's clearance on bottom (the face holds the bit's
+    // tilt), at the pipe's off bottom (the bit touches the wall at its face only).
+    let top_clearance = |operation: &str| {
+        let text = case_text(operation, 60.0, 60, HOLE, "");
+        let model =
+            Model::new(common::case_from_toml("off_bottom_bit_drag.toml", &text)).expect("mesh");
+        model.mesh.nodes[model.mesh.bit_node - 1].clearance
+    };
+    assert_eq!(top_clearance("rotating_on_bottom"), 0.0);
+    assert!((top_clearance("tripping_out") - 0.5 * (HOLE - 0.127)).abs() < 1e-12);
     // Sliding with no WOB is a slack-off: off bottom.
     let no_wob = case_text("sliding", 60.0, 60, HOLE, "").replace("wob = 50000.0", "wob = 0.0");
     assert!(!held(&no_wob));

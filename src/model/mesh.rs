@@ -28,8 +28,8 @@ pub struct Node {
     pub md: f64,
     /// (north, east, tvd), m.
     pub position: Vec3,
-    /// Largest outer radius of the elements meeting at the node (a bit's counts at the
-    /// bit node only, its gauge: see `Mesh::new`).
+    /// Largest outer radius of the elements meeting at the node (off bottom a bit's counts
+    /// at the bit node only, its gauge: [`Mesh::for_bit`]).
     pub outer_radius: f64,
     /// Hole radius (casing or open hole) at the node's MD.
     pub hole_radius: f64,
@@ -72,6 +72,9 @@ pub struct Mesh {
     pub gauge_components: Vec<usize>,
     /// The bit node (the lowest node).
     pub bit_node: usize,
+    /// Whether the contact radii of the bit's nodes are those of a bit on bottom
+    /// ([`Mesh::for_bit`]).
+    pub bit_on_bottom: bool,
 }
 
 /// One element length waiting to be placed, bottom-up.
@@ -150,28 +153,14 @@ impl Mesh {
         let gauge_nodes: Vec<usize> = gauges.iter().map(|g| g.0).collect();
         let gauge_components: Vec<usize> = gauges.iter().map(|g| g.1).collect();
 
-        // A bit touches the hole at its gauge, at its face (the bit node): its OD is the
-        // contact radius of the bit node only. Its other nodes take the OD of what the
-        // bit is made up to (the first element above the bit's), so that a full-gauge
-        // bit is held at one node (free to tilt) rather than clamped by two nodes at
-        // zero clearance a bit length apart (docs/torque-drag.md, "The bit").
-        let above_bit = elements
-            .iter()
-            .rev()
-            .find(|el| el.kind != ComponentKind::Bit)
-            .map(|el| el.section.outer_radius);
-        let contact_radius = |el: &Element, node: usize| match (el.kind, above_bit) {
-            (ComponentKind::Bit, Some(above)) if node != n_el => above,
-            _ => el.section.outer_radius,
-        };
         let mut nodes = Vec::with_capacity(n_el + 1);
         for (k, &m) in md.iter().enumerate() {
             let mut outer: f64 = 0.0;
             if k > 0 {
-                outer = outer.max(contact_radius(&elements[k - 1], k));
+                outer = outer.max(elements[k - 1].section.outer_radius);
             }
             if k < n_el {
-                outer = outer.max(contact_radius(&elements[k], k));
+                outer = outer.max(elements[k].section.outer_radius);
             }
             let section = well.section_index_at(m);
             let hole_radius = 0.5 * well.sections[section].diameter;
@@ -215,9 +204,54 @@ impl Mesh {
             gauge_nodes,
             gauge_components,
             bit_node: n_el,
+            bit_on_bottom: true,
         };
         mesh.check_positions(case)?;
-        Ok(mesh)
+        Ok(mesh.for_bit(case.statics.bit_on_bottom(&case.loads)))
+    }
+
+    /// The mesh with the contact radii of the bit's nodes for a bit on bottom or off it.
+    ///
+    /// On bottom the bit's face bears on the rock in the hole it drilled, which holds its
+    /// tilt: every node of the bit takes the bit's OD (the largest OD of the elements
+    /// meeting there, as every node). Off bottom only its gauge, at the face (the bit
+    /// node), touches the wall: the bit's other nodes take the OD of what the bit is made
+    /// up to (the first element above the bit's), so that a full-gauge bit is held at one
+    /// node and free to tilt, not clamped by two nodes at zero clearance a bit length
+    /// apart, whose couple of normal forces drags (docs/torque-drag.md, "The bit").
+    pub fn for_bit(mut self, on_bottom: bool) -> Mesh {
+        self.bit_on_bottom = on_bottom;
+        let n_el = self.elements.len();
+        let above_bit = self
+            .elements
+            .iter()
+            .rev()
+            .find(|el| el.kind != ComponentKind::Bit)
+            .map(|el| el.section.outer_radius);
+        let radius = |el: &Element, node: usize| match (el.kind, above_bit) {
+            (ComponentKind::Bit, Some(above)) if !on_bottom && node != n_el => above,
+            _ => el.section.outer_radius,
+        };
+        for k in 0..self.nodes.len() {
+            let touches_bit = [k.checked_sub(1), (k < n_el).then_some(k)]
+                .into_iter()
+                .flatten()
+                .any(|e| self.elements[e].kind == ComponentKind::Bit);
+            if !touches_bit {
+                continue;
+            }
+            let mut outer: f64 = 0.0;
+            if k > 0 {
+                outer = outer.max(radius(&self.elements[k - 1], k));
+            }
+            if k < n_el {
+                outer = outer.max(radius(&self.elements[k], k));
+            }
+            let node = &mut self.nodes[k];
+            node.outer_radius = outer;
+            node.clearance = node.hole_radius - outer;
+        }
+        self
     }
 
     /// Every constraint, disk, support, excitation and probe given at an MD sits on the string: a position

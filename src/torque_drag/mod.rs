@@ -60,8 +60,9 @@ pub fn case_for(case: &Case, operation: Operation) -> Case {
 }
 
 /// The static solution of `case` (an operation's, from [`case_for`]) on `mesh`, with the
-/// free dofs of that operation: the default bit constraint holds on bottom only
-/// (`DofMap::new`), so two operations of one string may differ in the bit's dofs.
+/// free dofs and the bit's contact radii of that operation: the default bit constraint
+/// holds on bottom only (`DofMap::new`), and off bottom the bit touches the wall at its
+/// face only (`Mesh::for_bit`), so two operations of one string may differ at the bit.
 pub fn solve_operation(case: &Case, mesh: &Mesh) -> Result<StaticSolution, StaticError> {
     solve_operation_from(case, mesh, None)
 }
@@ -73,7 +74,13 @@ pub fn solve_operation_from(
     mesh: &Mesh,
     warm: Option<&[f64]>,
 ) -> Result<StaticSolution, StaticError> {
-    statics::solve_from(case, mesh, &DofMap::new(case, mesh), warm)
+    let on_bottom = case.statics.bit_on_bottom(&case.loads);
+    let mesh = if mesh.bit_on_bottom == on_bottom {
+        std::borrow::Cow::Borrowed(mesh)
+    } else {
+        std::borrow::Cow::Owned(mesh.clone().for_bit(on_bottom))
+    };
+    statics::solve_from(case, &mesh, &DofMap::new(case, &mesh), warm)
 }
 
 /// The solutions already found for one string, kept to start the static solves of its
