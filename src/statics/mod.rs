@@ -173,22 +173,39 @@ pub fn solve(case: &Case, mesh: &Mesh, dofs: &DofMap) -> Result<StaticSolution, 
     solve_from(case, mesh, dofs, None)
 }
 
-/// [`solve`] with Newton started from the displacements of `start` (an equilibrium of
-/// the same mesh and dofs under nearby loads) instead of the string on the well axis.
+/// [`solve`] with a warm start: `warm`, the full displacements of another solution of the
+/// same mesh (another operation's, say), starts the Newton iterations instead of the
+/// string on the axis (its values on the dofs `dofs` holds are dropped). The equilibrium
+/// is the same; only the cost changes. A warm start that does not converge is thrown
+/// away and the solve runs again from the usual start.
 pub fn solve_from(
     case: &Case,
     mesh: &Mesh,
     dofs: &DofMap,
-    start: Option<&StaticSolution>,
+    warm: Option<&[f64]>,
 ) -> Result<StaticSolution, StaticError> {
-    solve_with(case, mesh, dofs, start)
+    match warm.filter(|w| w.len() == 6 * mesh.nodes.len()) {
+        Some(w) => {
+            // A warm start that needs many iterations is no gain: each Newton solve of the
+            // attempt gets at most WARM_START_ITERATIONS, so that a failed attempt costs a
+            // fraction of the cold solve that follows it.
+            let mut quick = case.clone();
+            quick.statics.max_iterations = case.statics.max_iterations.min(WARM_START_ITERATIONS);
+            solve_with_start(&quick, mesh, dofs, Some(w))
+                .or_else(|_| solve_with_start(case, mesh, dofs, None))
+        }
+        None => solve_with_start(case, mesh, dofs, None),
+    }
 }
 
-fn solve_with(
+/// Newton iterations each solve of a warm-started attempt may take ([`solve_from`]).
+const WARM_START_ITERATIONS: usize = 60;
+
+fn solve_with_start(
     case: &Case,
     mesh: &Mesh,
     dofs: &DofMap,
-    start: Option<&StaticSolution>,
+    warm: Option<&[f64]>,
 ) -> Result<StaticSolution, StaticError> {
     let coupling = Coupling::AxisFollowingTorsion;
     let friction_on = case.statics.friction;
@@ -258,9 +275,9 @@ fn solve_with(
         }
     };
 
-    let d = match start {
-        Some(st) if st.displacements.len() == mesh.dof_count() => dofs.restrict(&st.displacements),
-        _ => start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
+    let d = match warm {
+        Some(w) => dofs.restrict(w),
+        None => start::initial_iterate(case, mesh, dofs, &k_a, &problem.loads, &problem.candidates)
             .map_err(singular)?,
     };
 
@@ -471,6 +488,7 @@ fn solve_with(
         &full,
         tension.then_some(axial_force[0]),
         &problem.loads,
+        &state.nodes[0],
     );
     let max_penetration = state
         .nodes
@@ -752,11 +770,17 @@ fn lock_up(
 ) -> StaticError {
     let full = dofs.expand(&stopped.displacements);
     let (axial, _) = element_forces(mesh, Coupling::AxisFollowingTorsion, &full);
+    let law = ContactLaw {
+        stiffness: case.contact.stiffness,
+        regularization: case.contact.regularization,
+    };
+    let state = problem.contacts(&law, &full);
     let (hook_load, _) = top_reaction(
         static_stiffness,
         &full,
         tension.then_some(axial[0]),
         &problem.loads,
+        &state.nodes[0],
     );
     let (peak, compression) = axial
         .iter()
