@@ -47,7 +47,7 @@ fn follow_by_full_solve(
 /// NC2O between the modes of two consecutive steps of [`follow_path`] below which the step
 /// is halved: the root has changed too much over it to be sure it is the same one (two
 /// roots veering, or a backward whirl passing near f = 0).
-const PATH_NC2O: f64 = 0.9;
+pub(super) const PATH_NC2O: f64 = 0.9;
 
 /// Smallest step of [`follow_path`], rpm: below it a step is taken whatever its NC2O.
 const PATH_MIN_STEP_RPM: f64 = 1e-4;
@@ -120,7 +120,7 @@ pub(super) enum PathEnd {
 /// - `(A - s I) [a; b] = [x1; x2]`: `a = -Q(s)^-1 (m x2 + (c + s m) x1)`, `b = s a + x1`;
 /// - `(A - s I)^H [a; b] = [w1; w2]`: `beta = -Q(s)^-H (w1 + conj(s) w2)`, `b = m beta`,
 ///   `a = w2 + (c^T + conj(s) m) beta`.
-fn follow_by_inverse_iteration(
+pub(super) fn follow_by_inverse_iteration(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     reference: &Mode,

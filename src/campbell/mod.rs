@@ -7,6 +7,7 @@
 //! across speeds by the NC2O criterion with a one-to-one assignment, and the critical
 //! speeds and instability onsets are refined between grid speeds.
 
+mod critical;
 mod divergence;
 mod follow;
 mod reduce;

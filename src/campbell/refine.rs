@@ -7,13 +7,15 @@ use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 
+use super::critical::critical_speeds;
 use super::divergence::divergence_speeds;
 use super::follow::{follow, follow_path, PathEnd};
-use super::slope::growth_slopes;
+use super::slope::root_slopes;
 use super::workers::on_workers;
 use super::{
     nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
 };
+use faer::c64;
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
 /// the Illinois variant of regula falsi, following one mode.
@@ -65,20 +67,6 @@ fn refine(
         }
     }
     Ok((x, best))
-}
-
-/// One crossing of a track with an excitation line to refine: track `track` between two
-/// grid speeds where `f - order rpm / 60` changes sign, with the track's mode at both.
-#[derive(Debug, Clone)]
-struct Bracket {
-    track: usize,
-    a: (f64, Mode),
-    b: (f64, Mode),
-    order: f64,
-}
-
-fn excitation_value(order: f64, mode: &Mode, rpm: f64) -> f64 {
-    mode.frequency_hz - order * rpm / 60.0
 }
 
 /// An unstable stretch of one track seen on the grid (or a root found unstable between
@@ -218,50 +206,21 @@ pub fn analyse(
         return Ok((Vec::new(), Vec::new()));
     };
     let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
-    let mut brackets = Vec::new();
-    let mut critical = Vec::new();
     let mut intervals = Vec::new();
     let mut runs = Vec::new();
-    // d alpha / d rpm of every mode at every grid speed.
+    // d alpha / d rpm + j d f / d rpm of every mode at every grid speed.
     let mass_lu = reduced.mass.partial_piv_lu();
-    let slopes: Vec<Vec<f64>> = on_workers(threads, || {
+    let root_slopes: Vec<Vec<c64>> = on_workers(threads, || {
         Ok(speeds
             .par_iter()
-            .map(|s| growth_slopes(reduced, &mass_lu, s))
+            .map(|s| root_slopes(reduced, &mass_lu, s.speed_rpm, &s.modes))
             .collect())
     })?;
+    let slopes: Vec<Vec<f64>> = root_slopes
+        .iter()
+        .map(|s| s.iter().map(|d| d.re).collect())
+        .collect();
     for t in 0..tracks {
-        for w in speeds.windows(2) {
-            let (ma, mb) = (&w[0].modes[t], &w[1].modes[t]);
-            let (sa, sb) = (w[0].speed_rpm, w[1].speed_rpm);
-            // Rigid-body roots have no critical speed and no stability to lose.
-            if ma.rigid || mb.rigid {
-                continue;
-            }
-            for &order in orders {
-                let (ha, hb) = (
-                    excitation_value(order, ma, sa),
-                    excitation_value(order, mb, sb),
-                );
-                if ha == 0.0 && sa > 0.0 {
-                    critical.push(CriticalSpeed {
-                        track: t,
-                        order,
-                        speed_rpm: sa,
-                        frequency_hz: ma.frequency_hz,
-                        kind: ma.kind.kind,
-                    });
-                }
-                if ha * hb < 0.0 {
-                    brackets.push(Bracket {
-                        track: t,
-                        a: (sa, ma.clone()),
-                        b: (sb, mb.clone()),
-                        order,
-                    });
-                }
-            }
-        }
         // Unstable stretches of the grid, and stable intervals to search.
         let unstable = |i: usize| !speeds[i].modes[t].stable();
         let margin = |i: usize| speeds[i].modes[t].instability_margin();
@@ -319,7 +278,7 @@ pub fn analyse(
         }
     }
     let divergence = divergence_speeds(reduced, lowest, highest)?;
-    let (refined, ranges) = on_workers(threads, || {
+    let (critical, ranges) = on_workers(threads, || {
         // Search the stable intervals where a growth rate may peak above zero, or the
         // frequency falls low.
         let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = intervals
@@ -331,26 +290,8 @@ pub fn analyse(
                 runs.push(Run::window(p.0, seed));
             }
         }
-        // Refine every excitation crossing; each is independent.
-        let refined: Vec<Result<(f64, Mode), ModalError>> = brackets
-            .par_iter()
-            .map(|b| {
-                let order = b.order;
-                let h = move |m: &Mode, rpm: f64| excitation_value(order, m, rpm);
-                let ((sa, ma), (sb, mb)) = (&b.a, &b.b);
-                // A thousandth of the bracket, at most 1e-4 rpm finer.
-                let tolerance = (1e-3 * (sb - sa)).max(1e-4);
-                refine(
-                    reduced,
-                    energy,
-                    ma,
-                    (*sa, h(ma, *sa)),
-                    (*sb, h(mb, *sb)),
-                    &h,
-                    tolerance,
-                )
-            })
-            .collect();
+        // Every excitation crossing, on the roots followed continuously.
+        let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
         // Follow every unstable run to both ends of its range.
         let follow_run = |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), ModalError> {
             let onset = if run.from_start {
@@ -488,18 +429,8 @@ pub fn analyse(
                 .map(follow_run)
                 .collect::<Result<Vec<_>, _>>()?,
         );
-        Ok::<_, ModalError>((refined, ranges))
+        Ok::<_, ModalError>((critical, ranges))
     })?;
-    for (b, r) in brackets.iter().zip(refined) {
-        let (x, mode) = r?;
-        critical.push(CriticalSpeed {
-            track: b.track,
-            order: b.order,
-            speed_rpm: x,
-            frequency_hz: mode.frequency_hz,
-            kind: mode.kind.kind,
-        });
-    }
     // A window found between grid speeds whose root, followed, is that of a range seen
     // on the grid (or of an earlier window) is that range: dropped before the merge of a
     // track's ranges, which would otherwise stretch its track's own range to it.
@@ -560,11 +491,6 @@ pub fn analyse(
             unstable.push(r.clone());
         }
     }
-    critical.sort_by(|a, b| {
-        a.speed_rpm
-            .total_cmp(&b.speed_rpm)
-            .then(a.track.cmp(&b.track))
-    });
     unstable.sort_by(|a, b| {
         a.from_rpm
             .total_cmp(&b.from_rpm)

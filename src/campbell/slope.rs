@@ -1,7 +1,8 @@
-//! The rate of change with the speed of each root at a grid speed (first-order eigenvalue
-//! perturbation of the companion form), for the search of flutter windows between grid
-//! speeds (`refine.rs`): a growth rate that peaks above zero between two stable grid
-//! speeds shows in the cubic Hermite interpolant of its values and slopes.
+//! The rate of change with the speed of each root (first-order eigenvalue perturbation of
+//! the companion form): the growth rate's, for the search of flutter windows between grid
+//! speeds (`refine.rs`: a growth rate that peaks above zero between two stable grid speeds
+//! shows in the cubic Hermite interpolant of its values and slopes), and the frequency's,
+//! for the crossings of an excitation line hidden inside a step (`critical.rs`).
 //!
 //! With the companion matrix `A(Omega) = [0 I; -m⁻¹ k, -m⁻¹ c]`, right and left vectors
 //! `z = [q; r q]` and `w = [w1; w2]`: `dr/dOmega = wᴴ A' z / wᴴ z`, and
@@ -12,7 +13,7 @@
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 
-use super::{ReducedSystem, SpeedSolution};
+use super::{Mode, ReducedSystem, SpeedSolution};
 
 /// `d alpha / d rpm` (1/s per rpm) of each mode of `solution` (in its order);
 /// `mass_lu` is the LU of `reduced.mass`. A mode whose `wᴴ z` vanishes (a defective root,
@@ -22,8 +23,24 @@ pub fn growth_slopes(
     mass_lu: &PartialPivLu<f64>,
     solution: &SpeedSolution,
 ) -> Vec<f64> {
+    root_slopes(reduced, mass_lu, solution.speed_rpm, &solution.modes)
+        .into_iter()
+        .map(|d| d.re)
+        .collect()
+}
+
+/// `(d alpha / d rpm) + j (d f / d rpm)` (1/s and Hz per rpm) of each of `modes`, all at
+/// `speed_rpm` (`dr/dOmega / 60`: `alpha = Re r / 2 pi`, `f = Im r / 2 pi` for the kept
+/// root of a pair, `Omega = 2 pi rpm / 60`); `mass_lu` is the LU of `reduced.mass`. A
+/// mode whose `wᴴ z` vanishes (a defective root) gets NaN parts.
+pub(super) fn root_slopes(
+    reduced: &ReducedSystem,
+    mass_lu: &PartialPivLu<f64>,
+    speed_rpm: f64,
+    modes: &[Mode],
+) -> Vec<c64> {
     let n = reduced.size();
-    let omega = solution.speed_rpm * std::f64::consts::PI / 30.0;
+    let omega = speed_rpm * std::f64::consts::PI / 30.0;
     let h = 1e-3 * omega.abs().max(1.0);
     let (c_hi, k_hi) = reduced.at_speed(omega + h);
     let (c_lo, k_lo) = reduced.at_speed(omega - h);
@@ -31,7 +48,6 @@ pub fn growth_slopes(
     let dk = Mat::<f64>::from_fn(n, n, |i, j| (k_hi[(i, j)] - k_lo[(i, j)]) / (2.0 * h));
     // All modes at once: `u_j = k' q_j + r_j c' q_j`, then `m⁻¹ u` (one LU solve with
     // the real and imaginary parts of every mode as right-hand sides).
-    let modes = &solution.modes;
     let count = modes.len();
     let q = |part: fn(&c64) -> f64| Mat::<f64>::from_fn(n, count, |i, j| part(&modes[j].right[i]));
     let (q_re, q_im) = (q(|z| z.re), q(|z| z.im));
@@ -58,10 +74,10 @@ pub fn growth_slopes(
             }
             let denominator = super::sweep::dot_h(&mode.left, &mode.right);
             if denominator.norm() == 0.0 {
-                return f64::NAN;
+                return c64::new(f64::NAN, f64::NAN);
             }
-            // d r / d Omega (rad/s per rad/s); alpha = Re r / 2 pi, Omega = 2 pi rpm / 60.
-            (numerator / denominator).re / 60.0
+            // d r / d Omega (rad/s per rad/s), per rpm of Omega and in Hz of r: / 60.
+            numerator / denominator / 60.0
         })
         .collect()
 }
@@ -103,10 +119,11 @@ mod tests {
             ],
         };
         let lu = reduced.mass.partial_piv_lu();
-        let mut largest = 0.0f64;
+        let (mut largest, mut largest_f) = (0.0f64, 0.0f64);
         for rpm in [0.0, 17.0, 40.0] {
             let at = solve_speed(&reduced, &energy, rpm).expect("solves");
             let slopes = growth_slopes(&reduced, &lu, &at);
+            let roots = root_slopes(&reduced, &lu, rpm, &at.modes);
             let d = 1e-4;
             let hi = solve_speed(&reduced, &energy, rpm + d).expect("solves");
             let lo = solve_speed(&reduced, &energy, rpm - d).expect("solves");
@@ -120,19 +137,28 @@ mod tests {
                                 .norm()
                                 .total_cmp(&(b.root - mode.root).norm())
                         })
-                        .map(|m| m.growth_rate)
+                        .map(|m| (m.growth_rate, m.frequency_hz))
                         .expect("modes")
                 };
-                let fd = (near(&hi) - near(&lo)) / (2.0 * d);
+                let fd = (near(&hi).0 - near(&lo).0) / (2.0 * d);
+                let fd_f = (near(&hi).1 - near(&lo).1) / (2.0 * d);
                 largest = largest.max(fd.abs());
+                largest_f = largest_f.max(fd_f.abs());
                 assert!(
                     (slopes[k] - fd).abs() <= 1e-6 * fd.abs().max(1e-6),
                     "{rpm} rpm, mode {k}: {} against {fd}",
                     slopes[k]
                 );
+                assert_eq!(slopes[k], roots[k].re);
+                assert!(
+                    (roots[k].im - fd_f).abs() <= 1e-6 * fd_f.abs().max(1e-6),
+                    "{rpm} rpm, mode {k}: d f / d rpm {} against {fd_f}",
+                    roots[k].im
+                );
             }
         }
-        // The growth rates do move with the speed.
+        // The growth rates and the frequencies do move with the speed.
         assert!(largest > 1e-4, "{largest}");
+        assert!(largest_f > 1e-4, "{largest_f}");
     }
 }

@@ -1,0 +1,427 @@
+//! Critical speeds (MODEL.md §10): the speeds where a root's frequency meets an excitation
+//! line, `f(Omega) = order rpm / 60`, each one a zero of `h = f - order rpm / 60` on one
+//! root followed continuously, not on the grid's track labels (docs/model-notes.md,
+//! "How critical speeds are found").
+//!
+//! Every grid interval where a track's `h` may vanish (its sign changes between the grid
+//! speeds, it changes by more than its distance to zero, or the cubic Hermite interpolant
+//! of its values and slopes comes near zero) is walked from the track's mode at the
+//! interval's lower speed, in steps of at most [`CRITICAL_PATH_STEP_RPM`], each one
+//! NC2O-checked by [`follow_path`] so that it stays on one root. A step where `h` changes
+//! sign holds a crossing, refined by Brent's method inside that step; a step whose Hermite
+//! interpolant of `h` (slopes from the eigenvalue derivatives, `slope.rs`) dips towards
+//! zero without a sign change at its ends is halved, so that a root that crosses the line
+//! and back inside one step is found too. The result is the zero of one continuous root,
+//! whatever the grid: `|f - order rpm / 60|` at the reported speed is at most
+//! [`CRITICAL_RESIDUAL`] of `f`, and grids that follow the same root agree to the solve's
+//! tolerance.
+
+use crate::linalg::sym_eigen::ModalError;
+use crate::modal::kind::EnergySplit;
+use faer::c64;
+use faer::linalg::solvers::PartialPivLu;
+use rayon::prelude::*;
+
+use super::follow::{follow_by_inverse_iteration, follow_path, PathEnd, PATH_NC2O};
+use super::slope::root_slopes;
+use super::{nc2o, CriticalSpeed, Mode, ReducedSystem, SpeedSolution};
+
+/// Largest step (rpm) of the path a crossing is looked for on: the same as the
+/// instability onset's (`refine.rs`), small against the speed over which two roots veer,
+/// so that what is found does not depend on the grid.
+const CRITICAL_PATH_STEP_RPM: f64 = 1.0;
+
+/// Smallest step (rpm) that a Hermite dip towards zero cuts further: a root that only
+/// grazes the line within it is taken as not crossing.
+const CRITICAL_MIN_STEP_RPM: f64 = 1e-5;
+
+/// Largest `|f - order rpm / 60| / f` at a reported critical speed (issue 26's
+/// requirement); Brent's method is run to a hundredth of it.
+pub const CRITICAL_RESIDUAL: f64 = 1e-9;
+
+/// Points at which the Hermite interpolant of `h` over a step is looked at.
+const HERMITE_SAMPLES: usize = 32;
+
+/// `h = f - order rpm / 60` of a mode at a speed (Hz).
+fn excitation_value(order: f64, mode: &Mode, rpm: f64) -> f64 {
+    mode.frequency_hz - order * rpm / 60.0
+}
+
+/// A point of a followed path: speed (rpm), mode, `h` there, and the root's slope
+/// `d alpha / d rpm + j d f / d rpm` (`slope.rs`).
+#[derive(Clone)]
+struct Point {
+    rpm: f64,
+    mode: Mode,
+    h: f64,
+    slope: c64,
+}
+
+impl Point {
+    /// `d h / d rpm`.
+    fn h_slope(&self, order: f64) -> f64 {
+        self.slope.im - order / 60.0
+    }
+}
+
+/// What the walks share: the system and the excitation order.
+struct Walk<'a> {
+    reduced: &'a ReducedSystem,
+    energy: &'a EnergySplit,
+    mass_lu: &'a PartialPivLu<f64>,
+    order: f64,
+}
+
+impl Walk<'_> {
+    fn point(&self, rpm: f64, mode: Mode) -> Point {
+        let slope = root_slopes(self.reduced, self.mass_lu, rpm, std::slice::from_ref(&mode))
+            .first()
+            .copied()
+            .unwrap_or(c64::new(f64::NAN, f64::NAN));
+        Point {
+            h: excitation_value(self.order, &mode, rpm),
+            rpm,
+            mode,
+            slope,
+        }
+    }
+
+    /// The root of `from` continued to `to`: the points of the steps taken (the last one
+    /// at `to`). Each step is predicted along the root's tangent and corrected by inverse
+    /// iteration from there; it is taken when the root found has an NC2O of at least
+    /// [`PATH_NC2O`] with the one at its start and its change over the step is that of
+    /// the trapezoid rule on the two ends' slopes to a tenth (third order in the step on
+    /// one smooth root, of the order of the distance between them on another); otherwise
+    /// it is halved. Below [`CRITICAL_MIN_STEP_RPM`] a step is taken on the NC2O alone
+    /// (a full solve when inverse iteration fails), as [`follow_path`] does.
+    fn path(&self, from: &Point, to: f64) -> Result<Vec<Point>, ModalError> {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let mut points = Vec::new();
+        let mut here = from.clone();
+        let mut step = (to - from.rpm).abs();
+        let direction = if to >= from.rpm { 1.0 } else { -1.0 };
+        while (to - here.rpm) * direction > 0.0 {
+            let next = if (to - here.rpm).abs() <= step {
+                to
+            } else {
+                here.rpm + direction * step
+            };
+            let taken = (next - here.rpm).abs();
+            let delta = next - here.rpm;
+            let predicted = here.mode.root + here.slope * (two_pi * delta);
+            let mut start = here.mode.clone();
+            if predicted.re.is_finite() && predicted.im.is_finite() {
+                start.root = predicted;
+            }
+            let accepted = follow_by_inverse_iteration(self.reduced, self.energy, &start, next)
+                .filter(|m| nc2o(&here.mode, m) >= PATH_NC2O)
+                .map(|m| self.point(next, m))
+                .filter(|p| {
+                    let change = p.mode.root - here.mode.root;
+                    let trapezoid = (here.slope + p.slope) * (0.5 * two_pi * delta);
+                    let error = (change - trapezoid).norm();
+                    error.is_finite()
+                        && error
+                            <= 0.1 * change.norm().max(trapezoid.norm()) + 1e-9 * p.mode.root.norm()
+                });
+            let point = match accepted {
+                Some(p) => p,
+                None if taken > 2.0 * CRITICAL_MIN_STEP_RPM => {
+                    step = 0.5 * taken;
+                    continue;
+                }
+                None => {
+                    let never = |_: &Mode| false;
+                    let mode = match follow_path(
+                        self.reduced,
+                        self.energy,
+                        (here.rpm, &here.mode),
+                        next,
+                        taken,
+                        &never,
+                    )? {
+                        PathEnd::Reached((_, mode)) => mode,
+                        PathEnd::Stopped((_, (_, mode))) => mode,
+                    };
+                    self.point(next, mode)
+                }
+            };
+            here = point.clone();
+            points.push(point);
+            step = 2.0 * taken;
+        }
+        Ok(points)
+    }
+
+    /// The root of `from` at `rpm` (see [`Walk::path`]).
+    fn reach(&self, from: &Point, rpm: f64) -> Result<Point, ModalError> {
+        Ok(self.path(from, rpm)?.pop().unwrap_or_else(|| from.clone()))
+    }
+
+    /// Every crossing of the root of `start` with the line between `start.rpm` and `to`.
+    fn crossings(&self, start: Point, to: f64) -> Result<Vec<(f64, Mode)>, ModalError> {
+        let width = to - start.rpm;
+        let steps = (width / CRITICAL_PATH_STEP_RPM).ceil().max(1.0) as usize;
+        let mut found = Vec::new();
+        let mut here = start;
+        for k in 1..=steps {
+            let rpm = if k == steps {
+                to
+            } else {
+                here.rpm.max(to - width * (steps - k) as f64 / steps as f64)
+            };
+            for next in self.path(&here, rpm)? {
+                self.scan(&here, &next, &mut found)?;
+                here = next;
+            }
+        }
+        Ok(found)
+    }
+
+    /// The crossings inside one step `a..b` of the path: a sign change of `h` refined by
+    /// Brent's method; a dip of its Hermite interpolant towards zero halved first.
+    fn scan(&self, a: &Point, b: &Point, found: &mut Vec<(f64, Mode)>) -> Result<(), ModalError> {
+        let change = a.h * b.h < 0.0 || b.h == 0.0;
+        if b.rpm - a.rpm > CRITICAL_MIN_STEP_RPM && hermite_suspect(a, b, self.order) {
+            let mid = 0.5 * (a.rpm + b.rpm);
+            let mut here = a.clone();
+            for next in self.path(a, mid)? {
+                self.scan(&here, &next, found)?;
+                here = next;
+            }
+            return self.scan(&here, b, found);
+        }
+        if change {
+            found.push(self.brent(a, b)?);
+        }
+        Ok(())
+    }
+
+    /// The zero of `h` between `a` and `b` (of opposite signs, or `b.h == 0`), by Brent's
+    /// method (inverse quadratic interpolation and secant steps, bisection whenever they
+    /// leave the bracket or shrink it too slowly), each trial speed reached from the
+    /// bracket's end nearest to it on the same root.
+    fn brent(&self, a: &Point, b: &Point) -> Result<(f64, Mode), ModalError> {
+        if b.h == 0.0 {
+            return Ok((b.rpm, b.mode.clone()));
+        }
+        // Notation of Brent (1973), `zero`: b the best point, c the other end of the
+        // bracket, a the previous b.
+        let (mut pa, mut pb) = (a.clone(), b.clone());
+        if pa.h.abs() < pb.h.abs() {
+            std::mem::swap(&mut pa, &mut pb);
+        }
+        let mut pc = pa.clone();
+        let mut d = pb.rpm - pa.rpm;
+        let mut e = d;
+        for _ in 0..100 {
+            if pb.h * pc.h > 0.0 {
+                pc = pa.clone();
+                d = pb.rpm - pa.rpm;
+                e = d;
+            }
+            if pc.h.abs() < pb.h.abs() {
+                pa = pb.clone();
+                pb = pc.clone();
+                pc = pa.clone();
+            }
+            let tolerance = 2.0 * f64::EPSILON * pb.rpm.abs() + 1e-12;
+            let m = 0.5 * (pc.rpm - pb.rpm);
+            let small = pb.h.abs() <= 1e-2 * CRITICAL_RESIDUAL * pb.mode.frequency_hz;
+            if m.abs() <= tolerance || pb.h == 0.0 || small {
+                break;
+            }
+            if e.abs() >= tolerance && pa.h.abs() > pb.h.abs() {
+                let s = pb.h / pa.h;
+                let (mut p, mut q);
+                if pa.rpm == pc.rpm {
+                    p = 2.0 * m * s;
+                    q = 1.0 - s;
+                } else {
+                    let q0 = pa.h / pc.h;
+                    let r = pb.h / pc.h;
+                    p = s * (2.0 * m * q0 * (q0 - r) - (pb.rpm - pa.rpm) * (r - 1.0));
+                    q = (q0 - 1.0) * (r - 1.0) * (s - 1.0);
+                }
+                if p > 0.0 {
+                    q = -q;
+                } else {
+                    p = -p;
+                }
+                if 2.0 * p < (3.0 * m * q - (tolerance * q).abs()).min((e * q).abs()) {
+                    e = d;
+                    d = p / q;
+                } else {
+                    d = m;
+                    e = m;
+                }
+            } else {
+                d = m;
+                e = m;
+            }
+            pa = pb.clone();
+            let x = if d.abs() > tolerance {
+                pb.rpm + d
+            } else {
+                pb.rpm + tolerance.copysign(m)
+            };
+            // From the bracket's end nearest to the trial speed.
+            let from = if (x - pb.rpm).abs() <= (x - pc.rpm).abs() {
+                &pb
+            } else {
+                &pc
+            };
+            pb = self.reach(from, x)?;
+        }
+        Ok((pb.rpm, pb.mode))
+    }
+}
+
+/// Whether the cubic Hermite interpolant of `h` over `a..b` (values and slopes at both
+/// ends) has more sign changes than its ends show, or comes, inside, more than halfway
+/// from the nearer end to zero: a root that crosses the line and back inside the step,
+/// or grazes it, and the step is halved.
+fn hermite_suspect(a: &Point, b: &Point, order: f64) -> bool {
+    let width = b.rpm - a.rpm;
+    let (ma, mb) = (a.h_slope(order) * width, b.h_slope(order) * width);
+    if !(width > 0.0 && ma.is_finite() && mb.is_finite()) {
+        return false;
+    }
+    let (ha, hb) = (a.h, b.h);
+    let value = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * ha
+            + (t3 - 2.0 * t2 + t) * ma
+            + (-2.0 * t3 + 3.0 * t2) * hb
+            + (t3 - t2) * mb
+    };
+    let mut changes = 0;
+    let mut previous = ha;
+    let mut nearest = f64::INFINITY;
+    for k in 1..=HERMITE_SAMPLES {
+        let p = value(k as f64 / HERMITE_SAMPLES as f64);
+        if k < HERMITE_SAMPLES {
+            nearest = nearest.min(p.abs());
+        }
+        if p * previous < 0.0 {
+            changes += 1;
+        }
+        if p != 0.0 {
+            previous = p;
+        }
+    }
+    let ends = usize::from(ha * hb < 0.0);
+    changes > ends || (ends == 0 && nearest < 0.5 * ha.abs().min(hb.abs()))
+}
+
+/// Whether the track's `h` over one grid interval may vanish inside it: a sign change, a
+/// change larger than its distance to zero (the root may be another than the grid's label
+/// at the far end, as at a veering, or turn), or a Hermite interpolant that comes near
+/// zero.
+fn may_cross(a: &Point, b: &Point, order: f64) -> bool {
+    let (ha, hb) = (a.h, b.h);
+    ha * hb <= 0.0 || ha.abs().min(hb.abs()) <= (ha - hb).abs() || hermite_suspect(a, b, order)
+}
+
+/// Every critical speed of a tracked sweep, for each excitation order: the crossings of
+/// each root followed from each grid speed to the next (see the module's header), listed
+/// under the track of the mode it was followed from; two that are one root's crossing
+/// (the same order and speed, NC2O above 0.99) are one, under the lower track. Sorted by
+/// speed, then track.
+pub(super) fn critical_speeds(
+    reduced: &ReducedSystem,
+    energy: &EnergySplit,
+    mass_lu: &PartialPivLu<f64>,
+    speeds: &[SpeedSolution],
+    slopes: &[Vec<c64>],
+    orders: &[f64],
+) -> Result<Vec<CriticalSpeed>, ModalError> {
+    let tracks = speeds.first().map_or(0, |s| s.modes.len());
+    let mut critical = Vec::new();
+    // (track, interval, order, start point): the walks to make.
+    let mut walks = Vec::new();
+    for &order in orders {
+        let point = |i: usize, t: usize| Point {
+            rpm: speeds[i].speed_rpm,
+            mode: speeds[i].modes[t].clone(),
+            h: excitation_value(order, &speeds[i].modes[t], speeds[i].speed_rpm),
+            slope: slopes[i][t],
+        };
+        for t in 0..tracks {
+            if let Some(first) = speeds.first() {
+                let m = &first.modes[t];
+                if !m.rigid
+                    && first.speed_rpm > 0.0
+                    && excitation_value(order, m, first.speed_rpm) == 0.0
+                {
+                    critical.push(CriticalSpeed {
+                        track: t,
+                        order,
+                        speed_rpm: first.speed_rpm,
+                        frequency_hz: m.frequency_hz,
+                        kind: m.kind.kind,
+                    });
+                }
+            }
+            for i in 0..speeds.len().saturating_sub(1) {
+                let (ma, mb) = (&speeds[i].modes[t], &speeds[i + 1].modes[t]);
+                // Rigid-body roots have no critical speed.
+                if ma.rigid || mb.rigid {
+                    continue;
+                }
+                let (a, b) = (point(i, t), point(i + 1, t));
+                if may_cross(&a, &b, order) {
+                    walks.push((t, order, a, b.rpm));
+                }
+            }
+        }
+    }
+    let found = walks
+        .into_par_iter()
+        .map(
+            |(t, order, start, to)| -> Result<Vec<(usize, f64, f64, Mode)>, ModalError> {
+                let walk = Walk {
+                    reduced,
+                    energy,
+                    mass_lu,
+                    order,
+                };
+                Ok(walk
+                    .crossings(start, to)?
+                    .into_iter()
+                    .filter(|(_, m)| !m.rigid)
+                    .map(|(x, m)| (t, order, x, m))
+                    .collect())
+            },
+        )
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut rows: Vec<(usize, f64, f64, Mode)> = found.into_iter().flatten().collect();
+    rows.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
+    let mut kept: Vec<(usize, f64, f64, Mode)> = Vec::new();
+    for row in rows {
+        let same = kept.iter().any(|k| {
+            k.1 == row.1
+                && (k.2 - row.2).abs() <= 1e-7 * row.2.abs().max(1.0)
+                && nc2o(&k.3, &row.3) > 0.99
+        });
+        if !same {
+            kept.push(row);
+        }
+    }
+    critical.extend(
+        kept.into_iter()
+            .map(|(track, order, speed_rpm, mode)| CriticalSpeed {
+                track,
+                order,
+                speed_rpm,
+                frequency_hz: mode.frequency_hz,
+                kind: mode.kind.kind,
+            }),
+    );
+    critical.sort_by(|a, b| {
+        a.speed_rpm
+            .total_cmp(&b.speed_rpm)
+            .then(a.track.cmp(&b.track))
+    });
+    Ok(critical)
+}
