@@ -39,6 +39,10 @@ const CRITICAL_MIN_STEP_RPM: f64 = 1e-5;
 /// requirement); Brent's method is run to a hundredth of it.
 pub const CRITICAL_RESIDUAL: f64 = 1e-9;
 
+/// Imaginary part of a root, relative to its modulus, at or below which it is real (the
+/// dense eigensolver leaves about 1e-12 on a real one).
+const REAL_ROOT: f64 = 1e-9;
+
 /// Points at which the Hermite interpolant of `h` over a step is looked at.
 const HERMITE_SAMPLES: usize = 32;
 
@@ -70,7 +74,18 @@ struct Walk<'a> {
     energy: &'a EnergySplit,
     mass_lu: &'a PartialPivLu<f64>,
     order: f64,
+    /// Distance (rad/s) from the root walked to the nearest other root at the two grid
+    /// speeds around the walk (at least [`GAP_FLOOR`] of the root): a step may move the
+    /// root by at most half of it, and its predictor error must be a tenth of it, so that
+    /// the inverse iteration started at the prediction lands on the same root and not on
+    /// a neighbour (the dense spectra of long strings, roots a few per cent apart).
+    gap: f64,
 }
+
+/// Smallest gap between roots, relative to the root walked, that limits its steps: an
+/// exact double root (the two bending planes of an axisymmetric string) would otherwise
+/// stop the walk.
+const GAP_FLOOR: f64 = 1e-3;
 
 impl Walk<'_> {
     fn point(&self, rpm: f64, mode: Mode) -> Point {
@@ -121,8 +136,10 @@ impl Walk<'_> {
                     let trapezoid = (here.slope + p.slope) * (0.5 * two_pi * delta);
                     let error = (change - trapezoid).norm();
                     error.is_finite()
+                        && change.norm() <= 0.5 * self.gap
                         && error
-                            <= 0.1 * change.norm().max(trapezoid.norm()) + 1e-9 * p.mode.root.norm()
+                            <= 0.1 * change.norm().max(trapezoid.norm()).min(self.gap)
+                                + 1e-9 * p.mode.root.norm()
                 });
             let point = match accepted {
                 Some(p) => p,
@@ -323,9 +340,32 @@ fn may_cross(a: &Point, b: &Point, order: f64) -> bool {
     ha * hb <= 0.0 || ha.abs().min(hb.abs()) <= (ha - hb).abs() || hermite_suspect(a, b, order)
 }
 
+/// The track of a mode found at `rpm` inside the grid interval `interval`: the one whose
+/// mode at the nearer of its two grid speeds is most like it (NC2O). The tracks follow
+/// mode shapes (MODEL.md §10), and a root followed continuously through a veering takes
+/// the other shape: labelled from the nearer grid speed, a crossing gets the label of its
+/// shape there, not that of the root's start, whose side of the veering depends on the
+/// grid.
+fn track_of(speeds: &[SpeedSolution], interval: usize, rpm: f64, mode: &Mode) -> usize {
+    let (a, b) = (&speeds[interval], &speeds[interval + 1]);
+    let nearer = if rpm - a.speed_rpm <= b.speed_rpm - rpm {
+        a
+    } else {
+        b
+    };
+    nearer
+        .modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| !m.rigid)
+        .map(|(t, m)| (nc2o(mode, m), t))
+        .max_by(|x, y| x.0.total_cmp(&y.0).then(y.1.cmp(&x.1)))
+        .map_or(0, |(_, t)| t)
+}
+
 /// Every critical speed of a tracked sweep, for each excitation order: the crossings of
 /// each root followed from each grid speed to the next (see the module's header), listed
-/// under the track of the mode it was followed from; two that are one root's crossing
+/// under the track whose mode it resembles most at the nearer grid speed ([`track_of`]); two that are one root's crossing
 /// (the same order and speed, NC2O above 0.99) are one, under the lower track. Sorted by
 /// speed, then track.
 pub(super) fn critical_speeds(
@@ -338,7 +378,7 @@ pub(super) fn critical_speeds(
 ) -> Result<Vec<CriticalSpeed>, ModalError> {
     let tracks = speeds.first().map_or(0, |s| s.modes.len());
     let mut critical = Vec::new();
-    // (track, interval, order, start point): the walks to make.
+    // (interval, order, start point, end speed, gap): the walks to make.
     let mut walks = Vec::new();
     for &order in orders {
         let point = |i: usize, t: usize| Point {
@@ -371,7 +411,18 @@ pub(super) fn critical_speeds(
                 }
                 let (a, b) = (point(i, t), point(i + 1, t));
                 if may_cross(&a, &b, order) {
-                    walks.push((t, order, a, b.rpm));
+                    let gap = |s: &SpeedSolution| {
+                        let r = s.modes[t].root;
+                        s.modes
+                            .iter()
+                            .enumerate()
+                            .filter(|&(j, _)| j != t)
+                            .map(|(_, m)| (m.root - r).norm())
+                            .fold(f64::INFINITY, f64::min)
+                            .max(GAP_FLOOR * r.norm())
+                    };
+                    let gap = gap(&speeds[i]).min(gap(&speeds[i + 1]));
+                    walks.push((i, order, a, b.rpm, gap));
                 }
             }
         }
@@ -379,18 +430,21 @@ pub(super) fn critical_speeds(
     let found = walks
         .into_par_iter()
         .map(
-            |(t, order, start, to)| -> Result<Vec<(usize, f64, f64, Mode)>, ModalError> {
+            |(i, order, start, to, gap)| -> Result<Vec<(usize, f64, f64, Mode)>, ModalError> {
                 let walk = Walk {
                     reduced,
                     energy,
                     mass_lu,
                     order,
+                    gap,
                 };
                 Ok(walk
                     .crossings(start, to)?
                     .into_iter()
-                    .filter(|(_, m)| !m.rigid)
-                    .map(|(x, m)| (t, order, x, m))
+                    // A real root (its frequency the rounding of a zero imaginary part)
+                    // meets the line only at rest: no critical speed.
+                    .filter(|(_, m)| !m.rigid && m.root.im.abs() > REAL_ROOT * m.root.norm())
+                    .map(|(x, m)| (track_of(speeds, i, x, &m), order, x, m))
                     .collect())
             },
         )
