@@ -198,6 +198,37 @@ fn unknown_key_in_the_speed_range() {
     expect_error("unknown_speed_key", &case, SURVEY, &["stpe"]);
 }
 
+/// `campbell.speeds_rpm` holds at most 100 000 speeds (docs/case-format.md), counted as
+/// speeds, not as steps: a range of 100 001 speeds and a list of as many are refused,
+/// naming the key; a range of exactly 100 000 passes `check` (issue 26, item 5: the
+/// 100 001 speeds of 0–100 000 rpm by 1 rpm passed before, the limit counting steps).
+#[test]
+fn more_speeds_than_the_limit() {
+    let range =
+        format!("{VALID}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 100000.0, step = 1.0 }}\n");
+    expect_error(
+        "speeds_range_over_limit",
+        &range,
+        SURVEY,
+        &["campbell.speeds_rpm", "more than 100000 speeds"],
+    );
+    let speeds: Vec<String> = (0..=100_000).map(|k| format!("{k}.0")).collect();
+    let list = format!(
+        "{VALID}\n[campbell]\nspeeds_rpm = [{}]\n",
+        speeds.join(", ")
+    );
+    expect_error(
+        "speeds_list_over_limit",
+        &list,
+        SURVEY,
+        &["campbell.speeds_rpm", "more than 100000 speeds"],
+    );
+    let at_limit =
+        format!("{VALID}\n[campbell]\nspeeds_rpm = {{ from = 0.0, to = 99999.0, step = 1.0 }}\n");
+    let (code, stderr) = run_check("speeds_at_limit", &at_limit, SURVEY);
+    assert_eq!(code, 0, "100 000 speeds: {stderr}");
+}
+
 #[test]
 fn string_longer_than_the_well() {
     let case = VALID

@@ -1,7 +1,7 @@
-//! Critical speeds and instability ranges read from a tracked sweep: the sign changes of
-//! `f - order rpm / 60` between grid speeds, refined by regula falsi while following the
-//! mode; the unstable stretches of each track, followed continuously down to their onset
-//! and up to their end; and the search for unstable windows narrower than the grid.
+//! Critical speeds and instability ranges read from a tracked sweep: the crossings of the
+//! excitation lines on roots followed continuously (`critical.rs`); the unstable
+//! stretches of each track, followed continuously down to their onset and up to their
+//! end; and the search for unstable windows narrower than the grid.
 
 use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::EnergySplit;
@@ -164,7 +164,8 @@ const SAME_RANGE_RPM: f64 = 1e-4;
 /// divergence speed when that is closer).
 const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 
-/// Critical speeds and instability ranges of a tracked sweep, refined between grid speeds
+/// Critical speeds (`critical::critical_speeds`) and instability ranges of a tracked
+/// sweep, refined between grid speeds
 /// (the searches and refinements run in parallel on `threads` workers; a worker's panic
 /// is [`ModalError::WorkerPanicked`]).
 ///
@@ -186,7 +187,7 @@ const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 ///   followed as above;
 /// - a complex root's growth rate peaking between two speeds: where the growth rate rises
 ///   into an interval from both sides and its two tangents meet above zero, or where the
-///   cubic Hermite interpolant of its values and slopes (`slope::growth_slopes`, the
+///   cubic Hermite interpolant of its values and slopes (`slope::root_slopes`, the
 ///   eigenvalue derivatives) comes more than halfway up to zero, the interval is searched
 ///   at [`SUBSTEPS`] sub-speeds and by golden section ([`unstable_inside`]); an interval
 ///   where the frequency falls low (a backward whirl, where the growth rate has been seen

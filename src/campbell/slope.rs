@@ -13,21 +13,7 @@
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
 
-use super::{Mode, ReducedSystem, SpeedSolution};
-
-/// `d alpha / d rpm` (1/s per rpm) of each mode of `solution` (in its order);
-/// `mass_lu` is the LU of `reduced.mass`. A mode whose `wᴴ z` vanishes (a defective root,
-/// where two roots meet) gets a NaN, which no comparison takes for a peak.
-pub fn growth_slopes(
-    reduced: &ReducedSystem,
-    mass_lu: &PartialPivLu<f64>,
-    solution: &SpeedSolution,
-) -> Vec<f64> {
-    root_slopes(reduced, mass_lu, solution.speed_rpm, &solution.modes)
-        .into_iter()
-        .map(|d| d.re)
-        .collect()
-}
+use super::{Mode, ReducedSystem};
 
 /// `(d alpha / d rpm) + j (d f / d rpm)` (1/s and Hz per rpm) of each of `modes`, all at
 /// `speed_rpm` (`dr/dOmega / 60`: `alpha = Re r / 2 pi`, `f = Im r / 2 pi` for the kept
@@ -85,14 +71,14 @@ pub(super) fn root_slopes(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campbell::solve_speed;
+    use crate::campbell::{solve_speed, SpeedSolution};
     use crate::modal::kind::EnergySplit;
 
     /// Two coordinates with gyroscopic coupling, fluid damping and circulatory stiffness
     /// (the rotating-fluid terms of Eq. 12–13 in miniature): the growth rates move with
     /// the speed; their slopes against central differences of full solves.
     #[test]
-    fn growth_slopes_match_central_differences_of_the_roots() {
+    fn root_slopes_match_central_differences_of_the_roots() {
         let m = |a: [[f64; 2]; 2]| Mat::<f64>::from_fn(2, 2, |i, j| a[i][j]);
         let reduced = ReducedSystem {
             mass: m([[1.0, 0.1], [0.1, 1.2]]),
@@ -122,7 +108,6 @@ mod tests {
         let (mut largest, mut largest_f) = (0.0f64, 0.0f64);
         for rpm in [0.0, 17.0, 40.0] {
             let at = solve_speed(&reduced, &energy, rpm).expect("solves");
-            let slopes = growth_slopes(&reduced, &lu, &at);
             let roots = root_slopes(&reduced, &lu, rpm, &at.modes);
             let d = 1e-4;
             let hi = solve_speed(&reduced, &energy, rpm + d).expect("solves");
@@ -145,13 +130,14 @@ mod tests {
                 largest = largest.max(fd.abs());
                 largest_f = largest_f.max(fd_f.abs());
                 assert!(
-                    (slopes[k] - fd).abs() <= 1e-6 * fd.abs().max(1e-6),
-                    "{rpm} rpm, mode {k}: {} against {fd}",
-                    slopes[k]
+                    (roots[k].re - fd).abs() <= 1e-6 * fd.abs().max(1e-6),
+                    "{rpm} rpm, mode {k}: d alpha / d rpm {} against {fd}",
+                    roots[k].re
                 );
-                assert_eq!(slopes[k], roots[k].re);
+                // The frequency's central difference carries the rounding of f over
+                // the step, about eps f / d = 2e-16 x 10 Hz / 1e-4 rpm = 2e-11 Hz/rpm.
                 assert!(
-                    (roots[k].im - fd_f).abs() <= 1e-6 * fd_f.abs().max(1e-6),
+                    (roots[k].im - fd_f).abs() <= 1e-6 * fd_f.abs() + 1e-10,
                     "{rpm} rpm, mode {k}: d f / d rpm {} against {fd_f}",
                     roots[k].im
                 );

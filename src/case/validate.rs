@@ -228,11 +228,18 @@ pub(super) fn validate(
                 let key = "campbell.speeds_rpm";
                 non_negative(file, &format!("{key}.from"), from)?;
                 positive(file, &format!("{key}.step"), step)?;
-                range_values(file, key, (from, to, step), 100_000, "speeds")?
+                range_values(file, key, (from, to, step), MAX_SPEEDS, "speeds")?
             }
             Some(SpeedsFile::List(list)) => {
                 if list.is_empty() {
                     return Err(invalid(file, "campbell.speeds_rpm", "is an empty list"));
+                }
+                if list.len() > MAX_SPEEDS {
+                    return Err(invalid(
+                        file,
+                        "campbell.speeds_rpm",
+                        format!("more than {MAX_SPEEDS} speeds"),
+                    ));
                 }
                 for (i, s) in list.iter().enumerate() {
                     non_negative(file, &format!("campbell.speeds_rpm[{}]", i + 1), *s)?;
@@ -1166,6 +1173,9 @@ fn validate_statics(raw: Option<StaticFile>, file: &Path) -> Result<StaticSettin
     })
 }
 
+/// Speeds of `campbell.speeds_rpm` at most, as a range or a list (docs/case-format.md).
+const MAX_SPEEDS: usize = 100_000;
+
 /// The values of a `{ from, to, step }` range (`from` and `step` already checked): `from`,
 /// `from + step`, ... up to `to`, and `to` itself when the steps miss it; at most
 /// `limit` + 1 of them (`what`: what they are, for the message).
@@ -1183,15 +1193,22 @@ fn range_values(
             format!("must be >= from ({from}), got {to}"),
         ));
     }
+    // `n` steps give `n + 1` values, and `to` one more when the steps stop short of it:
+    // the limit counts values (a saturated `n` of a huge range is caught before any
+    // allocation).
+    let too_many = || invalid(file, key, format!("more than {limit} {what}"));
     let n = ((to - from) / step + 1e-9).floor() as usize;
-    if n > limit {
-        return Err(invalid(file, key, format!("more than {limit} {what}")));
+    if n >= limit {
+        return Err(too_many());
     }
     let mut v: Vec<f64> = (0..=n).map(|k| from + step * k as f64).collect();
     if let Some(&last) = v.last() {
         if to - last > 1e-9 * step.max(1.0) {
             v.push(to);
         }
+    }
+    if v.len() > limit {
+        return Err(too_many());
     }
     Ok(v)
 }
