@@ -55,6 +55,12 @@
 //! - *grid-independent onset*: the Campbell sweep rerun on the same range with the step
 //!   halved gives the same instability onset within 0.01 rpm, or both are stable (the
 //!   refinement between grid speeds brackets a sign change to a thousandth of a step);
+//! - *critical speeds on their line*: every row of the critical speeds, on the case's grid
+//!   and on the halved grid, has `|f - order rpm / 60| < 1e-9 f` by its own numbers (each
+//!   crossing is refined by Brent's method to 1e-11 f on one root followed continuously);
+//! - *grid-independent critical speeds*: the halved grid's critical speeds (order, rpm)
+//!   are the case's grid's, one to one, within 1e-6 rpm; their tracks too (reported, not
+//!   asserted: the label is the grid tracker's, see [`KNOWN_FAILING`]);
 //! - *hook load*: where the top node carries the string (its `w` constrained), the hook
 //!   load is the tension along the string's axis at the top (MODEL.md §12), i.e. the top
 //!   element's axial force within that element's own weight.
@@ -98,7 +104,7 @@ const SAMPLE: std::ops::Range<u64> = 0..50;
 const FULL: u64 = 500;
 
 /// Checks that hold on every sample seed with today's code.
-const HOLDS_TODAY: [Check; 9] = [
+const HOLDS_TODAY: [Check; 11] = [
     Check::NoPanic,
     Check::OneLineError,
     Check::Finite,
@@ -108,12 +114,16 @@ const HOLDS_TODAY: [Check; 9] = [
     Check::Solved,
     Check::SturmCount,
     Check::GridIndependentOnset,
+    Check::CriticalSpeedOnLine,
+    Check::GridIndependentCriticalSpeeds,
 ];
 
 /// Checks not asserted in CI: the time limit is a wall-clock figure of the machine (the
 /// suite reports it; a hang is still killed), asserted only by `robustness_sample_strict`
-/// run by hand on an idle machine.
-const KNOWN_FAILING: [Check; 1] = [Check::NoHang];
+/// run by hand on an idle machine; the track label of a critical speed is the grid
+/// tracker's, which at a veering of a dense spectrum depends on the grid (issue 26:
+/// the speeds are grid-independent, their labels not yet).
+const KNOWN_FAILING: [Check; 2] = [Check::NoHang, Check::GridIndependentCriticalTracks];
 
 fn run_seeds(
     seeds: impl Iterator<Item = u64>,

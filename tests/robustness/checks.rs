@@ -28,6 +28,14 @@ pub const SAMPLE_HANG_LIMIT: Duration = Duration::from_secs(11);
 /// brackets a sign change of the growth rate to a thousandth of the step or better.
 pub const ONSET_TOLERANCE_RPM: f64 = 0.01;
 
+/// Largest `|f - order rpm / 60| / f` of a listed critical speed, by the row's own
+/// numbers (issue 26: each crossing is refined by Brent's method to 1e-11 of f).
+pub const CRITICAL_RESIDUAL: f64 = 1e-9;
+
+/// Critical speeds on the two grids agree within this (rpm): each is the zero of one
+/// continuous root, refined to about 1e-11 rpm (issue 26's requirement is 1e-6).
+pub const CRITICAL_GRID_TOLERANCE_RPM: f64 = 1e-6;
+
 /// Largest penetration into the wall with the paper's contact law (m) that passes
 /// silently: k_c = 1e7 N/m carries 10 kN (a heavy collar span in a dogleg) at 1 mm, so a
 /// few mm is a wall that holds. Beyond it the run must say so: the program's own warning
@@ -70,10 +78,19 @@ pub enum Check {
     GridIndependentOnset,
     /// The hook load is the tension along the string's axis at the top (MODEL.md §12).
     HookLoad,
+    /// Every critical speed on its line: `|f - order rpm / 60| < 1e-9 f` by the row's own
+    /// numbers, on the case's grid and on the halved grid.
+    CriticalSpeedOnLine,
+    /// The critical speeds (order, rpm) are the same on the case's grid and on the halved
+    /// grid, to [`CRITICAL_GRID_TOLERANCE_RPM`].
+    GridIndependentCriticalSpeeds,
+    /// The same with the track of each critical speed: the label is the grid tracker's
+    /// (NC2O between consecutive grid speeds), which at a veering can depend on the grid.
+    GridIndependentCriticalTracks,
 }
 
 impl Check {
-    pub const ALL: [Check; 10] = [
+    pub const ALL: [Check; 13] = [
         Check::NoPanic,
         Check::NoHang,
         Check::OneLineError,
@@ -84,6 +101,9 @@ impl Check {
         Check::Penetration,
         Check::GridIndependentOnset,
         Check::HookLoad,
+        Check::CriticalSpeedOnLine,
+        Check::GridIndependentCriticalSpeeds,
+        Check::GridIndependentCriticalTracks,
     ];
 
     pub fn name(self) -> &'static str {
@@ -100,6 +120,13 @@ impl Check {
             }
             Check::GridIndependentOnset => "onset independent of the speed grid",
             Check::HookLoad => "hook load = axial tension at the top",
+            Check::CriticalSpeedOnLine => "critical speeds on their line (|f - k rpm/60| < 1e-9 f)",
+            Check::GridIndependentCriticalSpeeds => {
+                "critical speeds (order, rpm) independent of the speed grid"
+            }
+            Check::GridIndependentCriticalTracks => {
+                "critical speeds' tracks independent of the speed grid"
+            }
         }
     }
 }
@@ -522,6 +549,62 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     let clock = Instant::now();
     match campbell::campbell(&run.model, reduced, basis, 1, &|_, _| {}) {
         Ok(fine) => {
+            for (grid, list) in [
+                ("case's", &c.critical_speeds),
+                ("halved", &fine.critical_speeds),
+            ] {
+                let off: Vec<String> = list
+                    .iter()
+                    .filter(|x| {
+                        let line = x.order * x.speed_rpm / 60.0;
+                        !((x.frequency_hz - line).abs() < CRITICAL_RESIDUAL * x.frequency_hz)
+                    })
+                    .map(|x| {
+                        format!(
+                            "track {} at {:.6} rpm has f = {:.6e} Hz = {:.6} rpm / {}",
+                            x.track,
+                            x.speed_rpm,
+                            x.frequency_hz,
+                            60.0 * x.frequency_hz / x.order,
+                            60.0
+                        )
+                    })
+                    .collect();
+                if !off.is_empty() {
+                    failures.push(Failure {
+                        check: Check::CriticalSpeedOnLine,
+                        message: format!(
+                            "{} off their line on the {grid} grid: {}",
+                            off.len(),
+                            off.join("; ")
+                        ),
+                    });
+                }
+            }
+            let (unmatched, relabelled) =
+                compare_critical(&c.critical_speeds, &fine.critical_speeds);
+            if !unmatched.is_empty() {
+                failures.push(Failure {
+                    check: Check::GridIndependentCriticalSpeeds,
+                    message: format!(
+                        "{} of {} / {} critical speeds not on both grids: {}",
+                        unmatched.len(),
+                        c.critical_speeds.len(),
+                        fine.critical_speeds.len(),
+                        unmatched.join("; ")
+                    ),
+                });
+            }
+            if !relabelled.is_empty() {
+                failures.push(Failure {
+                    check: Check::GridIndependentCriticalTracks,
+                    message: format!(
+                        "{} critical speeds under another track on the halved grid: {}",
+                        relabelled.len(),
+                        relabelled.join("; ")
+                    ),
+                });
+            }
             let onset_fine = fine.instability_onset_rpm();
             let same = match (onset, onset_fine) {
                 (None, None) => true,
@@ -547,6 +630,51 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     let halved_seconds = clock.elapsed().as_secs_f64();
     stages.push(format!("halved grid {halved_seconds:.2}"));
     (None, failures, stages.join(", "), halved_seconds)
+}
+
+/// The critical speeds of `a` (the case's grid) and `b` (the halved grid) matched one to
+/// one by order and speed (within [`CRITICAL_GRID_TOLERANCE_RPM`]): those on one grid
+/// only (`grid: track@rpm xorder`), and those matched under another track.
+fn compare_critical(
+    a: &[campbell::CriticalSpeed],
+    b: &[campbell::CriticalSpeed],
+) -> (Vec<String>, Vec<String>) {
+    let mut used = vec![false; b.len()];
+    let mut unmatched = Vec::new();
+    let mut relabelled = Vec::new();
+    let close = |x: &campbell::CriticalSpeed, y: &campbell::CriticalSpeed| {
+        x.order == y.order && (x.speed_rpm - y.speed_rpm).abs() <= CRITICAL_GRID_TOLERANCE_RPM
+    };
+    for x in a {
+        // The same track first, then any.
+        let found = (0..b.len())
+            .find(|&j| !used[j] && close(x, &b[j]) && b[j].track == x.track)
+            .or_else(|| (0..b.len()).find(|&j| !used[j] && close(x, &b[j])));
+        match found {
+            Some(j) => {
+                used[j] = true;
+                if b[j].track != x.track {
+                    relabelled.push(format!(
+                        "{:.6} rpm x{}: track {} / {}",
+                        x.speed_rpm, x.order, x.track, b[j].track
+                    ));
+                }
+            }
+            None => unmatched.push(format!(
+                "case's grid: track {} at {:.6} rpm x{}",
+                x.track, x.speed_rpm, x.order
+            )),
+        }
+    }
+    for (j, y) in b.iter().enumerate() {
+        if !used[j] {
+            unmatched.push(format!(
+                "halved grid: track {} at {:.6} rpm x{}",
+                y.track, y.speed_rpm, y.order
+            ));
+        }
+    }
+    (unmatched, relabelled)
 }
 
 fn describe_onset(onset: Option<f64>, c: &Campbell) -> String {
