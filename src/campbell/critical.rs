@@ -31,9 +31,19 @@ use super::{nc2o, CriticalSpeed, Mode, ReducedSystem, SpeedSolution};
 /// so that what is found does not depend on the grid.
 const CRITICAL_PATH_STEP_RPM: f64 = 1.0;
 
-/// Smallest step (rpm) that a Hermite dip towards zero cuts further: a root that only
-/// grazes the line within it is taken as not crossing.
+/// Smallest step (rpm) of a walk: below it a step is taken on the NC2O alone.
 const CRITICAL_MIN_STEP_RPM: f64 = 1e-5;
+
+/// Step (rpm) below which a walk's step is no longer held to the trapezoid rule (only to
+/// the NC2O and the gap): near an exceptional point, or on a double root, the first-order
+/// slopes are not those of the branch followed, and the rule would cut every step down to
+/// [`CRITICAL_MIN_STEP_RPM`] (a crawl of millions of steps over a 100 rpm interval).
+const TRAPEZOID_MIN_STEP_RPM: f64 = 1e-3;
+
+/// Halvings at most of one step of a walk whose Hermite interpolant of `h` dips towards
+/// zero (down to 1/256 of it, 0.004 rpm): a root that only grazes the line within that
+/// is taken as not crossing.
+const MAX_HALVINGS: u32 = 8;
 
 /// Largest `|f - order rpm / 60| / f` at a reported critical speed (issue 26's
 /// requirement); Brent's method is run to a hundredth of it.
@@ -82,9 +92,9 @@ struct Walk<'a> {
     gap: f64,
 }
 
-/// Smallest gap between roots, relative to the root walked, that limits its steps: an
-/// exact double root (the two bending planes of an axisymmetric string) would otherwise
-/// stop the walk.
+/// Smallest gap between roots, relative to the root walked or to the line's frequency
+/// (the larger), that limits its steps: an exact double root (the two bending planes of
+/// an axisymmetric string) would otherwise stop the walk.
 const GAP_FLOOR: f64 = 1e-3;
 
 impl Walk<'_> {
@@ -107,7 +117,8 @@ impl Walk<'_> {
     /// [`PATH_NC2O`] with the one at its start and its change over the step is that of
     /// the trapezoid rule on the two ends' slopes to a tenth (third order in the step on
     /// one smooth root, of the order of the distance between them on another); otherwise
-    /// it is halved. Below [`CRITICAL_MIN_STEP_RPM`] a step is taken on the NC2O alone
+    /// it is halved (the trapezoid rule down to [`TRAPEZOID_MIN_STEP_RPM`] only). Below
+    /// [`CRITICAL_MIN_STEP_RPM`] a step is taken on the NC2O alone
     /// (a full solve when inverse iteration fails), as [`follow_path`] does.
     fn path(&self, from: &Point, to: f64) -> Result<Vec<Point>, ModalError> {
         let two_pi = 2.0 * std::f64::consts::PI;
@@ -128,18 +139,19 @@ impl Walk<'_> {
             if predicted.re.is_finite() && predicted.im.is_finite() {
                 start.root = predicted;
             }
-            let accepted = follow_by_inverse_iteration(self.reduced, self.energy, &start, next)
+            let accepted = follow_by_inverse_iteration(self.reduced, None, &start, next)
                 .filter(|m| nc2o(&here.mode, m) >= PATH_NC2O)
                 .map(|m| self.point(next, m))
                 .filter(|p| {
                     let change = p.mode.root - here.mode.root;
                     let trapezoid = (here.slope + p.slope) * (0.5 * two_pi * delta);
                     let error = (change - trapezoid).norm();
-                    error.is_finite()
-                        && change.norm() <= 0.5 * self.gap
-                        && error
+                    let smooth = !error.is_finite()
+                        || taken <= TRAPEZOID_MIN_STEP_RPM
+                        || error
                             <= 0.1 * change.norm().max(trapezoid.norm()).min(self.gap)
-                                + 1e-9 * p.mode.root.norm()
+                                + 1e-9 * p.mode.root.norm();
+                    smooth && (taken <= TRAPEZOID_MIN_STEP_RPM || change.norm() <= 0.5 * self.gap)
                 });
             let point = match accepted {
                 Some(p) => p,
@@ -188,7 +200,7 @@ impl Walk<'_> {
                 here.rpm.max(to - width * (steps - k) as f64 / steps as f64)
             };
             for next in self.path(&here, rpm)? {
-                self.scan(&here, &next, &mut found)?;
+                self.scan(&here, &next, &mut found, 0)?;
                 here = next;
             }
         }
@@ -197,16 +209,25 @@ impl Walk<'_> {
 
     /// The crossings inside one step `a..b` of the path: a sign change of `h` refined by
     /// Brent's method; a dip of its Hermite interpolant towards zero halved first.
-    fn scan(&self, a: &Point, b: &Point, found: &mut Vec<(f64, Mode)>) -> Result<(), ModalError> {
+    fn scan(
+        &self,
+        a: &Point,
+        b: &Point,
+        found: &mut Vec<(f64, Mode)>,
+        halvings: u32,
+    ) -> Result<(), ModalError> {
         let change = a.h * b.h < 0.0 || b.h == 0.0;
-        if b.rpm - a.rpm > CRITICAL_MIN_STEP_RPM && hermite_suspect(a, b, self.order) {
+        if halvings < MAX_HALVINGS
+            && b.rpm - a.rpm > CRITICAL_MIN_STEP_RPM
+            && hermite_suspect(a, b, self.order)
+        {
             let mid = 0.5 * (a.rpm + b.rpm);
             let mut here = a.clone();
             for next in self.path(a, mid)? {
-                self.scan(&here, &next, found)?;
+                self.scan(&here, &next, found, halvings + 1)?;
                 here = next;
             }
-            return self.scan(&here, b, found);
+            return self.scan(&here, b, found, halvings + 1);
         }
         if change {
             found.push(self.brent(a, b)?);
@@ -410,7 +431,14 @@ pub(super) fn critical_speeds(
                     continue;
                 }
                 let (a, b) = (point(i, t), point(i + 1, t));
-                if may_cross(&a, &b, order) {
+                // A root real at both grid speeds stays at f = 0 below the line.
+                let real = |m: &Mode| m.root.im.abs() <= REAL_ROOT * m.root.norm();
+                if !(real(ma) && real(mb)) && may_cross(&a, &b, order) {
+                    // The line's frequency at the interval's end (rad/s) bounds the floor
+                    // from below: roots close together near f = 0 (a real pair, a
+                    // backward whirl through zero), far below the line, would otherwise
+                    // cut the steps to nothing.
+                    let line = 2.0 * std::f64::consts::PI * order * b.rpm / 60.0;
                     let gap = |s: &SpeedSolution| {
                         let r = s.modes[t].root;
                         s.modes
@@ -419,7 +447,7 @@ pub(super) fn critical_speeds(
                             .filter(|&(j, _)| j != t)
                             .map(|(_, m)| (m.root - r).norm())
                             .fold(f64::INFINITY, f64::min)
-                            .max(GAP_FLOOR * r.norm())
+                            .max(GAP_FLOOR * r.norm().max(line))
                     };
                     let gap = gap(&speeds[i]).min(gap(&speeds[i + 1]));
                     walks.push((i, order, a, b.rpm, gap));
@@ -469,7 +497,7 @@ pub(super) fn critical_speeds(
                 order,
                 speed_rpm,
                 frequency_hz: mode.frequency_hz,
-                kind: mode.kind.kind,
+                kind: energy.classify(mode.coordinates()).kind,
             }),
     );
     critical.sort_by(|a, b| {

@@ -17,7 +17,7 @@ pub(super) fn follow(
     reference: &Mode,
     speed: f64,
 ) -> Result<Mode, ModalError> {
-    if let Some(m) = follow_by_inverse_iteration(reduced, energy, reference, speed) {
+    if let Some(m) = follow_by_inverse_iteration(reduced, Some(energy), reference, speed) {
         if nc2o(reference, &m) > 0.5 {
             return Ok(m);
         }
@@ -80,7 +80,7 @@ pub(super) fn follow_path(
         // this close to it (it lands on another root, or converges to none, as where two
         // roots meet), the step is too long: halved at once, without the full solve that
         // would only confirm it. At the smallest step the full solve decides.
-        let next = match follow_by_inverse_iteration(reduced, energy, &here.1, next_speed) {
+        let next = match follow_by_inverse_iteration(reduced, Some(energy), &here.1, next_speed) {
             Some(m) if nc2o(&here.1, &m) >= PATH_NC2O => m,
             _ if taken > 2.0 * PATH_MIN_STEP_RPM => {
                 step = 0.5 * taken;
@@ -110,7 +110,8 @@ pub(super) enum PathEnd {
 
 /// The root near `reference.root` at `speed` by two-sided inverse iteration on the
 /// companion matrix, shifted at the reference root, from the reference's own left and
-/// right vectors: a factorization instead of a full eigendecomposition. `None` when it has
+/// right vectors: a factorization instead of a full eigendecomposition (classified by
+/// `energy`, or of the reference's kind without it). `None` when it has
 /// not converged (relative residual above 1e-9) after five factorizations.
 ///
 /// The companion matrix `A = [0 I; -m^-1 k, -m^-1 c]` is never formed: a solve with
@@ -122,7 +123,7 @@ pub(super) enum PathEnd {
 ///   `a = w2 + (c^T + conj(s) m) beta`.
 pub(super) fn follow_by_inverse_iteration(
     reduced: &ReducedSystem,
-    energy: &EnergySplit,
+    energy: Option<&EnergySplit>,
     reference: &Mode,
     speed: f64,
 ) -> Option<Mode> {
@@ -255,7 +256,9 @@ pub(super) fn follow_by_inverse_iteration(
         }
     }
     debug_assert_eq!(z.len(), dim);
-    let kind = energy.classify(&z[..n]);
+    // Without `energy` the kind is the reference's (a walk's intermediate steps, whose
+    // kind nobody reads: classifying them was a tenth of a walk's time).
+    let kind = energy.map_or(reference.kind, |e| e.classify(&z[..n]));
     let mut mode = Mode::new(root, kind, z, w);
     mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
     Some(mode)
