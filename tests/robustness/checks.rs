@@ -557,7 +557,10 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
                     .iter()
                     .filter(|x| {
                         let line = x.order * x.speed_rpm / 60.0;
-                        !((x.frequency_hz - line).abs() < CRITICAL_RESIDUAL * x.frequency_hz)
+                        // A NaN is off its line too.
+                        let on_line =
+                            (x.frequency_hz - line).abs() < CRITICAL_RESIDUAL * x.frequency_hz;
+                        !on_line
                     })
                     .map(|x| {
                         format!(
