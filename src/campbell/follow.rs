@@ -17,7 +17,7 @@ pub(super) fn follow(
     reference: &Mode,
     speed: f64,
 ) -> Result<Mode, ModalError> {
-    if let Some(m) = follow_by_inverse_iteration(reduced, energy, reference, speed) {
+    if let Some(m) = follow_by_inverse_iteration(reduced, Some(energy), reference, speed) {
         if nc2o(reference, &m) > 0.5 {
             return Ok(m);
         }
@@ -47,7 +47,7 @@ fn follow_by_full_solve(
 /// NC2O between the modes of two consecutive steps of [`follow_path`] below which the step
 /// is halved: the root has changed too much over it to be sure it is the same one (two
 /// roots veering, or a backward whirl passing near f = 0).
-const PATH_NC2O: f64 = 0.9;
+pub(super) const PATH_NC2O: f64 = 0.9;
 
 /// Smallest step of [`follow_path`], rpm: below it a step is taken whatever its NC2O.
 const PATH_MIN_STEP_RPM: f64 = 1e-4;
@@ -80,7 +80,7 @@ pub(super) fn follow_path(
         // this close to it (it lands on another root, or converges to none, as where two
         // roots meet), the step is too long: halved at once, without the full solve that
         // would only confirm it. At the smallest step the full solve decides.
-        let next = match follow_by_inverse_iteration(reduced, energy, &here.1, next_speed) {
+        let next = match follow_by_inverse_iteration(reduced, Some(energy), &here.1, next_speed) {
             Some(m) if nc2o(&here.1, &m) >= PATH_NC2O => m,
             _ if taken > 2.0 * PATH_MIN_STEP_RPM => {
                 step = 0.5 * taken;
@@ -110,7 +110,8 @@ pub(super) enum PathEnd {
 
 /// The root near `reference.root` at `speed` by two-sided inverse iteration on the
 /// companion matrix, shifted at the reference root, from the reference's own left and
-/// right vectors: a factorization instead of a full eigendecomposition. `None` when it has
+/// right vectors: a factorization instead of a full eigendecomposition (classified by
+/// `energy`, or of the reference's kind without it). `None` when it has
 /// not converged (relative residual above 1e-9) after five factorizations.
 ///
 /// The companion matrix `A = [0 I; -m^-1 k, -m^-1 c]` is never formed: a solve with
@@ -120,9 +121,9 @@ pub(super) enum PathEnd {
 /// - `(A - s I) [a; b] = [x1; x2]`: `a = -Q(s)^-1 (m x2 + (c + s m) x1)`, `b = s a + x1`;
 /// - `(A - s I)^H [a; b] = [w1; w2]`: `beta = -Q(s)^-H (w1 + conj(s) w2)`, `b = m beta`,
 ///   `a = w2 + (c^T + conj(s) m) beta`.
-fn follow_by_inverse_iteration(
+pub(super) fn follow_by_inverse_iteration(
     reduced: &ReducedSystem,
-    energy: &EnergySplit,
+    energy: Option<&EnergySplit>,
     reference: &Mode,
     speed: f64,
 ) -> Option<Mode> {
@@ -255,7 +256,9 @@ fn follow_by_inverse_iteration(
         }
     }
     debug_assert_eq!(z.len(), dim);
-    let kind = energy.classify(&z[..n]);
+    // Without `energy` the kind is the reference's (a walk's intermediate steps, whose
+    // kind nobody reads: classifying them was a tenth of a walk's time).
+    let kind = energy.map_or(reference.kind, |e| e.classify(&z[..n]));
     let mut mode = Mode::new(root, kind, z, w);
     mode.mark_rigid(&reduced.rigid, reduced.rigid_root_floor);
     Some(mode)

@@ -32,6 +32,7 @@ mod friction_force_output;
 mod friswell_two_disk_rotor;
 mod full_gauge_bit_clearance;
 mod greenhill_torque;
+mod grid_independent_critical_speeds;
 mod grid_independent_onset;
 mod hanging_string_in_mud;
 mod heavy_column_reference;
