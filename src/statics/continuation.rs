@@ -37,7 +37,6 @@ pub(super) struct Continuation<'a> {
     /// The bit loads of the case's operation alone (full vector).
     pub(super) bit_loads: Vec<f64>,
     pub(super) search: buckled::Search<'a>,
-    pub(super) elastic: &'a crate::linalg::band::BandMatrix,
 }
 
 /// The end of a continuation that reached the case's loads.
@@ -95,7 +94,7 @@ impl Continuation<'_> {
             .axial_forces(problem.mesh, &full);
         let t = StaticTangent::new(
             problem,
-            self.elastic,
+            self.search.elastic,
             self.search.geometric.clone(),
             &state.nodes,
         );

@@ -380,6 +380,14 @@ fn solve_with_start(
     // (`Stability::search_failure`).
     let mut rounds = 0;
     let mut search_failure = None;
+    let search = buckled::Search {
+        problem: &problem,
+        law: final_law,
+        stiffness: &stiffness,
+        elastic: &k_a,
+        geometric: &geometric,
+        static_stiffness: &static_stiffness,
+    };
     while let (true, Some((_, mode))) = (case.contact.enabled, lowest.as_ref()) {
         if rounds == BUCKLED_ROUNDS {
             search_failure = Some(format!(
@@ -388,14 +396,6 @@ fn solve_with_start(
             break;
         }
         rounds += 1;
-        let search = buckled::Search {
-            problem: &problem,
-            law: final_law,
-            stiffness: &stiffness,
-            elastic: &k_a,
-            geometric: &geometric,
-            static_stiffness: &static_stiffness,
-        };
         let start = dofs.restrict(&full);
         match search.equilibrium(&solver, &start, mode, &mut iterations) {
             Ok((polished, left_out, _)) => {
@@ -419,15 +419,7 @@ fn solve_with_start(
             let run = continuation::Continuation {
                 problem: &problem,
                 bit_loads: bit_load_vector(case, mesh, coupling, &parts),
-                search: buckled::Search {
-                    problem: &problem,
-                    law: final_law,
-                    stiffness: &stiffness,
-                    elastic: &k_a,
-                    geometric: &geometric,
-                    static_stiffness: &static_stiffness,
-                },
-                elastic: &k_a,
+                search,
             };
             let reached = run
                 .run(&solver, d.clone(), &mut iterations)
