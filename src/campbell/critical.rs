@@ -53,6 +53,14 @@ pub const CRITICAL_RESIDUAL: f64 = 1e-9;
 /// dense eigensolver leaves about 1e-12 on a real one).
 const REAL_ROOT: f64 = 1e-9;
 
+/// A root whose modulus is at most this fraction of the largest at its speed is neutral
+/// (zero to rounding): it has no critical speed.
+const NEUTRAL_ROOT: f64 = 1e-8;
+
+/// A crossing at or below this speed (rpm) is a root of zero frequency at rest (the line
+/// `k rpm / 60` starts at zero): no resonance, no critical speed.
+const AT_REST_RPM: f64 = 1e-6;
+
 /// Points at which the Hermite interpolant of `h` over a step is looked at.
 const HERMITE_SAMPLES: usize = 32;
 
@@ -431,9 +439,17 @@ pub(super) fn critical_speeds(
                     continue;
                 }
                 let (a, b) = (point(i, t), point(i + 1, t));
-                // A root real at both grid speeds stays at f = 0 below the line.
+                // A root real at both grid speeds stays at f = 0 below the line; so does a
+                // neutral one (zero to rounding against the spectrum: the free turn of a
+                // helix about a vertical hole).
                 let real = |m: &Mode| m.root.im.abs() <= REAL_ROOT * m.root.norm();
-                if !(real(ma) && real(mb)) && may_cross(&a, &b, order) {
+                let neutral = |s: &SpeedSolution, m: &Mode| {
+                    let scale = s.modes.iter().map(|x| x.root.norm()).fold(0.0, f64::max);
+                    m.root.norm() <= NEUTRAL_ROOT * scale
+                };
+                let still = |s: &SpeedSolution, m: &Mode| real(m) || neutral(s, m);
+                if !(still(&speeds[i], ma) && still(&speeds[i + 1], mb)) && may_cross(&a, &b, order)
+                {
                     // The line's frequency at the interval's end (rad/s) bounds the floor
                     // from below: roots close together near f = 0 (a real pair, a
                     // backward whirl through zero), far below the line, would otherwise
@@ -470,8 +486,11 @@ pub(super) fn critical_speeds(
                     .crossings(start, to)?
                     .into_iter()
                     // A real root (its frequency the rounding of a zero imaginary part)
-                    // meets the line only at rest: no critical speed.
-                    .filter(|(_, m)| !m.rigid && m.root.im.abs() > REAL_ROOT * m.root.norm())
+                    // meets the line only at rest, and a crossing at rest is no resonance:
+                    // no critical speed.
+                    .filter(|(x, m)| {
+                        !m.rigid && m.root.im.abs() > REAL_ROOT * m.root.norm() && *x > AT_REST_RPM
+                    })
                     .map(|(x, m)| (track_of(speeds, i, x, &m), order, x, m))
                     .collect())
             },
