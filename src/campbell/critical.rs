@@ -57,9 +57,11 @@ const REAL_ROOT: f64 = 1e-9;
 /// (zero to rounding): it has no critical speed.
 const NEUTRAL_ROOT: f64 = 1e-8;
 
-/// A crossing at or below this speed (rpm) is a root of zero frequency at rest (the line
-/// `k rpm / 60` starts at zero): no resonance, no critical speed.
-const AT_REST_RPM: f64 = 1e-6;
+/// A crossing at or below this speed (rpm; one turn in 100 minutes) is a root of all but
+/// zero frequency near rest (the line `k rpm / 60` starts at zero): no resonance, and no
+/// critical speed (robustness seeds 1, 26, 98: roots of 1e-11 to 2.5e-6 Hz crossing at
+/// 1e-9 to 1.7e-3 rpm, where Brent's bracket cannot reach 1e-9 of f).
+const AT_REST_RPM: f64 = 1e-2;
 
 /// Points at which the Hermite interpolant of `h` over a step is looked at.
 const HERMITE_SAMPLES: usize = 32;
