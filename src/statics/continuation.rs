@@ -9,9 +9,9 @@
 //! failed one is halved. Where the tangent of an equilibrium turns indefinite (the string
 //! buckles), the buckled search (`buckled`) takes the string from that equilibrium to the
 //! stable one in contact, and the steps go on from there. When the step falls below
-//! [`MIN_STEP`] the loads beyond the last equilibrium have none with the given friction:
-//! the surface cannot push more to the bit (lock-up), or the string cannot be slacked off
-//! further, and the run says so with the largest load reached.
+//! [`MIN_STEP`] no equilibrium was found beyond the last one: lock-up (the friction takes
+//! what the surface pushes) or a stall of Newton in the buckled string, which the run
+//! cannot tell apart; it says so, with the largest load reached.
 
 use super::buckled;
 use super::newton::{newton, Converged, NewtonSettings};
@@ -24,7 +24,7 @@ use crate::fe::contact::ContactLaw;
 /// continuation stops (lock-up).
 const FIRST_STEP: f64 = 0.125;
 const MAX_STEP: f64 = 0.25;
-pub(super) const MIN_STEP: f64 = 1.0 / 1024.0;
+const MIN_STEP: f64 = 1.0 / 1024.0;
 
 /// Newton iterations a step may take; a step that takes at most [`EASY`] grows the next.
 const STEP_ITERATIONS: usize = 60;
@@ -140,9 +140,6 @@ impl Continuation<'_> {
             let next = (t + step).min(1.0);
             let problem = self.at(next, &push);
             let before = *iterations;
-            if std::env::var("DS_DEBUG").is_ok() {
-                eprintln!("continuation t {t} step {step} iterations {}", *iterations);
-            }
             let attempt = newton(
                 &problem,
                 &law,
