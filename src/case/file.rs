@@ -335,6 +335,37 @@ pub(super) struct SimulateFile {
     pub(super) kick: Option<KickFile>,
     pub(super) friction: Option<SimulateFrictionFile>,
     pub(super) spectral_radius: Option<f64>,
+    pub(super) top: Option<TopFile>,
+    pub(super) bit: Option<BitFile>,
+}
+
+/// `[simulate] top`: `{ mode = "speed" }` or `{ mode = "pi", inertia, kp, ki, kd, speed_rpm }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TopFile {
+    pub(super) mode: String,
+    pub(super) inertia: Option<f64>,
+    pub(super) kp: Option<f64>,
+    pub(super) ki: Option<f64>,
+    pub(super) kd: Option<f64>,
+    pub(super) speed_rpm: Option<SpeedFile>,
+}
+
+/// `[simulate] bit`: the mode and the Richard–Germay–Detournay parameters.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct BitFile {
+    pub(super) mode: String,
+    pub(super) rop: Option<f64>,
+    pub(super) wob: Option<f64>,
+    pub(super) radius: Option<f64>,
+    pub(super) blades: Option<f64>,
+    pub(super) epsilon: Option<f64>,
+    pub(super) zeta: Option<f64>,
+    pub(super) sigma: Option<f64>,
+    pub(super) wear_length: Option<f64>,
+    pub(super) mu: Option<f64>,
+    pub(super) gamma: Option<f64>,
 }
 
 /// `speed_rpm`: a number or `{ time = [...], rpm = [...] }`.

@@ -975,6 +975,66 @@ pub struct SimulateSettings {
     pub friction: SimulateFriction,
     /// The generalized-alpha integrator's spectral radius at infinite frequency.
     pub spectral_radius: f64,
+    /// `[simulate] top`: how the top turns (`speed` holds the schedule `speed`).
+    pub top: TopDrive,
+    /// `[simulate] bit` (`None`: the case's WOB and TOB held constant, as issue 28's).
+    pub bit: Option<BitSettings>,
+}
+
+/// `[simulate] top` (docs/stick-slip.md). In both modes `SimulateSettings::speed` is the
+/// set-point: imposed (`Speed`) or followed by a PI controller (`Pi`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TopDrive {
+    /// The top's speed imposed (its rotation held to the schedule).
+    Speed,
+    /// A speed controller on the top drive's inertia:
+    /// `J theta'' = kp (Omega_sp - theta') + ki ∫ (Omega_sp - theta') dt
+    ///  + kd (Omega_sp' - theta'') - torque of the string`.
+    Pi {
+        /// kg·m².
+        inertia: f64,
+        /// N·m·s/rad.
+        kp: f64,
+        /// N·m/rad.
+        ki: f64,
+        /// N·m·s²/rad (kg·m²): the derivative gain on the speed error.
+        kd: f64,
+    },
+}
+
+/// What holds the bit axially (`[simulate] bit.mode`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BitMode {
+    /// Off bottom: no bit force, only the wall's friction acts.
+    OffBottom,
+    /// The hook lowered at a constant rate (m/s): the top held to the descent.
+    Rop(f64),
+    /// A constant hook load (the static one, so that the static WOB is the case's).
+    Wob,
+}
+
+/// The Richard–Germay–Detournay bit–rock law (MODEL.md §13, docs/stick-slip.md), SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BitSettings {
+    pub mode: BitMode,
+    /// m: the bit radius a.
+    pub radius: f64,
+    /// The number of blades N.
+    pub blades: f64,
+    /// Pa: the intrinsic specific energy ε.
+    pub epsilon: f64,
+    /// The ratio ζ of the vertical to the horizontal cutting force.
+    pub zeta: f64,
+    /// Pa: the contact stress σ under the wear flats.
+    pub sigma: f64,
+    /// m: the total wear-flat length l.
+    pub wear_length: f64,
+    /// The friction coefficient μ of the wear flats.
+    pub mu: f64,
+    /// The bit's geometry number γ.
+    pub gamma: f64,
+    /// N: `bit.wob` of mode `wob` as given (it must be the case's static WOB).
+    pub wob: Option<f64>,
 }
 
 #[cfg(test)]

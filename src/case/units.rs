@@ -925,6 +925,23 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("simulate.friction.velocity", Plain),
     ("simulate.friction.regularization", Plain),
     ("simulate.spectral_radius", Plain),
+    ("simulate.top.inertia", Q(Quantity::Inertia)),
+    ("simulate.top.kp", Q(Quantity::TorsionalDamping)),
+    ("simulate.top.ki", Q(Quantity::TorsionalStiffness)),
+    ("simulate.top.kd", Q(Quantity::Inertia)),
+    ("simulate.top.speed_rpm", Q(Quantity::Speed)),
+    ("simulate.top.speed_rpm.time[]", Q(Quantity::Time)),
+    ("simulate.top.speed_rpm.rpm[]", Q(Quantity::Speed)),
+    ("simulate.bit.rop", Q(Quantity::AxialSpeed)),
+    ("simulate.bit.wob", Q(Quantity::Force)),
+    ("simulate.bit.radius", Q(Quantity::Diameter)),
+    ("simulate.bit.blades", Plain),
+    ("simulate.bit.epsilon", Q(Quantity::Pressure)),
+    ("simulate.bit.zeta", Plain),
+    ("simulate.bit.sigma", Q(Quantity::Pressure)),
+    ("simulate.bit.wear_length", Q(Quantity::Diameter)),
+    ("simulate.bit.mu", Plain),
+    ("simulate.bit.gamma", Plain),
 ];
 
 /// Tables whose keys are names chosen by the user (`[materials.steel]`).

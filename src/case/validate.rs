@@ -5,7 +5,7 @@ use super::file::{
     AtFile, CampbellFile, CaseFile, ComponentFile, ConstraintFile, ContactFile, DampingFile,
     DiskFile, ExcitationFile, FatigueFile, FluidFile, LoadsFile, MaterialFatigueFile, MaterialFile,
     ResponseFile, SectionFile, SimulateFile, SpeedFile, SpeedRangeFile, SpeedsFile, StaticFile,
-    SupportFile, TdFile, ToolJointFile,
+    SupportFile, TdFile, ToolJointFile, TopFile, BitFile,
 };
 use super::survey::read_stations;
 use super::units::{header_unit, Quantity, UnitSystem};
@@ -15,7 +15,7 @@ use super::{
     FatigueDynamic, FatigueSettings, Fluid, Grade, InstabilityJudgement, Kick, LoadKnot, LoadTable,
     Loads, Material, MaterialFatigue, MeanStress, Operation, ResponseModel, ResponseSettings,
     ScheduleInterval, Section, SimulateFriction, SimulateSettings, SnCurve, SpeedLoads,
-    SpeedSchedule, StaticSettings, Support, Swirl, TdSettings, ToolJoint, DOF_NAMES,
+    SpeedSchedule, StaticSettings, TopDrive, BitMode, BitSettings, Support, Swirl, TdSettings, ToolJoint, DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -531,43 +531,26 @@ fn validate_simulate(s: SimulateFile, file: &Path) -> Result<SimulateSettings, C
             ));
         }
     }
-    let speed = match s.speed_rpm {
-        None => {
+    let (top, top_speed) = validate_top(s.top, file)?;
+    let speed = match (s.speed_rpm, top_speed) {
+        (Some(_), Some(_)) => {
+            return Err(invalid(
+                file,
+                "simulate.top.speed_rpm",
+                "and simulate.speed_rpm are both given: give the set-point once",
+            ))
+        }
+        (None, None) => {
             return Err(invalid(
                 file,
                 "simulate.speed_rpm",
                 "is missing: give the top's speed (rpm), or { time = [...], rpm = [...] }",
             ))
         }
-        Some(SpeedFile::Constant(rpm)) => {
-            SpeedSchedule::Constant(non_negative(file, "simulate.speed_rpm", rpm)?)
-        }
-        Some(SpeedFile::Table { time, rpm }) => {
-            if time.is_empty() || time.len() != rpm.len() {
-                return Err(invalid(
-                    file,
-                    "simulate.speed_rpm",
-                    format!(
-                        "time and rpm must be non-empty and of the same length, got {} and {}",
-                        time.len(),
-                        rpm.len()
-                    ),
-                ));
-            }
-            for (i, (&t, &r)) in time.iter().zip(&rpm).enumerate() {
-                non_negative(file, &format!("simulate.speed_rpm.time[{}]", i + 1), t)?;
-                non_negative(file, &format!("simulate.speed_rpm.rpm[{}]", i + 1), r)?;
-                if i > 0 && t <= time[i - 1] {
-                    return Err(invalid(
-                        file,
-                        format!("simulate.speed_rpm.time[{}]", i + 1),
-                        "times must be strictly increasing",
-                    ));
-                }
-            }
-            SpeedSchedule::Table { time, rpm }
-        }
+        (Some(sp), None) => validate_speed(sp, "simulate.speed_rpm", file)?,
+        (None, Some(sp)) => validate_speed(sp, "simulate.top.speed_rpm", file)?,
     };
+    let bit = s.bit.map(|b| validate_bit(b, file)).transpose()?;
     let mut probes = Vec::new();
     for (i, md) in s.probes.unwrap_or_default().into_iter().enumerate() {
         probes.push(non_negative(
@@ -645,6 +628,170 @@ fn validate_simulate(s: SimulateFile, file: &Path) -> Result<SimulateSettings, C
         kick,
         friction,
         spectral_radius,
+        top,
+        bit,
+    })
+}
+
+/// `simulate.speed_rpm` or `simulate.top.speed_rpm`: a number or a table in time.
+fn validate_speed(sp: SpeedFile, key: &str, file: &Path) -> Result<SpeedSchedule, CaseError> {
+    Ok(match sp {
+        SpeedFile::Constant(rpm) => SpeedSchedule::Constant(non_negative(file, key, rpm)?),
+        SpeedFile::Table { time, rpm } => {
+            if time.is_empty() || time.len() != rpm.len() {
+                return Err(invalid(
+                    file,
+                    key,
+                    format!(
+                        "time and rpm must be non-empty and of the same length, got {} and {}",
+                        time.len(),
+                        rpm.len()
+                    ),
+                ));
+            }
+            for (i, (&t, &r)) in time.iter().zip(&rpm).enumerate() {
+                non_negative(file, &format!("{key}.time[{}]", i + 1), t)?;
+                non_negative(file, &format!("{key}.rpm[{}]", i + 1), r)?;
+                if i > 0 && t <= time[i - 1] {
+                    return Err(invalid(
+                        file,
+                        format!("{key}.time[{}]", i + 1),
+                        "times must be strictly increasing",
+                    ));
+                }
+            }
+            SpeedSchedule::Table { time, rpm }
+        }
+    })
+}
+
+/// `[simulate] top` (default: the speed imposed).
+fn validate_top(
+    t: Option<TopFile>,
+    file: &Path,
+) -> Result<(TopDrive, Option<SpeedFile>), CaseError> {
+    let Some(t) = t else {
+        return Ok((TopDrive::Speed, None));
+    };
+    match t.mode.as_str() {
+        "speed" => {
+            for (key, given) in [
+                ("inertia", t.inertia.is_some()),
+                ("kp", t.kp.is_some()),
+                ("ki", t.ki.is_some()),
+                ("kd", t.kd.is_some()),
+            ] {
+                if given {
+                    return Err(invalid(
+                        file,
+                        format!("simulate.top.{key}"),
+                        "belongs to mode = \"pi\" (the speed is imposed in mode = \"speed\")",
+                    ));
+                }
+            }
+            Ok((TopDrive::Speed, t.speed_rpm))
+        }
+        "pi" => {
+            let need = |key: &str, v: Option<f64>| {
+                v.ok_or_else(|| {
+                    invalid(
+                        file,
+                        format!("simulate.top.{key}"),
+                        "is required with mode = \"pi\"",
+                    )
+                })
+            };
+            let inertia = positive(file, "simulate.top.inertia", need("inertia", t.inertia)?)?;
+            let kp = non_negative(file, "simulate.top.kp", need("kp", t.kp)?)?;
+            let ki = non_negative(file, "simulate.top.ki", need("ki", t.ki)?)?;
+            let kd = non_negative(file, "simulate.top.kd", t.kd.unwrap_or(0.0))?;
+            Ok((
+                TopDrive::Pi {
+                    inertia,
+                    kp,
+                    ki,
+                    kd,
+                },
+                t.speed_rpm,
+            ))
+        }
+        other => Err(invalid(
+            file,
+            "simulate.top.mode",
+            format!("must be \"speed\" or \"pi\", got \"{other}\""),
+        )),
+    }
+}
+
+/// `[simulate] bit`: the mode and, on bottom, the Richard–Germay–Detournay parameters.
+fn validate_bit(b: BitFile, file: &Path) -> Result<BitSettings, CaseError> {
+    let mode = match b.mode.as_str() {
+        "off_bottom" => BitMode::OffBottom,
+        "rop" => {
+            let rop = b.rop.ok_or_else(|| {
+                invalid(file, "simulate.bit.rop", "is required with mode = \"rop\"")
+            })?;
+            BitMode::Rop(non_negative(file, "simulate.bit.rop", rop)?)
+        }
+        "wob" => BitMode::Wob,
+        other => {
+            return Err(invalid(
+                file,
+                "simulate.bit.mode",
+                format!("must be \"off_bottom\", \"rop\" or \"wob\", got \"{other}\""),
+            ))
+        }
+    };
+    if b.rop.is_some() && !matches!(mode, BitMode::Rop(_)) {
+        return Err(invalid(
+            file,
+            "simulate.bit.rop",
+            "belongs to mode = \"rop\"",
+        ));
+    }
+    if b.wob.is_some() && mode != BitMode::Wob {
+        return Err(invalid(
+            file,
+            "simulate.bit.wob",
+            "belongs to mode = \"wob\"",
+        ));
+    }
+    if let Some(w) = b.wob {
+        positive(file, "simulate.bit.wob", w)?;
+    }
+    let on_bottom = mode != BitMode::OffBottom;
+    let value = |key: &str, v: Option<f64>, default: f64, must_be_positive: bool| {
+        let name = format!("simulate.bit.{key}");
+        match v {
+            Some(v) if must_be_positive => positive(file, &name, v),
+            Some(v) => non_negative(file, &name, v),
+            None if !on_bottom => Ok(default),
+            None => Err(invalid(
+                file,
+                name,
+                "is required on bottom (the Richard–Germay–Detournay law, docs/stick-slip.md)",
+            )),
+        }
+    };
+    let blades = value("blades", b.blades, 1.0, true)?;
+    if blades.fract() != 0.0 {
+        return Err(invalid(
+            file,
+            "simulate.bit.blades",
+            format!("must be a whole number, got {blades}"),
+        ));
+    }
+    Ok(BitSettings {
+        mode,
+        radius: value("radius", b.radius, 0.0, true)?,
+        blades,
+        epsilon: value("epsilon", b.epsilon, 0.0, true)?,
+        zeta: value("zeta", b.zeta, 0.0, false)?,
+        sigma: value("sigma", b.sigma, 0.0, false)?,
+        wear_length: value("wear_length", b.wear_length, 0.0, false)?,
+        mu: value("mu", b.mu, 0.0, false)?,
+        gamma: value("gamma", b.gamma, 0.0, false)?,
+        wob: b.wob,
     })
 }
 

@@ -59,4 +59,12 @@ impl Linear {
             .plus_scaled(&self.fluid_stiffness, omega * omega);
         (c, k)
     }
+
+    /// Adds `(mass, damping, stiffness)` on the diagonal of free dof `i` (the top
+    /// drive's inertia and controller, `super::top`).
+    pub fn add_diagonal(&mut self, i: usize, (mass, damping, stiffness): (f64, f64, f64)) {
+        self.mass.add(i, i, mass);
+        self.damping.add(i, i, damping);
+        self.stiffness.add(i, i, stiffness);
+    }
 }

@@ -13,13 +13,18 @@
 //!
 //! Files: `integrator` (the method's constants), `linear` (the matrices at a speed),
 //! `wall` (contact and friction), `friction` (the regularized Coulomb law), `loads` (the
-//! excitations in time), `probes` (where the results are read and what they say).
+//! excitations in time), `probes` (where the results are read and what they say); the
+//! stick-slip pieces (docs/stick-slip.md): `top` (the top drive), `bit` (the bit–rock
+//! law and its delay), `measures` (severity, period, bounce, ROP, MSE).
 
+pub mod bit;
 pub mod friction;
 pub mod integrator;
 pub mod linear;
 pub mod loads;
+pub mod measures;
 pub mod probes;
+pub mod top;
 pub mod wall;
 
 use crate::case::SimulateSettings;
@@ -63,6 +68,12 @@ pub struct Simulation {
     pub wob: Vec<f64>,
     /// J: `½ x'ᵀ M x' + ½ xᵀ K x` of the motion about the equilibrium.
     pub energy: Vec<f64>,
+    /// m: the bit's axial position from its start, downward (with `[simulate] bit`).
+    pub bit_position: Vec<f64>,
+    /// The bit touching the rock at the row (always `true` without a bit law).
+    pub bit_on_bottom: Vec<bool>,
+    /// The stick-slip and bit-bounce measures over the last half of the run.
+    pub stick_slip: measures::StickSlip,
     pub probes: Vec<probes::ProbeSeries>,
     pub whirl: Vec<Whirl>,
     /// N: the largest normal contact force of any node at any step.
@@ -121,9 +132,20 @@ pub fn simulate(
         .simulate
         .as_ref()
         .ok_or_else(|| DynamicsError::Input("the case has no [simulate] table".into()))?;
+    // A PI top drive or a constant hook load frees dofs of the top: the matrices of
+    // that model (the same static state).
+    let freed = top::dynamic_model(model, settings);
+    let freed_system = freed.as_ref().map(|m| SystemMatrices::new(m, statics));
+    let model = freed.as_ref().unwrap_or(model);
+    let system = freed_system.as_ref().unwrap_or(system);
+    let top = top::Top::new(model, settings)?;
+    let mut bit = bit::Bit::new(model, settings)?;
     let n = model.dofs.free_count();
     let mesh = &model.mesh;
-    let linear = Linear::new(model, system);
+    let mut linear = Linear::new(model, system);
+    if let Some(i) = top.rotation {
+        linear.add_diagonal(i, top.diagonal);
+    }
     let wall = wall_of(model, statics, settings);
     let method = GeneralizedAlpha::new(settings.spectral_radius);
     let excitations = loads::TimeLoads::new(model);
@@ -149,10 +171,23 @@ pub fn simulate(
             }
         }
     }
+    if let Some(b) = bit.as_ref().filter(|b| b.is_free_axially()) {
+        // A constant hook load: the string descends at the initial ROP.
+        for (i, &full) in model.dofs.full_index.iter().enumerate() {
+            if full % 6 == 2 {
+                v[i] += b.initial_rop();
+            }
+        }
+    }
     let mut state = WallState::default();
     let mut q0 = vec![0.0; n];
     let omega0 = omega_at(0.0);
     wall.add_forces(&x, &v, omega0, &mut q0, &mut state, None);
+    let mut bit_state = bit::BitState::default();
+    if let Some(b) = bit.as_mut() {
+        bit_state = b.add_forces(0.0, (theta, omega0), &x, &v, &mut q0, None);
+        b.accept(0.0, theta, &x);
+    }
     // a0 = M^-1 (f - C v - K x).
     let (c0, k0) = linear.at(omega0);
     let mut a = {
@@ -170,6 +205,7 @@ pub fn simulate(
         rhs
     };
     recorder.record(model, t, omega0, &x, &v, &state, &linear.mass, &k0);
+    recorder.bit_row(bit.as_ref().map(|_| &bit_state));
 
     let h_nominal = settings.time_step;
     let mut h = h_nominal;
@@ -207,6 +243,8 @@ pub fn simulate(
         let mut f_ext = vec![0.0; n];
         excitations.add(omega, omega_rate, theta_m, &mut f_ext);
         excitations.add_spin_inertia(&linear.mass, omega_rate, &mut f_ext);
+        let omega1 = omega_at(t + h_step);
+        let theta1 = theta + h_step * 0.5 * (omega_at(t) + omega1);
         // Predictor: constant acceleration.
         for i in 0..n {
             x1[i] = x[i] + h_step * v[i] + 0.5 * h_step * h_step * a[i];
@@ -235,6 +273,16 @@ pub fn simulate(
                 &mut state,
                 Some((ck, cc, &mut terms)),
             );
+            if let Some(b) = bit.as_ref() {
+                b.add_forces(
+                    t + h_step,
+                    (theta1, omega1),
+                    &x1,
+                    &v1,
+                    &mut q1,
+                    Some((ck, cc, &mut terms)),
+                );
+            }
             let refactor = need
                 || iteration
                     .as_ref()
@@ -332,6 +380,9 @@ pub fn simulate(
         method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
         q1.iter_mut().for_each(|y| *y = 0.0);
         wall.add_forces(&x1, &v1, omega, &mut q1, &mut state, None);
+        if let Some(b) = bit.as_ref() {
+            bit_state = b.add_forces(t + h_step, (theta1, omega1), &x1, &v1, &mut q1, None);
+        }
         if let Some(tol) = settings.tolerance {
             // Zienkiewicz–Xie's local error estimate h² |beta − 1/6| |a1 − a0|.
             let e = h_step
@@ -358,9 +409,12 @@ pub fn simulate(
         std::mem::swap(&mut v, &mut v1);
         std::mem::swap(&mut a, &mut a1);
         std::mem::swap(&mut q0, &mut q1);
-        theta += h_step * 0.5 * (omega_at(t) + omega_at(t + h_step));
+        theta = theta1;
         t += h_step;
         steps += 1;
+        if let Some(b) = bit.as_mut() {
+            b.accept(t, theta, &x);
+        }
         scale = scale.max(x.iter().fold(0.0, |m, y| m.max(y.abs())));
         recorder.track(&state);
         if settings.tolerance.is_none() && h < h_nominal {
@@ -377,6 +431,7 @@ pub fn simulate(
             let omega_now = omega_at(t);
             let (_, k_now) = linear.at(omega_now);
             recorder.record(model, t, omega_now, &x, &v, &state, &linear.mass, &k_now);
+            recorder.bit_row(bit.as_ref().map(|_| &bit_state));
             next_output += settings.output_interval;
             if next_output > duration {
                 next_output = duration;
@@ -391,7 +446,7 @@ pub fn simulate(
     let wall_seconds = clock.elapsed().as_secs_f64();
     let real_time_factor = duration / wall_seconds.max(1e-9);
     progress(t, duration, real_time_factor);
-    Ok(recorder.finish(
+    let mut sim = recorder.finish(
         model,
         probes::Counters {
             steps,
@@ -401,7 +456,12 @@ pub fn simulate(
             wall_seconds,
             real_time_factor,
         },
-    ))
+    );
+    let on_bottom = settings
+        .bit
+        .filter(|b| b.mode != crate::case::BitMode::OffBottom);
+    sim.stick_slip = measures::measure(&sim, 0.5 * duration, on_bottom.map(|b| b.radius));
+    Ok(sim)
 }
 
 /// The wall nodes of the model: every node the statics let touch, with the static

@@ -249,6 +249,9 @@ impl Recorder {
                 hook_load: Vec::new(),
                 wob: Vec::new(),
                 energy: Vec::new(),
+                bit_position: Vec::new(),
+                bit_on_bottom: Vec::new(),
+                stick_slip: super::measures::StickSlip::default(),
                 probes: Vec::new(),
                 whirl: Vec::new(),
                 max_contact_force: 0.0,
@@ -304,9 +307,11 @@ impl Recorder {
         let rpm = 30.0 / std::f64::consts::PI;
         let bit = mesh.bit_node;
         let bit_spin = dofs.free_index[6 * bit + 5].map_or(0.0, |i| v[i]);
+        // The top's own twist rate when a PI top drive frees it (`super::top`).
+        let top_spin = dofs.free_index[5].map_or(0.0, |i| v[i]);
         let o = &mut self.out;
         o.time.push(t);
-        o.top_rpm.push(omega * rpm);
+        o.top_rpm.push((omega + top_spin) * rpm);
         o.bit_rpm.push((omega + bit_spin) * rpm);
         // Element forces of the motion: axial force and torque of the top and bottom
         // elements.
@@ -382,6 +387,28 @@ impl Recorder {
             );
             p.bending_moment.push(moment[k]);
             p.bending_stress.push(stress[k]);
+        }
+    }
+
+    /// The bit law's WOB, TOB and position at the row just recorded (`None`: no law, the
+    /// case's constant WOB and the torque of the bottom element stay).
+    pub fn bit_row(&mut self, bit: Option<&super::bit::BitState>) {
+        let o = &mut self.out;
+        match bit {
+            Some(b) => {
+                if let Some(w) = o.wob.last_mut() {
+                    *w = b.wob;
+                }
+                if let Some(tq) = o.bit_torque.last_mut() {
+                    *tq = b.tob;
+                }
+                o.bit_position.push(b.position);
+                o.bit_on_bottom.push(b.on_bottom);
+            }
+            None => {
+                o.bit_position.push(0.0);
+                o.bit_on_bottom.push(true);
+            }
         }
     }
 

@@ -466,6 +466,21 @@ pub struct SimulateSummary {
     pub simulate_newton_iterations: usize,
     pub simulate_factorizations: usize,
     pub simulate_halvings: usize,
+    /// Over the last half of the run (docs/stick-slip.md): the bit stops for part of it.
+    pub stick_slip: bool,
+    /// (max − min) / (2 mean) of the bit rpm.
+    pub stick_slip_severity: f64,
+    /// The bit rpm's period (null: no oscillation to time).
+    pub stick_slip_period_s: Option<f64>,
+    /// Max − min of the surface torque.
+    pub surface_torque_swing_nm: f64,
+    /// The bit leaves the bottom (a bit law on bottom only).
+    pub bit_bounce: bool,
+    pub bit_bounce_frequency_hz: Option<f64>,
+    /// m/s (null without a bit law on bottom).
+    pub mean_rop: Option<f64>,
+    /// Teale's mechanical specific energy (null without a descent).
+    pub mse_pa: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -497,6 +512,14 @@ impl SimulateSummary {
             simulate_newton_iterations: s.newton_iterations,
             simulate_factorizations: s.factorizations,
             simulate_halvings: s.halvings,
+            stick_slip: s.stick_slip.stick_slip,
+            stick_slip_severity: s.stick_slip.severity,
+            stick_slip_period_s: s.stick_slip.period_s,
+            surface_torque_swing_nm: s.stick_slip.surface_torque_swing,
+            bit_bounce: s.stick_slip.bit_bounce,
+            bit_bounce_frequency_hz: s.stick_slip.bit_bounce_frequency_hz,
+            mean_rop: s.stick_slip.mean_rop,
+            mse_pa: s.stick_slip.mse,
         }
     }
 }

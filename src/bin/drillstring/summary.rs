@@ -618,6 +618,31 @@ fn simulate_lines(sim: &drillstring::dynamics::Simulation, units: &UnitSystem, s
         units.show(Quantity::Pressure, sim.max_bending_stress),
         units.show(Quantity::Pressure, sim.alternating_bending_stress)
     );
+    let m = &sim.stick_slip;
+    let period = m
+        .period_s
+        .map_or("no oscillation".to_string(), |p| format!("period {p:.3} s"));
+    let _ = writeln!(
+        s,
+        "simulate: stick-slip {} (severity {:.3}, {period}), surface torque swing {:.2} (from {:.2} s)",
+        if m.stick_slip { "yes" } else { "no" },
+        m.severity,
+        units.show(Quantity::Torque, m.surface_torque_swing),
+        m.window_start
+    );
+    if let Some(rop) = m.mean_rop {
+        let bounce = m.bit_bounce_frequency_hz.map_or(String::new(), |f| format!(" at {f:.3} Hz"));
+        let mse = m
+            .mse
+            .map_or("none".to_string(), |e| format!("{:.4}", units.show(Quantity::Pressure, e)));
+        let _ = writeln!(
+            s,
+            "simulate: bit bounce {}{bounce}, mean ROP {:.5} ({:.2} m/h), MSE {mse}",
+            if m.bit_bounce { "yes" } else { "no" },
+            units.show(Quantity::AxialSpeed, rop),
+            rop * 3600.0
+        );
+    }
     // The first probes one a line (from the top), then the count of each kind.
     const LISTED: usize = 8;
     for w in sim.whirl.iter().take(LISTED) {
