@@ -11,7 +11,8 @@
 # mu = 0.3 (their f_thres, a torque per metre without g: see docs/stick-slip.md),
 # fRat = 0.65 (MAIN.m), the set-point filtered to 60 rpm with a 1 s time constant
 # (MAIN.m's first-order filter), PI gains 38e3 N·m·s/rad and 100e3 N·m/rad (MAIN.m),
-# 60 s at dt = 0.01 s. Output every 0.1 s: time_s, motor_torque (N·m, the PI's),
+# their viscous source term kt set to 0 (in their scheme a damping 2 kt dt_inner per
+# second, which depends on the step), 60 s at dt = 0.01 s. Output every 0.1 s: time_s, motor_torque (N·m, the PI's),
 # string_torque (N·m, the pipe's top cell: Jp Gp strain), top_rpm, bit_rpm.
 #
 # Usage: scripts/aarsnes_shor_peer.sh [PEER_CHECKOUT]   (needs octave and git)
@@ -28,6 +29,7 @@ cp "$peer/parameters_Synthetic_Case.m" "$peer/torsionalWaveStep.m" "$work/"
 cat > "$work/driver.m" <<'OCT'
 mu = 0.3; fRat = 0.65; MD = 2500;
 p = parameters_Synthetic_Case(MD, mu, fRat);
+p.kt = 0;  % their viscous source term off (a damping 2 kt dt per second, dt their inner step)
 omega_stat = 60/60*2*pi;
 p.dt = 0.01; t = 0:p.dt:60; Nt = numel(t);
 Pt = p.Pp + p.Pc;

@@ -389,6 +389,7 @@ pub(super) struct SimulateFrictionFile {
     #[serde(rename = "static")]
     pub(super) static_factor: Option<f64>,
     pub(super) dynamic: Option<f64>,
+    pub(super) ratio: Option<f64>,
     pub(super) velocity: Option<f64>,
     pub(super) regularization: Option<f64>,
 }

@@ -948,8 +948,10 @@ pub struct Kick {
 pub struct SimulateFriction {
     /// `mu_s` (`None`: each well section's friction factor).
     pub static_factor: Option<f64>,
-    /// `mu_d` (`None`: the static factor).
+    /// `mu_d` (`None`: the static factor, or `ratio` times it).
     pub dynamic_factor: Option<f64>,
+    /// `mu_d / mu_s` at every node (each node's own `mu_s`), instead of `dynamic_factor`.
+    pub ratio: Option<f64>,
     /// m/s: the Stribeck decay velocity from `mu_s` to `mu_d`.
     pub velocity: f64,
     /// m/s: the slip velocity of the tanh regularization of the sign.

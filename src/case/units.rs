@@ -922,6 +922,7 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("simulate.kick.velocity", Plain),
     ("simulate.friction.static", Plain),
     ("simulate.friction.dynamic", Plain),
+    ("simulate.friction.ratio", Plain),
     ("simulate.friction.velocity", Plain),
     ("simulate.friction.regularization", Plain),
     ("simulate.spectral_radius", Plain),

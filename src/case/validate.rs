@@ -592,9 +592,32 @@ fn validate_simulate(s: SimulateFile, file: &Path) -> Result<SimulateSettings, C
         "simulate.friction.dynamic",
         f.as_ref().and_then(|f| f.dynamic),
     )?;
+    let ratio = f
+        .as_ref()
+        .and_then(|f| f.ratio)
+        .map(|r| {
+            if dynamic_factor.is_some() {
+                return Err(invalid(
+                    file,
+                    "simulate.friction.ratio",
+                    "and simulate.friction.dynamic are both given: give one",
+                ));
+            }
+            if (0.0..=1.0).contains(&r) {
+                Ok(r)
+            } else {
+                Err(invalid(
+                    file,
+                    "simulate.friction.ratio",
+                    format!("must be between 0 and 1, got {r}"),
+                ))
+            }
+        })
+        .transpose()?;
     let friction = SimulateFriction {
         static_factor,
         dynamic_factor,
+        ratio,
         velocity: positive(
             file,
             "simulate.friction.velocity",

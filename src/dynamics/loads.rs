@@ -6,9 +6,14 @@
 //! tangential part `m e k Omega'` along `(−sin, cos)`; axial forces and torques act like
 //! the WOB and TOB: `f_w = −A cos(k theta + phi)`, `f_rz = −A cos(k theta + phi)`.
 //! A change of the top's speed also loads every element with the inertia of the rigid
-//! spin, `−M r Omega'` (`r` the unit spin of every node about its axis).
+//! spin, `−M r Omega'` (`r` the unit spin of every node about its axis), the held
+//! rotations included: a node next to the clamped top is also loaded through its mass
+//! coupling with the top's rz (`ρ I_p l / 6` of the top element), which the free-dof mass
+//! matrix alone leaves out (the structural mass `M_a` of each element with a held rz).
 
 use crate::case::ExcitationKind;
+use crate::fe::assembly::{self, Coupling};
+use crate::fe::element;
 use crate::linalg::band::BandMatrix;
 use crate::Model;
 
@@ -25,6 +30,8 @@ pub struct TimeLoads {
     loads: Vec<TimeLoad>,
     /// The unit rigid spin on the free dofs.
     spin: Vec<f64>,
+    /// `M_free,held r_held`: the free dofs' mass coupling with the held rotations.
+    held: Vec<f64>,
 }
 
 impl TimeLoads {
@@ -52,7 +59,32 @@ impl TimeLoads {
                 spin[i] = 1.0;
             }
         }
-        TimeLoads { loads, spin }
+        let mut held = vec![0.0; dofs.free_count()];
+        for (e, el) in model.mesh.elements.iter().enumerate() {
+            let ends = [el.top, el.bottom];
+            let held_rz: Vec<usize> = (0..2)
+                .filter(|&k| dofs.free_index[6 * ends[k] + 5].is_none())
+                .collect();
+            if held_rz.is_empty() {
+                continue;
+            }
+            // M_nodal = Tᵀ M_e T; its columns of the held rz, on the free rows.
+            let t = assembly::element_transform(&model.mesh, e, Coupling::Full);
+            let m = element::mass(&el.section, el.length);
+            for &k in &held_rz {
+                let col = 6 * k + 5;
+                let mt: Vec<f64> = (0..12)
+                    .map(|i| (0..12).map(|j| m[i][j] * t[j][col]).sum())
+                    .collect();
+                for a in 0..12 {
+                    let Some(i) = dofs.free_index[6 * ends[a / 6] + a % 6] else {
+                        continue;
+                    };
+                    held[i] += (0..12).map(|b| t[b][a] * mt[b]).sum::<f64>();
+                }
+            }
+        }
+        TimeLoads { loads, spin, held }
     }
 
     /// Adds the excitations at speed `omega`, its rate `omega_rate` and spin angle
@@ -90,8 +122,8 @@ impl TimeLoads {
             return;
         }
         let mr = mass.mul_vec(&self.spin);
-        for (fi, m) in f.iter_mut().zip(&mr) {
-            *fi -= m * omega_rate;
+        for ((fi, m), h) in f.iter_mut().zip(&mr).zip(&self.held) {
+            *fi -= (m + h) * omega_rate;
         }
     }
 }

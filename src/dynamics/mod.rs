@@ -480,8 +480,14 @@ fn wall_of(model: &Model, statics: &StaticSolution, settings: &SimulateSettings)
         let c = &statics.contacts[k];
         let idx = |a: usize| dofs.free_index[6 * k + a];
         let mu_s = settings.friction.static_factor.unwrap_or(node.friction);
-        let mu_d = settings.friction.dynamic_factor.unwrap_or(mu_s);
-        let fr = if statics.friction || settings.friction.static_factor.is_some() {
+        let mu_d = match settings.friction.ratio {
+            Some(r) => r * mu_s,
+            None => settings.friction.dynamic_factor.unwrap_or(mu_s),
+        };
+        // With the statics' friction off (a start from rest), the sections' factors still
+        // act in time when `[simulate] friction` asks for the law.
+        let asked = settings.friction.static_factor.is_some() || settings.friction.ratio.is_some();
+        let fr = if statics.friction || asked {
             (mu_s, mu_d)
         } else {
             (0.0, 0.0)

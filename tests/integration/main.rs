@@ -91,6 +91,7 @@ mod soft_string_shoe_mid_element;
 mod speed_dependent_loads;
 mod spinning_shaft_whirl;
 mod stabilizer_blade_stiffness;
+mod stick_slip_limits;
 mod static_failure;
 mod sub_grid_instability;
 mod td_bad_input;
