@@ -2,20 +2,21 @@
 //! number checked and every default filled in; each message names the key.
 
 use super::file::{
-    AtFile, CampbellFile, CaseFile, ComponentFile, ConstraintFile, ContactFile, DampingFile,
-    DiskFile, ExcitationFile, FatigueFile, FluidFile, LoadsFile, MaterialFatigueFile, MaterialFile,
-    ResponseFile, SectionFile, SimulateFile, SpeedFile, SpeedRangeFile, SpeedsFile, StaticFile,
-    SupportFile, TdFile, ToolJointFile, TopFile, BitFile,
+    AtFile, BitFile, CampbellFile, CaseFile, ComponentFile, ConstraintFile, ContactFile,
+    DampingFile, DiskFile, ExcitationFile, FatigueFile, FluidFile, LoadsFile, MaterialFatigueFile,
+    MaterialFile, ResponseFile, SectionFile, SimulateFile, SpeedFile, SpeedRangeFile, SpeedsFile,
+    StaticFile, SupportFile, TdFile, ToolJointFile, TopFile,
 };
 use super::survey::read_stations;
 use super::units::{header_unit, Quantity, UnitSystem};
 use super::{
-    disk_inertias, invalid, CampbellSettings, Case, CaseError, Component, ComponentKind,
-    Constraint, ConstraintAt, ContactSettings, Damping, Disk, Excitation, ExcitationKind,
-    FatigueDynamic, FatigueSettings, Fluid, Grade, InstabilityJudgement, Kick, LoadKnot, LoadTable,
-    Loads, Material, MaterialFatigue, MeanStress, Operation, ResponseModel, ResponseSettings,
-    ScheduleInterval, Section, SimulateFriction, SimulateSettings, SnCurve, SpeedLoads,
-    SpeedSchedule, StaticSettings, TopDrive, BitMode, BitSettings, Support, Swirl, TdSettings, ToolJoint, DOF_NAMES,
+    disk_inertias, invalid, BitMode, BitSettings, CampbellSettings, Case, CaseError, Component,
+    ComponentKind, Constraint, ConstraintAt, ContactSettings, Damping, Disk, Excitation,
+    ExcitationKind, FatigueDynamic, FatigueSettings, Fluid, Grade, InstabilityJudgement, Kick,
+    LoadKnot, LoadTable, Loads, Material, MaterialFatigue, MeanStress, Operation, ResponseModel,
+    ResponseSettings, ScheduleInterval, Section, SimulateFriction, SimulateSettings, SnCurve,
+    SpeedLoads, SpeedSchedule, StaticSettings, Support, Swirl, TdSettings, ToolJoint, TopDrive,
+    DOF_NAMES,
 };
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -98,8 +98,7 @@ pub fn measure(sim: &Simulation, start: f64, bit_radius: Option<f64>) -> StickSl
         out.bit_bounce = on.iter().any(|&b| !b);
         let wob = &sim.wob[first..];
         if out.bit_bounce {
-            out.bit_bounce_frequency_hz =
-                crossing_period(time, wob, mean(wob)).map(|p| 1.0 / p);
+            out.bit_bounce_frequency_hz = crossing_period(time, wob, mean(wob)).map(|p| 1.0 / p);
         }
         let pos = &sim.bit_position[first..];
         let span = time[time.len() - 1] - time[0];

@@ -92,7 +92,9 @@ bit = { mode = "off_bottom" }
     let mean = rows.iter().sum::<f64>() / rows.len() as f64;
     let (lo, hi) = rows
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &q| (a.min(q), b.max(q)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &q| {
+            (a.min(q), b.max(q))
+        });
     println!(
         "J = {j:.4} kg m2, expected {expected:.4} N m; mean over 2-4 s {mean:.4} ({:+.2e}), range {lo:.3}..{hi:.3}",
         mean / expected - 1.0

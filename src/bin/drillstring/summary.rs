@@ -631,10 +631,12 @@ fn simulate_lines(sim: &drillstring::dynamics::Simulation, units: &UnitSystem, s
         m.window_start
     );
     if let Some(rop) = m.mean_rop {
-        let bounce = m.bit_bounce_frequency_hz.map_or(String::new(), |f| format!(" at {f:.3} Hz"));
-        let mse = m
-            .mse
-            .map_or("none".to_string(), |e| format!("{:.4}", units.show(Quantity::Pressure, e)));
+        let bounce = m
+            .bit_bounce_frequency_hz
+            .map_or(String::new(), |f| format!(" at {f:.3} Hz"));
+        let mse = m.mse.map_or("none".to_string(), |e| {
+            format!("{:.4}", units.show(Quantity::Pressure, e))
+        });
         let _ = writeln!(
             s,
             "simulate: bit bounce {}{bounce}, mean ROP {:.5} ({:.2} m/h), MSE {mse}",
