@@ -92,6 +92,7 @@ mod speed_dependent_loads;
 mod spinning_shaft_whirl;
 mod stabilizer_blade_stiffness;
 mod static_failure;
+mod stick_slip_aarsnes_shor;
 mod stick_slip_bad_input;
 mod stick_slip_limits;
 mod stick_slip_rgd;
