@@ -853,7 +853,7 @@ fn lock_up(
         // friction may take what the surface pushes (lock-up), or Newton stalled on the
         // buckled string: the line says which is known.
         (true, false) => format!(
-            "loads.wob: no static equilibrium above a WOB of {:.1} kN ({:.1} % of the {:.1} kN asked) with the friction given: lock-up, or the solver stalled in the buckled pipe (compare the soft string of td.csv); at that WOB {at_last} (the next load step: {})",
+            "loads.wob: the load continuation found no static equilibrium beyond a WOB of {:.1} kN ({:.1} % of the {:.1} kN asked) with the friction given: lock-up, or the solver stalled in the buckled pipe (compare the soft string of td.csv); at that WOB {at_last} (the next load step: {})",
             bit_load * wob / 1e3,
             100.0 * bit_load,
             wob / 1e3,

@@ -16,12 +16,19 @@
 //! contract, not the value: exit status 1 and one line naming `loads.wob`; `lock_up` in
 //! `summary.json` below the WOB asked, with the surface load pushing (negative) and an MD on
 //! the string; the statics at that largest WOB converges (an equilibrium exists there).
+//! With `[static] operations` the torque-and-drag table carries the lock-up of the
+//! operation that locked up (`td_operations.sliding.lock_up`, the stiff columns empty with
+//! the reason) and its figure marks it at that MD ("sliding: lock-up at MD … m").
 
 use crate::common;
 
 use std::ffi::OsStr;
 
 fn case(wob: f64) -> String {
+    case_with(wob, "operation = \"sliding\"")
+}
+
+fn case_with(wob: f64, operations: &str) -> String {
     format!(
         r#"
 name = "lock_up_summary"
@@ -46,7 +53,7 @@ tob = 0.0
 
 [static]
 friction = true
-operation = "sliding"
+{operations}
 
 [[string]]
 type = "pipe"
@@ -122,4 +129,35 @@ fn a_converged_statics_writes_a_null_lock_up() {
     );
     let s = summary(&dir);
     assert!(s.get("lock_up").is_some_and(|v| v.is_null()), "{s}");
+}
+
+#[test]
+fn the_td_figure_marks_the_operation_that_locks_up() {
+    let dir = common::temp_dir("lock_up_td");
+    let path = dir.join("case.toml");
+    let text = case_with(4.0e6, r#"operations = ["tripping_out", "sliding"]"#);
+    std::fs::write(&path, text).expect("write case");
+    let out_dir = dir.join("out");
+    let out = common::run_drillstring([
+        OsStr::new("static"),
+        path.as_os_str(),
+        OsStr::new("-o"),
+        out_dir.as_os_str(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    // The case's own operation (the first) converges: the run succeeds.
+    assert!(out.status.success(), "{stderr}");
+    let s = summary(&out_dir);
+    let sliding = &s["td_operations"]["sliding"];
+    let md = sliding["lock_up"]["md"]
+        .as_f64()
+        .expect("sliding lock_up.md");
+    assert!(sliding["hook_load"].is_null(), "{sliding}");
+    assert!(
+        s["td_operations"]["tripping_out"]["lock_up"].is_null(),
+        "{s}"
+    );
+    let svg = std::fs::read_to_string(out_dir.join("torque_drag.svg")).expect("figure");
+    let label = format!("sliding: lock-up at MD {md:.0} m");
+    assert!(svg.contains(&label), "no \"{label}\" in torque_drag.svg");
 }

@@ -61,6 +61,26 @@ pub fn torque_drag_profiles(
             }
         }
         force.push(Curve::new("", color, series(&op.soft.element_tension, fs)).dashed());
+        // Lock-up: a line across the operation's soft-string forces at the MD where the
+        // load continuation stopped (its largest compression), labelled with that MD.
+        if let Some(l) = &op.lock_up {
+            let (lo, hi) = op
+                .soft
+                .element_tension
+                .iter()
+                .fold((0.0f64, 0.0f64), |(a, b), &f| {
+                    (a.min(f * fs), b.max(f * fs))
+                });
+            let (ds, dl) = plot_unit(model, Quantity::Depth);
+            force.push(
+                Curve::new(
+                    format!("{name}: lock-up at MD {:.0} {dl}", l.md * ds),
+                    color,
+                    vec![(l.md, lo), (l.md, hi)],
+                )
+                .width(3),
+            );
+        }
         if twisted {
             torque.push(Curve::new("", color, series(&op.soft.element_torque, ts)).dashed());
         }
