@@ -91,12 +91,14 @@
 
 #[path = "robustness/checks.rs"]
 mod checks;
+#[path = "robustness/compression.rs"]
+mod compression;
 #[path = "robustness/generator.rs"]
 mod generator;
 #[path = "robustness/summary.rs"]
 mod summary;
 
-use checks::{CaseResult, Check};
+use checks::{CaseResult, Check, Family};
 
 /// Seeds of the CI sample.
 const SAMPLE: std::ops::Range<u64> = 0..50;
@@ -131,6 +133,46 @@ const KNOWN_FAILING: [Check; 3] = [
     Check::GridIndependentCriticalTracks,
     Check::GridIndependentCriticalSpeeds,
 ];
+
+/// Seeds of the compression family's CI sample (its own seeds: `generator::compression`).
+const COMPRESSION_SAMPLE: std::ops::Range<u64> = 0..12;
+
+/// A compression case still running after this is killed: six static solves of up to
+/// 900 elements take a few seconds each when they converge.
+const COMPRESSION_HANG_LIMIT: std::time::Duration = std::time::Duration::from_secs(60);
+const COMPRESSION_SAMPLE_HANG_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// Checks of the compression family that hold on every sample seed today.
+const COMPRESSION_HOLDS_TODAY: [Check; 3] = [Check::NoPanic, Check::OneLineError, Check::Finite];
+
+/// Checks of the compression family reported, not asserted: the times (wall clock), and
+/// those that fail on some seeds with today's statics (docs/robustness.md, "The
+/// compression family", lists the seeds).
+const COMPRESSION_KNOWN_FAILING: [Check; 8] = [
+    Check::NoHang,
+    Check::SolveTime,
+    Check::Converged,
+    Check::TensionNotBuckled,
+    Check::TorqueAtLeastTob,
+    Check::FrictionColumn,
+    Check::DragIsFriction,
+    Check::StiffNearSoft,
+];
+
+fn run_compression_seeds(
+    seeds: impl Iterator<Item = u64>,
+    kill_after: std::time::Duration,
+) -> Vec<CaseResult> {
+    seeds
+        .map(|seed| {
+            let case = generator::compression(seed);
+            let result =
+                checks::run_case_in(Family::Compression, seed, &case.description, kill_after);
+            println!("{}", summary::line(&result));
+            result
+        })
+        .collect()
+}
 
 fn run_seeds(
     seeds: impl Iterator<Item = u64>,
@@ -205,12 +247,82 @@ fn robustness_full() {
     );
     println!("\n{text}");
     if std::env::var("ROBUSTNESS_WRITE_DOCS").as_deref() == Ok("1") {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/robustness.md");
-        std::fs::write(&path, &text).expect("write docs/robustness.md");
-        println!("written to {}", path.display());
+        // The compression family's section (written by `robustness_compression_full`) is kept.
+        write_docs(|old| format!("{text}{}", summary::compression_section(old)));
     }
     // The checks that hold today must hold on every seed, not only the sample's.
     assert_checks(&results, &HOLDS_TODAY);
+}
+
+/// Rewrites `docs/robustness.md` by `edit` of its text.
+fn write_docs(edit: impl FnOnce(&str) -> String) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/robustness.md");
+    let old = std::fs::read_to_string(&path).unwrap_or_default();
+    std::fs::write(&path, edit(&old)).expect("write docs/robustness.md");
+    println!("written to {}", path.display());
+}
+
+#[test]
+fn robustness_compression_sample() {
+    let results = run_compression_seeds(COMPRESSION_SAMPLE, COMPRESSION_SAMPLE_HANG_LIMIT);
+    println!("{}", summary::counts(&results));
+    assert_checks(&results, &COMPRESSION_HOLDS_TODAY);
+}
+
+#[test]
+#[ignore = "500 compression cases, an hour or more: run by hand"]
+fn robustness_compression_full() {
+    let clock = std::time::Instant::now();
+    let count = std::env::var("ROBUSTNESS_CASES")
+        .ok()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or(FULL);
+    // `ROBUSTNESS_KILL_S` kills a case sooner (a shorter run of a loaded machine).
+    let kill = std::env::var("ROBUSTNESS_KILL_S")
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .map_or(COMPRESSION_HANG_LIMIT, std::time::Duration::from_secs);
+    let results = run_compression_seeds(0..count, kill);
+    let text = summary::compression_report(
+        &results,
+        0..count,
+        clock.elapsed().as_secs_f64(),
+        &COMPRESSION_KNOWN_FAILING,
+    );
+    println!("\n{text}");
+    if std::env::var("ROBUSTNESS_WRITE_DOCS").as_deref() == Ok("1") {
+        write_docs(|old| {
+            let head = old.len() - summary::compression_section(old).len();
+            format!("{}{text}", &old[..head])
+        });
+    }
+    assert_checks(&results, &COMPRESSION_HOLDS_TODAY);
+}
+
+#[test]
+#[ignore = "reproduces the compression seed in ROBUSTNESS_SEED"]
+fn robustness_compression_one() {
+    let seed: u64 = std::env::var("ROBUSTNESS_SEED")
+        .expect("set ROBUSTNESS_SEED to the seed to reproduce")
+        .trim()
+        .parse()
+        .expect("ROBUSTNESS_SEED is a whole number");
+    let case = generator::compression(seed);
+    let path = std::env::temp_dir().join(format!("robust_compression_{seed}.toml"));
+    std::fs::write(&path, &case.toml).expect("write the case");
+    println!("seed {}: {}", case.seed, case.description);
+    println!("case file: {}", path.display());
+    if std::env::var("ROBUSTNESS_DRY").as_deref() == Ok("1") {
+        return;
+    }
+    let result = checks::run_case_in(
+        Family::Compression,
+        seed,
+        &case.description,
+        COMPRESSION_HANG_LIMIT,
+    );
+    println!("{}", summary::line(&result));
+    assert_checks(&[result], &Check::COMPRESSION);
 }
 
 /// The child process of [`checks::run_case`]: judges the seed in the env var

@@ -87,6 +87,25 @@ pub enum Check {
     /// The same with the track of each critical speed: the label is the grid tracker's
     /// (NC2O between consecutive grid speeds), which at a veering can depend on the grid.
     GridIndependentCriticalTracks,
+    /// Compression family: every operation converged (residual within the acceptance),
+    /// or ended in a lock-up the continuation located, or loads nothing holds.
+    Converged,
+    /// Compression family: no element whose axial force is a tension is buckled.
+    TensionNotBuckled,
+    /// Compression family: the surface torque of a rotating operation is at least its
+    /// torque at the bit.
+    TorqueAtLeastTob,
+    /// Compression family: the `friction_force` column of `static_nodes.csv` sums to
+    /// `Σ μ N` (every contact carries its whole friction).
+    FrictionColumn,
+    /// Compression family: pick-up minus slack-off hook load is the axial friction of
+    /// both (`compression::DRAG_RELATIVE`).
+    DragIsFriction,
+    /// Compression family: where nothing is buckled the stiff string's hook load is the
+    /// soft string's within `compression::STIFF_SOFT_RELATIVE`.
+    StiffNearSoft,
+    /// Compression family: each static solve under `compression::SOLVE_SECONDS`.
+    SolveTime,
 }
 
 impl Check {
@@ -106,8 +125,30 @@ impl Check {
         Check::GridIndependentCriticalTracks,
     ];
 
+    /// The checks of the compression family (`compression::judge`).
+    pub const COMPRESSION: [Check; 11] = [
+        Check::NoPanic,
+        Check::NoHang,
+        Check::OneLineError,
+        Check::Converged,
+        Check::Finite,
+        Check::TensionNotBuckled,
+        Check::TorqueAtLeastTob,
+        Check::FrictionColumn,
+        Check::DragIsFriction,
+        Check::StiffNearSoft,
+        Check::SolveTime,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
+            Check::Converged => "converged, or lock-up / a clear error",
+            Check::TensionNotBuckled => "no element in tension buckled",
+            Check::TorqueAtLeastTob => "surface torque >= TOB when rotating",
+            Check::FrictionColumn => "friction_force column sums to Σ μ N",
+            Check::DragIsFriction => "pick-up - slack-off = axial friction of both",
+            Check::StiffNearSoft => "stiff hook load near the soft one where nothing buckles",
+            Check::SolveTime => "each static solve <= 5 s",
             Check::NoPanic => "no panic",
             Check::NoHang => "no hang (<= 10 s)",
             Check::OneLineError => "one-line error",
@@ -163,6 +204,27 @@ impl CaseResult {
 /// Env var that makes `robustness_child` judge one seed and print its result.
 pub const CHILD_SEED: &str = "ROBUSTNESS_CHILD_SEED";
 
+/// Env var naming the family of the child's seed (`compression`; else the mixed one).
+pub const CHILD_FAMILY: &str = "ROBUSTNESS_CHILD_FAMILY";
+
+/// The two generators: the mixed one (`generator::generate`: drilling strings and
+/// rotors, the whole pipeline) and the compression family (`generator::compression`:
+/// the statics of every operation, `compression::judge`), each with its own seeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    Mixed,
+    Compression,
+}
+
+impl Family {
+    fn name(self) -> &'static str {
+        match self {
+            Family::Mixed => "mixed",
+            Family::Compression => "compression",
+        }
+    }
+}
+
 /// Marker of the child's result line on its stdout.
 const RESULT_MARK: &str = "ROBUSTNESS-RESULT ";
 
@@ -170,6 +232,16 @@ const RESULT_MARK: &str = "ROBUSTNESS-RESULT ";
 /// a panic, an abort or a stack overflow is an outcome, and a hang is killed after
 /// `kill_after` instead of holding a core for the rest of the suite.
 pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResult {
+    run_case_in(Family::Mixed, seed, description, kill_after)
+}
+
+/// [`run_case`] for a seed of `family`.
+pub fn run_case_in(
+    family: Family,
+    seed: u64,
+    description: &str,
+    kill_after: Duration,
+) -> CaseResult {
     let clock = Instant::now();
     let mut result = CaseResult {
         seed,
@@ -188,6 +260,7 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
             "--test-threads=1",
         ])
         .env(CHILD_SEED, seed.to_string())
+        .env(CHILD_FAMILY, family.name())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -230,10 +303,28 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
         .find_map(|l| l.find(RESULT_MARK).map(|i| &l[i + RESULT_MARK.len()..]))
         .and_then(|json| serde_json::from_str::<serde_json::Value>(json).ok());
     match (killed, parsed) {
-        (true, _) => result.failures.push(Failure {
-            check: Check::NoHang,
-            message: format!("still running after {} s (killed)", kill_after.as_secs()),
-        }),
+        (true, _) => {
+            // The compression family's child says which operation it was solving.
+            let last = |mark: &str| {
+                out.lines()
+                    .filter_map(|l| l.find(mark).map(|i| l[i + mark.len()..].to_string()))
+                    .collect::<Vec<_>>()
+            };
+            let solving = last(super::compression::SOLVING);
+            let solved = last(super::compression::SOLVED);
+            result.stages = solved.join(", ");
+            result.failures.push(Failure {
+                check: Check::NoHang,
+                message: format!(
+                    "still running after {} s (killed){}",
+                    kill_after.as_secs(),
+                    match solving.last() {
+                        Some(op) if solving.len() > solved.len() => format!(" solving {op}"),
+                        _ => String::new(),
+                    }
+                ),
+            })
+        }
         (false, Some(v)) => {
             result.error = v["error"].as_str().map(str::to_string);
             result.stages = v["stages"].as_str().unwrap_or("").to_string();
@@ -245,6 +336,7 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
             for f in v["failures"].as_array().into_iter().flatten() {
                 let check = Check::ALL
                     .into_iter()
+                    .chain(Check::COMPRESSION)
                     .find(|c| Some(c.name()) == f["check"].as_str())
                     .unwrap_or(Check::NoPanic);
                 result.failures.push(Failure {
@@ -285,9 +377,21 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
 /// The child's side: judges case `seed` under `catch_unwind` and prints the result
 /// line (the parent reads it).
 pub fn child(seed: u64) {
-    let case = super::generator::generate(seed);
+    let compression = std::env::var(CHILD_FAMILY).as_deref() == Ok(Family::Compression.name());
+    let case = if compression {
+        super::generator::compression(seed)
+    } else {
+        super::generator::generate(seed)
+    };
     let clock = Instant::now();
-    let outcome = std::panic::catch_unwind(|| judge(seed, &case.toml));
+    let outcome = std::panic::catch_unwind(|| {
+        if compression {
+            let (error, failures, stages) = super::compression::judge(seed, &case.toml);
+            (error, failures, stages, 0.0)
+        } else {
+            judge(seed, &case.toml)
+        }
+    });
     let seconds = clock.elapsed().as_secs_f64();
     let value = match outcome {
         Ok((error, failures, stages, check_seconds)) => serde_json::json!({
@@ -324,7 +428,7 @@ fn within(x: f64, limit: f64) -> bool {
     x <= limit
 }
 
-fn first_line(s: &str) -> String {
+pub fn first_line(s: &str) -> String {
     s.lines().next().unwrap_or("").to_string()
 }
 
@@ -717,7 +821,7 @@ fn pipeline(file: &str, toml: &str) -> Result<Run, Error> {
 /// A solver that gave up on a case the validation accepted: Newton, the eigensolver,
 /// the Sturm check. An input the case checks reject, or loads that nothing holds, are
 /// the user's to mend, not failures of the program.
-fn is_solver_failure(e: &Error) -> bool {
+pub fn is_solver_failure(e: &Error) -> bool {
     match e {
         Error::Static(StaticError::Unheld { .. }) => false,
         Error::Static(_)
@@ -732,7 +836,7 @@ fn is_solver_failure(e: &Error) -> bool {
     }
 }
 
-fn is_non_finite_token(t: &str) -> bool {
+pub fn is_non_finite_token(t: &str) -> bool {
     let lower = t.trim_matches('"').to_ascii_lowercase();
     matches!(
         lower.as_str(),

@@ -1199,3 +1199,334 @@ fn rotor(seed: u64, rng: &mut Rng) -> Generated {
         toml: t,
     }
 }
+
+/// Well shapes of the compression family.
+#[derive(Clone, Copy, Debug)]
+enum CompressionShape {
+    Horizontal,
+    ExtendedReach,
+    S,
+}
+
+/// Dawson & Paslay (1984): the sinusoidal critical compression of a pipe on the low side
+/// of a straight inclined hole, `2 sqrt(EI w sin I / r)` (N; `r` the radial clearance).
+pub fn dawson_paslay(ei: f64, w: f64, clearance: f64, inclination_deg: f64) -> f64 {
+    2.0 * (ei * w * inclination_deg.to_radians().sin() / clearance).sqrt()
+}
+
+/// Elements of a compression case at most: one element a pipe body keeps a 12 km string
+/// to a few seconds a static solve.
+pub const MAX_COMPRESSION_ELEMENTS: usize = 900;
+
+/// The case of `seed` of the compression family (`robustness_compression_*`): strings in
+/// compression against the wall of horizontal, extended-reach and S wells (issue 25 item
+/// 8). Its own seed stream (the seed mixed with a constant before the splitmix step), so
+/// seed `n` here is unrelated to seed `n` of [`generate`], whose cases are unchanged.
+///
+/// - horizontal: vertical to a KOP of 300–2000 m, built at 3–10 deg/30 m to 90 deg, a
+///   lateral of 300–2000 m;
+/// - extended reach: 6–12 km MD, KOP 300–1500 m, built at 1.5–4 deg/30 m to a tangent
+///   of 60–85 deg held to TD;
+/// - S: built to 20–50 deg, held, dropped back to 0–5 deg, 2–6 km;
+/// - the paper's BHA-like string (bit, near-bit stabilizer, 2 collars, string stabilizer,
+///   4–18 collars of 4.835 m, 5 in drill pipe; scaled to the hole size) or drill pipe
+///   only; drill pipe joints of 9.5 m (with or without tool joints) or 28.5 m, one element
+///   a pipe body (at most [`MAX_COMPRESSION_ELEMENTS`]);
+/// - WOB from 0 to 3 times the closed-form critical load at the bit: Dawson–Paslay in a
+///   tangent or lateral (inclination >= 10 deg at TD), the smaller of the collars' and the
+///   pipe's; Lubinski's `1.94 (EI q²)^(1/3)` ([`critical_wob`]) where TD is near
+///   vertical (the S wells);
+/// - friction 0.1–0.3 in a casing (if any) and 0.1–0.4 in the open hole, static friction
+///   on; mud of 1000–1800 kg/m³ or none; TOB 0–10 kN·m, an off-bottom torque 0–5 kN·m;
+/// - `[static] operations`: all six (60 %) or a random non-empty subset, in random order
+///   (the first is the run's `operation`); `rotating_while_tripping` with 40–180 rpm and a
+///   trip speed of ±0.05–0.5 m/s.
+pub fn compression(seed: u64) -> Generated {
+    let mut rng = Rng::new(Rng::new(seed ^ 0xC0_4D_E5_51_0A_u64).next_u64());
+    let rng = &mut rng;
+    let shape = rng.pick(&[
+        CompressionShape::Horizontal,
+        CompressionShape::ExtendedReach,
+        CompressionShape::S,
+    ]);
+    let azi = round(rng.range(0.0, 360.0), 3);
+    let mut stations = vec![[0.0, 0.0, 0.0]];
+    let (md, bottom_inc, well_label);
+    // Where the build ends (a casing shoe candidate).
+    let end_build;
+    match shape {
+        CompressionShape::Horizontal => {
+            let kop = round(rng.range(300.0, 2000.0), 3);
+            let rate = round(rng.range(3.0, 10.0), 2);
+            let lateral = round(rng.range(300.0, 2000.0), 3);
+            end_build = round(kop + 90.0 / rate * 30.0, 6);
+            md = round(end_build + lateral, 6);
+            stations.push([kop, 0.0, azi]);
+            stations.push([end_build, 90.0, azi]);
+            stations.push([md, 90.0, azi]);
+            bottom_inc = 90.0;
+            well_label = format!("horizontal (KOP {kop} m, {rate} deg/30 m, lateral {lateral} m)");
+        }
+        CompressionShape::ExtendedReach => {
+            let kop = round(rng.range(300.0, 1500.0), 3);
+            let rate = round(rng.range(1.5, 4.0), 2);
+            let tangent = round(rng.range(60.0, 85.0), 3);
+            end_build = round(kop + tangent / rate * 30.0, 6);
+            md = round(rng.range(6000.0, 12000.0), 4).max(end_build + 1000.0);
+            stations.push([kop, 0.0, azi]);
+            stations.push([end_build, tangent, azi]);
+            stations.push([md, tangent, azi]);
+            bottom_inc = tangent;
+            well_label = format!("extended reach (KOP {kop} m, {rate} deg/30 m to {tangent} deg)");
+        }
+        CompressionShape::S => {
+            let kop = round(rng.range(200.0, 800.0), 3);
+            let rate = round(rng.range(2.0, 4.0), 2);
+            let hold = round(rng.range(20.0, 50.0), 3);
+            let drop = round(rng.range(1.5, 3.0), 2);
+            let final_inc = round(rng.range(0.0, 5.0), 2);
+            let hold_length = round(rng.range(500.0, 2000.0), 3);
+            end_build = round(kop + hold / rate * 30.0, 6);
+            let start_drop = round(end_build + hold_length, 6);
+            let end_drop = round(start_drop + (hold - final_inc) / drop * 30.0, 6);
+            md = round(rng.range(2000.0, 6000.0), 4).max(end_drop + 200.0);
+            stations.push([kop, 0.0, azi]);
+            stations.push([end_build, hold, azi]);
+            stations.push([start_drop, hold, azi]);
+            stations.push([end_drop, final_inc, azi]);
+            stations.push([md, final_inc, azi]);
+            bottom_inc = final_inc;
+            well_label = format!(
+                "S (KOP {kop} m, {rate} deg/30 m to {hold} deg, drop {drop} to {final_inc} deg)"
+            );
+        }
+    }
+    let size = if rng.chance(0.6) {
+        HOLE_SIZES[1]
+    } else {
+        rng.pick(&HOLE_SIZES)
+    };
+    let mut sections: Vec<(String, f64, f64, f64)> = Vec::new();
+    if rng.chance(0.7) {
+        let shoe = if rng.chance(0.6) {
+            end_build
+        } else {
+            round(rng.range(0.2, 0.9) * md, 4)
+        };
+        sections.push((
+            "casing".into(),
+            shoe,
+            round(size.hole + rng.range(0.006, 0.03), 4),
+            round(rng.range(0.1, 0.3), 2),
+        ));
+    }
+    let mu_open = round(rng.range(0.1, 0.4), 2);
+    sections.push(("open hole".into(), md, size.hole, mu_open));
+    let fluid_density = if rng.chance(0.75) {
+        round(rng.range(1000.0, 1800.0), 3)
+    } else {
+        0.0
+    };
+    let gravity = 9.81;
+
+    // The string from the bit up.
+    let mut string: Vec<Component> = Vec::new();
+    let with_bha = rng.chance(0.6);
+    let mut collars = 0;
+    if with_bha {
+        let bit_od = round(size.hole - rng.pick(&[0.0, 0.0, 0.001, 0.003]), 4);
+        string.push(Component::tube(
+            "bit",
+            "bit",
+            1,
+            0.3,
+            (bit_od, size.collar.1),
+        ));
+        string.push(Component::tube(
+            "stabilizer",
+            "near-bit stab",
+            1,
+            1.5,
+            size.collar,
+        ));
+        let mut lower = Component::tube("collar", "collars below stab", 2, 4.835, size.collar);
+        lower.elements = 2;
+        string.push(lower);
+        string.push(Component::tube(
+            "stabilizer",
+            "string stab",
+            1,
+            1.5,
+            size.collar,
+        ));
+        collars = rng.int(4, 18);
+        let mut upper = Component::tube("collar", "collars", collars, 4.835, size.collar);
+        upper.elements = 2;
+        string.push(upper);
+        collars += 2;
+    }
+    let bha_length: f64 = string.iter().map(Component::total_length).sum();
+    let bha_elements: usize = string.iter().map(|c| c.count * c.elements).sum();
+    // Drill pipe: 9.5 m joints with tool joints (the paper's), 9.5 m or 28.5 m plain; the
+    // next coarser where the string would pass the element cap.
+    let mut choice = rng.int(0, 2);
+    let pipe_elements = |choice: usize| {
+        let (joint, per) = [(9.5, 3.0), (9.5, 1.0), (28.5, 1.0)][choice];
+        ((md - bha_length) / joint * per).ceil() as usize
+    };
+    while choice < 2 && bha_elements + pipe_elements(choice) > MAX_COMPRESSION_ELEMENTS {
+        choice += 1;
+    }
+    let joint = [9.5, 9.5, 28.5][choice];
+    let mut dp = Component::tube("drill_pipe", "drill pipe", 1, joint, size.drill_pipe);
+    if choice == 0 {
+        dp.tool_joint = Some((0.3, size.tool_joint.0, size.tool_joint.1));
+    }
+    let elements = bha_elements + pipe_elements(choice);
+    let pipe_label = format!(
+        "drill pipe {joint} m{}",
+        if choice == 0 { " + TJ" } else { "" }
+    );
+    string.push(dp);
+
+    // The closed-form critical WOB at the bit (module header).
+    let section = |c: &Component| {
+        let (_, i) = area_inertia(c.od, c.id);
+        let ei = c.material.young_modulus * i;
+        let w = buoyed_weight(c, gravity, fluid_density);
+        let clearance = 0.5 * (size.hole - c.od);
+        (ei, w, clearance)
+    };
+    let pipe = section(string.last().expect("drill pipe"));
+    let collar = with_bha.then(|| section(&string[2]));
+    let (wob_cr, criterion) = if bottom_inc >= 10.0 {
+        let mut cr = dawson_paslay(pipe.0, pipe.1, pipe.2, bottom_inc);
+        if let Some(c) = collar {
+            cr = cr.min(dawson_paslay(c.0, c.1, c.2, bottom_inc));
+        }
+        (cr, "Dawson-Paslay")
+    } else {
+        let bottom = match collar {
+            Some(c) => (c.0, c.1, collars as f64 * 4.835),
+            None => (pipe.0, pipe.1, md),
+        };
+        (
+            critical_wob(bottom, (pipe.0, pipe.1), gravity, md, pipe.0, true),
+            "Lubinski",
+        )
+    };
+    let wob = round(rng.range(0.0, 3.0) * wob_cr, 3);
+    let tob = round(rng.range(0.0, 10.0e3), 3);
+    let off_bottom_torque = round(rng.range(0.0, 5.0e3), 3);
+    let rpm = round(rng.range(40.0, 180.0), 3);
+    let trip_speed = round(
+        rng.range(0.05, 0.5) * if rng.chance(0.5) { 1.0 } else { -1.0 },
+        3,
+    );
+
+    // Operations: all six or a subset, shuffled (Fisher–Yates).
+    let mut ops = vec![
+        "rotating_on_bottom",
+        "rotating_off_bottom",
+        "tripping_out",
+        "tripping_in",
+        "sliding",
+        "rotating_while_tripping",
+    ];
+    for i in (1..ops.len()).rev() {
+        let j = rng.int(0, i);
+        ops.swap(i, j);
+    }
+    if !rng.chance(0.6) {
+        let keep = rng.int(1, ops.len() - 1);
+        ops.truncate(keep);
+    }
+
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "# Generated by tests/robustness, compression family (seed {seed})."
+    );
+    let _ = writeln!(t, "name = \"robust_compression_{seed}\"");
+    let _ = writeln!(t, "\n[well]");
+    let stations_text: Vec<String> = stations
+        .iter()
+        .map(|s| format!("[{}, {}, {}]", num(s[0]), num(s[1]), num(s[2])))
+        .collect();
+    let _ = writeln!(t, "stations = [{}]", stations_text.join(", "));
+    for (name, bottom_md, diameter, mu) in &sections {
+        let _ = writeln!(
+            t,
+            "\n[[well.sections]]\nname = \"{name}\"\nbottom_md = {}\ndiameter = {}\nfriction = {}",
+            num(*bottom_md),
+            num(*diameter),
+            num(*mu)
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\n[materials.steel]\ndensity = {}\nyoung_modulus = {}\npoisson_ratio = {}",
+        num(STEEL.density),
+        num(STEEL.young_modulus),
+        num(STEEL.poisson_ratio)
+    );
+    if fluid_density > 0.0 {
+        let _ = writeln!(t, "\n[fluid]\ndensity = {}", num(fluid_density));
+    }
+    let _ = writeln!(
+        t,
+        "\n[loads]\ngravity = {}\nwob = {}\ntob = {}",
+        num(gravity),
+        num(wob),
+        num(tob)
+    );
+    for c in &string {
+        c.toml(&mut t, false);
+    }
+    let ops_text: Vec<String> = ops.iter().map(|o| format!("\"{o}\"")).collect();
+    let _ = writeln!(
+        t,
+        "\n[static]\nfriction = true\noperations = [{}]\noff_bottom_torque = {}",
+        ops_text.join(", "),
+        num(off_bottom_torque)
+    );
+    if ops.contains(&"rotating_while_tripping") {
+        let _ = writeln!(t, "rpm = {}\ntrip_speed = {}", num(rpm), num(trip_speed));
+    }
+    let description = format!(
+        "compression: {well_label} well {md} m, {} hole, {}; {}{pipe_label}; {elements} elements; \
+         WOB {:.1} kN ({:.2} x {criterion} {:.1} kN), TOB {:.2} kN.m, off-bottom {:.2} kN.m; {}; \
+         friction {}; operations {}",
+        size.label,
+        match sections.len() {
+            2 => format!("casing to {} m", sections[0].1),
+            _ => "no casing".into(),
+        },
+        if with_bha {
+            format!("BHA (bit, 2 stab, {collars} collars), ")
+        } else {
+            String::new()
+        },
+        wob / 1e3,
+        if wob_cr > 0.0 { wob / wob_cr } else { 0.0 },
+        wob_cr / 1e3,
+        tob / 1e3,
+        off_bottom_torque / 1e3,
+        if fluid_density > 0.0 {
+            format!("mud {fluid_density} kg/m3")
+        } else {
+            "no fluid".into()
+        },
+        sections
+            .iter()
+            .map(|s| s.3.to_string())
+            .collect::<Vec<_>>()
+            .join("/"),
+        ops.join(", ")
+    );
+    Generated {
+        seed,
+        description,
+        toml: t,
+    }
+}

@@ -199,3 +199,105 @@ pub fn report(
     }
     t
 }
+
+/// The heading that starts the compression family's section of `docs/robustness.md`.
+pub const COMPRESSION_HEADING: &str = "\n# The compression family\n";
+
+/// The compression family's section at the end of `text` (empty when there is none).
+pub fn compression_section(text: &str) -> &str {
+    text.find(COMPRESSION_HEADING).map_or("", |i| &text[i..])
+}
+
+/// The compression family's report (Markdown), a section of `docs/robustness.md`.
+pub fn compression_report(
+    results: &[CaseResult],
+    seeds: std::ops::Range<u64>,
+    wall_seconds: f64,
+    known_failing: &[Check],
+) -> String {
+    let mut t = String::from(COMPRESSION_HEADING);
+    let _ = writeln!(
+        t,
+        "\nWritten by `ROBUSTNESS_WRITE_DOCS=1 ROBUSTNESS_CASES={} cargo test --release --test \
+         integration -- --ignored robustness::robustness_compression_full --nocapture` \
+         (`generator::compression` and `robustness/compression.rs`: the space and the checks \
+         are in `tests/integration/robustness.rs`). Seeds {}..{} of the compression family, \
+         {} cases, {:.0} s wall time in release on this machine (2 cores shared with other \
+         builds). Reproduce a seed with `ROBUSTNESS_SEED=N cargo test --release --test \
+         integration -- --ignored robustness::robustness_compression_one --nocapture`.\n",
+        seeds.end - seeds.start,
+        seeds.start,
+        seeds.end,
+        results.len(),
+        wall_seconds
+    );
+    let _ = writeln!(t, "{}\n", counts(results));
+    let _ = writeln!(t, "| check | cases | seeds | status |\n|---|---|---|---|");
+    for check in Check::COMPRESSION {
+        let seeds: Vec<String> = results
+            .iter()
+            .filter(|r| r.failures.iter().any(|f| f.check == check))
+            .map(|r| r.seed.to_string())
+            .collect();
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {} |",
+            check.name(),
+            seeds.len(),
+            seeds.join(", "),
+            if known_failing.contains(&check) {
+                "reported"
+            } else {
+                "asserted by `robustness_compression_sample`"
+            }
+        );
+    }
+    let mut times: Vec<f64> = results
+        .iter()
+        .flat_map(|r| {
+            r.stages
+                .split(", ")
+                .filter_map(|s| s.split_whitespace().nth(1)?.parse::<f64>().ok())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    if let (Some(last), false) = (times.last(), times.is_empty()) {
+        let _ = writeln!(
+            t,
+            "\nStatic solves: {} timed, median {:.2} s, 90 % {:.2} s, largest {:.2} s; {} over 5 s.",
+            times.len(),
+            times[times.len() / 2],
+            times[(times.len() * 9) / 10],
+            last,
+            times.iter().filter(|&&s| s > 5.0).count()
+        );
+    }
+    let _ = writeln!(t, "\n## Every failure (compression)\n");
+    for r in results.iter().filter(|r| !r.failures.is_empty()) {
+        for f in &r.failures {
+            let _ = writeln!(
+                t,
+                "- seed {}: **{}**: {}",
+                r.seed,
+                f.check.name(),
+                f.message
+            );
+        }
+        let _ = writeln!(t, "  - case: {}", r.description);
+        let _ = writeln!(t, "  - solves: {}", r.stages);
+    }
+    let errors: Vec<&CaseResult> = results.iter().filter(|r| r.error.is_some()).collect();
+    if !errors.is_empty() {
+        let _ = writeln!(t, "\n## Lock-ups and errors (compression)\n");
+        for r in errors {
+            let _ = writeln!(
+                t,
+                "- seed {}: `{}`",
+                r.seed,
+                r.error.as_deref().unwrap_or("")
+            );
+        }
+    }
+    t
+}
