@@ -66,6 +66,42 @@
 //!   load is the tension along the string's axis at the top (MODEL.md §12), i.e. the top
 //!   element's axial force within that element's own weight.
 //!
+//! **The compression family** (issue 25 item 8; `generator::compression`, judged by
+//! `robustness/compression.rs`): strings in compression against the wall, with seeds of
+//! their own (seed `n` of this family is unrelated to seed `n` above, whose cases are
+//! unchanged). Horizontal wells (KOP 300–2000 m, 3–10 deg/30 m to 90 deg, laterals
+//! 300–2000 m), extended-reach wells (6–12 km MD, tangents of 60–85 deg) and S wells
+//! (back to 0–5 deg); the paper's BHA-like string or drill pipe only, one element a pipe
+//! body (at most 900 elements); WOB from 0 to 3 times the closed-form critical load at the
+//! bit (Dawson–Paslay `2 sqrt(EI w sin I / r)` in a tangent or lateral, the smaller of the
+//! collars' and the pipe's; Lubinski's `1.94 (EI q²)^(1/3)` where TD is near vertical);
+//! friction 0.1–0.4; `[static] operations` all six or a random subset. Each operation is
+//! solved as `drillstring static` solves it (the first by `pipeline::Run::statics`, with
+//! the buckling stage; the others by `torque_drag::solve_operation_from` from the warm
+//! starts of `torque_drag::analyse`), and judged:
+//! - *converged*: the residual within the statics' acceptance, or a lock-up the
+//!   continuation located (`StaticError::LockUp` with its numbers, the lock-up's WOB at
+//!   most the asked one), or loads nothing holds; a Newton failure, a stall without a
+//!   lock-up or a rejected case fails; the message is one line (*one-line error*), and no
+//!   panic, no NaN in the results, `static_nodes.csv` and `static_elements.csv`;
+//! - *no element in tension buckled*: the buckling stage's states (for the first
+//!   operation; for the others the stage's logic without its critical-WOB search: from
+//!   the solved geometry where buckled, else the closed-form criteria), none buckled with
+//!   an axial force above 1 N of tension;
+//! - *surface torque >= TOB* in the rotating operations (`bit_loads`' TOB, to 1e-9);
+//! - *friction_force column*: its sum in `static_nodes.csv` is `Σ μ N` to 1e-5 (every
+//!   contact carries its whole friction, none dropped);
+//! - *pick-up - slack-off = axial friction of both*: `H_out - H_in` against
+//!   `Σ|f_a|_out + Σ|f_a|_in` within 5 % + 500 N (`compression::DRAG_RELATIVE`: exact
+//!   for the soft string, `dT/ds = w cos I ± μ N`; the stiff string's axial equilibrium
+//!   also carries curvature times shear);
+//! - *stiff near soft*: where nothing is buckled, the stiff hook load within 5 % + 2 kN
+//!   of the soft string's (`compression::STIFF_SOFT_RELATIVE`: bending adds contact
+//!   force, and friction, in the doglegs);
+//! - *each static solve <= 5 s* (reported, not asserted: a wall-clock figure); a case
+//!   still running is killed after 60 s (30 s in the CI sample) and the operation it was
+//!   solving named.
+//!
 //! **The entry points.**
 //! - `robustness_sample` (CI): seeds 0..50, the checks that hold on every seed with
 //!   today's code ([`HOLDS_TODAY`]: every check but the time limit, since session 8);
@@ -83,6 +119,14 @@
 //!   counts, the slowest cases and every failure with its seed, and writes them to
 //!   `docs/robustness.md` when `ROBUSTNESS_WRITE_DOCS=1`:
 //!   `ROBUSTNESS_WRITE_DOCS=1 cargo test --release --test integration -- --ignored robustness::robustness_full --nocapture`
+//! - `robustness_compression_sample` (CI): compression seeds 0..12, asserting the checks
+//!   of [`COMPRESSION_HOLDS_TODAY`] (the others, [`COMPRESSION_KNOWN_FAILING`], fail on
+//!   some seeds today: docs/robustness.md lists them); about 2.5 min on this machine, most
+//!   of it the 5 of 12 seeds killed at 30 s.
+//! - `robustness_compression_full` (`#[ignore]`d): compression seeds 0..500
+//!   (`ROBUSTNESS_CASES`, `ROBUSTNESS_KILL_S` to kill sooner); writes its section of
+//!   `docs/robustness.md` with `ROBUSTNESS_WRITE_DOCS=1` (and `robustness_full` keeps it);
+//!   `robustness_compression_one` reproduces one seed (`ROBUSTNESS_SEED`, `ROBUSTNESS_DRY`).
 //! - `robustness_one` (`#[ignore]`d): reproduces one seed, writes its case file to a temp
 //!   path it prints (then `target/release/drillstring campbell FILE -o DIR --no-plots`
 //!   runs it from the CLI):
@@ -142,20 +186,27 @@ const COMPRESSION_SAMPLE: std::ops::Range<u64> = 0..12;
 const COMPRESSION_HANG_LIMIT: std::time::Duration = std::time::Duration::from_secs(60);
 const COMPRESSION_SAMPLE_HANG_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
 
-/// Checks of the compression family that hold on every sample seed today.
-const COMPRESSION_HOLDS_TODAY: [Check; 3] = [Check::NoPanic, Check::OneLineError, Check::Finite];
-
-/// Checks of the compression family reported, not asserted: the times (wall clock), and
-/// those that fail on some seeds with today's statics (docs/robustness.md, "The
-/// compression family", lists the seeds).
-const COMPRESSION_KNOWN_FAILING: [Check; 8] = [
-    Check::NoHang,
-    Check::SolveTime,
-    Check::Converged,
+/// Checks of the compression family that hold on every seed of its sample today, and on
+/// every case of its first 50 seeds that finished (docs/robustness.md).
+const COMPRESSION_HOLDS_TODAY: [Check; 7] = [
+    Check::NoPanic,
+    Check::OneLineError,
+    Check::Finite,
     Check::TensionNotBuckled,
     Check::TorqueAtLeastTob,
     Check::FrictionColumn,
     Check::DragIsFriction,
+];
+
+/// Checks of the compression family reported, not asserted: the times (wall clock: 25 of
+/// the first 50 seeds were killed after 30 s, most in `rotating_on_bottom` or `sliding`
+/// past the critical WOB, some in `tripping_in`), convergence (seed 34:
+/// `rotating_on_bottom` fails after 800 Newton iterations) and the stiff string against the
+/// soft where nothing buckles (seed 27: pick-up 818.0 kN stiff against 867.2 kN soft).
+const COMPRESSION_KNOWN_FAILING: [Check; 4] = [
+    Check::NoHang,
+    Check::SolveTime,
+    Check::Converged,
     Check::StiffNearSoft,
 ];
 

@@ -424,7 +424,7 @@ pub fn child(seed: u64) {
 }
 
 /// `x <= limit`, false for a NaN (so that a NaN fails the check).
-fn within(x: f64, limit: f64) -> bool {
+pub fn within(x: f64, limit: f64) -> bool {
     x <= limit
 }
 

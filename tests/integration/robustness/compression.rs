@@ -9,7 +9,7 @@
 //! contacts, for the friction checks) and its own time. Unlike the command, a failure of
 //! the first operation does not stop the others: each operation is judged.
 
-use super::checks::{first_line, is_non_finite_token, Check, Failure, STATIC_RESIDUAL};
+use super::checks::{first_line, is_non_finite_token, within, Check, Failure, STATIC_RESIDUAL};
 use drillstring::buckling::criteria::State;
 use drillstring::buckling::states::{self, ElementState};
 use drillstring::case::{Case, Operation};
@@ -155,16 +155,15 @@ pub fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
     // The run's own operation, as `drillstring static` solves it; its time is the
     // statics' lap (the buckling stage after it is timed apart).
     progress(SOLVING, run.model.case.statics.operation.name());
-    let mut first = Some(run.statics().map(|st| st.clone()));
-    let lap = |name: &str| {
-        run.timings
-            .iter()
-            .filter(|(n, _)| *n == name)
-            .map(|(_, s)| s)
-            .sum::<f64>()
-    };
-    let first_seconds = lap("static");
-    let buckling_seconds = lap("buckling");
+    let clock = Instant::now();
+    let mut first = Some(run.statics().cloned());
+    let buckling_seconds: f64 = run
+        .timings
+        .iter()
+        .filter(|(n, _)| *n == "buckling")
+        .map(|(_, s)| s)
+        .sum();
+    let first_seconds = clock.elapsed().as_secs_f64() - buckling_seconds;
     progress(
         SOLVED,
         &format!(
@@ -263,7 +262,7 @@ pub fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
 
         // Converged: the residual within the statics' acceptance.
         let acceptance = STATIC_RESIDUAL.max(st.residual_floor);
-        if !(st.residual <= acceptance) {
+        if !within(st.residual, acceptance) {
             fail(
                 Check::Converged,
                 format!(
@@ -340,7 +339,7 @@ pub fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
 
         // Surface torque at least the bit's torque when rotating.
         let (_, tob) = s.case.statics.bit_loads(&s.case.loads);
-        if rotating(s.op) && !(st.surface_torque >= tob - 1e-9 * tob.abs() - 1e-6) {
+        if rotating(s.op) && !within(tob - 1e-9 * tob.abs() - 1e-6, st.surface_torque) {
             fail(
                 Check::TorqueAtLeastTob,
                 format!(
@@ -373,7 +372,7 @@ pub fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
             && !st.stability.is_unstable()
             && s.states.iter().all(|e| e.state == State::None);
         let allowed = STIFF_SOFT_RELATIVE * s.soft_hook_load.abs() + STIFF_SOFT_ABSOLUTE_N;
-        if straight && !((st.hook_load - s.soft_hook_load).abs() <= allowed) {
+        if straight && !within((st.hook_load - s.soft_hook_load).abs(), allowed) {
             fail(
                 Check::StiffNearSoft,
                 format!(
@@ -407,7 +406,7 @@ pub fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String) {
         let (f_out, f_in) = (friction(out), friction(inn));
         let drag = out.hook_load - inn.hook_load;
         let allowed = DRAG_RELATIVE * (f_out + f_in) + DRAG_ABSOLUTE_N;
-        if !((drag - (f_out + f_in)).abs() <= allowed) {
+        if !within((drag - (f_out + f_in)).abs(), allowed) {
             fail(
                 Check::DragIsFriction,
                 format!(

@@ -20,7 +20,9 @@ impl Outcome {
         let has = |c: Check| r.failures.iter().any(|f| f.check == c);
         if has(Check::NoPanic) {
             Outcome::Panic
-        } else if has(Check::NoHang) {
+        } else if has(Check::NoHang)
+            || (has(Check::SolveTime) && r.failures.iter().all(|f| f.check == Check::SolveTime))
+        {
             Outcome::Slow
         } else if !r.failures.is_empty() {
             Outcome::CheckFailed
@@ -232,6 +234,12 @@ pub fn compression_report(
         wall_seconds
     );
     let _ = writeln!(t, "{}\n", counts(results));
+    let _ = writeln!(
+        t,
+        "\"slow\" here: the case took more than 10 s, or one of its static solves more than \
+         5 s, or it was killed (the operation it was solving is named below). \"clear \
+         error\": a lock-up the continuation located, or loads nothing holds.\n"
+    );
     let _ = writeln!(t, "| check | cases | seeds | status |\n|---|---|---|---|");
     for check in Check::COMPRESSION {
         let seeds: Vec<String> = results
