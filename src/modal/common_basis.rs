@@ -13,10 +13,14 @@ use crate::Model;
 use faer::{Mat, Side};
 
 /// A knot's mode whose part M-orthogonal to the vectors already kept has an M-norm below
-/// this (the modes are M-normalized) adds nothing the basis does not span: dropped. At
-/// 1e-6 the direction lost is 1e-6 of a mode, a change of order 1e-12 in a Rayleigh
-/// quotient; keeping it would make the Gram–Schmidt step divide rounding by 1e-16.
-pub const DEPENDENCE_TOLERANCE: f64 = 1e-6;
+/// this fraction of its own (the modes are M-normalized) is dropped: such a part is the
+/// small difference of two knots' nearly equal modes, and it carries the knots' round-off
+/// (the statics at its floor: contact forces 3e-7 apart between two inputs an ulp apart)
+/// amplified by the inverse of its size. Kept down to 1e-6, those parts moved Ritz values
+/// and critical speeds by 1e-6 to 6e-5 between such twins (issue 26); at 5e-3 they agree
+/// to 1e-8, and a knot's mode, left out of the span by at most 5e-3, keeps its frequency
+/// to 1.7e-4 (second order; docs/speed-dependent-loads.md, "Continuity in the loads").
+pub const DEPENDENCE_TOLERANCE: f64 = 5e-3;
 
 /// The common basis of the knots' `bases` (the first knot's first), on the first knot's
 /// matrices `first` (the mass matrix does not depend on the loads). Rigid-body modes are

@@ -22,6 +22,7 @@ mod buckled_without_straight_equilibrium;
 mod cantilever_beam;
 mod check_summary;
 mod compression_against_the_wall;
+mod continuity_in_the_loads;
 mod critical_wob_horizontal;
 mod critical_wob_vertical;
 mod divergence_window_inside_interval;
