@@ -62,6 +62,14 @@
 //!   are the case's grid's, one to one, within 1e-6 rpm; their tracks too (both reported,
 //!   not asserted: the label is the grid tracker's, and the full suite has two seeds, 37
 //!   and 104, where a crossing is found on one grid only; see [`KNOWN_FAILING`]);
+//! - *continuous in a load knot* (issue 26 item 3; every fifth seed, on strings of at most
+//!   1000 elements with `modes³ × speeds <= 7.4e4`): the case's WOB `W` made the table
+//!   `[W, 0.9 W, 0.8 W]` over the sweep's range (statics and basis at three knots, the
+//!   common basis), swept again with the middle knot one ulp higher: the basis
+//!   frequencies and the Campbell roots at every grid speed move by at most ten times the
+//!   case's `[static] tolerance` (at least 1e-7; a root below 1e-6 of the largest against
+//!   that), with the same basis size; its seconds are left out of the time limit, as the
+//!   halved grid's are;
 //! - *hook load*: where the top node carries the string (its `w` constrained), the hook
 //!   load is the tension along the string's axis at the top (MODEL.md §12), i.e. the top
 //!   element's axial force within that element's own weight.
@@ -105,7 +113,7 @@ const SAMPLE: std::ops::Range<u64> = 0..50;
 const FULL: u64 = 500;
 
 /// Checks that hold on every sample seed with today's code.
-const HOLDS_TODAY: [Check; 10] = [
+const HOLDS_TODAY: [Check; 11] = [
     Check::NoPanic,
     Check::OneLineError,
     Check::Finite,
@@ -116,6 +124,7 @@ const HOLDS_TODAY: [Check; 10] = [
     Check::SturmCount,
     Check::GridIndependentOnset,
     Check::CriticalSpeedOnLine,
+    Check::KnotPerturbation,
 ];
 
 /// Checks not asserted in CI: the time limit is a wall-clock figure of the machine (the

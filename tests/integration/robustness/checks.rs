@@ -52,6 +52,28 @@ pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 /// (`StaticSolution::residual_floor`) is above it.
 pub const STATIC_RESIDUAL: f64 = 1e-7;
 
+/// The knot-perturbation check runs on the seeds that are multiples of this (it solves
+/// the statics and basis of three knots and two more Campbell sweeps).
+pub const KNOT_PERTURBATION_EVERY: u64 = 5;
+
+/// The knot-perturbation check runs where `modes³ × speeds` is at most this (the common
+/// basis of three knots is up to three times as wide, and the dense eigenproblem costs
+/// its cube: a 27th of the generator's bound) and on strings of at most
+/// [`KNOT_PERTURBATION_ELEMENTS`] elements (it solves six statics), so that it adds a few
+/// seconds to a case at most and the CI sample's cases stay within its kill limit.
+pub const KNOT_PERTURBATION_COST: f64 = 7.4e4;
+pub const KNOT_PERTURBATION_ELEMENTS: usize = 1000;
+
+/// How far (relative) the basis frequencies and the Campbell roots may move when one knot of
+/// the WOB table moves by one ulp: ten times the case's `[static] tolerance`, at least
+/// 1e-7. The knots' statics stop within their tolerance or at their round-off floor (an
+/// input an ulp away moves the S well example's results by 9e-9 with a tolerance of
+/// 1e-8: tests/integration/continuity_in_the_loads.rs); a discontinuity (a basis choice or
+/// contact set flipping) moves them by far more (1e-6 to 1e-4 in issue 26).
+pub fn knot_perturbation_limit(static_tolerance: f64) -> f64 {
+    (10.0 * static_tolerance).max(1e-7)
+}
+
 /// What can go wrong with a case.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Check {
@@ -87,10 +109,14 @@ pub enum Check {
     /// The same with the track of each critical speed: the label is the grid tracker's
     /// (NC2O between consecutive grid speeds), which at a veering can depend on the grid.
     GridIndependentCriticalTracks,
+    /// With the WOB made a table against rpm, moving one knot by one ulp moves the basis
+    /// frequencies and the Campbell roots at the grid speeds by at most [`knot_perturbation_limit`] (issue 26
+    /// item 3; on every [`KNOT_PERTURBATION_EVERY`]-th seed).
+    KnotPerturbation,
 }
 
 impl Check {
-    pub const ALL: [Check; 13] = [
+    pub const ALL: [Check; 14] = [
         Check::NoPanic,
         Check::NoHang,
         Check::OneLineError,
@@ -104,6 +130,7 @@ impl Check {
         Check::CriticalSpeedOnLine,
         Check::GridIndependentCriticalSpeeds,
         Check::GridIndependentCriticalTracks,
+        Check::KnotPerturbation,
     ];
 
     pub fn name(self) -> &'static str {
@@ -127,6 +154,7 @@ impl Check {
             Check::GridIndependentCriticalTracks => {
                 "critical speeds' tracks independent of the speed grid"
             }
+            Check::KnotPerturbation => "results continuous in a load knot (one ulp)",
         }
     }
 }
@@ -632,7 +660,124 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     }
     let halved_seconds = clock.elapsed().as_secs_f64();
     stages.push(format!("halved grid {halved_seconds:.2}"));
-    (None, failures, stages.join(", "), halved_seconds)
+    let mut extra_seconds = halved_seconds;
+    if seed % KNOT_PERTURBATION_EVERY == 0
+        && run.model.mesh.elements.len() <= KNOT_PERTURBATION_ELEMENTS
+    {
+        let mut case = run.model.case.clone();
+        case.campbell.speeds_rpm = grid;
+        let clock = Instant::now();
+        if let Some(message) = knot_perturbation(case) {
+            failures.push(Failure {
+                check: Check::KnotPerturbation,
+                message,
+            });
+        }
+        let seconds = clock.elapsed().as_secs_f64();
+        extra_seconds += seconds;
+        stages.push(format!("knot perturbation {seconds:.2}"));
+    }
+    (None, failures, stages.join(", "), extra_seconds)
+}
+
+/// The case with its WOB `W` made the table `[W, 0.9 W, 0.8 W]` over the sweep's range,
+/// swept (basis and roots at the grid speeds) as it is and with the middle knot one ulp
+/// higher: `None` when the two agree within
+/// [`knot_perturbation_limit`] (or the check does not apply: no WOB, a one-speed sweep, a
+/// wide basis, a string left free to move rigidly), else what moved.
+fn knot_perturbation(case: Case) -> Option<String> {
+    use drillstring::case::{LoadKnot, LoadTable, SpeedLoads};
+    let speeds = &case.campbell.speeds_rpm;
+    let (Some(&lo), Some(&hi)) = (speeds.first(), speeds.last()) else {
+        return None;
+    };
+    let wob = case.loads.wob;
+    let cost = (case.campbell.modes as f64).powi(3) * speeds.len() as f64;
+    if !(hi > lo) || wob <= 0.0 || cost > KNOT_PERTURBATION_COST {
+        return None;
+    }
+    let mid = 0.5 * (lo + hi);
+    let tabled = |middle: f64| {
+        let mut c = case.clone();
+        let rpm = vec![lo, mid, hi];
+        let value = vec![wob, middle, 0.8 * wob];
+        c.speed_loads = Some(SpeedLoads {
+            knots: rpm
+                .iter()
+                .zip(&value)
+                .map(|(&rpm, &wob)| LoadKnot {
+                    rpm,
+                    wob,
+                    tob: case.loads.tob,
+                })
+                .collect(),
+            wob: Some(LoadTable { rpm, value }),
+            tob: None,
+        });
+        c
+    };
+    let middle = 0.9 * wob;
+    // The basis frequencies and, at every grid speed, the Campbell roots' frequencies in
+    // increasing order (the sweep alone: the critical speeds are refined from these roots
+    // continuously, and their walks would cost seconds a case).
+    let results = |c: Case| -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
+        let mut run = Run::new(c)?;
+        run.modal()?;
+        let (Some(basis), Some(reduced)) = (&run.basis, &run.reduced) else {
+            return Err(Error::Stage("modal basis"));
+        };
+        let speeds = &run.model.case.campbell.speeds_rpm;
+        let sweep = campbell::sweep(reduced, &basis.energy, speeds, 1, &|_, _| {})?;
+        let roots = sweep
+            .iter()
+            .map(|s| {
+                let mut f: Vec<f64> = s.modes.iter().map(|m| m.frequency_hz).collect();
+                f.sort_by(f64::total_cmp);
+                f
+            })
+            .collect();
+        Ok((basis.frequencies_hz(), roots))
+    };
+    let a = match results(tabled(middle)) {
+        Ok(a) => a,
+        Err(e) if !is_solver_failure(&e) => return None,
+        Err(e) => return Some(format!("the WOB table's run failed: {e}")),
+    };
+    let b = match results(tabled(f64::from_bits(middle.to_bits() + 1))) {
+        Ok(b) => b,
+        Err(e) => return Some(format!("the run with a knot one ulp away failed: {e}")),
+    };
+    if a.0.len() != b.0.len() {
+        return Some(format!(
+            "one ulp on the knot at {mid} rpm: basis {} / {} modes",
+            a.0.len(),
+            b.0.len()
+        ));
+    }
+    // Relative, except for a root below 1e-6 of the largest at its speed (a rigid or
+    // diverging root at zero frequency, measured against that scale).
+    let rel = |x: f64, y: f64, scale: f64| (x - y).abs() / x.abs().max(y.abs()).max(1e-6 * scale);
+    let worst = |x: &[f64], y: &[f64]| {
+        let scale = x.iter().chain(y).fold(0.0f64, |m, v| m.max(v.abs()));
+        x.iter()
+            .zip(y)
+            .map(|(&p, &q)| rel(p, q, scale))
+            .fold(0.0, f64::max)
+    };
+    let basis = worst(&a.0, &b.0);
+    let (roots, at) =
+        a.1.iter()
+            .zip(&b.1)
+            .zip(&case.campbell.speeds_rpm)
+            .map(|((x, y), &rpm)| (worst(x, y), rpm))
+            .fold((0.0, 0.0), |m, v| if v.0 > m.0 { v } else { m });
+    let limit = knot_perturbation_limit(case.statics.tolerance);
+    (basis > limit || roots > limit).then(|| {
+        format!(
+            "one ulp on the knot at {mid} rpm moved the basis frequencies by {basis:.2e} and \
+             the Campbell roots by {roots:.2e} (at {at} rpm; limit {limit:.0e})"
+        )
+    })
 }
 
 /// The critical speeds of `a` (the case's grid) and `b` (the halved grid) matched one to
