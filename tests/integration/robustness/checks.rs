@@ -661,7 +661,7 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     let halved_seconds = clock.elapsed().as_secs_f64();
     stages.push(format!("halved grid {halved_seconds:.2}"));
     let mut extra_seconds = halved_seconds;
-    if seed % KNOT_PERTURBATION_EVERY == 0
+    if seed.is_multiple_of(KNOT_PERTURBATION_EVERY)
         && run.model.mesh.elements.len() <= KNOT_PERTURBATION_ELEMENTS
     {
         let mut case = run.model.case.clone();
@@ -693,7 +693,7 @@ fn knot_perturbation(case: Case) -> Option<String> {
     };
     let wob = case.loads.wob;
     let cost = (case.campbell.modes as f64).powi(3) * speeds.len() as f64;
-    if !(hi > lo) || wob <= 0.0 || cost > KNOT_PERTURBATION_COST {
+    if hi <= lo || wob <= 0.0 || cost > KNOT_PERTURBATION_COST {
         return None;
     }
     let mid = 0.5 * (lo + hi);
