@@ -30,7 +30,7 @@ use crate::statics::StaticSolution;
 use crate::Model;
 use friction::Friction;
 use integrator::GeneralizedAlpha;
-use linear::Linear;
+use linear::{Diagonals, Linear};
 use probes::{Recorder, Whirl};
 use std::time::Instant;
 use wall::{Wall, WallNode, WallState};
@@ -99,12 +99,77 @@ const MIN_RELAXATION: f64 = 1.0 / 16.0;
 /// Good steps at a halved step before it is doubled again.
 const GOOD_STEPS: usize = 4;
 
+/// Newton's stop on the residual: scaled by the inverse diagonal of the iteration matrix
+/// (an estimate of the correction it would give), below this fraction of the step's
+/// increment (docs/time-domain.md: on the paper S well a stale tangent leaves 1e-8–5e-8
+/// after one solve, a fresh one 3e-10; the outputs move by less than 4e-7 of their range
+/// from a stop at 1e-10).
+const RESIDUAL_TOLERANCE: f64 = 1e-8;
+
 /// The factorized iteration matrix and what it was made for.
 struct Iteration {
     lu: BandLu,
     h: f64,
     omega: f64,
     touching: Vec<bool>,
+    /// The wall's entries added to the linear part when it was factorized.
+    terms: Vec<(usize, usize, f64)>,
+}
+
+/// `C(Omega)` and `K(Omega)` at one speed, and both by diagonals for the residual.
+struct AtSpeed {
+    omega: f64,
+    damping: BandMatrix,
+    stiffness: BandMatrix,
+    /// `C`, `K`.
+    diagonals: [Diagonals; 2],
+}
+
+impl AtSpeed {
+    fn new(linear: &Linear, omega: f64) -> AtSpeed {
+        let (c, k) = linear.at(omega);
+        AtSpeed {
+            omega,
+            diagonals: [Diagonals::of(&c), Diagonals::of(&k)],
+            damping: c,
+            stiffness: k,
+        }
+    }
+}
+
+/// The linear part of the iteration matrix, `J = c_m M + c_c C + c_k K`, for a step and
+/// a speed, and the inverse of its diagonal (the scale of Newton's residual test).
+struct Tangent {
+    h: f64,
+    omega: f64,
+    matrix: BandMatrix,
+    inverse_diagonal: Vec<f64>,
+}
+
+impl Tangent {
+    fn new(mass: &BandMatrix, at: &AtSpeed, h: f64, [cm, cc, ck]: [f64; 3]) -> Tangent {
+        let j = mass
+            .plus_scaled(&at.damping, cc / cm)
+            .plus_scaled(&at.stiffness, ck / cm);
+        let matrix = j.plus_scaled(&j, cm - 1.0);
+        let inverse_diagonal = (0..matrix.size())
+            .map(|i| {
+                let v = matrix.get(i, i).abs();
+                // A zero diagonal: that dof is left to the correction test.
+                if v > 0.0 {
+                    1.0 / v
+                } else {
+                    1e300
+                }
+            })
+            .collect();
+        Tangent {
+            h,
+            omega: at.omega,
+            matrix,
+            inverse_diagonal,
+        }
+    }
 }
 
 /// Runs the `[simulate]` table of the case from the static equilibrium `statics`, with
@@ -176,7 +241,9 @@ pub fn simulate(
     let mut good = 0usize;
     let mut halving_level = 0u32;
     let mut iteration: Option<Iteration> = None;
-    let mut matrices: Option<(f64, BandMatrix, BandMatrix)> = None;
+    let mut speed: Option<AtSpeed> = None;
+    let mut tangent: Option<Tangent> = None;
+    let mass_diagonals = Diagonals::of(&linear.mass);
     let (mut steps, mut newton_iterations, mut factorizations, mut halvings) = (0, 0, 0, 0);
     let mut next_output = settings.output_interval;
     let mut last_progress = 0.0;
@@ -184,67 +251,130 @@ pub fn simulate(
     let mut v1 = vec![0.0; n];
     let mut a1 = vec![0.0; n];
     let mut q1 = vec![0.0; n];
+    let mut q2 = vec![0.0; n];
     let mut r = vec![0.0; n];
+    let mut d = vec![0.0; n];
     let mut xm = vec![0.0; n];
     let mut vm = vec![0.0; n];
+    let mut acc = vec![0.0; n];
+    let mut f_ext = vec![0.0; n];
+    let mut a_prev = vec![0.0; n];
+    let mut h_prev = h_nominal;
     let mut terms: Vec<(usize, usize, f64)> = Vec::new();
     let mut scale = 1e-6f64;
     let duration = settings.duration;
     let end_eps = 1e-9 * settings.output_interval;
     while t < duration - end_eps {
-        let h_step = h.min(next_output - t);
+        // The step, landing on the next output time (a step within round-off of the
+        // remaining time is the step itself, so that landing does not change the
+        // iteration matrix).
+        let remaining = next_output - t;
+        let land = remaining <= h * (1.0 + 1e-9);
+        let h_step = if land && (remaining - h).abs() > 1e-9 * h {
+            remaining
+        } else {
+            h
+        };
         let tm = t + (1.0 - method.alpha_f) * h_step;
         let omega = omega_at(tm);
         let omega_rate = (omega_at(t + h_step) - omega_at(t)) / h_step;
         let theta_m = theta + (1.0 - method.alpha_f) * h_step * 0.5 * (omega_at(t) + omega);
-        if matrices.as_ref().is_none_or(|m| m.0 != omega) {
-            let (c, k) = linear.at(omega);
-            matrices = Some((omega, c, k));
+        if speed.as_ref().is_none_or(|m| m.omega != omega) {
+            speed = Some(AtSpeed::new(&linear, omega));
         }
-        let Some((_, c, k)) = matrices.as_ref() else {
+        let Some(at) = speed.as_ref() else {
             unreachable!()
         };
-        let mut f_ext = vec![0.0; n];
+        let [cm, cc, ck] = method.coefficients(h_step);
+        if tangent
+            .as_ref()
+            .is_none_or(|j| j.h != h_step || j.omega != omega)
+        {
+            tangent = Some(Tangent::new(&linear.mass, at, h_step, [cm, cc, ck]));
+        }
+        let Some(jl) = tangent.as_ref() else {
+            unreachable!()
+        };
+        f_ext.iter_mut().for_each(|y| *y = 0.0);
         excitations.add(omega, omega_rate, theta_m, &mut f_ext);
         excitations.add_spin_inertia(&linear.mass, omega_rate, &mut f_ext);
-        // Predictor: constant acceleration.
-        for i in 0..n {
-            x1[i] = x[i] + h_step * v[i] + 0.5 * h_step * h_step * a[i];
-        }
-        let [cm, cc, ck] = method.coefficients(h_step);
         let af = method.alpha_f;
         let am = method.alpha_m;
+        // The predictor, the wall there and the residual
+        // R = M a_m + C v_m + K x_m − q_m − f_ext in one pass over the three matrices.
+        // Predictor: the acceleration extrapolated from the last two steps into Newmark's
+        // displacement (constant acceleration at the first step).
+        if steps > 0 {
+            let ratio = h_step / h_prev;
+            let b = method.beta;
+            for i in 0..n {
+                let ap = a[i] + ratio * (a[i] - a_prev[i]);
+                x1[i] = x[i] + h_step * v[i] + h_step * h_step * ((0.5 - b) * a[i] + b * ap);
+            }
+        } else {
+            for i in 0..n {
+                x1[i] = x[i] + h_step * v[i] + 0.5 * h_step * h_step * a[i];
+            }
+        }
+        method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
+        q1.iter_mut().for_each(|y| *y = 0.0);
+        terms.clear();
+        wall.add_forces(
+            &x1,
+            &v1,
+            omega,
+            &mut q1,
+            &mut state,
+            Some((ck, cc, &mut terms)),
+        );
+        for i in 0..n {
+            xm[i] = (1.0 - af) * x1[i] + af * x[i];
+            vm[i] = (1.0 - af) * v1[i] + af * v[i];
+            acc[i] = (1.0 - am) * a1[i] + am * a[i];
+        }
+        linear::mul3(
+            [&mass_diagonals, &at.diagonals[0], &at.diagonals[1]],
+            [&acc, &vm, &xm],
+            &mut r,
+        );
+        for i in 0..n {
+            r[i] -= (1.0 - af) * q1[i] + af * q0[i] + f_ext[i];
+        }
         let mut converged = false;
         let mut stale = 0usize;
         let mut last_norm = f64::INFINITY;
         let mut relax = 1.0f64;
-        let mut worst = 0usize;
         let mut reason = String::from("Newton did not converge");
         for it in 0..MAX_ITERATIONS {
-            method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
-            q1.iter_mut().for_each(|y| *y = 0.0);
+            if r.iter().any(|y| !y.is_finite()) {
+                reason = "the residual is not finite".into();
+                break;
+            }
+            // Converged when the residual, scaled by the iteration matrix's diagonal (the
+            // size of the correction it would give), is below the tolerance: no solve
+            // for the last iteration.
+            let inc = x1
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+            let estimate = r
+                .iter()
+                .zip(&jl.inverse_diagonal)
+                .fold(0.0f64, |m, (p, q)| m.max((p * q).abs()));
+            if estimate <= RESIDUAL_TOLERANCE * inc + NEWTON_FLOOR * scale {
+                converged = true;
+                break;
+            }
             let need = iteration
                 .as_ref()
                 .is_none_or(|f| f.h != h_step || f.omega != omega || stale >= STALE_ITERATIONS);
-            terms.clear();
-            wall.add_forces(
-                &x1,
-                &v1,
-                omega,
-                &mut q1,
-                &mut state,
-                Some((ck, cc, &mut terms)),
-            );
             let refactor = need
                 || iteration
                     .as_ref()
                     .is_some_and(|f| f.touching != state.touching && it == 0);
             if refactor {
-                // J = cm M + cc C + ck K, the wall's terms added as it is factorized.
-                let j = linear.mass.plus_scaled(c, cc / cm).plus_scaled(k, ck / cm);
-                let j = j.plus_scaled(&j, cm - 1.0);
                 let spare = iteration.take().map(|f| f.lu);
-                match j.lu_plus(&terms, spare) {
+                match jl.matrix.lu_plus(&terms, spare) {
                     Ok(lu) => {
                         factorizations += 1;
                         iteration = Some(Iteration {
@@ -252,6 +382,7 @@ pub fn simulate(
                             h: h_step,
                             omega,
                             touching: state.touching.clone(),
+                            terms: terms.clone(),
                         });
                         stale = 0;
                     }
@@ -261,41 +392,48 @@ pub fn simulate(
                     }
                 }
             }
-            // R = M a_m + C v_m + K x_m − q_m − f_ext.
-            for i in 0..n {
-                xm[i] = (1.0 - af) * x1[i] + af * x[i];
-                vm[i] = (1.0 - af) * v1[i] + af * v[i];
-                a1[i] = (1.0 - am) * a1[i] + am * a[i];
-            }
-            linear.mass.mul_vec_into(&a1, &mut r);
-            let cv = c.mul_vec(&vm);
-            let kx = k.mul_vec(&xm);
-            for i in 0..n {
-                r[i] = -(r[i] + cv[i] + kx[i] - (1.0 - af) * q1[i] - af * q0[i] - f_ext[i]);
-            }
-            if r.iter().any(|y| !y.is_finite()) {
-                reason = "the residual is not finite".into();
-                break;
-            }
-            worst = (0..n)
-                .max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs()))
-                .unwrap_or(0);
             let Some(f) = iteration.as_ref() else { break };
-            f.lu.solve_in_place(&mut r);
+            for i in 0..n {
+                d[i] = -r[i];
+            }
+            f.lu.solve_in_place(&mut d);
             newton_iterations += 1;
             stale += 1;
             let mut dn = 0.0f64;
-            let mut inc = 0.0f64;
             for i in 0..n {
-                r[i] *= relax;
-                x1[i] += r[i];
-                dn = dn.max(r[i].abs());
-                inc = inc.max((x1[i] - x[i]).abs());
+                d[i] *= relax;
+                x1[i] += d[i];
+                dn = dn.max(d[i].abs());
             }
             if !dn.is_finite() {
                 reason = "the correction is not finite".into();
                 break;
             }
+            method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
+            q2.iter_mut().for_each(|y| *y = 0.0);
+            terms.clear();
+            wall.add_forces(
+                &x1,
+                &v1,
+                omega,
+                &mut q2,
+                &mut state,
+                Some((ck, cc, &mut terms)),
+            );
+            // The residual at the corrected state without a product: the factorized
+            // matrix is J + W (W its wall terms), so (J + W) d = −relax R gives
+            // J d = −relax R − W d and R' = (1 − relax) R − W d − (1 − af) (q' − q).
+            for i in 0..n {
+                r[i] = (1.0 - relax) * r[i] - (1.0 - af) * (q2[i] - q1[i]);
+            }
+            for &(i, j, value) in &f.terms {
+                r[i] -= value * d[j];
+            }
+            std::mem::swap(&mut q1, &mut q2);
+            let inc = x1
+                .iter()
+                .zip(&x)
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
             if dn <= NEWTON_TOLERANCE * inc + NEWTON_FLOOR * scale {
                 converged = true;
                 break;
@@ -315,6 +453,9 @@ pub fn simulate(
             halving_level += 1;
             halvings += 1;
             if halving_level > MAX_HALVINGS {
+                let worst = (0..n)
+                    .max_by(|&i, &j| r[i].abs().total_cmp(&r[j].abs()))
+                    .unwrap_or(0);
                 let full = model.dofs.full_index.get(worst).copied().unwrap_or(0);
                 return Err(DynamicsError::NotConverged {
                     time: t,
@@ -328,10 +469,8 @@ pub fn simulate(
             good = 0;
             continue;
         }
-        // Accept: rates of the converged x1 and the wall forces there.
-        method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
-        q1.iter_mut().for_each(|y| *y = 0.0);
-        wall.add_forces(&x1, &v1, omega, &mut q1, &mut state, None);
+        // Accept: x1, its rates and the wall forces there are those of the last
+        // evaluation.
         if let Some(tol) = settings.tolerance {
             // Zienkiewicz–Xie's local error estimate h² |beta − 1/6| |a1 − a0|.
             let e = h_step
@@ -356,10 +495,12 @@ pub fn simulate(
         }
         std::mem::swap(&mut x, &mut x1);
         std::mem::swap(&mut v, &mut v1);
+        a_prev.copy_from_slice(&a);
+        h_prev = h_step;
         std::mem::swap(&mut a, &mut a1);
         std::mem::swap(&mut q0, &mut q1);
         theta += h_step * 0.5 * (omega_at(t) + omega_at(t + h_step));
-        t += h_step;
+        t = if land { next_output } else { t + h_step };
         steps += 1;
         scale = scale.max(x.iter().fold(0.0, |m, y| m.max(y.abs())));
         recorder.track(&state);
@@ -375,8 +516,15 @@ pub fn simulate(
         }
         if (t - next_output).abs() <= end_eps || t >= next_output {
             let omega_now = omega_at(t);
-            let (_, k_now) = linear.at(omega_now);
-            recorder.record(model, t, omega_now, &x, &v, &state, &linear.mass, &k_now);
+            let fresh;
+            let k_now = match speed.as_ref() {
+                Some(m) if m.omega == omega_now => &m.stiffness,
+                _ => {
+                    fresh = linear.at(omega_now).1;
+                    &fresh
+                }
+            };
+            recorder.record(model, t, omega_now, &x, &v, &state, &linear.mass, k_now);
             next_output += settings.output_interval;
             if next_output > duration {
                 next_output = duration;
@@ -436,6 +584,7 @@ fn wall_of(model: &Model, statics: &StaticSolution, settings: &SimulateSettings)
             static_force: [c.force[0], c.force[1], c.axial_friction, c.friction_torque],
             clearance: node.clearance,
             outer_radius: node.outer_radius,
+            quiet_radius: wall::quiet_radius(&law, node.clearance),
             friction: Friction {
                 static_factor: fr.0,
                 dynamic_factor: fr.1,

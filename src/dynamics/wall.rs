@@ -29,6 +29,41 @@ pub struct WallNode {
     pub clearance: f64,
     pub outer_radius: f64,
     pub friction: Friction,
+    /// Inside this radius (m) the law's force is below [`QUIET_FORCE`] times
+    /// `k_c j0` ([`quiet_radius`]): the node is off the wall and is not evaluated.
+    pub quiet_radius: f64,
+}
+
+/// The force, as a fraction of `k_c j0` (the force of a penetration equal to the
+/// clearance), below which a node off the wall is left out of an evaluation: the
+/// regularized law's tail away from the wall decays as `1/G²` and is never exactly zero;
+/// this bounds what is left out far below any residual tolerance (4e-7 N for the paper's
+/// `k_c` and pipe clearance).
+pub const QUIET_FORCE: f64 = 1e-12;
+
+/// The radius below which the contact force of `law` with clearance `j0` is below
+/// `QUIET_FORCE k_c j0` (bisection on the gap: the force grows with it), and never less
+/// than the taper's `j0 / 4`, inside which the law gives no force at all.
+pub fn quiet_radius(law: &ContactLaw, j0: f64) -> f64 {
+    let cut = QUIET_FORCE * law.stiffness * j0;
+    let taper = 0.25 * j0;
+    if law.force_magnitude(taper - j0).0 > cut {
+        return taper;
+    }
+    // The force at gap `lo` is below the cut, at `hi` above it (or `hi` = 0).
+    let (mut lo, mut hi) = (taper - j0, 0.0f64);
+    if law.force_magnitude(hi).0 <= cut {
+        return j0;
+    }
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if law.force_magnitude(mid).0 <= cut {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    j0 + lo
 }
 
 /// The wall of the whole string.
@@ -66,6 +101,17 @@ impl Wall {
             let [iu, iv, iw, irz] = n.index;
             let u = n.static_position[0] + get(x, iu);
             let w = n.static_position[1] + get(x, iv);
+            if u * u + w * w < n.quiet_radius * n.quiet_radius {
+                // Off the wall: no force (to QUIET_FORCE), the static one taken away.
+                state.normal[k] = 0.0;
+                state.touching[k] = false;
+                for (a, ia) in n.index.iter().enumerate() {
+                    if let Some(i) = ia {
+                        f[*i] -= n.static_force[a];
+                    }
+                }
+                continue;
+            }
             let c = self
                 .law
                 .evaluate_split(u, w, n.clearance, [0.0; 3], n.outer_radius);
