@@ -335,6 +335,7 @@ pub(super) struct SimulateFile {
     pub(super) kick: Option<KickFile>,
     pub(super) friction: Option<SimulateFrictionFile>,
     pub(super) spectral_radius: Option<f64>,
+    pub(super) restitution: Option<f64>,
 }
 
 /// `speed_rpm`: a number or `{ time = [...], rpm = [...] }`.

@@ -975,6 +975,9 @@ pub struct SimulateSettings {
     pub friction: SimulateFriction,
     /// The generalized-alpha integrator's spectral radius at infinite frequency.
     pub spectral_radius: f64,
+    /// The wall contact's coefficient of restitution (0 < e ≤ 1; 1: no contact damping,
+    /// MODEL.md §5 as it stands; docs/model-notes.md).
+    pub restitution: f64,
 }
 
 #[cfg(test)]

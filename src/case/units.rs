@@ -925,6 +925,7 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("simulate.friction.velocity", Plain),
     ("simulate.friction.regularization", Plain),
     ("simulate.spectral_radius", Plain),
+    ("simulate.restitution", Plain),
 ];
 
 /// Tables whose keys are names chosen by the user (`[materials.steel]`).

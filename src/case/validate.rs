@@ -635,6 +635,16 @@ fn validate_simulate(s: SimulateFile, file: &Path) -> Result<SimulateSettings, C
             format!("must be between 0 and 1, got {spectral_radius}"),
         ));
     }
+    let restitution = s.restitution.unwrap_or(1.0);
+    if !(restitution > 0.0 && restitution <= 1.0) {
+        return Err(invalid(
+            file,
+            "simulate.restitution",
+            format!(
+                "a coefficient of restitution is above 0 and at most 1 (1: no contact damping), got {restitution}"
+            ),
+        ));
+    }
     Ok(SimulateSettings {
         duration,
         output_interval,
@@ -645,6 +655,7 @@ fn validate_simulate(s: SimulateFile, file: &Path) -> Result<SimulateSettings, C
         kick,
         friction,
         spectral_radius,
+        restitution,
     })
 }
 

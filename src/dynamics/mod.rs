@@ -189,7 +189,7 @@ pub fn simulate(
     let n = model.dofs.free_count();
     let mesh = &model.mesh;
     let linear = Linear::new(model, system);
-    let wall = wall_of(model, statics, settings);
+    let wall = wall_of(model, statics, settings, &linear.mass);
     let method = GeneralizedAlpha::new(settings.spectral_radius);
     let excitations = loads::TimeLoads::new(model);
     let mut recorder = Recorder::new(model, statics, settings);
@@ -553,8 +553,14 @@ pub fn simulate(
 }
 
 /// The wall nodes of the model: every node the statics let touch, with the static
-/// contact forces and the friction law of `[simulate] friction`.
-fn wall_of(model: &Model, statics: &StaticSolution, settings: &SimulateSettings) -> Wall {
+/// contact forces, the friction law of `[simulate] friction` and the contact dashpot of
+/// `[simulate] restitution`.
+fn wall_of(
+    model: &Model,
+    statics: &StaticSolution,
+    settings: &SimulateSettings,
+    mass: &BandMatrix,
+) -> Wall {
     let dofs = &model.dofs;
     let law = ContactLaw {
         stiffness: model.case.contact.stiffness,
@@ -585,6 +591,11 @@ fn wall_of(model: &Model, statics: &StaticSolution, settings: &SimulateSettings)
             clearance: node.clearance,
             outer_radius: node.outer_radius,
             quiet_radius: wall::quiet_radius(&law, node.clearance),
+            // The node's lateral mass: the diagonal of M at u (the disk's and the added
+            // fluid mass included).
+            damping: idx(0).map_or(0.0, |i| {
+                wall::restitution_damping(settings.restitution, law.stiffness, mass.get(i, i))
+            }),
             friction: Friction {
                 static_factor: fr.0,
                 dynamic_factor: fr.1,

@@ -29,6 +29,8 @@ pub struct WallNode {
     pub clearance: f64,
     pub outer_radius: f64,
     pub friction: Friction,
+    /// N·s/m: the normal dashpot of the contact (`[simulate] restitution`, 0: none).
+    pub damping: f64,
     /// Inside this radius (m) the law's force is below [`QUIET_FORCE`] times
     /// `k_c j0` ([`quiet_radius`]): the node is off the wall and is not evaluated.
     pub quiet_radius: f64,
@@ -40,6 +42,32 @@ pub struct WallNode {
 /// this bounds what is left out far below any residual tolerance (4e-7 N for the paper's
 /// `k_c` and pipe clearance).
 pub const QUIET_FORCE: f64 = 1e-12;
+
+/// The dashpot's share of the contact, `(1 + tanh(pi lambda G)) / 2`, and its derivative
+/// in G: the law's own smoothing of the step at `G = 0` over `1/lambda`, decaying
+/// exponentially away from the wall (the atan of the law's stiffness decays as `1/G`,
+/// which would leave a dashpot acting millimetres off the wall).
+pub fn contact_activation(lambda: f64, gap: f64) -> (f64, f64) {
+    let x = std::f64::consts::PI * lambda * gap;
+    let t = x.tanh();
+    (
+        0.5 * (1.0 + t),
+        0.5 * std::f64::consts::PI * lambda * (1.0 - t * t),
+    )
+}
+
+/// The dashpot `c = 2 ζ sqrt(k m)` of a linear spring–dashpot contact of stiffness `k`
+/// and mass `m` whose coefficient of restitution is `e`: `ζ = −ln e / sqrt(π² + ln² e)`
+/// (the half-cycle of the damped oscillator, e.g. Stronge, *Impact Mechanics*, 2000, or
+/// Goldsmith, *Impact*, 1960); 0 for `e = 1`.
+pub fn restitution_damping(e: f64, k: f64, m: f64) -> f64 {
+    if e >= 1.0 {
+        return 0.0;
+    }
+    let l = e.ln();
+    let zeta = -l / (std::f64::consts::PI.powi(2) + l * l).sqrt();
+    2.0 * zeta * (k * m).sqrt()
+}
 
 /// The radius below which the contact force of `law` with clearance `j0` is below
 /// `QUIET_FORCE k_c j0` (bisection on the gap: the force grows with it), and never less
@@ -115,7 +143,6 @@ impl Wall {
             let c = self
                 .law
                 .evaluate_split(u, w, n.clearance, [0.0; 3], n.outer_radius);
-            state.normal[k] = c.normal_force;
             state.touching[k] = c.gap > 0.0;
             let mut q = [c.force[0], c.force[1], 0.0, 0.0];
             // dQ/d(u, v) (4×2) and dQ/d(u', v', w', rz') (4×4).
@@ -127,9 +154,50 @@ impl Wall {
                 }
             }
             let r = u.hypot(w);
+            // The normal force N with the contact dashpot, and dN/d(u, v), dN/d(u', v').
+            let mut nf = c.normal_force;
+            let mut dn_dx = if r > 0.0 {
+                [
+                    (u * c.normal_stiffness[0][0] + w * c.normal_stiffness[1][0]) / r,
+                    (u * c.normal_stiffness[0][1] + w * c.normal_stiffness[1][1]) / r,
+                ]
+            } else {
+                [0.0; 2]
+            };
+            let mut dn_dv = [0.0; 2];
+            if n.damping > 0.0 && nf > 0.0 && r > 0.0 {
+                let er = [u / r, w / r];
+                let et = [-er[1], er[0]];
+                let (vu, vv) = (get(v, iu), get(v, iv));
+                let radial = vu * er[0] + vv * er[1];
+                let tangential = vu * et[0] + vv * et[1];
+                let (on, don) = contact_activation(self.law.regularization, c.gap);
+                let fd = n.damping * on * radial;
+                if nf + fd > 0.0 {
+                    nf += fd;
+                    q[0] -= fd * er[0];
+                    q[1] -= fd * er[1];
+                    // d radial / d(u, v) = tangential e_t / r; d e_r / d(u, v) = e_t e_t^T / r.
+                    for b in 0..2 {
+                        let dfd = n.damping * (don * radial * er[b] + on * tangential * et[b] / r);
+                        dn_dx[b] += dfd;
+                        dn_dv[b] = n.damping * on * er[b];
+                        for a in 0..2 {
+                            dq_dx[a][b] -= dfd * er[a] + fd * et[a] * et[b] / r;
+                            dq_dv[a][b] -= dn_dv[b] * er[a];
+                        }
+                    }
+                } else {
+                    // The dashpot does not pull: no normal force while it would.
+                    nf = 0.0;
+                    q = [0.0; 4];
+                    dq_dx = [[0.0; 2]; 4];
+                    dn_dx = [0.0; 2];
+                }
+            }
+            state.normal[k] = nf;
             let fric = &n.friction;
-            if c.normal_force > 0.0 && r > 0.0 && fric.static_factor.max(fric.dynamic_factor) > 0.0
-            {
+            if nf > 0.0 && r > 0.0 && fric.static_factor.max(fric.dynamic_factor) > 0.0 {
                 let er = [u / r, w / r];
                 let et = [-er[1], er[0]];
                 let re = n.outer_radius;
@@ -137,7 +205,6 @@ impl Wall {
                 let sz = get(v, iw);
                 let speed = st.hypot(sz);
                 let (g, dmu) = fric.ratio(speed);
-                let nf = c.normal_force;
                 let (ft, fz) = (-nf * g * st, -nf * g * sz);
                 q[0] += ft * et[0];
                 q[1] += ft * et[1];
@@ -166,15 +233,20 @@ impl Wall {
                                 s += bm[i][a] * dfds[a][b] * bm[j][b];
                             }
                         }
-                        dq_dv[i][j] = s;
+                        dq_dv[i][j] += s;
                     }
                 }
-                // Through N: dN/d(u, v) = e_r^T (−dFn/d(u, v)).
-                let dn = [
-                    er[0] * c.normal_stiffness[0][0] + er[1] * c.normal_stiffness[1][0],
-                    er[0] * c.normal_stiffness[0][1] + er[1] * c.normal_stiffness[1][1],
-                ];
+                // Through N: dN/d(u, v) = e_r^T (−dFn/d(u, v)) plus the dashpot's, and
+                // its dN/d(u', v').
+                let dn = dn_dx;
                 let per_n = [-g * st, -g * sz];
+                for b in 0..2 {
+                    let (dft, dfz) = (per_n[0] * dn_dv[b], per_n[1] * dn_dv[b]);
+                    dq_dv[0][b] += et[0] * dft;
+                    dq_dv[1][b] += et[1] * dft;
+                    dq_dv[2][b] += dfz;
+                    dq_dv[3][b] += re * dft;
+                }
                 // Through the direction: d e_t / d(u, v) = −e_r e_t^T / r, so
                 // d s_t / d(u, v) = −((u', v')·e_r) e_t^T / r.
                 let radial_rate = get(v, iu) * er[0] + get(v, iv) * er[1];
@@ -199,7 +271,7 @@ impl Wall {
                 }
             }
             if let Some((cx, cv, terms)) = jacobian.as_mut() {
-                if c.normal_force == 0.0 {
+                if nf == 0.0 {
                     continue;
                 }
                 for (a, ia) in n.index.iter().enumerate() {

@@ -58,9 +58,14 @@ pub const HOLE: f64 = 0.07;
 
 /// The case with friction `mu` and step `h`.
 pub fn case(mu: f64, h: f64, duration: f64) -> Case {
+    case_with(mu, h, duration, "")
+}
+
+/// [`case`] with more lines in its `[simulate]` table.
+pub fn case_with(mu: f64, h: f64, duration: f64, simulate: &str) -> Case {
     let tables = format!(
         "[simulate]\nduration = {duration:e}\ntime_step = {h:e}\noutput_interval = 2e-4\n\
-         speed_rpm = {RPM:?}\nprobes = [0.5]\nkick = {{ at = 0.5, velocity = 20.0 }}\n"
+         speed_rpm = {RPM:?}\nprobes = [0.5]\nkick = {{ at = 0.5, velocity = 20.0 }}\n{simulate}"
     );
     let text = jeffcott::case_text("rubbing_rotor", 2, 2.0 * ZETA * natural(), &tables)
         .replace(
