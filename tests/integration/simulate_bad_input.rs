@@ -45,6 +45,16 @@ fn check_refuses_bad_simulate_values_naming_the_key() {
             &["simulate.spectral_radius"][..],
         ),
         (
+            "restitution",
+            "duration = 0.1\nspeed_rpm = 100.0\nrestitution = 0.0",
+            &["simulate.restitution", "restitution"][..],
+        ),
+        (
+            "restitution above 1",
+            "duration = 0.1\nspeed_rpm = 100.0\nrestitution = 1.2",
+            &["simulate.restitution"][..],
+        ),
+        (
             "table",
             "duration = 0.1\nspeed_rpm = { time = [0.0, 0.0], rpm = [0.0, 60.0] }",
             &["simulate.speed_rpm.time[2]", "increasing"][..],

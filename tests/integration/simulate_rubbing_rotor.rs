@@ -43,8 +43,8 @@
 //! −6.3e-4, −5.7e-4), N = 48.1, 48.1, 48.6 kN; μ = 0.02, 0.03: the contact lost, a
 //! decaying backward whirl at ω_n (62.4 Hz); μ = 0: no whirl. The rolling threshold from
 //! this kick lies between 0.03 and 0.05, around μ_roll = 0.041 of the dry-whirl
-//! condition. (With the disk's spin left free on the light shaft, the torsion and the
-//! friction couple: docs/time-domain.md.)
+//! condition. With the disk's spin left free on the light shaft (the last test) the disk
+//! does not roll from this kick: it leaves the wall and whirls at its natural frequency.
 
 use crate::common::jeffcott::{self, natural, stiffness, MASS, ZETA};
 use drillstring::case::Case;
@@ -63,6 +63,12 @@ pub fn case(mu: f64, h: f64, duration: f64) -> Case {
 
 /// [`case`] with more lines in its `[simulate]` table.
 pub fn case_with(mu: f64, h: f64, duration: f64, simulate: &str) -> Case {
+    rotor(mu, h, duration, simulate, true)
+}
+
+/// The rubbing rotor, its disk's spin held at Ω by the drive (`spin_held`) or free on the
+/// shaft's torsion.
+pub fn rotor(mu: f64, h: f64, duration: f64, simulate: &str, spin_held: bool) -> Case {
     let tables = format!(
         "[simulate]\nduration = {duration:e}\ntime_step = {h:e}\noutput_interval = 2e-4\n\
          speed_rpm = {RPM:?}\nprobes = [0.5]\nkick = {{ at = 0.5, velocity = 20.0 }}\n{simulate}"
@@ -82,10 +88,14 @@ pub fn case_with(mu: f64, h: f64, duration: f64, simulate: &str) -> Case {
         "polar_inertia = 6.25e-3\ndiametral_inertia = 3.125e-3\nmass = 20",
     );
     // The drive holds the disk's spin at Ω (the classical rubbing rotor's assumption).
-    let text = text.replace(
-        "[[disks]]",
-        "[[constraints]]\nat = 0.5\ndofs = [\"rz\"]\n[[disks]]",
-    );
+    let text = if spin_held {
+        text.replace(
+            "[[disks]]",
+            "[[constraints]]\nat = 0.5\ndofs = [\"rz\"]\n[[disks]]",
+        )
+    } else {
+        text
+    };
     let text = text.replace("[[excitations]]", "[[dropped]]");
     let text: String = {
         // No unbalance: the kick alone.
@@ -150,4 +160,40 @@ fn with_friction_the_disk_rolls_backward_at_omega_d_over_clearance() {
             assert_ne!(wh.kind, WhirlKind::Backward);
         }
     }
+}
+
+/// The disk's spin free on the shaft's torsion (the `rz` constraint left out; the thin
+/// disk's J = M R²/2 = 6.25e-3 kg·m²), μ = 0.1, the same kick. What used to give a
+/// backward whirl at −318 Hz (four times the rolling speed, 73 MN contact forces) at
+/// h = 1e-4 s was the step: the impacts of the kick (8 MN, the contact's half-period
+/// `π sqrt(M/k_c)` = 1.4e-4 s) are not resolved at 1e-4 s, and at 1e-4 and 5e-5 s the
+/// outcome still depends on the step (rolling at −99.9 Hz or not). From 2.5e-5 s on,
+/// every step gives the same: the light disk's spin takes up the friction impulse, the
+/// disk leaves the wall and whirls backward at its natural frequency `ω_n / 2π` =
+/// 62.41 Hz, decaying (ζ = 0.02), its contact force 0 at the end (docs/time-domain.md).
+/// Tolerance: 1 % between h = 2.5e-5 and 1.25e-5 s, and 1 % on `ω_n` (the whirl is
+/// measured over the last half of the run, the orbit's radius decaying by `e^{−ζ ω_n t}`:
+/// the frequency of the damped whirl is `ω_n sqrt(1 − ζ²)`, −2e-4 from `ω_n`).
+#[test]
+fn with_the_disk_spin_free_the_disk_leaves_the_wall_and_whirls_at_its_natural_frequency() {
+    let run = |h: f64| {
+        let mut run = Run::new(rotor(0.1, h, 0.6, "", false)).expect("run");
+        run.simulate(&|_, _, _| {}).expect("simulate").clone()
+    };
+    let (coarse, fine) = (run(2.5e-5), run(1.25e-5));
+    let expected = -natural() / (2.0 * std::f64::consts::PI);
+    let (wc, wf) = (coarse.whirl[0].frequency_hz, fine.whirl[0].frequency_hz);
+    let last = fine.probes[0].contact_force.len() - 1;
+    println!(
+        "spin free, mu = 0.1: whirl {:?} {wc:.3} Hz at 2.5e-5 s, {:?} {wf:.3} Hz at 1.25e-5 s \
+         (omega_n {expected:.3} Hz); final contact force {:.1} N; max {:.3e} N",
+        coarse.whirl[0].kind,
+        fine.whirl[0].kind,
+        fine.probes[0].contact_force[last],
+        fine.max_contact_force
+    );
+    assert_eq!(fine.whirl[0].kind, WhirlKind::Backward);
+    assert!((wf / wc - 1.0).abs() < 0.01);
+    assert!((wf / expected - 1.0).abs() < 0.01);
+    assert_eq!(fine.probes[0].contact_force[last], 0.0);
 }
