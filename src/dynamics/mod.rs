@@ -88,11 +88,6 @@ pub struct Simulation {
 const MAX_HALVINGS: u32 = 14;
 /// Newton iterations of a step, all factorizations together.
 const MAX_ITERATIONS: usize = 40;
-/// Solves beyond the first of each step, summed since the last factorization, after
-/// which the next step makes a new one: a factorization costs about as much as six
-/// solves (docs/time-domain.md), so a tangent that has gone stale enough to cost a
-/// second solve a step is renewed after six such steps.
-const EXTRA_SOLVES: usize = 6;
 /// Iterations with one factorization before it is refreshed.
 const STALE_ITERATIONS: usize = 6;
 /// Newton's stop: the correction below this fraction of the step's increment, or below
@@ -263,7 +258,6 @@ pub fn simulate(
     let mut vm = vec![0.0; n];
     let mut acc = vec![0.0; n];
     let mut f_ext = vec![0.0; n];
-    let mut extra_solves = 0usize;
     let mut a_prev = vec![0.0; n];
     let mut h_prev = h_nominal;
     let mut terms: Vec<(usize, usize, f64)> = Vec::new();
@@ -371,10 +365,9 @@ pub fn simulate(
                 converged = true;
                 break;
             }
-            let need = (it == 0 && extra_solves >= EXTRA_SOLVES)
-                || iteration
-                    .as_ref()
-                    .is_none_or(|f| f.h != h_step || f.omega != omega || stale >= STALE_ITERATIONS);
+            let need = iteration
+                .as_ref()
+                .is_none_or(|f| f.h != h_step || f.omega != omega || stale >= STALE_ITERATIONS);
             let refactor = need
                 || iteration
                     .as_ref()
@@ -384,7 +377,6 @@ pub fn simulate(
                 match jl.matrix.lu_plus(&terms, spare) {
                     Ok(lu) => {
                         factorizations += 1;
-                        extra_solves = 0;
                         iteration = Some(Iteration {
                             lu,
                             h: h_step,
@@ -406,9 +398,6 @@ pub fn simulate(
             }
             f.lu.solve_in_place(&mut d);
             newton_iterations += 1;
-            if it > 0 {
-                extra_solves += 1;
-            }
             stale += 1;
             let mut dn = 0.0f64;
             for i in 0..n {
