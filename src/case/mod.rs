@@ -977,6 +977,9 @@ pub struct SimulateSettings {
     pub friction: SimulateFriction,
     /// The generalized-alpha integrator's spectral radius at infinite frequency.
     pub spectral_radius: f64,
+    /// The wall contact's coefficient of restitution (0 < e ≤ 1; 1: no contact damping,
+    /// MODEL.md §5 as it stands; docs/model-notes.md).
+    pub restitution: f64,
     /// `[simulate] top`: how the top turns (`speed` holds the schedule `speed`).
     pub top: TopDrive,
     /// `[simulate] bit` (`None`: the case's WOB and TOB held constant, as issue 28's).

@@ -926,6 +926,7 @@ pub const KEYS: &[(&str, KeyKind)] = &[
     ("simulate.friction.velocity", Plain),
     ("simulate.friction.regularization", Plain),
     ("simulate.spectral_radius", Plain),
+    ("simulate.restitution", Plain),
     ("simulate.top.inertia", Q(Quantity::Inertia)),
     ("simulate.top.kp", Q(Quantity::TorsionalDamping)),
     ("simulate.top.ki", Q(Quantity::TorsionalStiffness)),

@@ -52,6 +52,28 @@ pub const PENETRATION_LIMIT_M: f64 = 5e-3;
 /// (`StaticSolution::residual_floor`) is above it.
 pub const STATIC_RESIDUAL: f64 = 1e-7;
 
+/// The knot-perturbation check runs on the seeds that are multiples of this (it solves
+/// the statics and basis of three knots and two more Campbell sweeps).
+pub const KNOT_PERTURBATION_EVERY: u64 = 5;
+
+/// The knot-perturbation check runs where `modes³ × speeds` is at most this (the common
+/// basis of three knots is up to three times as wide, and the dense eigenproblem costs
+/// its cube: a 27th of the generator's bound) and on strings of at most
+/// [`KNOT_PERTURBATION_ELEMENTS`] elements (it solves six statics), so that it adds a few
+/// seconds to a case at most and the CI sample's cases stay within its kill limit.
+pub const KNOT_PERTURBATION_COST: f64 = 7.4e4;
+pub const KNOT_PERTURBATION_ELEMENTS: usize = 1000;
+
+/// How far (relative) the basis frequencies and the Campbell roots may move when one knot of
+/// the WOB table moves by one ulp: ten times the case's `[static] tolerance`, at least
+/// 1e-7. The knots' statics stop within their tolerance or at their round-off floor (an
+/// input an ulp away moves the S well example's results by 9e-9 with a tolerance of
+/// 1e-8: tests/integration/continuity_in_the_loads.rs); a discontinuity (a basis choice or
+/// contact set flipping) moves them by far more (1e-6 to 1e-4 in issue 26).
+pub fn knot_perturbation_limit(static_tolerance: f64) -> f64 {
+    (10.0 * static_tolerance).max(1e-7)
+}
+
 /// What can go wrong with a case.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Check {
@@ -87,10 +109,33 @@ pub enum Check {
     /// The same with the track of each critical speed: the label is the grid tracker's
     /// (NC2O between consecutive grid speeds), which at a veering can depend on the grid.
     GridIndependentCriticalTracks,
+    /// Compression family: every operation converged (residual within the acceptance),
+    /// or ended in a lock-up the continuation located, or loads nothing holds.
+    Converged,
+    /// Compression family: no element whose axial force is a tension is buckled.
+    TensionNotBuckled,
+    /// Compression family: the surface torque of a rotating operation is at least its
+    /// torque at the bit.
+    TorqueAtLeastTob,
+    /// Compression family: the `friction_force` column of `static_nodes.csv` sums to
+    /// `Σ μ N` (every contact carries its whole friction).
+    FrictionColumn,
+    /// Compression family: pick-up minus slack-off hook load is the axial friction of
+    /// both (`compression::DRAG_RELATIVE`).
+    DragIsFriction,
+    /// Compression family: where nothing is buckled the stiff string's hook load is the
+    /// soft string's within `compression::STIFF_SOFT_RELATIVE`.
+    StiffNearSoft,
+    /// Compression family: each static solve under `compression::SOLVE_SECONDS`.
+    SolveTime,
+    /// With the WOB made a table against rpm, moving one knot by one ulp moves the basis
+    /// frequencies and the Campbell roots at the grid speeds by at most [`knot_perturbation_limit`] (issue 26
+    /// item 3; on every [`KNOT_PERTURBATION_EVERY`]-th seed).
+    KnotPerturbation,
 }
 
 impl Check {
-    pub const ALL: [Check; 13] = [
+    pub const ALL: [Check; 14] = [
         Check::NoPanic,
         Check::NoHang,
         Check::OneLineError,
@@ -104,10 +149,33 @@ impl Check {
         Check::CriticalSpeedOnLine,
         Check::GridIndependentCriticalSpeeds,
         Check::GridIndependentCriticalTracks,
+        Check::KnotPerturbation,
+    ];
+
+    /// The checks of the compression family (`compression::judge`).
+    pub const COMPRESSION: [Check; 11] = [
+        Check::NoPanic,
+        Check::NoHang,
+        Check::OneLineError,
+        Check::Converged,
+        Check::Finite,
+        Check::TensionNotBuckled,
+        Check::TorqueAtLeastTob,
+        Check::FrictionColumn,
+        Check::DragIsFriction,
+        Check::StiffNearSoft,
+        Check::SolveTime,
     ];
 
     pub fn name(self) -> &'static str {
         match self {
+            Check::Converged => "converged, or lock-up / a clear error",
+            Check::TensionNotBuckled => "no element in tension buckled",
+            Check::TorqueAtLeastTob => "surface torque >= TOB when rotating",
+            Check::FrictionColumn => "friction_force column sums to Σ μ N",
+            Check::DragIsFriction => "pick-up - slack-off = axial friction of both",
+            Check::StiffNearSoft => "stiff hook load near the soft one where nothing buckles",
+            Check::SolveTime => "each static solve <= 5 s",
             Check::NoPanic => "no panic",
             Check::NoHang => "no hang (<= 10 s)",
             Check::OneLineError => "one-line error",
@@ -127,6 +195,7 @@ impl Check {
             Check::GridIndependentCriticalTracks => {
                 "critical speeds' tracks independent of the speed grid"
             }
+            Check::KnotPerturbation => "results continuous in a load knot (one ulp)",
         }
     }
 }
@@ -163,6 +232,27 @@ impl CaseResult {
 /// Env var that makes `robustness_child` judge one seed and print its result.
 pub const CHILD_SEED: &str = "ROBUSTNESS_CHILD_SEED";
 
+/// Env var naming the family of the child's seed (`compression`; else the mixed one).
+pub const CHILD_FAMILY: &str = "ROBUSTNESS_CHILD_FAMILY";
+
+/// The two generators: the mixed one (`generator::generate`: drilling strings and
+/// rotors, the whole pipeline) and the compression family (`generator::compression`:
+/// the statics of every operation, `compression::judge`), each with its own seeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    Mixed,
+    Compression,
+}
+
+impl Family {
+    fn name(self) -> &'static str {
+        match self {
+            Family::Mixed => "mixed",
+            Family::Compression => "compression",
+        }
+    }
+}
+
 /// Marker of the child's result line on its stdout.
 const RESULT_MARK: &str = "ROBUSTNESS-RESULT ";
 
@@ -170,6 +260,16 @@ const RESULT_MARK: &str = "ROBUSTNESS-RESULT ";
 /// a panic, an abort or a stack overflow is an outcome, and a hang is killed after
 /// `kill_after` instead of holding a core for the rest of the suite.
 pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResult {
+    run_case_in(Family::Mixed, seed, description, kill_after)
+}
+
+/// [`run_case`] for a seed of `family`.
+pub fn run_case_in(
+    family: Family,
+    seed: u64,
+    description: &str,
+    kill_after: Duration,
+) -> CaseResult {
     let clock = Instant::now();
     let mut result = CaseResult {
         seed,
@@ -188,6 +288,7 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
             "--test-threads=1",
         ])
         .env(CHILD_SEED, seed.to_string())
+        .env(CHILD_FAMILY, family.name())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -230,10 +331,28 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
         .find_map(|l| l.find(RESULT_MARK).map(|i| &l[i + RESULT_MARK.len()..]))
         .and_then(|json| serde_json::from_str::<serde_json::Value>(json).ok());
     match (killed, parsed) {
-        (true, _) => result.failures.push(Failure {
-            check: Check::NoHang,
-            message: format!("still running after {} s (killed)", kill_after.as_secs()),
-        }),
+        (true, _) => {
+            // The compression family's child says which operation it was solving.
+            let last = |mark: &str| {
+                out.lines()
+                    .filter_map(|l| l.find(mark).map(|i| l[i + mark.len()..].to_string()))
+                    .collect::<Vec<_>>()
+            };
+            let solving = last(super::compression::SOLVING);
+            let solved = last(super::compression::SOLVED);
+            result.stages = solved.join(", ");
+            result.failures.push(Failure {
+                check: Check::NoHang,
+                message: format!(
+                    "still running after {} s (killed){}",
+                    kill_after.as_secs(),
+                    match solving.last() {
+                        Some(op) if solving.len() > solved.len() => format!(" solving {op}"),
+                        _ => String::new(),
+                    }
+                ),
+            })
+        }
         (false, Some(v)) => {
             result.error = v["error"].as_str().map(str::to_string);
             result.stages = v["stages"].as_str().unwrap_or("").to_string();
@@ -245,6 +364,7 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
             for f in v["failures"].as_array().into_iter().flatten() {
                 let check = Check::ALL
                     .into_iter()
+                    .chain(Check::COMPRESSION)
                     .find(|c| Some(c.name()) == f["check"].as_str())
                     .unwrap_or(Check::NoPanic);
                 result.failures.push(Failure {
@@ -285,9 +405,21 @@ pub fn run_case(seed: u64, description: &str, kill_after: Duration) -> CaseResul
 /// The child's side: judges case `seed` under `catch_unwind` and prints the result
 /// line (the parent reads it).
 pub fn child(seed: u64) {
-    let case = super::generator::generate(seed);
+    let compression = std::env::var(CHILD_FAMILY).as_deref() == Ok(Family::Compression.name());
+    let case = if compression {
+        super::generator::compression(seed)
+    } else {
+        super::generator::generate(seed)
+    };
     let clock = Instant::now();
-    let outcome = std::panic::catch_unwind(|| judge(seed, &case.toml));
+    let outcome = std::panic::catch_unwind(|| {
+        if compression {
+            let (error, failures, stages) = super::compression::judge(seed, &case.toml);
+            (error, failures, stages, 0.0)
+        } else {
+            judge(seed, &case.toml)
+        }
+    });
     let seconds = clock.elapsed().as_secs_f64();
     let value = match outcome {
         Ok((error, failures, stages, check_seconds)) => serde_json::json!({
@@ -320,11 +452,11 @@ pub fn child(seed: u64) {
 }
 
 /// `x <= limit`, false for a NaN (so that a NaN fails the check).
-fn within(x: f64, limit: f64) -> bool {
+pub fn within(x: f64, limit: f64) -> bool {
     x <= limit
 }
 
-fn first_line(s: &str) -> String {
+pub fn first_line(s: &str) -> String {
     s.lines().next().unwrap_or("").to_string()
 }
 
@@ -632,7 +764,124 @@ fn judge(seed: u64, toml: &str) -> (Option<String>, Vec<Failure>, String, f64) {
     }
     let halved_seconds = clock.elapsed().as_secs_f64();
     stages.push(format!("halved grid {halved_seconds:.2}"));
-    (None, failures, stages.join(", "), halved_seconds)
+    let mut extra_seconds = halved_seconds;
+    if seed.is_multiple_of(KNOT_PERTURBATION_EVERY)
+        && run.model.mesh.elements.len() <= KNOT_PERTURBATION_ELEMENTS
+    {
+        let mut case = run.model.case.clone();
+        case.campbell.speeds_rpm = grid;
+        let clock = Instant::now();
+        if let Some(message) = knot_perturbation(case) {
+            failures.push(Failure {
+                check: Check::KnotPerturbation,
+                message,
+            });
+        }
+        let seconds = clock.elapsed().as_secs_f64();
+        extra_seconds += seconds;
+        stages.push(format!("knot perturbation {seconds:.2}"));
+    }
+    (None, failures, stages.join(", "), extra_seconds)
+}
+
+/// The case with its WOB `W` made the table `[W, 0.9 W, 0.8 W]` over the sweep's range,
+/// swept (basis and roots at the grid speeds) as it is and with the middle knot one ulp
+/// higher: `None` when the two agree within
+/// [`knot_perturbation_limit`] (or the check does not apply: no WOB, a one-speed sweep, a
+/// wide basis, a string left free to move rigidly), else what moved.
+fn knot_perturbation(case: Case) -> Option<String> {
+    use drillstring::case::{LoadKnot, LoadTable, SpeedLoads};
+    let speeds = &case.campbell.speeds_rpm;
+    let (Some(&lo), Some(&hi)) = (speeds.first(), speeds.last()) else {
+        return None;
+    };
+    let wob = case.loads.wob;
+    let cost = (case.campbell.modes as f64).powi(3) * speeds.len() as f64;
+    if hi <= lo || wob <= 0.0 || cost > KNOT_PERTURBATION_COST {
+        return None;
+    }
+    let mid = 0.5 * (lo + hi);
+    let tabled = |middle: f64| {
+        let mut c = case.clone();
+        let rpm = vec![lo, mid, hi];
+        let value = vec![wob, middle, 0.8 * wob];
+        c.speed_loads = Some(SpeedLoads {
+            knots: rpm
+                .iter()
+                .zip(&value)
+                .map(|(&rpm, &wob)| LoadKnot {
+                    rpm,
+                    wob,
+                    tob: case.loads.tob,
+                })
+                .collect(),
+            wob: Some(LoadTable { rpm, value }),
+            tob: None,
+        });
+        c
+    };
+    let middle = 0.9 * wob;
+    // The basis frequencies and, at every grid speed, the Campbell roots' frequencies in
+    // increasing order (the sweep alone: the critical speeds are refined from these roots
+    // continuously, and their walks would cost seconds a case).
+    let results = |c: Case| -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
+        let mut run = Run::new(c)?;
+        run.modal()?;
+        let (Some(basis), Some(reduced)) = (&run.basis, &run.reduced) else {
+            return Err(Error::Stage("modal basis"));
+        };
+        let speeds = &run.model.case.campbell.speeds_rpm;
+        let sweep = campbell::sweep(reduced, &basis.energy, speeds, 1, &|_, _| {})?;
+        let roots = sweep
+            .iter()
+            .map(|s| {
+                let mut f: Vec<f64> = s.modes.iter().map(|m| m.frequency_hz).collect();
+                f.sort_by(f64::total_cmp);
+                f
+            })
+            .collect();
+        Ok((basis.frequencies_hz(), roots))
+    };
+    let a = match results(tabled(middle)) {
+        Ok(a) => a,
+        Err(e) if !is_solver_failure(&e) => return None,
+        Err(e) => return Some(format!("the WOB table's run failed: {e}")),
+    };
+    let b = match results(tabled(f64::from_bits(middle.to_bits() + 1))) {
+        Ok(b) => b,
+        Err(e) => return Some(format!("the run with a knot one ulp away failed: {e}")),
+    };
+    if a.0.len() != b.0.len() {
+        return Some(format!(
+            "one ulp on the knot at {mid} rpm: basis {} / {} modes",
+            a.0.len(),
+            b.0.len()
+        ));
+    }
+    // Relative, except for a root below 1e-6 of the largest at its speed (a rigid or
+    // diverging root at zero frequency, measured against that scale).
+    let rel = |x: f64, y: f64, scale: f64| (x - y).abs() / x.abs().max(y.abs()).max(1e-6 * scale);
+    let worst = |x: &[f64], y: &[f64]| {
+        let scale = x.iter().chain(y).fold(0.0f64, |m, v| m.max(v.abs()));
+        x.iter()
+            .zip(y)
+            .map(|(&p, &q)| rel(p, q, scale))
+            .fold(0.0, f64::max)
+    };
+    let basis = worst(&a.0, &b.0);
+    let (roots, at) =
+        a.1.iter()
+            .zip(&b.1)
+            .zip(&case.campbell.speeds_rpm)
+            .map(|((x, y), &rpm)| (worst(x, y), rpm))
+            .fold((0.0, 0.0), |m, v| if v.0 > m.0 { v } else { m });
+    let limit = knot_perturbation_limit(case.statics.tolerance);
+    (basis > limit || roots > limit).then(|| {
+        format!(
+            "one ulp on the knot at {mid} rpm moved the basis frequencies by {basis:.2e} and \
+             the Campbell roots by {roots:.2e} (at {at} rpm; limit {limit:.0e})"
+        )
+    })
 }
 
 /// The critical speeds of `a` (the case's grid) and `b` (the halved grid) matched one to
@@ -717,7 +966,7 @@ fn pipeline(file: &str, toml: &str) -> Result<Run, Error> {
 /// A solver that gave up on a case the validation accepted: Newton, the eigensolver,
 /// the Sturm check. An input the case checks reject, or loads that nothing holds, are
 /// the user's to mend, not failures of the program.
-fn is_solver_failure(e: &Error) -> bool {
+pub fn is_solver_failure(e: &Error) -> bool {
     match e {
         Error::Static(StaticError::Unheld { .. }) => false,
         Error::Static(_)
@@ -732,7 +981,7 @@ fn is_solver_failure(e: &Error) -> bool {
     }
 }
 
-fn is_non_finite_token(t: &str) -> bool {
+pub fn is_non_finite_token(t: &str) -> bool {
     let lower = t.trim_matches('"').to_ascii_lowercase();
     matches!(
         lower.as_str(),
