@@ -360,25 +360,15 @@ pub fn simulate(
             }
         }
         method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
-        q1.iter_mut().for_each(|y| *y = 0.0);
-        terms.clear();
-        wall.add_forces(
-            &x1,
-            &v1,
-            omega,
+        if let Some(s) = nonlinear_forces(
+            (&wall, bit.as_ref()),
+            (t1, theta1, omega1, omega),
+            (&x1, &v1),
             &mut q1,
             &mut state,
-            Some((ck, cc, &mut terms)),
-        );
-        if let Some(b) = bit.as_ref() {
-            bit_trial = b.add_forces(
-                t1,
-                (theta1, omega1),
-                &x1,
-                &v1,
-                &mut q1,
-                Some((ck, cc, &mut terms)),
-            );
+            (ck, cc, &mut terms),
+        ) {
+            bit_trial = s;
         }
         for i in 0..n {
             xm[i] = (1.0 - af) * x1[i] + af * x[i];
@@ -463,25 +453,15 @@ pub fn simulate(
                 break;
             }
             method.rates(h_step, (&x, &v, &a), &x1, &mut v1, &mut a1);
-            q2.iter_mut().for_each(|y| *y = 0.0);
-            terms.clear();
-            wall.add_forces(
-                &x1,
-                &v1,
-                omega,
+            if let Some(s) = nonlinear_forces(
+                (&wall, bit.as_ref()),
+                (t1, theta1, omega1, omega),
+                (&x1, &v1),
                 &mut q2,
                 &mut state,
-                Some((ck, cc, &mut terms)),
-            );
-            if let Some(b) = bit.as_ref() {
-                bit_trial = b.add_forces(
-                    t1,
-                    (theta1, omega1),
-                    &x1,
-                    &v1,
-                    &mut q2,
-                    Some((ck, cc, &mut terms)),
-                );
+                (ck, cc, &mut terms),
+            ) {
+                bit_trial = s;
             }
             // The residual at the corrected state without a product: the factorized
             // matrix is J + W (W its wall and bit terms), so (J + W) d = −relax R gives
@@ -625,6 +605,24 @@ pub fn simulate(
         .filter(|b| b.mode != crate::case::BitMode::OffBottom);
     sim.stick_slip = measures::measure(&sim, 0.5 * duration, on_bottom.map(|b| b.radius));
     Ok(sim)
+}
+
+/// The wall's and the bit's forces at `(x, v)` into `q` (cleared first) and their tangent
+/// terms into `terms` (cleared first), at time `t` with the bit turned to `theta` at
+/// `omega_bit` and the wall's friction at the speed `omega`; the bit's state of that
+/// evaluation (`None` without a bit).
+fn nonlinear_forces(
+    (wall, bit): (&wall::Wall, Option<&bit::Bit>),
+    (t, theta, omega_bit, omega): (f64, f64, f64, f64),
+    (x, v): (&[f64], &[f64]),
+    q: &mut [f64],
+    state: &mut wall::WallState,
+    (ck, cc, terms): wall::JacobianTerms,
+) -> Option<bit::BitState> {
+    q.iter_mut().for_each(|y| *y = 0.0);
+    terms.clear();
+    wall.add_forces(x, v, omega, q, state, Some((ck, cc, &mut *terms)));
+    bit.map(|b| b.add_forces(t, (theta, omega_bit), x, v, q, Some((ck, cc, terms))))
 }
 
 /// The wall nodes of the model: every node the statics let touch, with the static
