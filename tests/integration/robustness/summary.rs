@@ -188,16 +188,7 @@ pub fn report(
     let _ = writeln!(t, "\n## Every failure\n");
     let _ = writeln!(t, "Seed, check, message; then the case in one line.\n");
     for r in results.iter().filter(|r| !r.failures.is_empty()) {
-        for f in &r.failures {
-            let _ = writeln!(
-                t,
-                "- seed {}: **{}**: {}",
-                r.seed,
-                f.check.name(),
-                f.message
-            );
-        }
-        let _ = writeln!(t, "  - case: {}", r.description);
+        failure_entry(&mut t, r);
     }
     t
 }
@@ -283,16 +274,7 @@ pub fn compression_report(
     }
     let _ = writeln!(t, "\n## Every failure (compression)\n");
     for r in results.iter().filter(|r| !r.failures.is_empty()) {
-        for f in &r.failures {
-            let _ = writeln!(
-                t,
-                "- seed {}: **{}**: {}",
-                r.seed,
-                f.check.name(),
-                f.message
-            );
-        }
-        let _ = writeln!(t, "  - case: {}", r.description);
+        failure_entry(&mut t, r);
         let _ = writeln!(t, "  - solves: {}", r.stages);
     }
     let errors: Vec<&CaseResult> = results.iter().filter(|r| r.error.is_some()).collect();
@@ -308,4 +290,18 @@ pub fn compression_report(
         }
     }
     t
+}
+
+/// A case's failures, a line each, then the case in one line.
+fn failure_entry(t: &mut String, r: &CaseResult) {
+    for f in &r.failures {
+        let _ = writeln!(
+            t,
+            "- seed {}: **{}**: {}",
+            r.seed,
+            f.check.name(),
+            f.message
+        );
+    }
+    let _ = writeln!(t, "  - case: {}", r.description);
 }
