@@ -125,24 +125,22 @@ impl Search<'_> {
         iterations: &mut usize,
     ) -> Result<(Converged, usize, Vec<f64>), NotFound> {
         let problem = self.problem;
-        // The friction of a stage: the torque and the axial drag scaled by `fraction`,
-        // the lateral push of the circumferential friction by `push` at each node.
-        let with_friction = |fraction: f64, push: &[f64]| Problem {
+        // The friction of a stage: the circumferential friction (torque and lateral push)
+        // scaled by `fraction` and `push` at each node, the axial drag by `axial`.
+        let with_friction = |fraction: f64, axial: f64, push: &[f64]| Problem {
             mesh: problem.mesh,
             dofs: problem.dofs,
             candidates: problem.candidates.clone(),
             friction: problem.friction.iter().map(|mu| fraction * mu).collect(),
             push: push.to_vec(),
-            axial_friction: problem
-                .axial_friction
-                .iter()
-                .map(|mu| fraction * mu)
-                .collect(),
+            axial_friction: problem.axial_friction.iter().map(|mu| axial * mu).collect(),
             loads: problem.loads.clone(),
             load_norm: problem.load_norm,
         };
         let no_push = vec![0.0; problem.push.len()];
-        let frictionless = with_friction(0.0, &no_push);
+        // The descent keeps the axial drag: in tripping and sliding it is what puts the
+        // string in compression, and without it the string may not be buckled at all.
+        let frictionless = with_friction(0.0, 1.0, &no_push);
         let search = Search {
             problem: &frictionless,
             ..*self
@@ -199,16 +197,11 @@ impl Search<'_> {
         )
         .map_err(|e| NotFound {
             reason: format!(
-                "Newton from the buckled shape, without friction: {}",
+                "Newton from the buckled shape, without the rotating friction: {}",
                 e.describe()
             ),
         })?;
-        if problem
-            .friction
-            .iter()
-            .chain(&problem.axial_friction)
-            .all(|&mu| mu == 0.0)
-        {
+        if problem.friction.iter().all(|&mu| mu == 0.0) {
             return Ok((converged, 0, problem.push.clone()));
         }
         // The lateral push of the circumferential friction acts where the string stays
@@ -230,9 +223,9 @@ impl Search<'_> {
         let converged = continuation(
             solver,
             &stage_settings,
-            |fraction| with_friction(fraction, &no_push),
+            |fraction| with_friction(fraction, 1.0, &no_push),
             converged,
-            "friction's torque and drag",
+            "rotating friction's torque",
             iterations,
         )?;
         let converged = continuation(
@@ -240,7 +233,7 @@ impl Search<'_> {
             &stage_settings,
             |fraction| {
                 let scaled: Vec<f64> = push.iter().map(|p| fraction * p).collect();
-                with_friction(1.0, &scaled)
+                with_friction(1.0, 1.0, &scaled)
             },
             converged,
             "lateral push of the rotating friction where the string did not buckle",

@@ -142,6 +142,7 @@ impl Continuation<'_> {
         };
         let first = Solver {
             problem: &hanging,
+            unstable: None,
             ..*solver
         };
         let (mut converged, _) = first

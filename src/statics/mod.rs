@@ -349,6 +349,13 @@ fn solve_with_start(
         stiffness: case.contact.stiffness,
         regularization: case.contact.regularization,
     };
+    let past_buckling = |d: &[f64]| {
+        let full = dofs.expand(d);
+        let state = problem.contacts(&final_law, &full);
+        let axial = static_stiffness.axial_forces(mesh, &full);
+        let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
+        tangent::inertia_near(&tangent.at(&axial)).is_some_and(|c| c > 0)
+    };
     let solver = Solver {
         problem: &problem,
         final_law,
@@ -360,6 +367,7 @@ fn solve_with_start(
         contact: case.contact.enabled,
         stiffness: &stiffness,
         singular: &singular,
+        unstable: Some(&past_buckling),
     };
     let mut iterations = 0;
     // Past buckling Newton may find no straight equilibrium at all (robustness seed 226: a
@@ -553,6 +561,9 @@ fn solve_with_start(
     })
 }
 
+/// Whether the symmetric tangent at an iterate (free dofs) is indefinite.
+type PastBuckling<'a> = dyn Fn(&[f64]) -> bool + 'a;
+
 /// What the Newton solves of one case share: the problem, the case's contact law and
 /// stopping rules, and the stiffness of an iterate.
 #[derive(Clone, Copy)]
@@ -563,6 +574,9 @@ struct Solver<'a> {
     contact: bool,
     stiffness: &'a Stiffness<'a>,
     singular: &'a dyn Fn(crate::linalg::band::FactorError) -> StaticError,
+    /// Whether the symmetric tangent at an iterate (free dofs) is indefinite: the string
+    /// there is past buckling (`None`: not judged).
+    unstable: Option<&'a PastBuckling<'a>>,
 }
 
 impl Solver<'_> {
@@ -626,6 +640,19 @@ impl Solver<'_> {
                 }
             }
         }
+        // A smooth start whose straight shape is past buckling: Newton's continuation on
+        // the contact law below cannot find a stable straight equilibrium there (the
+        // horizontal well's slack-off: 600 iterations), the buckled search can.
+        let past_buckling = self.contact && self.unstable.is_some_and(|f| f(&d));
+        if past_buckling && stages.is_empty() {
+            // Not even the smooth law finds a straight shape: none to polish.
+            return Err(StaticError::NotConverged {
+                reason: "the smooth start found no straight equilibrium; the straight string is past buckling".into(),
+                iterations: *iterations,
+                residual: f64::NAN,
+                worst: String::new(),
+            });
+        }
         stages.push(final_law.regularization);
         let first_failure = match newton(
             problem,
@@ -640,6 +667,11 @@ impl Solver<'_> {
             Err(failure) if !self.contact => {
                 return Err(self.failure(failure, *iterations, |reason, floor| {
                     format!("{reason}, contact disabled; round-off floor {floor:.1e}")
+                }));
+            }
+            Err(failure) if past_buckling => {
+                return Err(self.failure(failure, *iterations, |reason, floor| {
+                    format!("{reason}, round-off floor {floor:.1e}; the straight string is past buckling")
                 }));
             }
             Err(failure) => failure,

@@ -85,6 +85,7 @@ mod simulate_fluid_whirl_growth;
 mod simulate_rubbing_rotor;
 mod simulate_step_convergence;
 mod simulate_unbalance_orbit;
+mod slack_off_horizontal_well;
 mod slack_string_eigensolver;
 mod soft_string_build_capstan;
 mod soft_string_johancsik_discrete;
