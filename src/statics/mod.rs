@@ -619,6 +619,7 @@ impl Solver<'_> {
         // with the case's lambda (see SMOOTH_STAGES). A stage that does not converge is
         // skipped (the next starts from the last converged one).
         let mut stages = Vec::new();
+        let mut smooth_failure = None;
         if self.contact {
             for &(fraction, residual) in &SMOOTH_STAGES {
                 let law = ContactLaw {
@@ -630,13 +631,12 @@ impl Solver<'_> {
                     residual,
                     max_iterations: settings.max_iterations.min(SMOOTH_START_ITERATIONS),
                 };
-                if let Ok(Converged {
-                    displacements: next,
-                    ..
-                }) = newton(problem, &law, self.stiffness, d.clone(), &stage, iterations)
-                {
-                    d = next;
-                    stages.push(law.regularization);
+                match newton(problem, &law, self.stiffness, d.clone(), &stage, iterations) {
+                    Ok(converged) => {
+                        d = converged.displacements;
+                        stages.push(law.regularization);
+                    }
+                    Err(failure) => smooth_failure = smooth_failure.or(Some(failure)),
                 }
             }
         }
@@ -644,14 +644,11 @@ impl Solver<'_> {
         // the contact law below cannot find a stable straight equilibrium there (the
         // horizontal well's slack-off: 600 iterations), the buckled search can.
         let past_buckling = self.contact && self.unstable.is_some_and(|f| f(&d));
-        if past_buckling && stages.is_empty() {
+        if let (true, Some(failure)) = (past_buckling && stages.is_empty(), smooth_failure) {
             // Not even the smooth law finds a straight shape: none to polish.
-            return Err(StaticError::NotConverged {
-                reason: "the smooth start found no straight equilibrium; the straight string is past buckling".into(),
-                iterations: *iterations,
-                residual: f64::NAN,
-                worst: String::new(),
-            });
+            return Err(self.failure(failure, *iterations, |reason, floor| {
+                format!("{reason} (the smooth start), round-off floor {floor:.1e}; the straight string is past buckling")
+            }));
         }
         stages.push(final_law.regularization);
         let first_failure = match newton(
