@@ -50,7 +50,7 @@ pub enum Error {
     #[error(transparent)]
     Static(#[from] statics::StaticError),
     #[error(transparent)]
-    Modal(#[from] linalg::sym_eigen::ModalError),
+    Modal(#[from] linalg::eigen::ModalError),
     #[error(transparent)]
     Response(#[from] response::ResponseError),
     #[error(transparent)]

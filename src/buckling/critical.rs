@@ -2,11 +2,12 @@
 //! static tangent `K_a + K_GF(F_dead + lambda F_unit) + K_b` is singular, around a static
 //! state, found by a safeguarded Newton search on the inertia of the band LDLᵀ (each count
 //! is a Sturm count of the pencil `(K_a + K_GF(F_dead) + K_b, -K_GF(F_unit))`;
-//! `statics::tangent::critical_search`), with its first buckling mode. At its own state
+//! `linalg::eigen::Pencil::critical_search` on `StaticTangent::pencil`), with its first
+//! buckling mode. At its own state
 //! (MODEL.md §13, what `critical_wob` reports): the fixed point `W = lambda(W)` of that
 //! search about the equilibrium at `W`, by under-relaxed iteration from the case's state.
 
-use crate::statics::tangent::{self, CriticalFactor};
+use crate::linalg::eigen::CriticalFactor;
 use crate::statics::StaticSolution;
 use crate::Model;
 
@@ -168,7 +169,7 @@ fn linearized_at(model: &Model, statics: &StaticSolution, wob: f64) -> CriticalW
         .map(|(f, u)| f - wob * u)
         .collect();
     let t = &stability.tangent;
-    let search = tangent::critical_search(t, &dead, unit, upper);
+    let search = t.pencil(&dead, unit).critical_search(upper);
     match search.factor {
         CriticalFactor::Found(lambda) => {
             // The first buckling mode: the tangent's null vector at the critical WOB.

@@ -16,7 +16,7 @@
 //! [`CRITICAL_RESIDUAL`] of `f`, and grids that follow the same root agree to the solve's
 //! tolerance.
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use faer::c64;
 use faer::linalg::solvers::PartialPivLu;

@@ -10,7 +10,7 @@
 //! the companion matrix of `mu² T + mu B + k_f`, so that a singular `k_f` (fluid on part of
 //! the string only) gives `mu = 0` (no speed) instead of an infinite eigenvalue.
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use faer::Mat;
 
 use super::ReducedSystem;

@@ -3,7 +3,7 @@
 //! continuous path of one root over a speed range, in steps small enough that each one
 //! stays on the same root.
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use faer::{c64, Mat};
 

@@ -23,7 +23,7 @@ pub use refine::analyse;
 pub use sweep::{solve_speed, sweep, Mode, SpeedSolution, STABILITY_TOLERANCE};
 pub use track::{assign, nc2o, nc2o_matrix, track_on};
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use crate::modal::basis::ModalBasis;
 use crate::model::dofs::Kind;
 use crate::Model;
@@ -190,7 +190,7 @@ fn at_rest(speed_rpm: f64, frequency_hz: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use crate::case::Case;
-    use crate::linalg::sym_eigen::ModalError;
+    use crate::linalg::eigen::ModalError;
     use crate::pipeline::Analysis;
     use std::path::Path;
 

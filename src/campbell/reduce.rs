@@ -4,9 +4,9 @@
 //! back from reduced coordinates to a physical shape.
 
 use crate::linalg::band::BandMatrix;
+use crate::linalg::eigen::ModalError;
 use crate::linalg::projection::RowBasis;
 use crate::linalg::quadratic;
-use crate::linalg::sym_eigen::ModalError;
 use crate::modal::basis::ModalBasis;
 use crate::modal::system::SystemMatrices;
 use crate::Model;

@@ -3,7 +3,7 @@
 //! stretches of each track, followed continuously down to their onset and up to their
 //! end; and the search for unstable windows narrower than the grid.
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 

@@ -1,8 +1,8 @@
 //! One speed's quadratic eigenproblem (Eq. 19 in companion form, one root of each
 //! conjugate pair kept, classified by Eq. 20) and the sweep over the case's speeds.
 
+use crate::linalg::eigen::ModalError;
 use crate::linalg::quadratic;
-use crate::linalg::sym_eigen::ModalError;
 use crate::modal::kind::{EnergySplit, ModeKind};
 use faer::c64;
 use rayon::prelude::*;

@@ -1,7 +1,7 @@
 //! The Campbell stage's worker threads: a rayon pool of the number of workers asked for,
 //! and a worker's panic turned into an error.
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 

@@ -1,6 +1,6 @@
 //! The small dense quadratic eigenproblem of the reduced system (Eq. 19).
 
-use crate::linalg::sym_eigen::ModalError;
+use crate::linalg::eigen::ModalError;
 use faer::Mat;
 
 /// Roots of the small dense quadratic eigenproblem `(r² m + r c + k) q = 0` of Eq. 19,

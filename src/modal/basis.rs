@@ -6,7 +6,7 @@
 //! string couple in the dynamics). The basis is the lowest modes of `sym(K1) phi = w² M phi`.
 
 use crate::linalg::band::BandMatrix;
-use crate::linalg::sym_eigen::{self, Deflation, ModalError};
+use crate::linalg::eigen::{self, Deflation, ModalError};
 use crate::modal::kind::{EnergySplit, ModeKind};
 use crate::modal::system::SystemMatrices;
 use crate::statics::rigid;
@@ -79,7 +79,7 @@ impl ModalBasis {
         while keep < pairs.values.len() {
             // A pair the basis must not split: the reduced model needs both copies of a
             // whirling pair (the Sturm check's shift lies after the whole cluster).
-            if sym_eigen::same_eigenvalue(pairs.values[keep - 1], pairs.values[keep]) {
+            if eigen::same_eigenvalue(pairs.values[keep - 1], pairs.values[keep]) {
                 keep += 1;
             } else {
                 break;
@@ -194,7 +194,7 @@ fn lowest_with_kinds(
     system: &SystemMatrices,
     requested: usize,
     deflation: &Deflation,
-) -> Result<(sym_eigen::Eigenpairs, usize), ModalError> {
+) -> Result<(eigen::Eigenpairs, usize), ModalError> {
     use crate::model::dofs::Kind;
     let wanted = model.case.campbell.kinds;
     let limit = 2000
@@ -202,7 +202,7 @@ fn lowest_with_kinds(
         .max(requested);
     let mut asked = requested;
     loop {
-        let pairs = sym_eigen::lowest_eigenpairs_deflated(k_sym, &system.mass, asked, deflation)?;
+        let pairs = eigen::lowest_eigenpairs_deflated(k_sym, &system.mass, asked, deflation)?;
         if wanted.iter().all(|&n| n == 0) {
             return Ok((pairs, requested));
         }

@@ -33,7 +33,8 @@
 
 use crate::common;
 
-use drillstring::statics::{self, tangent};
+use drillstring::linalg::eigen;
+use drillstring::statics;
 use std::f64::consts::PI;
 
 const LENGTH: f64 = 600.0;
@@ -96,7 +97,9 @@ fn end_modes_first_then_dawson_paslay_on_the_wall() {
         .map(|(f, u)| f - wob * u)
         .collect();
     let t = &st.stability.tangent;
-    let roots = tangent::critical_factors(t, &dead, &unit, 2.0 * dawson_paslay, 12);
+    let roots = t
+        .pencil(&dead, &unit)
+        .critical_factors(2.0 * dawson_paslay, 12);
     assert!(!roots.is_empty());
     let peak = |lambda: f64| {
         let axial: Vec<f64> = dead
@@ -104,7 +107,7 @@ fn end_modes_first_then_dawson_paslay_on_the_wall() {
             .zip(&unit)
             .map(|(d, u)| d + lambda * u)
             .collect();
-        let phi = tangent::null_vector(&t.at(&axial)).expect("mode");
+        let phi = eigen::null_vector(&t.at(&axial)).expect("mode");
         statics::peak_lateral_md(&model.mesh, &model.dofs, &phi)
     };
     let modes: Vec<(f64, f64)> = roots.iter().map(|&l| (l, peak(l))).collect();

@@ -12,7 +12,7 @@
 //!
 //! **Goal.** `critical_wob` (MODEL.md §12): the smallest λ with
 //! `K_a + K_GF(F_dead + λ F_unit) + K_b` singular, bracketed by the inertia of the
-//! static tangent (`statics::tangent::critical_search`, `buckling::critical`).
+//! static tangent (`linalg::eigen::Pencil::critical_search`, `buckling::critical`).
 //!
 //! **Cases.** 6¼ in collars (OD 0.15875 m, ID 0.0714375 m, E 2.07e11 Pa, 7850 kg/m³) in
 //! 1200 kg/m³ mud, g 9.81: EI 6.18886e6 N m², w 1029.8 N/m, m = (EI/w)^(1/3) 18.18 m;

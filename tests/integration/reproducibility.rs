@@ -4,7 +4,7 @@
 //! src/report/csv.rs and src/report/json.rs: numbers are written with Rust's shortest
 //! round-trip formatting, so the same case gives the same bytes on every run. Everything
 //! upstream is meant to be deterministic: fixed start vectors in the eigensolver
-//! (`Lcg` in src/linalg/sym_eigen.rs), a sweep whose
+//! (`Lcg` in src/linalg/eigen/krylov.rs), a sweep whose
 //! speeds are solved independently and put back in grid order whatever the number of
 //! worker threads, refinements collected in bracket order.
 //!

@@ -15,12 +15,14 @@
 //!
 //! When the residuals stop falling (stagnation), the solver escalates: it accepts pairs
 //! whose backward error on the pencil is at the rounding of the matrices, then solves a
-//! small problem densely ([`crate::linalg::dense_eigen`]), then doubles its block. A
+//! small problem densely ([`super::dense`]), then doubles its block. A
 //! small problem asking for a large fraction of its dofs goes to the dense solver at
 //! once. docs/model-notes.md describes the solver and its fallback.
 
+use super::dense;
+use super::inertia::sturm_count;
+use super::{axpy, Deflation};
 use crate::linalg::band::{dot, BandLdlt, BandMatrix, FactorError};
-use crate::linalg::dense_eigen;
 use crate::parallel::pair;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
@@ -134,11 +136,6 @@ impl Lcg {
     }
 }
 
-fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
-    }
-}
 /// `a^T b` of two tall matrices with the same rows: the products of the two fixed halves
 /// of the rows, in parallel for a large subspace (see [`crate::parallel`]), summed. These
 /// products read the whole subspace and are bound by memory traffic, which two cores
@@ -387,39 +384,6 @@ fn backward_errors(k: &BandMatrix, m: &BandMatrix, pairs: &[(f64, &[f64])]) -> V
         })
         .collect()
 }
-/// Rigid-body modes to keep out of the eigensolver (see `rigid`): the operator works in
-/// their M-orthogonal complement, where the stiffness is regular.
-#[derive(Debug, Clone, Default)]
-pub struct Deflation {
-    /// M-orthonormal rigid-body modes (free dofs).
-    pub modes: Vec<Vec<f64>>,
-    /// Their images `M r`.
-    pub mass_images: Vec<Vec<f64>>,
-    /// Grounding springs `(free dof, stiffness)` that make `K` regular at shift 0
-    /// without changing `K^-1 f` for an `f` orthogonal to the modes (up to a rigid motion,
-    /// which the projection removes).
-    pub grounds: Vec<(usize, f64)>,
-}
-
-impl Deflation {
-    /// `P x = x - sum_j r_j (M r_j . x)`: the M-orthogonal projection off the rigid modes.
-    pub(crate) fn project(&self, x: &mut [f64]) {
-        for (r, mr) in self.modes.iter().zip(&self.mass_images) {
-            let c = dot(mr, x);
-            axpy(x, -c, r);
-        }
-    }
-
-    /// `P^T f = f - sum_j M r_j (r_j . f)`: a load with no work on the rigid modes
-    /// (`P^T M x = M P x`).
-    pub(crate) fn project_load(&self, f: &mut [f64]) {
-        for (r, mr) in self.modes.iter().zip(&self.mass_images) {
-            let c = dot(r, f);
-            axpy(f, -c, mr);
-        }
-    }
-}
-
 /// Factorizes `K - s M` for the operator shift: 0 when `K` (grounded where rigid modes
 /// are deflated) is positive definite, otherwise the first of -1, -10, -100, ... below
 /// every eigenvalue.
@@ -490,7 +454,7 @@ pub fn lowest_eigenpairs_deflated(
     krylov(k, m, count, &op, n)
 }
 
-/// The pairs by the dense solver ([`dense_eigen`]): the whole spectrum, so that the
+/// The pairs by the dense solver ([`dense`]): the whole spectrum, so that the
 /// Sturm check always has a gap (or a shift above every eigenvalue).
 fn dense_pairs(
     k: &BandMatrix,
@@ -500,7 +464,7 @@ fn dense_pairs(
     n: usize,
 ) -> Result<Eigenpairs, ModalError> {
     let wanted = (count + 2).min(n);
-    let mut dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, wanted)
+    let mut dense = dense::lowest(m, op.deflation, op.shift, &op.factor, wanted)
         .map_err(|reason| ModalError::DenseFallback { dofs: n, reason })?;
     let Some(check) = sturm_check(k, m, &dense.values, count, true)? else {
         unreachable!("the whole spectrum leaves a shift above it")
@@ -509,7 +473,7 @@ fn dense_pairs(
     // next one.
     let keep_out = wanted.max(check.computed_below + 1).min(dense.values.len());
     if keep_out > dense.vectors.len() {
-        dense = dense_eigen::lowest(m, op.deflation, op.shift, &op.factor, keep_out)
+        dense = dense::lowest(m, op.deflation, op.shift, &op.factor, keep_out)
             .map_err(|reason| ModalError::DenseFallback { dofs: n, reason })?;
     }
     let images = op.apply(
@@ -918,7 +882,7 @@ fn sturm_check(
     for j in count.saturating_sub(1)..theta.len().saturating_sub(1) {
         let (a, b) = (theta[j], theta[j + 1]);
         if !same_eigenvalue(a, b) {
-            let (shift, below) = sturm_count(k, m, a, b)?;
+            let (shift, below) = sturm_shift(k, m, a, b)?;
             return Ok(Some(SturmCheck {
                 shift,
                 below,
@@ -928,7 +892,7 @@ fn sturm_check(
     }
     if whole_spectrum {
         let last = theta.last().copied().unwrap_or(0.0);
-        let (shift, below) = sturm_count(k, m, last, last + last.abs().max(1.0))?;
+        let (shift, below) = sturm_shift(k, m, last, last + last.abs().max(1.0))?;
         return Ok(Some(SturmCheck {
             shift,
             below,
@@ -936,6 +900,16 @@ fn sturm_check(
         }));
     }
     Ok(None)
+}
+
+/// [`sturm_count`] in the gap `(below, above)`, or the error that no shift there gives one.
+fn sturm_shift(
+    k: &BandMatrix,
+    m: &BandMatrix,
+    below: f64,
+    above: f64,
+) -> Result<(f64, usize), ModalError> {
+    sturm_count(k, m, below, above).ok_or(ModalError::SturmShift { below, above })
 }
 
 /// A Sturm check's shift, the pencil's eigenvalues below it (inertia), and the computed
@@ -946,37 +920,10 @@ struct SturmCheck {
     computed_below: usize,
 }
 
-/// Pivot growth of an LDLᵀ above which its inertia is not trusted, relative to the
-/// largest entry of the matrix.
-const STURM_GROWTH: f64 = 1e6;
-
-/// `(s, number of eigenvalues of (K, M) below s)` for a shift `s` inside the gap
-/// `(below, above)` between two computed eigenvalues, by the inertia of `K - s M`
-/// (Sylvester). The factorization is a band LDLᵀ without pivoting, which keeps the band
-/// (a pivoted symmetric-indefinite factorization fills it): it is trusted only when it
-/// exists and its pivot growth `max_i sum_k L_ik² |d_k|` stays below [`STURM_GROWTH`] times
-/// the largest entry, so that the factors are those of a matrix near `K - s M`. A shift
-/// where a leading block is nearly singular (a large growth or a zero pivot) is moved
-/// within the gap: the midpoint first, then points nearer each end.
-fn sturm_count(
-    k: &BandMatrix,
-    m: &BandMatrix,
-    below: f64,
-    above: f64,
-) -> Result<(f64, usize), ModalError> {
-    for t in [0.5, 0.3, 0.7, 0.15, 0.85, 0.05, 0.95] {
-        let s = below + t * (above - below);
-        let a = k.plus_scaled(m, -s);
-        let Ok(f) = a.ldlt() else { continue };
-        if within(f.pivot_growth(), STURM_GROWTH * a.max_abs()) {
-            return Ok((s, f.negative_count()));
-        }
-    }
-    Err(ModalError::SturmShift { below, above })
-}
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::linalg::eigen::PIVOT_GROWTH;
 
     /// A fixed–free chain of springs and masses with a doubled copy (two uncoupled
     /// identical chains interleaved), so that every eigenvalue is double.
@@ -1051,7 +998,7 @@ mod tests {
             let s_mid = 0.5 * (a + b);
             let plain = k.plus_scaled(&m, -s_mid).ldlt();
             if let Ok(f) = &plain {
-                assert!(f.pivot_growth() > STURM_GROWTH * k.max_abs());
+                assert!(f.pivot_growth() > PIVOT_GROWTH * k.max_abs());
             }
             let (s, count) = sturm_count(&k, &m, a, b).expect("a usable shift");
             assert!(s > a && s < b && s != s_mid, "{s}");

@@ -1,4 +1,4 @@
-//! The dense fallback of the banded eigensolver ([`crate::linalg::sym_eigen`]): every
+//! The dense fallback of the banded eigensolver ([`super::krylov`]): every
 //! eigenpair of a small symmetric pencil `K phi = w² M phi`, in the M-orthogonal
 //! complement of deflated rigid-body modes.
 //!
@@ -12,8 +12,8 @@
 //! is applied column by column through the band LDLᵀ of the iterative solver. The
 //! vectors come back as `phi = L^-T u`. Cost: `O(n³)`, a few seconds at 3000 dofs.
 
+use super::Deflation;
 use crate::linalg::band::{dot, BandLdlt, BandMatrix};
-use crate::linalg::sym_eigen::Deflation;
 use faer::linalg::triangular_solve::solve_upper_triangular_in_place;
 use faer::{Mat, Par, Side};
 
