@@ -52,6 +52,8 @@ pub enum Error {
     #[error(transparent)]
     Modal(#[from] linalg::eigen::ModalError),
     #[error(transparent)]
+    Campbell(#[from] campbell::CampbellError),
+    #[error(transparent)]
     Response(#[from] response::ResponseError),
     #[error(transparent)]
     Dynamics(#[from] dynamics::DynamicsError),
@@ -67,14 +69,8 @@ pub enum Error {
         tob: f64,
         message: String,
     },
-    /// An operating map none of whose WOB values could be computed: the first WOB's
-    /// failure, of its own kind (a solver failure stays one).
-    #[error("map: no WOB point could be computed; WOB {wob}: {source}")]
-    Map {
-        /// The first WOB, in the case's units.
-        wob: String,
-        source: Box<Error>,
-    },
+    #[error(transparent)]
+    Map(#[from] map::MapError),
     /// A command-line option that does not fit the case.
     #[error("{0}")]
     Input(String),

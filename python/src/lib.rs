@@ -3,6 +3,7 @@
 //! `report::outputs::Outputs::execute`, the function the CLI calls, with the GIL released.
 
 use drillstring::case::Case;
+use drillstring::map::MapError;
 use drillstring::report::outputs::{Command, MapOutputs, Options, Outputs};
 use drillstring::{Error, Run};
 use pyo3::create_exception;
@@ -40,10 +41,14 @@ fn to_py(e: Error) -> PyErr {
 /// The class of a library error (a map's failure is of its first WOB's kind).
 fn exception_of(e: &Error, message: String) -> PyErr {
     match e {
-        Error::Map { source, .. } => exception_of(source, message),
-        Error::Case(_) | Error::Mesh(_) | Error::Input(_) => CaseError::new_err(message),
+        Error::Map(MapError::NoPoint { source, .. }) => exception_of(source, message),
+        Error::Case(_) | Error::Mesh(_) | Error::Input(_) | Error::Map(MapError::NoWob { .. }) => {
+            CaseError::new_err(message)
+        }
         Error::Static(_)
         | Error::Modal(_)
+        | Error::Campbell(_)
+        | Error::Map(MapError::Pool(_))
         | Error::Response(_)
         | Error::Dynamics(_)
         | Error::LoadKnot { .. }

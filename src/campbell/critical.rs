@@ -16,7 +16,7 @@
 //! [`CRITICAL_RESIDUAL`] of `f`, and grids that follow the same root agree to the solve's
 //! tolerance.
 
-use crate::linalg::eigen::ModalError;
+use super::CampbellError;
 use crate::modal::kind::EnergySplit;
 use faer::c64;
 use faer::linalg::solvers::PartialPivLu;
@@ -130,7 +130,7 @@ impl Walk<'_> {
     /// it is halved (the trapezoid rule down to [`TRAPEZOID_MIN_STEP_RPM`] only). Below
     /// [`CRITICAL_MIN_STEP_RPM`] a step is taken on the NC2O alone
     /// (a full solve when inverse iteration fails), as [`follow_path`] does.
-    fn path(&self, from: &Point, to: f64) -> Result<Vec<Point>, ModalError> {
+    fn path(&self, from: &Point, to: f64) -> Result<Vec<Point>, CampbellError> {
         let two_pi = 2.0 * std::f64::consts::PI;
         let mut points = Vec::new();
         let mut here = from.clone();
@@ -193,12 +193,12 @@ impl Walk<'_> {
     }
 
     /// The root of `from` at `rpm` (see [`Walk::path`]).
-    fn reach(&self, from: &Point, rpm: f64) -> Result<Point, ModalError> {
+    fn reach(&self, from: &Point, rpm: f64) -> Result<Point, CampbellError> {
         Ok(self.path(from, rpm)?.pop().unwrap_or_else(|| from.clone()))
     }
 
     /// Every crossing of the root of `start` with the line between `start.rpm` and `to`.
-    fn crossings(&self, start: Point, to: f64) -> Result<Vec<(f64, Mode)>, ModalError> {
+    fn crossings(&self, start: Point, to: f64) -> Result<Vec<(f64, Mode)>, CampbellError> {
         let width = to - start.rpm;
         let steps = (width / CRITICAL_PATH_STEP_RPM).ceil().max(1.0) as usize;
         let mut found = Vec::new();
@@ -225,7 +225,7 @@ impl Walk<'_> {
         b: &Point,
         found: &mut Vec<(f64, Mode)>,
         halvings: u32,
-    ) -> Result<(), ModalError> {
+    ) -> Result<(), CampbellError> {
         let change = a.h * b.h < 0.0 || b.h == 0.0;
         if halvings < MAX_HALVINGS
             && b.rpm - a.rpm > CRITICAL_MIN_STEP_RPM
@@ -249,7 +249,7 @@ impl Walk<'_> {
     /// method (inverse quadratic interpolation and secant steps, bisection whenever they
     /// leave the bracket or shrink it too slowly), each trial speed reached from the
     /// bracket's end nearest to it on the same root.
-    fn brent(&self, a: &Point, b: &Point) -> Result<(f64, Mode), ModalError> {
+    fn brent(&self, a: &Point, b: &Point) -> Result<(f64, Mode), CampbellError> {
         if b.h == 0.0 {
             return Ok((b.rpm, b.mode.clone()));
         }
@@ -406,7 +406,7 @@ pub(super) fn critical_speeds(
     speeds: &[SpeedSolution],
     slopes: &[Vec<c64>],
     orders: &[f64],
-) -> Result<Vec<CriticalSpeed>, ModalError> {
+) -> Result<Vec<CriticalSpeed>, CampbellError> {
     let tracks = speeds.first().map_or(0, |s| s.modes.len());
     let mut critical = Vec::new();
     // (interval, order, start point, end speed, gap): the walks to make.
@@ -476,7 +476,7 @@ pub(super) fn critical_speeds(
     let found = walks
         .into_par_iter()
         .map(
-            |(i, order, start, to, gap)| -> Result<Vec<(usize, f64, f64, Mode)>, ModalError> {
+            |(i, order, start, to, gap)| -> Result<Vec<(usize, f64, f64, Mode)>, CampbellError> {
                 let walk = Walk {
                     reduced,
                     energy,

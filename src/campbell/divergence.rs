@@ -10,7 +10,7 @@
 //! the companion matrix of `mu² T + mu B + k_f`, so that a singular `k_f` (fluid on part of
 //! the string only) gives `mu = 0` (no speed) instead of an infinite eigenvalue.
 
-use crate::linalg::eigen::ModalError;
+use super::CampbellError;
 use faer::Mat;
 
 use super::ReducedSystem;
@@ -31,7 +31,7 @@ pub fn divergence_speeds(
     reduced: &ReducedSystem,
     lowest: f64,
     highest: f64,
-) -> Result<Vec<f64>, ModalError> {
+) -> Result<Vec<f64>, CampbellError> {
     let rad = std::f64::consts::PI / 30.0;
     // Pieces on which K1 is linear in Omega: between the load knots inside the range.
     let mut breaks = vec![lowest];
@@ -76,7 +76,7 @@ pub fn divergence_speeds(
             }
         }
         let Some(deltas) = found else {
-            return Err(ModalError::Divergence(format!(
+            return Err(CampbellError::Divergence(format!(
                 "the reduced stiffness is singular across {:.3}-{:.3} rpm",
                 piece[0], piece[1]
             )));
@@ -107,7 +107,7 @@ fn roots_about(
     fluid: &Mat<f64>,
     w0: f64,
     wc: f64,
-) -> Result<Option<Vec<(f64, f64)>>, ModalError> {
+) -> Result<Option<Vec<(f64, f64)>>, CampbellError> {
     let n = k1_start.nrows();
     let t = Mat::<f64>::from_fn(n, n, |i, j| {
         k1_start[(i, j)] + (wc - w0) * slope[(i, j)] + wc * wc * fluid[(i, j)]
@@ -130,7 +130,7 @@ fn roots_about(
     let finite =
         |m: &Mat<f64>| (0..m.ncols()).all(|j| m.col_as_slice(j).iter().all(|x| x.is_finite()));
     if !finite(&t) || !finite(&b) || !finite(&f) {
-        return Err(ModalError::Divergence(
+        return Err(CampbellError::Divergence(
             "the reduced stiffness is not finite".to_string(),
         ));
     }
@@ -140,7 +140,7 @@ fn roots_about(
     }
     let mu = companion
         .eigenvalues()
-        .map_err(|e| ModalError::Divergence(format!("eigenvalues failed ({e:?})")))?;
+        .map_err(|e| CampbellError::Divergence(format!("eigenvalues failed ({e:?})")))?;
     Ok(Some(
         mu.into_iter()
             // mu = 0 is delta = infinity (the singular part of k_f): no speed.

@@ -3,7 +3,7 @@
 //! continuous path of one root over a speed range, in steps small enough that each one
 //! stays on the same root.
 
-use crate::linalg::eigen::ModalError;
+use super::CampbellError;
 use crate::modal::kind::EnergySplit;
 use faer::{c64, Mat};
 
@@ -16,7 +16,7 @@ pub(super) fn follow(
     energy: &EnergySplit,
     reference: &Mode,
     speed: f64,
-) -> Result<Mode, ModalError> {
+) -> Result<Mode, CampbellError> {
     if let Some(m) = follow_by_inverse_iteration(reduced, Some(energy), reference, speed) {
         if nc2o(reference, &m) > 0.5 {
             return Ok(m);
@@ -31,7 +31,7 @@ fn follow_by_full_solve(
     energy: &EnergySplit,
     reference: &Mode,
     speed: f64,
-) -> Result<Mode, ModalError> {
+) -> Result<Mode, CampbellError> {
     #[cfg(test)]
     tests::FULL_SOLVES.with(|n| n.set(n.get() + 1));
     let s = solve_speed(reduced, energy, speed)?;
@@ -41,7 +41,7 @@ fn follow_by_full_solve(
         .map(|m| (nc2o(reference, &m), m))
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, m)| m);
-    best.ok_or(ModalError::Dense)
+    best.ok_or(CampbellError::NoRoot { speed_rpm: speed })
 }
 
 /// NC2O between the modes of two consecutive steps of [`follow_path`] below which the step
@@ -64,7 +64,7 @@ pub(super) fn follow_path(
     to: f64,
     max_step: f64,
     stop: &dyn Fn(&Mode) -> bool,
-) -> Result<PathEnd, ModalError> {
+) -> Result<PathEnd, CampbellError> {
     let direction = if to >= from { 1.0 } else { -1.0 };
     let max_step = max_step.max(PATH_MIN_STEP_RPM);
     let mut here = (from, reference.clone());
@@ -271,7 +271,7 @@ pub fn mode_at(
     campbell: &Campbell,
     track: usize,
     speed_rpm: f64,
-) -> Result<Mode, ModalError> {
+) -> Result<Mode, CampbellError> {
     let nearest = campbell
         .speeds
         .iter()
@@ -280,8 +280,11 @@ pub fn mode_at(
                 .abs()
                 .total_cmp(&(b.speed_rpm - speed_rpm).abs())
         })
-        .ok_or(ModalError::Dense)?;
-    let reference = nearest.modes.get(track).ok_or(ModalError::Dense)?;
+        .ok_or(CampbellError::NoSpeed)?;
+    let reference = nearest.modes.get(track).ok_or(CampbellError::NoTrack {
+        track,
+        tracks: nearest.modes.len(),
+    })?;
     if nearest.speed_rpm == speed_rpm {
         return Ok(reference.clone());
     }

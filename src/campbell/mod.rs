@@ -9,21 +9,21 @@
 
 mod critical;
 mod divergence;
+mod error;
 mod follow;
 mod reduce;
 mod refine;
 mod slope;
 mod sweep;
 mod track;
-mod workers;
 
+pub use error::CampbellError;
 pub use follow::mode_at;
 pub use reduce::{buckled_at_rest, physical_shape, LoadKnots, ReducedSystem};
 pub use refine::analyse;
 pub use sweep::{solve_speed, sweep, Mode, SpeedSolution, STABILITY_TOLERANCE};
 pub use track::{assign, nc2o, nc2o_matrix, track_on};
 
-use crate::linalg::eigen::ModalError;
 use crate::modal::basis::ModalBasis;
 use crate::model::dofs::Kind;
 use crate::Model;
@@ -144,17 +144,17 @@ impl Campbell {
 }
 
 /// The whole Campbell stage: sweep, track, analyse, on one pool of `threads` workers. A
-/// worker's panic is [`ModalError::WorkerPanicked`].
+/// worker's panic is [`CampbellError::Pool`].
 pub fn campbell(
     model: &Model,
     reduced: &ReducedSystem,
     basis: &ModalBasis,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Campbell, ModalError> {
+) -> Result<Campbell, CampbellError> {
     let energy = &basis.energy;
     let settings = &model.case.campbell;
-    workers::on_workers(threads, || {
+    crate::parallel::on_pool(threads, || {
         let mut speeds = sweep(reduced, energy, &settings.speeds_rpm, threads, progress)?;
         track_on(&mut speeds, threads);
         let (mut critical_speeds, instabilities) = analyse(
@@ -179,7 +179,7 @@ pub fn campbell(
         };
         c.severity = severities(reduced, energy, &c);
         Ok(c)
-    })
+    })?
 }
 
 /// A critical speed of a zero-frequency root at (numerically) zero speed.
@@ -189,8 +189,9 @@ fn at_rest(speed_rpm: f64, frequency_hz: f64) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use super::CampbellError;
     use crate::case::Case;
-    use crate::linalg::eigen::ModalError;
+    use crate::parallel::PoolError;
     use crate::pipeline::Analysis;
     use std::path::Path;
 
@@ -205,7 +206,7 @@ mod tests {
         };
         let result = super::campbell(&a.model, &a.reduced, &a.basis, 2, &progress);
         match result {
-            Err(e @ ModalError::WorkerPanicked(_)) => assert_eq!(
+            Err(e @ CampbellError::Pool(PoolError::Panicked(_))) => assert_eq!(
                 e.to_string(),
                 "campbell: a worker thread panicked: progress callback failed at speed 7"
             ),

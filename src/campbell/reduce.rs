@@ -3,8 +3,8 @@
 //! speed-dependent loads, the stiffness interpolated between the load knots), and the way
 //! back from reduced coordinates to a physical shape.
 
+use super::CampbellError;
 use crate::linalg::band::BandMatrix;
-use crate::linalg::eigen::ModalError;
 use crate::linalg::projection::RowBasis;
 use crate::linalg::quadratic;
 use crate::modal::basis::ModalBasis;
@@ -193,9 +193,14 @@ impl ReducedSystem {
 }
 
 /// Whether the reduced system at rest has a real non-negative root (buckled).
-pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, ModalError> {
+pub fn buckled_at_rest(reduced: &ReducedSystem) -> Result<bool, CampbellError> {
     let (c, k) = reduced.at_speed(0.0);
-    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k).map_err(|source| {
+        CampbellError::Quadratic {
+            speed_rpm: 0.0,
+            source,
+        }
+    })?;
     let scale = q
         .roots
         .iter()

@@ -3,7 +3,7 @@
 //! stretches of each track, followed continuously down to their onset and up to their
 //! end; and the search for unstable windows narrower than the grid.
 
-use crate::linalg::eigen::ModalError;
+use super::CampbellError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 
@@ -11,10 +11,10 @@ use super::critical::critical_speeds;
 use super::divergence::divergence_speeds;
 use super::follow::{follow, follow_path, PathEnd};
 use super::slope::root_slopes;
-use super::workers::on_workers;
 use super::{
     nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
 };
+use crate::parallel::on_pool;
 use faer::c64;
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
@@ -28,7 +28,7 @@ fn refine(
     (mut b, mut hb): (f64, f64),
     h: &dyn Fn(&Mode, f64) -> f64,
     tolerance_rpm: f64,
-) -> Result<(f64, Mode), ModalError> {
+) -> Result<(f64, Mode), CampbellError> {
     let mut best = reference.clone();
     let mut x = a;
     let mut side = 0;
@@ -167,7 +167,7 @@ const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 /// Critical speeds (`critical::critical_speeds`) and instability ranges of a tracked
 /// sweep, refined between grid speeds
 /// (the searches and refinements run in parallel on `threads` workers; a worker's panic
-/// is [`ModalError::WorkerPanicked`]).
+/// is [`CampbellError::Pool`]).
 ///
 /// Each unstable stretch of a track on the grid is followed continuously
 /// ([`follow_path`], NC2O-checked steps of at most [`STABILITY_PATH_STEP_RPM`]) down from
@@ -201,7 +201,7 @@ pub fn analyse(
     speeds: &[SpeedSolution],
     orders: &[f64],
     threads: usize,
-) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), ModalError> {
+) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), CampbellError> {
     let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
     let (Some(first), Some(last)) = (speeds.first(), speeds.last()) else {
         return Ok((Vec::new(), Vec::new()));
@@ -211,11 +211,11 @@ pub fn analyse(
     let mut runs = Vec::new();
     // d alpha / d rpm + j d f / d rpm of every mode at every grid speed.
     let mass_lu = reduced.mass.partial_piv_lu();
-    let root_slopes: Vec<Vec<c64>> = on_workers(threads, || {
-        Ok(speeds
+    let root_slopes: Vec<Vec<c64>> = on_pool(threads, || {
+        speeds
             .par_iter()
             .map(|s| root_slopes(reduced, &mass_lu, s.speed_rpm, &s.modes))
-            .collect())
+            .collect()
     })?;
     let slopes: Vec<Vec<f64>> = root_slopes
         .iter()
@@ -279,10 +279,10 @@ pub fn analyse(
         }
     }
     let divergence = divergence_speeds(reduced, lowest, highest)?;
-    let (critical, ranges) = on_workers(threads, || {
+    let (critical, ranges) = on_pool(threads, || {
         // Search the stable intervals where a growth rate may peak above zero, or the
         // frequency falls low.
-        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = intervals
+        let searched: Vec<Result<Option<(f64, Mode)>, CampbellError>> = intervals
             .par_iter()
             .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
             .collect();
@@ -294,32 +294,33 @@ pub fn analyse(
         // Every excitation crossing, on the roots followed continuously.
         let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
         // Follow every unstable run to both ends of its range.
-        let follow_run = |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), ModalError> {
-            let onset = if run.from_start {
-                None
-            } else {
-                stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
+        let follow_run =
+            |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), CampbellError> {
+                let onset = if run.from_start {
+                    None
+                } else {
+                    stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
+                };
+                let end = if run.to_end {
+                    None
+                } else {
+                    stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
+                };
+                let kind = match &onset {
+                    Some((_, mode)) => mode.kind.kind,
+                    None => last.modes[run.track].kind.kind,
+                };
+                let range = InstabilityRange {
+                    track: run.track,
+                    kind,
+                    from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
+                    to_rpm: end.map_or(highest, |e| e.0),
+                    onset_refined: onset.is_some(),
+                };
+                // The grid speeds at which the run's track is unstable (none for a window).
+                let span = run.on_grid.then_some((run.first.0, run.last.0));
+                Ok((range, span))
             };
-            let end = if run.to_end {
-                None
-            } else {
-                stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
-            };
-            let kind = match &onset {
-                Some((_, mode)) => mode.kind.kind,
-                None => last.modes[run.track].kind.kind,
-            };
-            let range = InstabilityRange {
-                track: run.track,
-                kind,
-                from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
-                to_rpm: end.map_or(highest, |e| e.0),
-                onset_refined: onset.is_some(),
-            };
-            // The grid speeds at which the run's track is unstable (none for a window).
-            let span = run.on_grid.then_some((run.first.0, run.last.0));
-            Ok((range, span))
-        };
         let mut ranges = runs
             .par_iter()
             .map(follow_run)
@@ -336,8 +337,8 @@ pub fn analyse(
         // string: two roots at 0.026238 rpm), so ranges that share an onset are suspect
         // only when fewer roots turn unstable there than ranges start there (full solves
         // 1e-3 rpm either side).
-        let turning = |x: f64| -> Result<usize, ModalError> {
-            let count = |rpm: f64| -> Result<usize, ModalError> {
+        let turning = |x: f64| -> Result<usize, CampbellError> {
+            let count = |rpm: f64| -> Result<usize, CampbellError> {
                 Ok(solve_speed(reduced, energy, rpm)?.unstable_count())
             };
             Ok(count(x + 1e-3)?.saturating_sub(count(x - 1e-3)?))
@@ -374,7 +375,7 @@ pub fn analyse(
         }
         let redone = suspects
             .par_iter()
-            .map(|&(i, j)| -> Result<Option<(f64, Mode)>, ModalError> {
+            .map(|&(i, j)| -> Result<Option<(f64, Mode)>, CampbellError> {
                 let (at, _) = runs[i].first;
                 let limit = runs[i].previous_rpm.unwrap_or(lowest);
                 let other = speeds
@@ -430,8 +431,8 @@ pub fn analyse(
                 .map(follow_run)
                 .collect::<Result<Vec<_>, _>>()?,
         );
-        Ok::<_, ModalError>((critical, ranges))
-    })?;
+        Ok::<_, CampbellError>((critical, ranges))
+    })??;
     // A window found between grid speeds whose root, followed, is that of a range seen
     // on the grid (or of an earlier window) is that range: dropped before the merge of a
     // track's ranges, which would otherwise stretch its track's own range to it.
@@ -514,7 +515,7 @@ fn diverging_root(
     divergence: &[f64],
     k: usize,
     known: &[InstabilityRange],
-) -> Result<Option<Run>, ModalError> {
+) -> Result<Option<Run>, CampbellError> {
     let c = divergence[k];
     let (lowest, highest) = match (speeds.first(), speeds.last()) {
         (Some(a), Some(b)) => (a.speed_rpm, b.speed_rpm),
@@ -554,7 +555,7 @@ fn diverging_root(
         let nearest = speeds
             .iter()
             .min_by(|a, b| (a.speed_rpm - c).abs().total_cmp(&(b.speed_rpm - c).abs()))
-            .ok_or(ModalError::Dense)?;
+            .ok_or(CampbellError::NoSpeed)?;
         let never = |_: &Mode| false;
         let there = match follow_path(
             reduced,
@@ -591,7 +592,7 @@ fn stability_end(
     seed: &(f64, Mode),
     limit: f64,
     max_step: f64,
-) -> Result<Option<(f64, Mode)>, ModalError> {
+) -> Result<Option<(f64, Mode)>, CampbellError> {
     let is_stable = |m: &Mode| m.stable();
     let mut start = seed.clone();
     let mut step = max_step;
@@ -666,12 +667,11 @@ fn unstable_inside(
     (sa, ma): (f64, &Mode),
     sb: f64,
     peak: bool,
-) -> Result<Option<(f64, Mode)>, ModalError> {
+) -> Result<Option<(f64, Mode)>, CampbellError> {
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / SUBSTEPS as f64;
-        let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
-        let mode = follow(reduced, energy, &previous.1, s)?;
+        let mode = follow(reduced, energy, &samples[samples.len() - 1].1, s)?;
         if !mode.stable() {
             return Ok(Some((s, mode)));
         }

@@ -1,15 +1,15 @@
 //! One speed's quadratic eigenproblem (Eq. 19 in companion form, one root of each
 //! conjugate pair kept, classified by Eq. 20) and the sweep over the case's speeds.
 
-use crate::linalg::eigen::ModalError;
+use super::CampbellError;
 use crate::linalg::quadratic;
 use crate::modal::kind::{EnergySplit, ModeKind};
 use faer::c64;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::workers::on_workers;
 use super::ReducedSystem;
+use crate::parallel::on_pool;
 
 /// Damping ratio below which (negated) a root counts as unstable.
 pub const STABILITY_TOLERANCE: f64 = 1e-8;
@@ -117,10 +117,11 @@ pub fn solve_speed(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     speed_rpm: f64,
-) -> Result<SpeedSolution, ModalError> {
+) -> Result<SpeedSolution, CampbellError> {
     let omega = speed_rpm * 2.0 * std::f64::consts::PI / 60.0;
     let (c, k) = reduced.at_speed(omega);
-    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)?;
+    let q = quadratic::quadratic_eigen(&reduced.mass, &c, &k)
+        .map_err(|source| CampbellError::Quadratic { speed_rpm, source })?;
     let n = reduced.size();
     // The n roots with the largest imaginary part: one of each conjugate pair (real roots,
     // if any, fill the rest, the larger real part first).
@@ -158,25 +159,25 @@ pub fn solve_speed(
 
 /// The sweep over the case's speeds on `threads` workers, in the order of `speeds_rpm`;
 /// `progress(done, total)` after each solved speed. The first failed speed's error, in
-/// speed order, is returned; a worker's panic is [`ModalError::WorkerPanicked`].
+/// speed order, is returned; a worker's panic is [`CampbellError::Pool`].
 pub fn sweep(
     reduced: &ReducedSystem,
     energy: &EnergySplit,
     speeds_rpm: &[f64],
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Vec<SpeedSolution>, ModalError> {
+) -> Result<Vec<SpeedSolution>, CampbellError> {
     let done = AtomicUsize::new(0);
     let total = speeds_rpm.len();
-    let solutions: Vec<Result<SpeedSolution, ModalError>> = on_workers(threads, || {
-        Ok(speeds_rpm
+    let solutions: Vec<Result<SpeedSolution, CampbellError>> = on_pool(threads, || {
+        speeds_rpm
             .par_iter()
             .map(|&s| {
                 let solution = solve_speed(reduced, energy, s)?;
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 Ok(solution)
             })
-            .collect())
+            .collect()
     })?;
     solutions.into_iter().collect()
 }

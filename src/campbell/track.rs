@@ -5,8 +5,8 @@ use faer::{c64, Mat};
 use rayon::prelude::*;
 
 use super::sweep::dot_h;
-use super::workers::install;
 use super::{Mode, SpeedSolution};
+use crate::parallel::on_pool;
 
 /// NC2O (Mogenier et al.): normalized cross complex orthogonality of mode `a` and mode
 /// `b` from the bi-orthogonality of left and right eigenvectors; 1 for the same mode,
@@ -138,7 +138,7 @@ pub fn assign(score: &[Vec<f64>]) -> Vec<usize> {
 pub fn track_on(solutions: &mut [SpeedSolution], threads: usize) {
     let steps: Vec<usize> = (1..solutions.len()).collect();
     let score_of = |&s: &usize| nc2o_matrix(&solutions[s - 1].modes, &solutions[s].modes);
-    let scores: Vec<Vec<Vec<f64>>> = install(threads, || steps.par_iter().map(score_of).collect())
+    let scores: Vec<Vec<Vec<f64>>> = on_pool(threads, || steps.par_iter().map(score_of).collect())
         .unwrap_or_else(|_| steps.iter().map(score_of).collect());
     // order[t]: the solver's index, at the current speed, of track t's mode.
     let mut order: Vec<usize> = (0..solutions.first().map_or(0, |s| s.modes.len())).collect();

@@ -1,7 +1,15 @@
 //! The small dense quadratic eigenproblem of the reduced system (Eq. 19).
 
-use crate::linalg::eigen::ModalError;
 use faer::Mat;
+
+/// A quadratic eigenproblem that could not be solved.
+#[derive(Debug, thiserror::Error)]
+pub enum QuadraticError {
+    #[error("the real Schur form of the companion matrix did not converge")]
+    Schur,
+    #[error("a left eigenvector is not finite (a defective or ill-balanced companion matrix)")]
+    LeftVector,
+}
 
 /// Roots of the small dense quadratic eigenproblem `(r² m + r c + k) q = 0` of Eq. 19,
 /// through the companion form `A z = r z`, `z = [q; r q]`,
@@ -48,7 +56,7 @@ pub fn quadratic_eigen(
     m: &Mat<f64>,
     c: &Mat<f64>,
     k: &Mat<f64>,
-) -> Result<QuadraticEigen, ModalError> {
+) -> Result<QuadraticEigen, QuadraticError> {
     use faer::c64;
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
@@ -94,7 +102,7 @@ pub fn quadratic_eigen(
         MemStack::new(&mut buffer),
         params.into(),
     )
-    .map_err(|_| ModalError::Dense)?;
+    .map_err(|_| QuadraticError::Schur)?;
     // Real Schur form to complex pairs: a complex pair `j, j + 1` (positive imaginary part
     // first) has the vectors `u_j ± i u_{j+1}`, for the left vectors as for the right
     // ones. Back to `z = [q; r q]`: right vectors `S^-1 z'`, left vectors `S w'`.
@@ -139,7 +147,7 @@ pub fn quadratic_eigen(
         .flat_map(|col| col.iter().copied().collect::<Vec<_>>())
         .any(|z: c64| !z.re.is_finite() || !z.im.is_finite())
     {
-        return Err(ModalError::Dense);
+        return Err(QuadraticError::LeftVector);
     }
     Ok(QuadraticEigen { roots, right, left })
 }

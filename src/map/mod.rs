@@ -8,9 +8,30 @@
 
 use crate::case::units::Quantity;
 use crate::case::Case;
+use crate::parallel::{on_pool, PoolError};
 use crate::pipeline::Run;
 use crate::Error;
 use rayon::prelude::*;
+
+/// A failure of the operating map as a whole (a WOB whose run fails is a row of the map,
+/// [`MapRow::failure`], not an error).
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    #[error("{file}: map.wob: the case has no [map] wob list")]
+    NoWob { file: String },
+    /// The pool of workers over the WOB values (a worker's panic, or a pool that could
+    /// not start).
+    #[error("map: {0}")]
+    Pool(#[from] PoolError),
+    /// No WOB value could be computed: the first WOB's failure, of its own kind (a solver
+    /// failure stays one).
+    #[error("map: no WOB point could be computed; WOB {wob}: {source}")]
+    NoPoint {
+        /// The first WOB, in the case's units.
+        wob: String,
+        source: Box<Error>,
+    },
+}
 
 /// Separation margin of `near_critical`: a speed within 10 % of a critical speed.
 pub const CRITICAL_MARGIN: f64 = 0.10;
@@ -148,31 +169,25 @@ impl OperatingMap {
 /// workers. A WOB whose run fails (its statics, say, above lock-up) is one row with the
 /// reason (`MapRow::failure`) and the others are computed as usual; only a map with no
 /// point computed at all is an error.
-pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, Error> {
+pub fn operating_map(case: &Case, threads: usize) -> Result<OperatingMap, MapError> {
     if case.map_wob.is_empty() {
-        return Err(Error::Input(format!(
-            "{}: map.wob: the case has no [map] wob list",
-            case.file.display()
-        )));
+        return Err(MapError::NoWob {
+            file: case.file.display().to_string(),
+        });
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| Error::Input(format!("map: cannot start {threads} threads: {e}")))?;
-    let points: Vec<_> = pool.install(|| {
+    let points: Vec<_> = on_pool(threads, || {
         case.map_wob
             .par_iter()
             .map(|&wob| map_point(case, wob, threads.max(1)))
             .collect()
-    });
+    })?;
     if points.iter().all(Result::is_err) {
-        if let Some(Err(first)) = points.into_iter().next() {
-            return Err(Error::Map {
-                wob: case.units.written(Quantity::Force, case.map_wob[0]),
-                source: Box::new(first),
-            });
-        }
-        return Err(Error::Stage("operating map"));
+        // (`map_wob` is not empty: the first point is there, and failed.)
+        let first = points.into_iter().next().and_then(Result::err);
+        return Err(MapError::NoPoint {
+            wob: case.units.written(Quantity::Force, case.map_wob[0]),
+            source: Box::new(first.unwrap_or(Error::Stage("operating map"))),
+        });
     }
     let mut map = OperatingMap {
         rows: Vec::new(),

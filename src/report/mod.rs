@@ -20,6 +20,20 @@ pub struct OutputError {
     pub message: String,
 }
 
+/// A file that could not be written, as the crate's error (its one line).
+impl From<OutputError> for crate::Error {
+    fn from(e: OutputError) -> crate::Error {
+        crate::Error::Output(e.to_string())
+    }
+}
+
+/// A figure that could not be drawn, as the crate's error (its one line).
+impl From<plot::PlotError> for crate::Error {
+    fn from(e: plot::PlotError) -> crate::Error {
+        crate::Error::Output(e.to_string())
+    }
+}
+
 /// Writes `text` to `dir/name`.
 pub fn write_file(dir: &Path, name: &str, text: &str) -> Result<PathBuf, OutputError> {
     let path = dir.join(name);

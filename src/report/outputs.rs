@@ -10,14 +10,6 @@ use super::{plot, Summary};
 use crate::{Error, Run};
 use std::path::{Path, PathBuf};
 
-fn io(e: super::OutputError) -> Error {
-    Error::Output(e.to_string())
-}
-
-fn plot_err(e: plot::PlotError) -> Error {
-    Error::Output(e.to_string())
-}
-
 /// MD (m) of the paper's cross-section figure (Fig. 8), the default of `--section-md`.
 pub const PAPER_SECTION_MD: f64 = 113.0;
 
@@ -105,7 +97,7 @@ impl Outputs {
             // Lock-up is an answer: summary.json says where the load stopped.
             if out.run.lock_up.is_some() {
                 if let Some(dir) = &out.dir {
-                    super::create_dir(dir).map_err(io)?;
+                    super::create_dir(dir)?;
                 }
                 out.finish()?;
             }
@@ -199,8 +191,8 @@ impl Outputs {
             ("fatigue.csv", super::csv::fatigue(f)),
         ];
         if let Some(d) = self.plot_dir() {
-            plot::dogleg_limit(m, f, &d.join("dogleg_limit.svg")).map_err(plot_err)?;
-            plot::fatigue_damage(m, f, &d.join("fatigue_damage.svg")).map_err(plot_err)?;
+            plot::dogleg_limit(m, f, &d.join("dogleg_limit.svg"))?;
+            plot::fatigue_damage(m, f, &d.join("fatigue_damage.svg"))?;
             self.drawn
                 .extend(["dogleg_limit.svg", "fatigue_damage.svg"]);
         }
@@ -223,9 +215,9 @@ impl Outputs {
             ("simulate_envelope.csv", super::csv::simulate_envelope(s)),
         ];
         if let Some(d) = self.plot_dir() {
-            plot::dynamics::time_series(m, s, &d.join("simulate_time.svg")).map_err(plot_err)?;
-            plot::dynamics::orbits(m, s, &d.join("simulate_orbits.svg")).map_err(plot_err)?;
-            plot::dynamics::envelopes(m, s, &d.join("simulate_envelope.svg")).map_err(plot_err)?;
+            plot::dynamics::time_series(m, s, &d.join("simulate_time.svg"))?;
+            plot::dynamics::orbits(m, s, &d.join("simulate_orbits.svg"))?;
+            plot::dynamics::envelopes(m, s, &d.join("simulate_envelope.svg"))?;
             self.drawn.extend([
                 "simulate_time.svg",
                 "simulate_orbits.svg",
@@ -266,7 +258,7 @@ impl Outputs {
         let Some(dir) = &self.dir else {
             return Ok(None);
         };
-        super::create_dir(dir).map_err(io)?;
+        super::create_dir(dir)?;
         let mut figures = Vec::new();
         // A figure of a stage that did not run (or failed) was not drawn: left out.
         for (place, file, caption) in FIGURES {
@@ -298,9 +290,7 @@ impl Outputs {
             plots: self.options.plots,
             reproduce,
         };
-        super::write_file(dir, "report.html", &page.html())
-            .map(Some)
-            .map_err(io)
+        Ok(Some(super::write_file(dir, "report.html", &page.html())?))
     }
 
     /// The text of a file made (`summary.json`, `static_nodes.csv`, ...).
@@ -313,10 +303,10 @@ impl Outputs {
 
     /// Writes every text file made into `dir`, and the figures when `plots` is set.
     pub fn save(&mut self, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, Error> {
-        super::create_dir(dir).map_err(io)?;
+        super::create_dir(dir)?;
         let mut written = Vec::new();
         for (name, text) in &self.files {
-            written.push(super::write_file(dir, name, text).map_err(io)?);
+            written.push(super::write_file(dir, name, text)?);
         }
         if plots {
             if self.run.statics.is_some() {
@@ -337,7 +327,7 @@ impl Outputs {
             _ => text,
         };
         if let Some(dir) = &self.dir {
-            super::write_file(dir, name, &text).map_err(io)?;
+            super::write_file(dir, name, &text)?;
         }
         self.files.push((name.to_string(), text));
         Ok(())
@@ -360,7 +350,7 @@ impl Outputs {
         };
         self.run.statics()?;
         if let Some(dir) = &self.dir {
-            super::create_dir(dir).map_err(io)?;
+            super::create_dir(dir)?;
         }
         let (m, st) = (&self.run.model, done(&self.run.statics, "statics")?);
         let tables = [
@@ -399,20 +389,18 @@ impl Outputs {
         else {
             return Err(Error::Stage("statics"));
         };
-        plot::well_trajectory(m, &d.join("well_trajectory.svg")).map_err(plot_err)?;
-        plot::static_displacements(m, st, &d.join("static_displacements.svg")).map_err(plot_err)?;
-        plot::contact_forces(m, st, &d.join("contact_forces.svg")).map_err(plot_err)?;
+        plot::well_trajectory(m, &d.join("well_trajectory.svg"))?;
+        plot::static_displacements(m, st, &d.join("static_displacements.svg"))?;
+        plot::contact_forces(m, st, &d.join("contact_forces.svg"))?;
         plot::cross_section(
             m,
             with,
             without,
             self.section_md,
             &d.join("cross_section.svg"),
-        )
-        .map_err(plot_err)?;
+        )?;
         let b = self.run.buckling.as_ref();
-        plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))
-            .map_err(plot_err)?;
+        plot::axial_force_and_torque(m, with, without, b, &d.join("axial_force_torque.svg"))?;
         self.drawn.extend([
             "well_trajectory.svg",
             "static_displacements.svg",
@@ -446,8 +434,7 @@ impl Outputs {
         let text = super::csv::torque_drag(m, ops);
         if let Some(dir) = self.plot_dir() {
             let b = self.run.buckling.as_ref();
-            plot::torque_drag_profiles(m, ops, b, &dir.join("torque_drag.svg"))
-                .map_err(plot_err)?;
+            plot::torque_drag_profiles(m, ops, b, &dir.join("torque_drag.svg"))?;
             self.drawn.push("torque_drag.svg");
         }
         self.add("td.csv", text)?;
@@ -462,7 +449,7 @@ impl Outputs {
         self.run.lap("broomstick");
         self.add("broomstick.csv", super::csv::broomstick(&b))?;
         if let Some(dir) = self.plot_dir() {
-            plot::broomstick(&self.run.model, &b, &dir.join("broomstick.svg")).map_err(plot_err)?;
+            plot::broomstick(&self.run.model, &b, &dir.join("broomstick.svg"))?;
             self.drawn.push("broomstick.svg");
         }
         self.run.warnings.extend(b.warnings.iter().cloned());
@@ -501,8 +488,8 @@ impl Outputs {
             &self.run.model,
             done(&self.run.campbell, "Campbell diagram")?,
         );
-        plot::campbell_diagram(m, c, &d.join("campbell.svg")).map_err(plot_err)?;
-        plot::growth_rates(m, c, &d.join("growth_rate.svg")).map_err(plot_err)?;
+        plot::campbell_diagram(m, c, &d.join("campbell.svg"))?;
+        plot::growth_rates(m, c, &d.join("growth_rate.svg"))?;
         self.drawn.extend(["campbell.svg", "growth_rate.svg"]);
         if !self.options.mode_shapes.is_empty() {
             let speed = self.options.speed;
@@ -519,8 +506,8 @@ impl Outputs {
                     shape,
                 });
             }
-            plot::mode_shapes(m, &shapes, &d.join("mode_shapes.svg")).map_err(plot_err)?;
-            plot::orbits(m, &shapes, &d.join("orbits.svg")).map_err(plot_err)?;
+            plot::mode_shapes(m, &shapes, &d.join("mode_shapes.svg"))?;
+            plot::orbits(m, &shapes, &d.join("orbits.svg"))?;
         }
         Ok(())
     }
@@ -543,8 +530,8 @@ impl Outputs {
         ];
         if let Some(d) = self.plot_dir() {
             let c = self.run.campbell.as_ref();
-            plot::response_vs_speed(m, r, c, &d.join("response.svg")).map_err(plot_err)?;
-            plot::stress_profile(m, r, &d.join("stress_profile.svg")).map_err(plot_err)?;
+            plot::response_vs_speed(m, r, c, &d.join("response.svg"))?;
+            plot::stress_profile(m, r, &d.join("stress_profile.svg"))?;
             self.drawn.push("response.svg");
             // The stress profile is drawn at the worst speed: none without one.
             if r.worst.is_some() {
@@ -552,8 +539,7 @@ impl Outputs {
             }
             // Without a Campbell diagram there is no safe-windows figure to inline.
             if let Some(c) = c {
-                plot::campbell_with_safe_windows(m, c, r, &d.join("safe_windows.svg"))
-                    .map_err(plot_err)?;
+                plot::campbell_with_safe_windows(m, c, r, &d.join("safe_windows.svg"))?;
                 self.drawn.push("safe_windows.svg");
             }
         }
@@ -640,7 +626,7 @@ pub struct MapOutputs {
 /// `drillstring map`: the operating map over `[map] wob` on `threads` workers, its
 /// `map.csv` (in the case's units with `case_units`) written into `dir` when given, with
 /// `map.svg` when `plots`. A solver failure of every WOB keeps its kind
-/// ([`Error::Map`]).
+/// ([`crate::map::MapError::NoPoint`]).
 pub fn map(
     case: crate::case::Case,
     threads: Option<usize>,
@@ -672,14 +658,14 @@ pub fn map(
 impl MapOutputs {
     /// Writes `map.csv` into `dir` (created if needed), and `map.svg` when `plots`.
     pub fn save(&self, dir: &Path, plots: bool) -> Result<Vec<PathBuf>, Error> {
-        super::create_dir(dir).map_err(io)?;
+        super::create_dir(dir)?;
         let mut written = Vec::new();
         for (name, text) in &self.files {
-            written.push(super::write_file(dir, name, text).map_err(io)?);
+            written.push(super::write_file(dir, name, text)?);
         }
         if plots {
             let path = dir.join("map.svg");
-            plot::operating_map(&self.case, &self.map, &path).map_err(plot_err)?;
+            plot::operating_map(&self.case, &self.map, &path)?;
             written.push(path);
         }
         Ok(written)

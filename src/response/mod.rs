@@ -40,8 +40,10 @@ pub enum ResponseError {
         speed_rpm: f64,
         frequency_hz: f64,
     },
-    #[error("forced response: cannot start {threads} worker threads: {message}")]
-    WorkerPool { threads: usize, message: String },
+    /// The pool of workers over the speeds (a worker's panic, or a pool that could not
+    /// start).
+    #[error("forced response: {0}")]
+    Pool(#[from] crate::parallel::PoolError),
 }
 
 /// One excitation at one speed.
@@ -210,19 +212,12 @@ pub fn respond_with_knots(
         }
         Ok(out.into_iter().flatten().collect())
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| ResponseError::WorkerPool {
-            threads,
-            message: e.to_string(),
-        })?;
-    let harmonics = pool.install(|| {
+    let harmonics = crate::parallel::on_pool(threads, || {
         speeds_rpm
             .par_iter()
             .map_init(solve::Spare::default, |spare, &rpm| at_speed(rpm, spare))
             .collect::<Result<Vec<_>, _>>()
-    })?;
+    })??;
     let probe_nodes = case
         .response
         .probes

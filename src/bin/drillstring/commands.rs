@@ -11,14 +11,6 @@ use drillstring::{Error, Model, Run};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-fn io(e: report::OutputError) -> Error {
-    Error::Output(e.to_string())
-}
-
-fn plot_err(e: plot::PlotError) -> Error {
-    Error::Output(e.to_string())
-}
-
 fn output_dir(common: &Common, model: &Model) -> PathBuf {
     common
         .output
@@ -65,15 +57,15 @@ pub fn check(case: &Path) -> Result<(), Error> {
 pub fn well(common: &Common) -> Result<(), Error> {
     let model = Model::from_file(&common.case)?;
     let dir = output_dir(common, &model);
-    report::create_dir(&dir).map_err(io)?;
+    report::create_dir(&dir)?;
     let table = report::csv::mesh_nodes(&model);
     let table = match common.output_units {
         OutputUnits::Si => table,
         OutputUnits::Case => report::units::csv_in_units(&table, &model.case.units),
     };
-    report::write_file(&dir, "mesh_nodes.csv", &table).map_err(io)?;
+    report::write_file(&dir, "mesh_nodes.csv", &table)?;
     let path = dir.join("well_trajectory.svg");
-    plot::well_trajectory(&model, &path).map_err(plot_err)?;
+    plot::well_trajectory(&model, &path)?;
     println!("well drawn: {}", path.display());
     Ok(())
 }
@@ -209,7 +201,7 @@ pub fn report(
     let reproduce = report::html::Reproduce {
         program: format!("drillstring {}", env!("CARGO_PKG_VERSION")),
         command: command_line(),
-        inputs: report::html::input_files(&common.case).map_err(io)?,
+        inputs: report::html::input_files(&common.case)?,
     };
     let out = Outputs::report(run, options, dir.clone(), reproduce)?;
     print!("{}", summary::run(&out.run, &dir));

@@ -27,6 +27,8 @@ use crate::parallel::pair;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 
+/// A failure of the modal basis: its eigensolver (shift, convergence, Sturm check) or
+/// the modes `[campbell] kinds` asks for.
 #[derive(Debug, thiserror::Error)]
 pub enum ModalError {
     #[error("modal basis: no usable shift: {0}")]
@@ -35,18 +37,13 @@ pub enum ModalError {
         "modal basis: the model has only {dofs} free dofs, fewer than the {wanted} modes asked"
     )]
     TooFewDofs { dofs: usize, wanted: usize },
-    #[error("modal basis: the eigensolver did not converge in {cycles} cycles (worst relative residual {residual:e} on mode {mode})")]
-    NotConverged {
-        cycles: usize,
-        residual: f64,
-        mode: usize,
-    },
     #[error("modal basis: the Sturm count finds {expected} eigenvalues below {shift:e} but the solver found {found}; a mode was missed")]
     SturmMismatch {
         shift: f64,
         expected: usize,
         found: usize,
     },
+    /// The dense symmetric eigenproblem of the Krylov subspace's Rayleigh–Ritz step.
     #[error("modal basis: dense eigensolver failed on the Rayleigh–Ritz problem")]
     Dense,
     /// `[campbell] kinds` asks for more modes of a kind than the lowest `modes` hold.
@@ -57,11 +54,6 @@ pub enum ModalError {
         found: usize,
         modes: usize,
     },
-    /// A worker of the Campbell stage panicked (its message).
-    #[error("campbell: a worker thread panicked: {0}")]
-    WorkerPanicked(String),
-    #[error("campbell: could not start a pool of {threads} worker threads: {message}")]
-    WorkerPool { threads: usize, message: String },
     /// The iterative solver stagnated and every escalation was tried.
     #[error("modal basis: the eigensolver did not converge: {tried}; worst relative residual {residual:e} on mode {mode} after {cycles} cycles")]
     Stalled {
@@ -75,10 +67,6 @@ pub enum ModalError {
     DenseFallback { dofs: usize, reason: String },
     #[error("modal basis: no shift between {below:e} and {above:e} gives a Sturm count (each LDLᵀ of K - s M there is singular or inaccurate)")]
     SturmShift { below: f64, above: f64 },
-    /// The speeds where a real root passes through zero (`campbell::divergence`) could not
-    /// be computed.
-    #[error("campbell: the speeds where a root passes through zero could not be computed: {0}")]
-    Divergence(String),
 }
 
 /// Eigenpairs in ascending order; vectors M-orthonormal, on the free dofs. The `count`

@@ -6,6 +6,7 @@
 
 use drillstring::campbell::{self, Campbell};
 use drillstring::case::Case;
+use drillstring::map::MapError;
 use drillstring::pipeline::Run;
 use drillstring::report::csv;
 use drillstring::report::json::Summary;
@@ -971,12 +972,15 @@ pub fn is_solver_failure(e: &Error) -> bool {
         Error::Static(StaticError::Unheld { .. }) => false,
         Error::Static(_)
         | Error::Modal(_)
+        | Error::Campbell(_)
         | Error::Response(_)
         | Error::Dynamics(_)
         | Error::Stage(_)
         | Error::LoadKnot { .. }
         | Error::Fatigue(_) => true,
-        Error::Map { source, .. } => is_solver_failure(source),
+        Error::Map(MapError::NoPoint { source, .. }) => is_solver_failure(source),
+        Error::Map(MapError::Pool(_)) => true,
+        Error::Map(MapError::NoWob { .. }) => false,
         Error::Case(_) | Error::Mesh(_) | Error::Output(_) | Error::Input(_) => false,
     }
 }
