@@ -98,9 +98,9 @@ pub fn divergence_speeds(
 /// The real roots `delta` of `det(T + delta B + delta² k_f) = 0` about `wc` (rad/s), with
 /// `T = k(wc)` and `B = dK1/dOmega + 2 wc k_f` from `K1 = k1_start + (Omega - w0) slope`,
 /// each with `wc`: the eigenvalues `mu = 1 / delta` of the companion matrix of
-/// `mu² T + mu B + k_f` (a standard eigenproblem: one LU of `T`, no QZ, which took 9 s on
-/// the 10 km case's 100 × 100 pencil with its many infinite eigenvalues). `None` when `T`
-/// is singular to working precision.
+/// `mu² T + mu B + k_f` (a standard eigenproblem: one LU of `T`, no QZ, which is slow on
+/// a pencil with many infinite eigenvalues such as the 10 km case's; docs/performance.md).
+/// `None` when `T` is singular to working precision.
 fn roots_about(
     k1_start: &Mat<f64>,
     slope: &Mat<f64>,

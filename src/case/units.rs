@@ -346,7 +346,7 @@ fn parse_fraction(text: &str) -> Option<Result<(f64, Unit), UnitError>> {
 
 /// A physical quantity of the case format or of an output, with the unit the program
 /// computes in (its *internal* unit: SI, but degrees for angles and rpm for speeds,
-/// as the case format always had them).
+/// as the case format writes them).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Quantity {
     /// MD, TVD, lengths of components and sections.

@@ -65,7 +65,8 @@ pub fn quadratic_eigen(
     // `w_i = sqrt(|k_ii / m_ii|)` (each coordinate's own frequency): the displacement part
     // of the state is measured in velocity units, so that a basis spanning many decades of
     // frequency does not leave the eigensolver's rounding at the level of the largest
-    // `k_ii` (it made conservative systems look unstable by a damping ratio of 1e-8).
+    // `k_ii` (unbalanced, that rounding makes conservative systems look unstable by a damping
+    // ratio of 1e-8).
     let scale: Vec<f64> = (0..n)
         .map(|i| {
             let w = (k[(i, i)] / m[(i, i)]).abs().sqrt();

@@ -90,7 +90,7 @@ pub fn solve_operation_from(
 /// friction has the same circumferential share at every node: that share sets the angle
 /// at which each contact sits on the wall (`tan φ = c mu`), and from a start at another
 /// angle Newton has to slide every contact round the wall, which costs more than a cold
-/// start (measured: benches/td_warm_start.rs, docs/torque-drag.md).
+/// start (benches/td_warm_start.rs compares the two; docs/torque-drag.md).
 #[derive(Debug, Default)]
 pub struct WarmStarts {
     /// The circumferential share of every node and the full displacements.

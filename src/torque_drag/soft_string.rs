@@ -21,7 +21,7 @@
 //! jumps) by the classical fourth-order Runge–Kutta method with
 //! steps of at most [`MAX_STEP`]; the result is exact to ~1e-9 relative for the
 //! curvatures of real wells (checked against the closed form of a build in
-//! tests/soft_string_build_capstan.rs).
+//! tests/integration/soft_string_build_capstan.rs).
 
 use crate::case::Case;
 use crate::linalg::vec3::{self, Vec3};

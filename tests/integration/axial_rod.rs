@@ -49,7 +49,7 @@
 //! - Basis frequency against the exact FE value: 1e-9 relative. The axial problem of a
 //!   straight string is uncoupled from bending and torsion (all frames are the identity),
 //!   so the only error is the eigensolver's; its Ritz values are accurate to the square of
-//!   its residual tolerance 1e-6 (src/modal.rs), far below 1e-9.
+//!   its residual tolerance 1e-6 (src/linalg/eigen/krylov.rs), far below 1e-9.
 //! - Continuum on 80 elements: 0.1 % (the brief); the expected error is 4.0e-4 at n = 3.
 //! - Convergence: the ratio of errors between N and 2N elements within 4 ± 0.05: the
 //!   O(theta⁴) term moves it from 4 by at most 0.017 on these meshes.

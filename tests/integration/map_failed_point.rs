@@ -3,7 +3,7 @@
 //! **Reference.** The operating map's contract (`../shared/CASE_FORMAT.md`, third round:
 //! `map.csv` gains `status` = `ok` | `failed` and `message`; issue 25: "`map` with one WOB
 //! above lock-up writes every other point"). Each good point is the single run with its
-//! WOB (tests/operating_map.rs), so the good rows of a map with a failing WOB among them
+//! WOB (tests/integration/operating_map.rs), so the good rows of a map with a failing WOB among them
 //! equal, exactly, the rows of the map without it.
 //!
 //! **Case.** 60 m of 5 in pipe on a full-gauge bit, on bottom (pinned), in a straight 45°

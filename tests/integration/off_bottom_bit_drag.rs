@@ -37,7 +37,7 @@
 //!   string whose only lateral supports are the wall and the springs).
 //! - The clamp of the longer string holds the top span off the wall (from the axis to its
 //!   touch-down, about `sqrt(2 H j0 / (w sin I))` = 11 m at H = 240 kN, j0 = 0.0445 m: see
-//!   tests/td_straight_inclined_hole.rs), whose lateral weight it carries without
+//!   tests/integration/td_straight_inclined_hole.rs), whose lateral weight it carries without
 //!   friction: the drag is about 1.1 % short there, the hook load 0.3 % (pick-up) and
 //!   0.6 % (slack-off). That is the physics of the clamp, not of the bit, and is why the
 //!   short string is held by springs.

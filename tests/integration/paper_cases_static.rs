@@ -43,7 +43,7 @@
 //!   `Kc -> kc` for `lambda G >> 1`, a node in contact has `G = f / kc` up to
 //!   `1/(pi² lambda)` ~ 1.4e-9 m; a node off the wall has `G < 0`. The exception is the
 //!   node at the top of the full-gauge bit, whose clearance is zero: the contact law's
-//!   taper near the axis (`src/contact.rs`: zero force below `r1 = j/4`,
+//!   taper near the axis (`src/fe/contact.rs`: zero force below `r1 = j/4`,
 //!   `j = max(j0, 20 µm)`) leaves it a dead zone of 5 µm, where it sits with a gap but no
 //!   force (measured: 4.8e-7 m); hence the looser bound on all nodes. The largest
 //!   penetration (~ 4e-4 m = 4 kN / kc) is printed with the largest `normal_force / kc`.
