@@ -202,13 +202,16 @@ pub fn analyse(
     orders: &[f64],
     threads: usize,
 ) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), CampbellError> {
-    let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
     let (Some(first), Some(last)) = (speeds.first(), speeds.last()) else {
         return Ok((Vec::new(), Vec::new()));
     };
-    let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
-    let mut intervals = Vec::new();
-    let mut runs = Vec::new();
+    let sweep = Sweep {
+        reduced,
+        energy,
+        speeds,
+        lowest: first.speed_rpm,
+        highest: last.speed_rpm,
+    };
     // d alpha / d rpm + j d f / d rpm of every mode at every grid speed.
     let mass_lu = reduced.mass.partial_piv_lu();
     let root_slopes: Vec<Vec<c64>> = on_pool(threads, || {
@@ -221,6 +224,55 @@ pub fn analyse(
         .iter()
         .map(|s| s.iter().map(|d| d.re).collect())
         .collect();
+    let (mut runs, intervals) = grid_runs(speeds, &slopes);
+    let divergence = divergence_speeds(reduced, sweep.lowest, sweep.highest)?;
+    let (critical, ranges) = on_pool(threads, || {
+        // Search the stable intervals where a growth rate may peak above zero, or the
+        // frequency falls low.
+        let searched: Vec<Result<Option<(f64, Mode)>, CampbellError>> = intervals
+            .par_iter()
+            .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
+            .collect();
+        for (r, p) in searched.into_iter().zip(&intervals) {
+            if let Some(seed) = r? {
+                runs.push(Run::window(p.0, seed));
+            }
+        }
+        // Every excitation crossing, on the roots followed continuously.
+        let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
+        // Follow every unstable run to both ends of its range.
+        let mut ranges = runs
+            .par_iter()
+            .map(|run| sweep.follow_run(run))
+            .collect::<Result<Vec<_>, _>>()?;
+        sweep.refollow_shared_onsets(&runs, &mut ranges)?;
+        let windows = sweep.divergence_windows(&divergence, &ranges)?;
+        ranges.extend(
+            windows
+                .par_iter()
+                .map(|run| sweep.follow_run(run))
+                .collect::<Result<Vec<_>, _>>()?,
+        );
+        Ok::<_, CampbellError>((critical, ranges))
+    })??;
+    Ok((critical, distinct_ranges(ranges)))
+}
+
+/// The grid speeds of a track at which it is unstable (`(first, last)`), on a range
+/// found by following a run; `None` for a window found between grid speeds.
+type Span = Option<(f64, f64)>;
+
+/// A stable interval of a track to search between grid speeds: `(track, from rpm, its
+/// mode there, to rpm, whether the growth rate may peak inside)`.
+type Interval = (usize, f64, Mode, f64, bool);
+
+/// The unstable stretches of every track on the grid ([`Run`]s), and the stable
+/// intervals where a growth rate may peak above zero or the frequency falls low
+/// (`slopes[i][t]`: `d alpha / d rpm` of track `t` at grid speed `i`).
+fn grid_runs(speeds: &[SpeedSolution], slopes: &[Vec<f64>]) -> (Vec<Run>, Vec<Interval>) {
+    let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
+    let mut intervals = Vec::new();
+    let mut runs = Vec::new();
     for t in 0..tracks {
         // Unstable stretches of the grid, and stable intervals to search.
         let unstable = |i: usize| !speeds[i].modes[t].stable();
@@ -278,53 +330,62 @@ pub fn analyse(
             i += 1;
         }
     }
-    let divergence = divergence_speeds(reduced, lowest, highest)?;
-    let (critical, ranges) = on_pool(threads, || {
-        // Search the stable intervals where a growth rate may peak above zero, or the
-        // frequency falls low.
-        let searched: Vec<Result<Option<(f64, Mode)>, CampbellError>> = intervals
-            .par_iter()
-            .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
-            .collect();
-        for (r, p) in searched.into_iter().zip(&intervals) {
-            if let Some(seed) = r? {
-                runs.push(Run::window(p.0, seed));
-            }
-        }
-        // Every excitation crossing, on the roots followed continuously.
-        let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
-        // Follow every unstable run to both ends of its range.
-        let follow_run =
-            |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), CampbellError> {
-                let onset = if run.from_start {
-                    None
-                } else {
-                    stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
-                };
-                let end = if run.to_end {
-                    None
-                } else {
-                    stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
-                };
-                let kind = match &onset {
-                    Some((_, mode)) => mode.kind.kind,
-                    None => last.modes[run.track].kind.kind,
-                };
-                let range = InstabilityRange {
-                    track: run.track,
-                    kind,
-                    from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
-                    to_rpm: end.map_or(highest, |e| e.0),
-                    onset_refined: onset.is_some(),
-                };
-                // The grid speeds at which the run's track is unstable (none for a window).
-                let span = run.on_grid.then_some((run.first.0, run.last.0));
-                Ok((range, span))
-            };
-        let mut ranges = runs
-            .par_iter()
-            .map(follow_run)
-            .collect::<Result<Vec<_>, _>>()?;
+    (runs, intervals)
+}
+
+/// The sweep an analysis refines: the reduced system, the grid's solutions and its ends
+/// (rpm).
+struct Sweep<'a> {
+    reduced: &'a ReducedSystem,
+    energy: &'a EnergySplit,
+    speeds: &'a [SpeedSolution],
+    lowest: f64,
+    highest: f64,
+}
+
+impl Sweep<'_> {
+    /// An unstable run followed to both ends of its range ([`stability_end`]), with the
+    /// grid speeds at which its track is unstable (none for a window).
+    fn follow_run(&self, run: &Run) -> Result<(InstabilityRange, Span), CampbellError> {
+        let (reduced, energy) = (self.reduced, self.energy);
+        let (lowest, highest) = (self.lowest, self.highest);
+        let last = &self.speeds[self.speeds.len() - 1];
+        let onset = if run.from_start {
+            None
+        } else {
+            stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
+        };
+        let end = if run.to_end {
+            None
+        } else {
+            stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
+        };
+        let kind = match &onset {
+            Some((_, mode)) => mode.kind.kind,
+            None => last.modes[run.track].kind.kind,
+        };
+        let range = InstabilityRange {
+            track: run.track,
+            kind,
+            from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
+            to_rpm: end.map_or(highest, |e| e.0),
+            onset_refined: onset.is_some(),
+        };
+        // The grid speeds at which the run's track is unstable (none for a window).
+        let span = run.on_grid.then_some((run.first.0, run.last.0));
+        Ok((range, span))
+    }
+
+    /// Two tracks unstable at one grid speed are two roots there; when their onsets are
+    /// the same, one path reached the other root: the later range's onset is followed
+    /// again (in `ranges`, the ranges of `runs`, in order).
+    fn refollow_shared_onsets(
+        &self,
+        runs: &[Run],
+        ranges: &mut [(InstabilityRange, Span)],
+    ) -> Result<(), CampbellError> {
+        let (reduced, energy, speeds, lowest) =
+            (self.reduced, self.energy, self.speeds, self.lowest);
         // Two tracks unstable at one grid speed are two roots there; when their onsets
         // are the same, one path reached the other root. Seed 8: tracks 6 and 3 both from
         // 33.09 rpm; track 6 unstable on the grid from 40, track 3 from 80; the sweep's
@@ -407,6 +468,17 @@ pub fn analyse(
                 ranges[i].0.kind = mode.kind.kind;
             }
         }
+        Ok(())
+    }
+
+    /// The windows between grid speeds that start or end at a divergence speed not yet
+    /// an end of one of `ranges`, as runs to follow ([`diverging_root`]).
+    fn divergence_windows(
+        &self,
+        divergence: &[f64],
+        ranges: &[(InstabilityRange, Span)],
+    ) -> Result<Vec<Run>, CampbellError> {
+        let (reduced, energy, speeds) = (self.reduced, self.energy, self.speeds);
         // The divergence speeds that are not an end of a range already found: a window
         // between grid speeds starts or ends there.
         let ends: Vec<f64> = ranges
@@ -422,17 +494,16 @@ pub fn analyse(
         let known: Vec<InstabilityRange> = ranges.iter().map(|(r, _)| r.clone()).collect();
         let seeds = open
             .par_iter()
-            .map(|&k| diverging_root(reduced, energy, speeds, &divergence, k, &known))
+            .map(|&k| diverging_root(reduced, energy, speeds, divergence, k, &known))
             .collect::<Result<Vec<_>, _>>()?;
-        let windows: Vec<Run> = seeds.into_iter().flatten().collect();
-        ranges.extend(
-            windows
-                .par_iter()
-                .map(follow_run)
-                .collect::<Result<Vec<_>, _>>()?,
-        );
-        Ok::<_, CampbellError>((critical, ranges))
-    })??;
+        Ok(seeds.into_iter().flatten().collect())
+    }
+}
+
+/// The ranges found, each root's once, by onset: a window that is a range seen on the
+/// grid dropped, the overlapping ranges of a track merged, one root's range reached from
+/// two tracks kept once.
+fn distinct_ranges(ranges: Vec<(InstabilityRange, Span)>) -> Vec<InstabilityRange> {
     // A window found between grid speeds whose root, followed, is that of a range seen
     // on the grid (or of an earlier window) is that range: dropped before the merge of a
     // track's ranges, which would otherwise stretch its track's own range to it.
@@ -440,7 +511,7 @@ pub fn analyse(
         (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
             && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
     };
-    let mut found: Vec<(InstabilityRange, Option<(f64, f64)>)> = Vec::new();
+    let mut found: Vec<(InstabilityRange, Span)> = Vec::new();
     for (i, (r, span)) in ranges.iter().enumerate() {
         let seen = span.is_none()
             && ranges
@@ -457,7 +528,6 @@ pub fn analyse(
             .then(a.from_rpm.total_cmp(&b.from_rpm))
     });
     // Ranges of one track that overlap (two runs followed to the same root) are one.
-    type Span = Option<(f64, f64)>;
     let mut merged: Vec<(InstabilityRange, Span)> = Vec::new();
     for (r, span) in found {
         match merged.last_mut() {
@@ -498,7 +568,7 @@ pub fn analyse(
             .total_cmp(&b.from_rpm)
             .then(a.track.cmp(&b.track))
     });
-    Ok((critical, unstable))
+    unstable
 }
 
 /// The root that passes through zero at the divergence speed `divergence[k]`, on the side
