@@ -430,6 +430,20 @@ mod tests {
         (found, FACTORIZATIONS.with(|n| n.get()))
     }
 
+    /// The search found `exact` to its precision (the bracket is at most 1e-7 wide and
+    /// holds the root; the answer is its midpoint) in at most six factorizations.
+    fn assert_found_in_few(found: &CriticalSearch, factorizations: usize, exact: f64) {
+        let CriticalFactor::Found(lambda) = found.factor else {
+            panic!("{:?}", found.factor)
+        };
+        assert!(
+            (lambda - exact).abs() <= 0.5 * CRITICAL_PRECISION * exact,
+            "{lambda} against {exact}"
+        );
+        println!("{lambda} against {exact}: {factorizations} factorizations");
+        assert!(factorizations <= 6, "{factorizations} factorizations");
+    }
+
     /// The discrete pinned beam-column: `D = tridiag(-1, 2, -1)` of size n (the second
     /// difference), `K(lambda) = D² - lambda D` (bending `EI y''''` and the geometric
     /// stiffness of a compression `lambda`, in units `EI = h = 1`). `D`'s eigenvectors
@@ -454,16 +468,7 @@ mod tests {
         let (exact, second) = (mu(1.0), mu(2.0));
         let upper = 10.0 * second;
         let (found, factorizations) = search_pencil(&k0, &k1, upper);
-        let CriticalFactor::Found(lambda) = found.factor else {
-            panic!("{:?}", found.factor)
-        };
-        // The bracket is at most 1e-7 wide and holds the root; the answer is its midpoint.
-        assert!(
-            (lambda - exact).abs() <= 0.5 * CRITICAL_PRECISION * exact,
-            "{lambda} against {exact}"
-        );
-        println!("{lambda} against {exact}: {factorizations} factorizations");
-        assert!(factorizations <= 6, "{factorizations} factorizations");
+        assert_found_in_few(&found, factorizations, exact);
         let mode = found.mode.expect("mode");
         let sine: Vec<f64> = (1..=n)
             .map(|i| (PI * i as f64 / (n as f64 + 1.0)).sin())
@@ -507,15 +512,7 @@ mod tests {
         let pair = root(c[1], 1.0);
         assert!(pair - exact < 1e-4 * exact && pair - exact > 10.0 * CRITICAL_PRECISION * exact);
         let (found, factorizations) = search_pencil(&k0, &k1, 10.0 * root(c[1], 2.0));
-        let CriticalFactor::Found(lambda) = found.factor else {
-            panic!("{:?}", found.factor)
-        };
-        assert!(
-            (lambda - exact).abs() <= 0.5 * CRITICAL_PRECISION * exact,
-            "{lambda} against {exact}"
-        );
-        println!("{lambda} against {exact}: {factorizations} factorizations");
-        assert!(factorizations <= 6, "{factorizations} factorizations");
+        assert_found_in_few(&found, factorizations, exact);
         let mode = found.mode.expect("mode");
         let second: f64 = mode.iter().skip(1).step_by(2).map(|v| v * v).sum();
         assert!(
