@@ -10,7 +10,7 @@
 //! the companion matrix of `mu² T + mu B + k_f`, so that a singular `k_f` (fluid on part of
 //! the string only) gives `mu = 0` (no speed) instead of an infinite eigenvalue.
 
-use crate::linalg::sym_eigen::ModalError;
+use super::CampbellError;
 use faer::Mat;
 
 use super::ReducedSystem;
@@ -31,7 +31,7 @@ pub fn divergence_speeds(
     reduced: &ReducedSystem,
     lowest: f64,
     highest: f64,
-) -> Result<Vec<f64>, ModalError> {
+) -> Result<Vec<f64>, CampbellError> {
     let rad = std::f64::consts::PI / 30.0;
     // Pieces on which K1 is linear in Omega: between the load knots inside the range.
     let mut breaks = vec![lowest];
@@ -76,7 +76,7 @@ pub fn divergence_speeds(
             }
         }
         let Some(deltas) = found else {
-            return Err(ModalError::Divergence(format!(
+            return Err(CampbellError::Divergence(format!(
                 "the reduced stiffness is singular across {:.3}-{:.3} rpm",
                 piece[0], piece[1]
             )));
@@ -98,16 +98,16 @@ pub fn divergence_speeds(
 /// The real roots `delta` of `det(T + delta B + delta² k_f) = 0` about `wc` (rad/s), with
 /// `T = k(wc)` and `B = dK1/dOmega + 2 wc k_f` from `K1 = k1_start + (Omega - w0) slope`,
 /// each with `wc`: the eigenvalues `mu = 1 / delta` of the companion matrix of
-/// `mu² T + mu B + k_f` (a standard eigenproblem: one LU of `T`, no QZ, which took 9 s on
-/// the 10 km case's 100 × 100 pencil with its many infinite eigenvalues). `None` when `T`
-/// is singular to working precision.
+/// `mu² T + mu B + k_f` (a standard eigenproblem: one LU of `T`, no QZ, which is slow on
+/// a pencil with many infinite eigenvalues such as the 10 km case's; docs/performance.md).
+/// `None` when `T` is singular to working precision.
 fn roots_about(
     k1_start: &Mat<f64>,
     slope: &Mat<f64>,
     fluid: &Mat<f64>,
     w0: f64,
     wc: f64,
-) -> Result<Option<Vec<(f64, f64)>>, ModalError> {
+) -> Result<Option<Vec<(f64, f64)>>, CampbellError> {
     let n = k1_start.nrows();
     let t = Mat::<f64>::from_fn(n, n, |i, j| {
         k1_start[(i, j)] + (wc - w0) * slope[(i, j)] + wc * wc * fluid[(i, j)]
@@ -130,7 +130,7 @@ fn roots_about(
     let finite =
         |m: &Mat<f64>| (0..m.ncols()).all(|j| m.col_as_slice(j).iter().all(|x| x.is_finite()));
     if !finite(&t) || !finite(&b) || !finite(&f) {
-        return Err(ModalError::Divergence(
+        return Err(CampbellError::Divergence(
             "the reduced stiffness is not finite".to_string(),
         ));
     }
@@ -140,7 +140,7 @@ fn roots_about(
     }
     let mu = companion
         .eigenvalues()
-        .map_err(|e| ModalError::Divergence(format!("eigenvalues failed ({e:?})")))?;
+        .map_err(|e| CampbellError::Divergence(format!("eigenvalues failed ({e:?})")))?;
     Ok(Some(
         mu.into_iter()
             // mu = 0 is delta = infinity (the singular part of k_f): no speed.

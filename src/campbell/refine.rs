@@ -3,7 +3,7 @@
 //! stretches of each track, followed continuously down to their onset and up to their
 //! end; and the search for unstable windows narrower than the grid.
 
-use crate::linalg::sym_eigen::ModalError;
+use super::CampbellError;
 use crate::modal::kind::EnergySplit;
 use rayon::prelude::*;
 
@@ -11,10 +11,10 @@ use super::critical::critical_speeds;
 use super::divergence::divergence_speeds;
 use super::follow::{follow, follow_path, PathEnd};
 use super::slope::root_slopes;
-use super::workers::on_workers;
 use super::{
     nc2o, solve_speed, CriticalSpeed, InstabilityRange, Mode, ReducedSystem, SpeedSolution,
 };
+use crate::parallel::on_pool;
 use faer::c64;
 
 /// Root of `h(speed)` between `a` (value `ha`) and `b` (value `hb`) of opposite signs, by
@@ -28,7 +28,7 @@ fn refine(
     (mut b, mut hb): (f64, f64),
     h: &dyn Fn(&Mode, f64) -> f64,
     tolerance_rpm: f64,
-) -> Result<(f64, Mode), ModalError> {
+) -> Result<(f64, Mode), CampbellError> {
     let mut best = reference.clone();
     let mut x = a;
     let mut side = 0;
@@ -167,7 +167,7 @@ const DIVERGENCE_PROBE_RPM: f64 = 1e-3;
 /// Critical speeds (`critical::critical_speeds`) and instability ranges of a tracked
 /// sweep, refined between grid speeds
 /// (the searches and refinements run in parallel on `threads` workers; a worker's panic
-/// is [`ModalError::WorkerPanicked`]).
+/// is [`CampbellError::Pool`]).
 ///
 /// Each unstable stretch of a track on the grid is followed continuously
 /// ([`follow_path`], NC2O-checked steps of at most [`STABILITY_PATH_STEP_RPM`]) down from
@@ -201,26 +201,78 @@ pub fn analyse(
     speeds: &[SpeedSolution],
     orders: &[f64],
     threads: usize,
-) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), ModalError> {
-    let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
+) -> Result<(Vec<CriticalSpeed>, Vec<InstabilityRange>), CampbellError> {
     let (Some(first), Some(last)) = (speeds.first(), speeds.last()) else {
         return Ok((Vec::new(), Vec::new()));
     };
-    let (lowest, highest) = (first.speed_rpm, last.speed_rpm);
-    let mut intervals = Vec::new();
-    let mut runs = Vec::new();
+    let sweep = Sweep {
+        reduced,
+        energy,
+        speeds,
+        lowest: first.speed_rpm,
+        highest: last.speed_rpm,
+    };
     // d alpha / d rpm + j d f / d rpm of every mode at every grid speed.
     let mass_lu = reduced.mass.partial_piv_lu();
-    let root_slopes: Vec<Vec<c64>> = on_workers(threads, || {
-        Ok(speeds
+    let root_slopes: Vec<Vec<c64>> = on_pool(threads, || {
+        speeds
             .par_iter()
             .map(|s| root_slopes(reduced, &mass_lu, s.speed_rpm, &s.modes))
-            .collect())
+            .collect()
     })?;
     let slopes: Vec<Vec<f64>> = root_slopes
         .iter()
         .map(|s| s.iter().map(|d| d.re).collect())
         .collect();
+    let (mut runs, intervals) = grid_runs(speeds, &slopes);
+    let divergence = divergence_speeds(reduced, sweep.lowest, sweep.highest)?;
+    let (critical, ranges) = on_pool(threads, || {
+        // Search the stable intervals where a growth rate may peak above zero, or the
+        // frequency falls low.
+        let searched: Vec<Result<Option<(f64, Mode)>, CampbellError>> = intervals
+            .par_iter()
+            .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
+            .collect();
+        for (r, p) in searched.into_iter().zip(&intervals) {
+            if let Some(seed) = r? {
+                runs.push(Run::window(p.0, seed));
+            }
+        }
+        // Every excitation crossing, on the roots followed continuously.
+        let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
+        // Follow every unstable run to both ends of its range.
+        let mut ranges = runs
+            .par_iter()
+            .map(|run| sweep.follow_run(run))
+            .collect::<Result<Vec<_>, _>>()?;
+        sweep.refollow_shared_onsets(&runs, &mut ranges)?;
+        let windows = sweep.divergence_windows(&divergence, &ranges)?;
+        ranges.extend(
+            windows
+                .par_iter()
+                .map(|run| sweep.follow_run(run))
+                .collect::<Result<Vec<_>, _>>()?,
+        );
+        Ok::<_, CampbellError>((critical, ranges))
+    })??;
+    Ok((critical, distinct_ranges(ranges)))
+}
+
+/// The grid speeds of a track at which it is unstable (`(first, last)`), on a range
+/// found by following a run; `None` for a window found between grid speeds.
+type Span = Option<(f64, f64)>;
+
+/// A stable interval of a track to search between grid speeds: `(track, from rpm, its
+/// mode there, to rpm, whether the growth rate may peak inside)`.
+type Interval = (usize, f64, Mode, f64, bool);
+
+/// The unstable stretches of every track on the grid ([`Run`]s), and the stable
+/// intervals where a growth rate may peak above zero or the frequency falls low
+/// (`slopes[i][t]`: `d alpha / d rpm` of track `t` at grid speed `i`).
+fn grid_runs(speeds: &[SpeedSolution], slopes: &[Vec<f64>]) -> (Vec<Run>, Vec<Interval>) {
+    let tracks = speeds.first().map(|s| s.modes.len()).unwrap_or(0);
+    let mut intervals = Vec::new();
+    let mut runs = Vec::new();
     for t in 0..tracks {
         // Unstable stretches of the grid, and stable intervals to search.
         let unstable = |i: usize| !speeds[i].modes[t].stable();
@@ -278,52 +330,62 @@ pub fn analyse(
             i += 1;
         }
     }
-    let divergence = divergence_speeds(reduced, lowest, highest)?;
-    let (critical, ranges) = on_workers(threads, || {
-        // Search the stable intervals where a growth rate may peak above zero, or the
-        // frequency falls low.
-        let searched: Vec<Result<Option<(f64, Mode)>, ModalError>> = intervals
-            .par_iter()
-            .map(|&(_, sa, ref ma, sb, peak)| unstable_inside(reduced, energy, (sa, ma), sb, peak))
-            .collect();
-        for (r, p) in searched.into_iter().zip(&intervals) {
-            if let Some(seed) = r? {
-                runs.push(Run::window(p.0, seed));
-            }
-        }
-        // Every excitation crossing, on the roots followed continuously.
-        let critical = critical_speeds(reduced, energy, &mass_lu, speeds, &root_slopes, orders)?;
-        // Follow every unstable run to both ends of its range.
-        let follow_run = |run: &Run| -> Result<(InstabilityRange, Option<(f64, f64)>), ModalError> {
-            let onset = if run.from_start {
-                None
-            } else {
-                stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
-            };
-            let end = if run.to_end {
-                None
-            } else {
-                stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
-            };
-            let kind = match &onset {
-                Some((_, mode)) => mode.kind.kind,
-                None => last.modes[run.track].kind.kind,
-            };
-            let range = InstabilityRange {
-                track: run.track,
-                kind,
-                from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
-                to_rpm: end.map_or(highest, |e| e.0),
-                onset_refined: onset.is_some(),
-            };
-            // The grid speeds at which the run's track is unstable (none for a window).
-            let span = run.on_grid.then_some((run.first.0, run.last.0));
-            Ok((range, span))
+    (runs, intervals)
+}
+
+/// The sweep an analysis refines: the reduced system, the grid's solutions and its ends
+/// (rpm).
+struct Sweep<'a> {
+    reduced: &'a ReducedSystem,
+    energy: &'a EnergySplit,
+    speeds: &'a [SpeedSolution],
+    lowest: f64,
+    highest: f64,
+}
+
+impl Sweep<'_> {
+    /// An unstable run followed to both ends of its range ([`stability_end`]), with the
+    /// grid speeds at which its track is unstable (none for a window).
+    fn follow_run(&self, run: &Run) -> Result<(InstabilityRange, Span), CampbellError> {
+        let (reduced, energy) = (self.reduced, self.energy);
+        let (lowest, highest) = (self.lowest, self.highest);
+        let last = &self.speeds[self.speeds.len() - 1];
+        let onset = if run.from_start {
+            None
+        } else {
+            stability_end(reduced, energy, &run.first, lowest, STABILITY_PATH_STEP_RPM)?
         };
-        let mut ranges = runs
-            .par_iter()
-            .map(follow_run)
-            .collect::<Result<Vec<_>, _>>()?;
+        let end = if run.to_end {
+            None
+        } else {
+            stability_end(reduced, energy, &run.last, highest, STABILITY_PATH_STEP_RPM)?
+        };
+        let kind = match &onset {
+            Some((_, mode)) => mode.kind.kind,
+            None => last.modes[run.track].kind.kind,
+        };
+        let range = InstabilityRange {
+            track: run.track,
+            kind,
+            from_rpm: onset.as_ref().map_or(lowest, |o| o.0),
+            to_rpm: end.map_or(highest, |e| e.0),
+            onset_refined: onset.is_some(),
+        };
+        // The grid speeds at which the run's track is unstable (none for a window).
+        let span = run.on_grid.then_some((run.first.0, run.last.0));
+        Ok((range, span))
+    }
+
+    /// Two tracks unstable at one grid speed are two roots there; when their onsets are
+    /// the same, one path reached the other root: the later range's onset is followed
+    /// again (in `ranges`, the ranges of `runs`, in order).
+    fn refollow_shared_onsets(
+        &self,
+        runs: &[Run],
+        ranges: &mut [(InstabilityRange, Span)],
+    ) -> Result<(), CampbellError> {
+        let (reduced, energy, speeds, lowest) =
+            (self.reduced, self.energy, self.speeds, self.lowest);
         // Two tracks unstable at one grid speed are two roots there; when their onsets
         // are the same, one path reached the other root. Seed 8: tracks 6 and 3 both from
         // 33.09 rpm; track 6 unstable on the grid from 40, track 3 from 80; the sweep's
@@ -336,8 +398,8 @@ pub fn analyse(
         // string: two roots at 0.026238 rpm), so ranges that share an onset are suspect
         // only when fewer roots turn unstable there than ranges start there (full solves
         // 1e-3 rpm either side).
-        let turning = |x: f64| -> Result<usize, ModalError> {
-            let count = |rpm: f64| -> Result<usize, ModalError> {
+        let turning = |x: f64| -> Result<usize, CampbellError> {
+            let count = |rpm: f64| -> Result<usize, CampbellError> {
                 Ok(solve_speed(reduced, energy, rpm)?.unstable_count())
             };
             Ok(count(x + 1e-3)?.saturating_sub(count(x - 1e-3)?))
@@ -374,7 +436,7 @@ pub fn analyse(
         }
         let redone = suspects
             .par_iter()
-            .map(|&(i, j)| -> Result<Option<(f64, Mode)>, ModalError> {
+            .map(|&(i, j)| -> Result<Option<(f64, Mode)>, CampbellError> {
                 let (at, _) = runs[i].first;
                 let limit = runs[i].previous_rpm.unwrap_or(lowest);
                 let other = speeds
@@ -406,6 +468,17 @@ pub fn analyse(
                 ranges[i].0.kind = mode.kind.kind;
             }
         }
+        Ok(())
+    }
+
+    /// The windows between grid speeds that start or end at a divergence speed not yet
+    /// an end of one of `ranges`, as runs to follow ([`diverging_root`]).
+    fn divergence_windows(
+        &self,
+        divergence: &[f64],
+        ranges: &[(InstabilityRange, Span)],
+    ) -> Result<Vec<Run>, CampbellError> {
+        let (reduced, energy, speeds) = (self.reduced, self.energy, self.speeds);
         // The divergence speeds that are not an end of a range already found: a window
         // between grid speeds starts or ends there.
         let ends: Vec<f64> = ranges
@@ -421,17 +494,16 @@ pub fn analyse(
         let known: Vec<InstabilityRange> = ranges.iter().map(|(r, _)| r.clone()).collect();
         let seeds = open
             .par_iter()
-            .map(|&k| diverging_root(reduced, energy, speeds, &divergence, k, &known))
+            .map(|&k| diverging_root(reduced, energy, speeds, divergence, k, &known))
             .collect::<Result<Vec<_>, _>>()?;
-        let windows: Vec<Run> = seeds.into_iter().flatten().collect();
-        ranges.extend(
-            windows
-                .par_iter()
-                .map(follow_run)
-                .collect::<Result<Vec<_>, _>>()?,
-        );
-        Ok::<_, ModalError>((critical, ranges))
-    })?;
+        Ok(seeds.into_iter().flatten().collect())
+    }
+}
+
+/// The ranges found, each root's once, by onset: a window that is a range seen on the
+/// grid dropped, the overlapping ranges of a track merged, one root's range reached from
+/// two tracks kept once.
+fn distinct_ranges(ranges: Vec<(InstabilityRange, Span)>) -> Vec<InstabilityRange> {
     // A window found between grid speeds whose root, followed, is that of a range seen
     // on the grid (or of an earlier window) is that range: dropped before the merge of a
     // track's ranges, which would otherwise stretch its track's own range to it.
@@ -439,7 +511,7 @@ pub fn analyse(
         (a.from_rpm - b.from_rpm).abs() < SAME_RANGE_RPM
             && (a.to_rpm - b.to_rpm).abs() < SAME_RANGE_RPM
     };
-    let mut found: Vec<(InstabilityRange, Option<(f64, f64)>)> = Vec::new();
+    let mut found: Vec<(InstabilityRange, Span)> = Vec::new();
     for (i, (r, span)) in ranges.iter().enumerate() {
         let seen = span.is_none()
             && ranges
@@ -456,7 +528,6 @@ pub fn analyse(
             .then(a.from_rpm.total_cmp(&b.from_rpm))
     });
     // Ranges of one track that overlap (two runs followed to the same root) are one.
-    type Span = Option<(f64, f64)>;
     let mut merged: Vec<(InstabilityRange, Span)> = Vec::new();
     for (r, span) in found {
         match merged.last_mut() {
@@ -497,7 +568,7 @@ pub fn analyse(
             .total_cmp(&b.from_rpm)
             .then(a.track.cmp(&b.track))
     });
-    Ok((critical, unstable))
+    unstable
 }
 
 /// The root that passes through zero at the divergence speed `divergence[k]`, on the side
@@ -514,7 +585,7 @@ fn diverging_root(
     divergence: &[f64],
     k: usize,
     known: &[InstabilityRange],
-) -> Result<Option<Run>, ModalError> {
+) -> Result<Option<Run>, CampbellError> {
     let c = divergence[k];
     let (lowest, highest) = match (speeds.first(), speeds.last()) {
         (Some(a), Some(b)) => (a.speed_rpm, b.speed_rpm),
@@ -554,7 +625,7 @@ fn diverging_root(
         let nearest = speeds
             .iter()
             .min_by(|a, b| (a.speed_rpm - c).abs().total_cmp(&(b.speed_rpm - c).abs()))
-            .ok_or(ModalError::Dense)?;
+            .ok_or(CampbellError::NoSpeed)?;
         let never = |_: &Mode| false;
         let there = match follow_path(
             reduced,
@@ -591,7 +662,7 @@ fn stability_end(
     seed: &(f64, Mode),
     limit: f64,
     max_step: f64,
-) -> Result<Option<(f64, Mode)>, ModalError> {
+) -> Result<Option<(f64, Mode)>, CampbellError> {
     let is_stable = |m: &Mode| m.stable();
     let mut start = seed.clone();
     let mut step = max_step;
@@ -666,12 +737,11 @@ fn unstable_inside(
     (sa, ma): (f64, &Mode),
     sb: f64,
     peak: bool,
-) -> Result<Option<(f64, Mode)>, ModalError> {
+) -> Result<Option<(f64, Mode)>, CampbellError> {
     let mut samples = vec![(sa, ma.clone())];
     for k in 1..=SUBSTEPS {
         let s = sa + (sb - sa) * k as f64 / SUBSTEPS as f64;
-        let previous = samples.last().cloned().ok_or(ModalError::Dense)?;
-        let mode = follow(reduced, energy, &previous.1, s)?;
+        let mode = follow(reduced, energy, &samples[samples.len() - 1].1, s)?;
         if !mode.stable() {
             return Ok(Some((s, mode)));
         }
