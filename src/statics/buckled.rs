@@ -19,9 +19,10 @@
 use super::newton::{bounded_fraction, lateral_bounds, newton, Converged, Stiffness};
 use super::problem::{ContactState, Problem};
 use super::stiffness::StaticStiffness;
-use super::tangent::{self, StaticTangent};
+use super::tangent::StaticTangent;
 use crate::fe::contact::ContactLaw;
 use crate::linalg::band::{BandMatrix, ScaledSum};
+use crate::linalg::eigen;
 
 /// First step of the continuation on the friction coefficients (a fraction of the
 /// case's), and the smallest before it gives up.
@@ -292,9 +293,9 @@ impl Search<'_> {
             let relative = Problem::norm(&r) / problem.load_norm;
             let k_t = self.tangent(&full, &state);
             let neutral = NEUTRAL * k_t.max_abs();
-            let lowest = match tangent::inertia(&k_t) {
+            let lowest = match eigen::inertia(&k_t) {
                 Some(0) => None,
-                _ => tangent::lowest_eigenpair(&k_t, 0.0).filter(|(mu, _)| *mu < -neutral),
+                _ => eigen::lowest_eigenpair(&k_t, 0.0).filter(|(mu, _)| *mu < -neutral),
             };
             if std::env::var("DS_DEBUG").is_ok() {
                 eprintln!(
@@ -350,7 +351,7 @@ impl Search<'_> {
         let problem = self.problem;
         let full = problem.dofs.expand(d);
         let state = problem.contacts(&self.law, &full);
-        tangent::inertia(&self.tangent(&full, &state)).is_some_and(|c| c > 0)
+        eigen::inertia(&self.tangent(&full, &state)).is_some_and(|c| c > 0)
     }
 
     /// The symmetric tangent `K_a + K_GF(F0) + K_b` at the full displacements `full`, whose

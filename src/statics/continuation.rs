@@ -19,9 +19,10 @@
 use super::buckled;
 use super::newton::{newton, Converged, NewtonSettings};
 use super::problem::Problem;
-use super::tangent::{self, StaticTangent};
+use super::tangent::StaticTangent;
 use super::Solver;
 use crate::fe::contact::ContactLaw;
+use crate::linalg::eigen;
 
 /// First step of the load parameter, its largest, and the smallest before the
 /// continuation stops (lock-up).
@@ -110,8 +111,8 @@ impl Continuation<'_> {
             &state.nodes,
         );
         let k_t = t.at(&axial);
-        match tangent::inertia_near(&k_t) {
-            Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0).map(|(_, phi)| phi),
+        match eigen::inertia_near(&k_t) {
+            Some(c) if c > 0 => eigen::lowest_eigenpair(&k_t, 0.0).map(|(_, phi)| phi),
             _ => None,
         }
     }

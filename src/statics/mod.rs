@@ -41,6 +41,7 @@ use crate::case::Case;
 use crate::fe::assembly::Coupling;
 use crate::fe::contact::{ContactLaw, NodeContact};
 use crate::linalg::band::BandMatrix;
+use crate::linalg::eigen;
 use crate::model::dofs::DofMap;
 use crate::model::mesh::Mesh;
 use forces::top_reaction;
@@ -117,7 +118,7 @@ pub struct StaticSolution {
     pub residual: f64,
     /// The relative residual the arithmetic can attain on this solution,
     /// `sqrt(2b + 1) eps || |K| |d| + |F| || / |F_s|`: the equilibrium is accepted when the
-    /// residual is below the larger of this and 1e-7 (docs/robustness.md, session 5).
+    /// residual is below the larger of this and 1e-7 (docs/robustness.md).
     pub residual_floor: f64,
     /// Largest penetration `G` of a node into the wall (m).
     pub max_penetration: f64,
@@ -354,7 +355,7 @@ fn solve_with_start(
         let state = problem.contacts(&final_law, &full);
         let axial = static_stiffness.axial_forces(mesh, &full);
         let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
-        tangent::inertia_near(&tangent.at(&axial)).is_some_and(|c| c > 0)
+        eigen::inertia_near(&tangent.at(&axial)).is_some_and(|c| c > 0)
     };
     let solver = Solver {
         problem: &problem,
@@ -404,9 +405,9 @@ fn solve_with_start(
         let axial = static_stiffness.axial_forces(mesh, &full);
         let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
         let k_t = tangent.at(&axial);
-        let negative = tangent::inertia_near(&k_t);
+        let negative = eigen::inertia_near(&k_t);
         let lowest = match negative {
-            Some(c) if c > 0 => tangent::lowest_eigenpair(&k_t, 0.0),
+            Some(c) if c > 0 => eigen::lowest_eigenpair(&k_t, 0.0),
             _ => None,
         };
         (full, state, tangent, k_t, negative, lowest)

@@ -81,7 +81,7 @@ impl StaticStiffness {
     /// depending on `d`: `sum_e (K_GF^e(1) d_e) (dF0_e / dd_e)^T`, with `F0_e = E S (w2 -
     /// w1) / l` linear in the element's dofs. With it the Jacobian of the residual is
     /// exact (not symmetric); without it Newton converges only linearly, at a rate that
-    /// grows with the lateral displacement (docs/robustness.md, session 5).
+    /// grows with the lateral displacement (docs/robustness.md).
     pub(super) fn add_tension_tangent(
         &self,
         mesh: &Mesh,

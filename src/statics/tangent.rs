@@ -12,7 +12,6 @@ use crate::linalg::eigen::Pencil;
 
 /// The inertia checks the statics make on the tangent (stability of an equilibrium, the
 /// direction out of an unstable one).
-pub use crate::linalg::eigen::{inertia, inertia_near, lowest_eigenpair};
 
 /// `K_a + K_b` at a state and the positions of `sum_e F_e K_GF^e(1)`.
 #[derive(Debug, Clone)]
