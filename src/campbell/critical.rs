@@ -11,7 +11,11 @@
 //! sign holds a crossing, refined by Brent's method inside that step; a step whose Hermite
 //! interpolant of `h` (slopes from the eigenvalue derivatives, `slope.rs`) dips towards
 //! zero without a sign change at its ends is halved, so that a root that crosses the line
-//! and back inside one step is found too. The result is the zero of one continuous root,
+//! and back inside one step is found too. The walks of one interval are checked against
+//! each other, so that each holds its own root: two that hold one root at a common
+//! checkpoint, or find one crossing, are made again with a smaller gap, and a walk that
+//! ends on the root of a track not walked has that track walked too ([`critical_speeds`]).
+//! The result is the zero of one continuous root,
 //! whatever the grid: `|f - order rpm / 60|` at the reported speed is at most
 //! [`CRITICAL_RESIDUAL`] of `f`, and grids that follow the same root agree to the solve's
 //! tolerance.
@@ -100,6 +104,38 @@ struct Walk<'a> {
     /// the inverse iteration started at the prediction lands on the same root and not on
     /// a neighbour (the dense spectra of long strings, roots a few per cent apart).
     gap: f64,
+}
+
+/// What one walk found: the crossings (speed, mode) and the root at each checkpoint.
+struct Crossings {
+    found: Vec<(f64, Mode)>,
+    checkpoints: Vec<Mode>,
+}
+
+/// One walk to make: the root of `track` at the lower speed of grid interval `interval`,
+/// for the excitation order `orders[order]`, in steps limited by `gap`; `tries` walks of
+/// it ended on another walk's root before.
+#[derive(Clone, Copy)]
+struct WalkJob {
+    interval: usize,
+    order: usize,
+    track: usize,
+    gap: f64,
+    tries: u32,
+}
+
+/// Times at most a walk is made again, each with a quarter of the gap of the one before,
+/// when it ends a part on the root of another walk of its interval.
+const MAX_REWALKS: u32 = 3;
+
+/// Two walks hold one root at a checkpoint when their roots agree to this, relative to
+/// the roots' modulus (inverse iteration converges to a residual of 1e-10 of it; two
+/// distinct roots this close are a double root, whatever the walk).
+const SAME_ROOT: f64 = 1e-7;
+
+/// Whether two modes at one speed are the same root (see [`SAME_ROOT`]).
+fn same_root(a: &Mode, b: &Mode) -> bool {
+    (a.root - b.root).norm() <= SAME_ROOT * a.root.norm().max(b.root.norm()) && nc2o(a, b) > 0.5
 }
 
 /// Smallest gap between roots, relative to the root walked or to the line's frequency
@@ -197,11 +233,15 @@ impl Walk<'_> {
         Ok(self.path(from, rpm)?.pop().unwrap_or_else(|| from.clone()))
     }
 
-    /// Every crossing of the root of `start` with the line between `start.rpm` and `to`.
-    fn crossings(&self, start: Point, to: f64) -> Result<Vec<(f64, Mode)>, ModalError> {
+    /// Every crossing of the root of `start` with the line between `start.rpm` and `to`,
+    /// and the root at each checkpoint of the walk (the ends of its parts of at most
+    /// [`CRITICAL_PATH_STEP_RPM`], the same speeds for every walk of the interval; the
+    /// last at `to`).
+    fn crossings(&self, start: Point, to: f64) -> Result<Crossings, ModalError> {
         let width = to - start.rpm;
         let steps = (width / CRITICAL_PATH_STEP_RPM).ceil().max(1.0) as usize;
         let mut found = Vec::new();
+        let mut checkpoints = Vec::with_capacity(steps);
         let mut here = start;
         for k in 1..=steps {
             let rpm = if k == steps {
@@ -213,8 +253,9 @@ impl Walk<'_> {
                 self.scan(&here, &next, &mut found, 0)?;
                 here = next;
             }
+            checkpoints.push(here.mode.clone());
         }
-        Ok(found)
+        Ok(Crossings { found, checkpoints })
     }
 
     /// The crossings inside one step `a..b` of the path: a sign change of `h` refined by
@@ -409,15 +450,46 @@ pub(super) fn critical_speeds(
 ) -> Result<Vec<CriticalSpeed>, ModalError> {
     let tracks = speeds.first().map_or(0, |s| s.modes.len());
     let mut critical = Vec::new();
-    // (interval, order, start point, end speed, gap): the walks to make.
-    let mut walks = Vec::new();
-    for &order in orders {
-        let point = |i: usize, t: usize| Point {
-            rpm: speeds[i].speed_rpm,
-            mode: speeds[i].modes[t].clone(),
-            h: excitation_value(order, &speeds[i].modes[t], speeds[i].speed_rpm),
-            slope: slopes[i][t],
+    let point = |i: usize, t: usize, order: f64| Point {
+        rpm: speeds[i].speed_rpm,
+        mode: speeds[i].modes[t].clone(),
+        h: excitation_value(order, &speeds[i].modes[t], speeds[i].speed_rpm),
+        slope: slopes[i][t],
+    };
+    // A root real at both grid speeds stays at f = 0 below the line; so does a neutral one
+    // (zero to rounding against the spectrum: the free turn of a helix about a vertical
+    // hole). Rigid-body roots have no critical speed.
+    let walkable = |i: usize, t: usize| {
+        let (ma, mb) = (&speeds[i].modes[t], &speeds[i + 1].modes[t]);
+        let real = |m: &Mode| m.root.im.abs() <= REAL_ROOT * m.root.norm();
+        let neutral = |s: &SpeedSolution, m: &Mode| {
+            let scale = s.modes.iter().map(|x| x.root.norm()).fold(0.0, f64::max);
+            m.root.norm() <= NEUTRAL_ROOT * scale
         };
+        let still = |s: &SpeedSolution, m: &Mode| real(m) || neutral(s, m);
+        let still_over = still(&speeds[i], ma) && still(&speeds[i + 1], mb);
+        !(ma.rigid || mb.rigid || still_over)
+    };
+    // The distance from the root of track `t` to its nearest neighbour at the interval's
+    // two grid speeds. The line's frequency at the interval's end (rad/s) bounds the floor
+    // from below: roots close together near f = 0 (a real pair, a backward whirl through
+    // zero), far below the line, would otherwise cut the steps to nothing.
+    let gap_of = |i: usize, t: usize, order: f64| {
+        let line = 2.0 * std::f64::consts::PI * order * speeds[i + 1].speed_rpm / 60.0;
+        let gap = |s: &SpeedSolution| {
+            let r = s.modes[t].root;
+            s.modes
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != t)
+                .map(|(_, m)| (m.root - r).norm())
+                .fold(f64::INFINITY, f64::min)
+                .max(GAP_FLOOR * r.norm().max(line))
+        };
+        gap(&speeds[i]).min(gap(&speeds[i + 1]))
+    };
+    let mut jobs = Vec::new();
+    for (o, &order) in orders.iter().enumerate() {
         for t in 0..tracks {
             if let Some(first) = speeds.first() {
                 let m = &first.modes[t];
@@ -435,69 +507,136 @@ pub(super) fn critical_speeds(
                 }
             }
             for i in 0..speeds.len().saturating_sub(1) {
-                let (ma, mb) = (&speeds[i].modes[t], &speeds[i + 1].modes[t]);
-                // Rigid-body roots have no critical speed.
-                if ma.rigid || mb.rigid {
-                    continue;
-                }
-                let (a, b) = (point(i, t), point(i + 1, t));
-                // A root real at both grid speeds stays at f = 0 below the line; so does a
-                // neutral one (zero to rounding against the spectrum: the free turn of a
-                // helix about a vertical hole).
-                let real = |m: &Mode| m.root.im.abs() <= REAL_ROOT * m.root.norm();
-                let neutral = |s: &SpeedSolution, m: &Mode| {
-                    let scale = s.modes.iter().map(|x| x.root.norm()).fold(0.0, f64::max);
-                    m.root.norm() <= NEUTRAL_ROOT * scale
-                };
-                let still = |s: &SpeedSolution, m: &Mode| real(m) || neutral(s, m);
-                if !(still(&speeds[i], ma) && still(&speeds[i + 1], mb)) && may_cross(&a, &b, order)
+                if walkable(i, t) && may_cross(&point(i, t, order), &point(i + 1, t, order), order)
                 {
-                    // The line's frequency at the interval's end (rad/s) bounds the floor
-                    // from below: roots close together near f = 0 (a real pair, a
-                    // backward whirl through zero), far below the line, would otherwise
-                    // cut the steps to nothing.
-                    let line = 2.0 * std::f64::consts::PI * order * b.rpm / 60.0;
-                    let gap = |s: &SpeedSolution| {
-                        let r = s.modes[t].root;
-                        s.modes
-                            .iter()
-                            .enumerate()
-                            .filter(|&(j, _)| j != t)
-                            .map(|(_, m)| (m.root - r).norm())
-                            .fold(f64::INFINITY, f64::min)
-                            .max(GAP_FLOOR * r.norm().max(line))
-                    };
-                    let gap = gap(&speeds[i]).min(gap(&speeds[i + 1]));
-                    walks.push((i, order, a, b.rpm, gap));
+                    jobs.push(WalkJob {
+                        interval: i,
+                        order: o,
+                        track: t,
+                        gap: gap_of(i, t, order),
+                        tries: 0,
+                    });
                 }
             }
         }
     }
-    let found = walks
-        .into_par_iter()
-        .map(
-            |(i, order, start, to, gap)| -> Result<Vec<(usize, f64, f64, Mode)>, ModalError> {
+    // The walks of one interval and order must each hold their own root: a step that
+    // jumps to a neighbouring root (at a veering narrower than the step, which the gap
+    // measured at the grid speeds does not see) loses that root's crossing, and where it
+    // jumps depends on the grid. Two walks that hold one root at a checkpoint are made
+    // again with a smaller gap; a walk that ends on the root of a track not walked has
+    // that track walked too (its own walk then ends on the same root, or the first walk
+    // is the track's continuation), until the walked roots at the interval's end are
+    // those the walks started from, one to one.
+    let mut done: std::collections::BTreeMap<(usize, usize, usize), (WalkJob, Crossings)> =
+        std::collections::BTreeMap::new();
+    while !jobs.is_empty() {
+        let walked = jobs
+            .par_iter()
+            .map(|job| -> Result<(WalkJob, Crossings), ModalError> {
+                let order = orders[job.order];
                 let walk = Walk {
                     reduced,
                     energy,
                     mass_lu,
                     order,
-                    gap,
+                    gap: job.gap,
                 };
-                Ok(walk
-                    .crossings(start, to)?
-                    .into_iter()
-                    // A real root (its frequency the rounding of a zero imaginary part)
-                    // meets the line only at rest, and a crossing at rest is no resonance:
-                    // no critical speed.
-                    .filter(|(x, m)| {
-                        !m.rigid && m.root.im.abs() > REAL_ROOT * m.root.norm() && *x > AT_REST_RPM
-                    })
-                    .map(|(x, m)| (track_of(speeds, i, x, &m), order, x, m))
-                    .collect())
-            },
-        )
-        .collect::<Result<Vec<_>, _>>()?;
+                let end = speeds[job.interval + 1].speed_rpm;
+                Ok((
+                    *job,
+                    walk.crossings(point(job.interval, job.track, order), end)?,
+                ))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut groups: Vec<(usize, usize)> =
+            walked.iter().map(|(j, _)| (j.interval, j.order)).collect();
+        groups.sort_unstable();
+        groups.dedup();
+        for (job, result) in walked {
+            done.insert((job.interval, job.order, job.track), (job, result));
+        }
+        jobs = Vec::new();
+        for (i, o) in groups {
+            let group: Vec<&(WalkJob, Crossings)> = done
+                .range((i, o, 0)..(i, o, tracks))
+                .map(|(_, w)| w)
+                .collect();
+            for (x, (job, walk)) in group.iter().enumerate() {
+                // One root at a checkpoint, or one crossing found by both (a walk that
+                // went over to its neighbour and back inside one part, or whose Brent
+                // iterate was reached on the neighbour: a veering at the line).
+                let shared = group.iter().enumerate().any(|(y, (_, other))| {
+                    y != x
+                        && (walk
+                            .checkpoints
+                            .iter()
+                            .zip(&other.checkpoints)
+                            .any(|(a, b)| same_root(a, b))
+                            || walk.found.iter().any(|(p, a)| {
+                                other.found.iter().any(|(q, b)| {
+                                    (p - q).abs() <= SAME_ROOT * p.abs().max(1.0) && same_root(a, b)
+                                })
+                            }))
+                });
+                if shared && job.tries < MAX_REWALKS {
+                    jobs.push(WalkJob {
+                        gap: 0.25 * job.gap,
+                        tries: job.tries + 1,
+                        ..*job
+                    });
+                }
+                let Some(end) = walk.checkpoints.last() else {
+                    continue;
+                };
+                let label = speeds[i + 1]
+                    .modes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, m)| !m.rigid)
+                    .map(|(t, m)| (nc2o(end, m), t))
+                    .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+                    .map(|(_, t)| t);
+                if let Some(t) = label {
+                    let walked = group.iter().any(|(j, _)| j.track == t)
+                        || jobs
+                            .iter()
+                            .any(|j| (j.interval, j.order, j.track) == (i, o, t));
+                    if !walked && walkable(i, t) {
+                        jobs.push(WalkJob {
+                            interval: i,
+                            order: o,
+                            track: t,
+                            gap: gap_of(i, t, orders[o]),
+                            tries: 0,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let found: Vec<Vec<(usize, f64, f64, Mode)>> = done
+        .into_values()
+        .map(|(job, walk)| {
+            walk.found
+                .into_iter()
+                // A real root (its frequency the rounding of a zero imaginary part) meets
+                // the line only at rest, and a crossing at rest is no resonance: no
+                // critical speed.
+                .filter(|(x, m)| {
+                    !m.rigid && m.root.im.abs() > REAL_ROOT * m.root.norm() && *x > AT_REST_RPM
+                })
+                .map(|(x, m)| {
+                    (
+                        track_of(speeds, job.interval, x, &m),
+                        orders[job.order],
+                        x,
+                        m,
+                    )
+                })
+                .collect()
+        })
+        .collect();
     let mut rows: Vec<(usize, f64, f64, Mode)> = found.into_iter().flatten().collect();
     rows.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
     let mut kept: Vec<(usize, f64, f64, Mode)> = Vec::new();

@@ -23,6 +23,7 @@ mod cantilever_beam;
 mod check_summary;
 mod compression_against_the_wall;
 mod continuity_in_the_loads;
+mod critical_speeds_at_a_veering;
 mod critical_wob_horizontal;
 mod critical_wob_vertical;
 mod divergence_window_inside_interval;

@@ -59,9 +59,8 @@
 //!   and on the halved grid, has `|f - order rpm / 60| < 1e-9 f` by its own numbers (each
 //!   crossing is refined by Brent's method to 1e-11 f on one root followed continuously);
 //! - *grid-independent critical speeds*: the halved grid's critical speeds (order, rpm)
-//!   are the case's grid's, one to one, within 1e-6 rpm; their tracks too (both reported,
-//!   not asserted: the label is the grid tracker's, and the full suite has two seeds, 37
-//!   and 104, where a crossing is found on one grid only; see [`KNOWN_FAILING`]);
+//!   are the case's grid's, one to one, within 1e-6 rpm (asserted); their tracks too
+//!   (reported, not asserted: the label is the grid tracker's; see [`KNOWN_FAILING`]);
 //! - *continuous in a load knot* (issue 26 item 3; every fifth seed, on strings of at most
 //!   1000 elements with `modes³ × speeds <= 7.4e4`): the case's WOB `W` made the table
 //!   `[W, 0.9 W, 0.8 W]` over the sweep's range (statics and basis at three knots, the
@@ -159,7 +158,7 @@ const SAMPLE: std::ops::Range<u64> = 0..50;
 const FULL: u64 = 500;
 
 /// Checks that hold on every sample seed with today's code.
-const HOLDS_TODAY: [Check; 11] = [
+const HOLDS_TODAY: [Check; 12] = [
     Check::NoPanic,
     Check::OneLineError,
     Check::Finite,
@@ -170,6 +169,7 @@ const HOLDS_TODAY: [Check; 11] = [
     Check::SturmCount,
     Check::GridIndependentOnset,
     Check::CriticalSpeedOnLine,
+    Check::GridIndependentCriticalSpeeds,
     Check::KnotPerturbation,
 ];
 
@@ -178,14 +178,7 @@ const HOLDS_TODAY: [Check; 11] = [
 /// run by hand on an idle machine; the track label of a critical speed is the grid
 /// tracker's, which at a veering of a dense spectrum depends on the grid (issue 26:
 /// the speeds are grid-independent, their labels not yet).
-/// Reported, not asserted: the wall-clock limit; the critical speeds' track labels; and the
-/// critical speeds' (order, rpm) on the halved grid, which the full suite found moved on
-/// seeds 37 (one crossing at 1.87 rpm on the halved grid only) and 104 (two).
-const KNOWN_FAILING: [Check; 3] = [
-    Check::NoHang,
-    Check::GridIndependentCriticalTracks,
-    Check::GridIndependentCriticalSpeeds,
-];
+const KNOWN_FAILING: [Check; 2] = [Check::NoHang, Check::GridIndependentCriticalTracks];
 
 /// Seeds of the compression family's CI sample (its own seeds: `generator::compression`).
 const COMPRESSION_SAMPLE: std::ops::Range<u64> = 0..12;
