@@ -124,9 +124,9 @@ struct WalkJob {
     tries: u32,
 }
 
-/// Times at most a walk is made again, each with a quarter of the gap of the one before,
+/// Times at most a walk is made again, with a quarter of its gap,
 /// when it ends a part on the root of another walk of its interval.
-const MAX_REWALKS: u32 = 3;
+const MAX_REWALKS: u32 = 1;
 
 /// Two walks hold one root at a checkpoint when their roots agree to this, relative to
 /// the roots' modulus (inverse iteration converges to a residual of 1e-10 of it; two
