@@ -10,9 +10,6 @@ use crate::fe::contact::NodeContact;
 use crate::linalg::band::{BandMatrix, ScaledSum};
 use crate::linalg::eigen::Pencil;
 
-/// The inertia checks the statics make on the tangent (stability of an equilibrium, the
-/// direction out of an unstable one).
-
 /// `K_a + K_b` at a state and the positions of `sum_e F_e K_GF^e(1)`.
 #[derive(Debug, Clone)]
 pub struct StaticTangent {
