@@ -6,21 +6,6 @@
 use super::inertia::{inertia, shifted};
 use crate::linalg::band::{dot, BandMatrix};
 
-/// The point that splits the bracket `(lo, hi)`: zero when it holds zero, else the
-/// geometric mean of the ends' magnitudes (the end nearer zero at least 1e-14 of the
-/// other): the bracket starts at Gershgorin's bound, often ten or more orders above the
-/// eigenvalue, and halving it in magnitude rather than in length reaches a relative
-/// width of 1e-7 in about 30 factorizations instead of 50 or more.
-fn split(lo: f64, hi: f64) -> f64 {
-    if lo < 0.0 && hi > 0.0 {
-        0.0
-    } else if hi <= 0.0 {
-        -((-lo) * (-hi).max(-lo * 1e-14)).sqrt()
-    } else {
-        (lo.max(hi * 1e-14) * hi).sqrt()
-    }
-}
-
 /// The lowest eigenvalue of a symmetric band matrix and its eigenvector (unit norm), by
 /// bisection on the inertia of `a - s I` (Gershgorin's bound below, `hint` above: a value
 /// with at least one eigenvalue below it) and inverse iteration from the positive definite
@@ -48,7 +33,7 @@ pub fn lowest_eigenpair(a: &BandMatrix, hint: f64) -> Option<(f64, Vec<f64>)> {
         if hi - lo <= 1e-7 * lo.abs().max(hi.abs()) {
             break;
         }
-        let mid = split(lo, hi);
+        let mid = 0.5 * (lo + hi);
         match count(mid) {
             Some(0) => lo = mid,
             Some(_) => hi = mid,
