@@ -408,3 +408,49 @@ pub fn unstable_roots(a: &Analysis, rpm: f64) -> usize {
         .filter(|m| !m.rigid && !m.stable())
         .count()
 }
+
+/// The critical speeds of `file` with its speed grid `original` replaced by `grid`,
+/// each one checked on its line by its own numbers and by a dense solve at its speed.
+pub fn critical_speeds_on_a_grid(
+    file: &str,
+    original: &str,
+    grid: &str,
+) -> Vec<drillstring::campbell::CriticalSpeed> {
+    let text = std::fs::read_to_string(file).expect("case file");
+    assert!(text.contains(original), "{file}: no {original}");
+    let text = text.replace(original, grid);
+    // Relative paths in the case (a survey file) are the case's directory's.
+    let dir = Path::new(file).parent().unwrap_or(Path::new("."));
+    let case = Case::from_str_in(&text, Path::new(file), dir).expect("valid case");
+    let a = Analysis::new(case).expect("analysis");
+    let c = a.campbell(THREADS).expect("campbell");
+    assert!(
+        !c.critical_speeds.is_empty(),
+        "{file}, {grid}: no critical speed"
+    );
+    for x in &c.critical_speeds {
+        let line = x.order * x.speed_rpm / 60.0;
+        assert!(
+            (x.frequency_hz - line).abs() < 1e-9 * x.frequency_hz,
+            "{file}, {grid}: track {} at {} rpm has f = {} Hz, the line {line} Hz",
+            x.track,
+            x.speed_rpm,
+            x.frequency_hz
+        );
+        let dense = drillstring::campbell::solve_speed(&a.reduced, &a.basis.energy, x.speed_rpm)
+            .expect("solve");
+        let nearest = dense
+            .modes
+            .iter()
+            .filter(|m| !m.rigid)
+            .map(|m| (m.frequency_hz - x.frequency_hz).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-8 * x.frequency_hz,
+            "{file}, {grid}: no root of f = {} Hz at {} rpm (nearest {nearest:e} off)",
+            x.frequency_hz,
+            x.speed_rpm
+        );
+    }
+    c.critical_speeds
+}

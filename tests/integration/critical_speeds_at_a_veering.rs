@@ -32,54 +32,14 @@
 
 use crate::common;
 
-use common::THREADS;
-use drillstring::campbell::solve_speed;
-use drillstring::case::Case;
-use drillstring::Analysis;
-use std::path::Path;
-
 const FILE: &str = "tests/cases/build_turn_near_critical_wob_no_contact.toml";
 const ORIGINAL: &str = "speeds_rpm = { from = 0.0, to = 450.0, step = 50.0 }";
 
 /// The critical speeds (order, rpm) of the case on `0..50` rpm in steps of `step`, sorted,
 /// each checked on its line and against a dense solve.
 fn critical_speeds(step: f64) -> Vec<(f64, f64)> {
-    let text = std::fs::read_to_string(FILE).expect("case file");
-    assert!(text.contains(ORIGINAL), "{FILE}: no {ORIGINAL}");
     let grid = format!("speeds_rpm = {{ from = 0.0, to = 50.0, step = {step:.1} }}");
-    let case = Case::from_str_in(
-        &text.replace(ORIGINAL, &grid),
-        Path::new(FILE),
-        Path::new("."),
-    )
-    .expect("valid case");
-    let a = Analysis::new(case).expect("analysis");
-    let c = a.campbell(THREADS).expect("campbell");
-    for x in &c.critical_speeds {
-        let line = x.order * x.speed_rpm / 60.0;
-        assert!(
-            (x.frequency_hz - line).abs() < 1e-9 * x.frequency_hz,
-            "step {step}: {} rpm x{} has f = {} Hz, the line {line} Hz",
-            x.speed_rpm,
-            x.order,
-            x.frequency_hz
-        );
-        let dense = solve_speed(&a.reduced, &a.basis.energy, x.speed_rpm).expect("solve");
-        let nearest = dense
-            .modes
-            .iter()
-            .filter(|m| !m.rigid)
-            .map(|m| (m.frequency_hz - x.frequency_hz).abs())
-            .fold(f64::INFINITY, f64::min);
-        assert!(
-            nearest < 1e-8 * x.frequency_hz,
-            "step {step}: no root of f = {} Hz at {} rpm (nearest {nearest:e} off)",
-            x.frequency_hz,
-            x.speed_rpm
-        );
-    }
-    let mut list: Vec<(f64, f64)> = c
-        .critical_speeds
+    let mut list: Vec<(f64, f64)> = common::critical_speeds_on_a_grid(FILE, ORIGINAL, &grid)
         .iter()
         .map(|x| (x.order, x.speed_rpm))
         .collect();
