@@ -350,13 +350,17 @@ fn solve_with_start(
         stiffness: case.contact.stiffness,
         regularization: case.contact.regularization,
     };
-    let past_buckling = |d: &[f64]| {
+    // The symmetric tangent at an iterate (free dofs), with its full displacements and
+    // contact state (MODEL.md §12).
+    let tangent_at = |d: &[f64]| {
         let full = dofs.expand(d);
         let state = problem.contacts(&final_law, &full);
         let axial = static_stiffness.axial_forces(mesh, &full);
         let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
-        eigen::inertia_near(&tangent.at(&axial)).is_some_and(|c| c > 0)
+        let k_t = tangent.at(&axial);
+        (full, state, tangent, k_t)
     };
+    let past_buckling = |d: &[f64]| eigen::inertia_near(&tangent_at(d).3).is_some_and(|c| c > 0);
     let solver = Solver {
         problem: &problem,
         final_law,
@@ -400,11 +404,7 @@ fn solve_with_start(
 
     // Stability (MODEL.md §12): the inertia of the symmetric tangent at the equilibrium.
     let stability_at = |d: &[f64]| {
-        let full = dofs.expand(d);
-        let state = problem.contacts(&final_law, &full);
-        let axial = static_stiffness.axial_forces(mesh, &full);
-        let tangent = StaticTangent::new(&problem, &k_a, geometric.clone(), &state.nodes);
-        let k_t = tangent.at(&axial);
+        let (full, state, tangent, k_t) = tangent_at(d);
         let negative = eigen::inertia_near(&k_t);
         let lowest = match negative {
             Some(c) if c > 0 => eigen::lowest_eigenpair(&k_t, 0.0),
@@ -644,8 +644,9 @@ impl Solver<'_> {
         // A smooth start whose straight shape is past buckling: Newton's continuation on
         // the contact law below cannot find a stable straight equilibrium there (the
         // horizontal well's slack-off: 600 iterations), the buckled search can.
-        let past_buckling = self.contact && self.unstable.is_some_and(|f| f(&d));
-        if let (true, Some(failure)) = (past_buckling && stages.is_empty(), smooth_failure) {
+        // Judged only once a solve has failed: a solve that converges pays nothing for it.
+        let past_buckling = |d: &[f64]| self.contact && self.unstable.is_some_and(|f| f(d));
+        if let Some(failure) = smooth_failure.filter(|_| stages.is_empty() && past_buckling(&d)) {
             // Not even the smooth law finds a straight shape: none to polish.
             return Err(self.failure(failure, *iterations, |reason, floor| {
                 format!("{reason} (the smooth start), round-off floor {floor:.1e}; the straight string is past buckling")
@@ -667,7 +668,7 @@ impl Solver<'_> {
                     format!("{reason}, contact disabled; round-off floor {floor:.1e}")
                 }));
             }
-            Err(failure) if past_buckling => {
+            Err(failure) if past_buckling(&d) => {
                 return Err(self.failure(failure, *iterations, |reason, floor| {
                     format!("{reason}, round-off floor {floor:.1e}; the straight string is past buckling")
                 }));
